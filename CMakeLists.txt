@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(smc_workbench VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Tuning workbench for sliding-mode position control of an induction machine")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(SMC_WERROR "Treat warnings as errors on the project's own code" ON)
+option(SMC_BUILD_TESTS "Build the Qt Test suite" ON)
+set(SMC_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefined' or 'thread'")
+
+# Warnings apply to the project's targets only (system headers of Qt, CLI11, Eigen are exempt).
+add_library(smc_warnings INTERFACE)
+target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${SMC_WERROR}>:-Werror>)
+if(SMC_SANITIZE)
+  add_compile_options(-fsanitize=${SMC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SMC_SANITIZE})
+endif()
+
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 2.1 REQUIRED)
+
+# Dependency direction: app -> ui -> {model, hardware} -> control
+add_subdirectory(control)
+add_subdirectory(model)
+add_subdirectory(hardware)
+add_subdirectory(ui)
+add_subdirectory(app)
+
+if(SMC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,25 @@
+#pragma once
+// Subcommands of smc-sim. Each registers its options on the CLI11 app and returns a runner that is
+// called after parsing; runners return the process exit code and write errors to stderr.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "model/plant_params.h"
+
+namespace smc::app {
+
+using Runner = std::function<int()>;
+
+void add_dol_command(CLI::App& app, Runner& runner);
+void add_steady_command(CLI::App& app, Runner& runner);
+void add_params_command(CLI::App& app, Runner& runner);
+
+/// Applies "key=value" overrides to the plant; returns false (after printing why) on any error.
+bool apply_plant_overrides(model::PlantParams& p, const std::vector<std::string>& sets);
+
+/// Prints every validation error of `p` to stderr; returns true when `p` is valid.
+bool report_invalid_plant(const model::PlantParams& p);
+
+}  // namespace smc::app

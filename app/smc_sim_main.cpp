@@ -1,0 +1,21 @@
+// smc-sim: the headless command line of SMC Workbench.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "app/cli.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"smc-sim - headless simulator of SMC Workbench (induction machine, sliding-mode control)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "smc-sim 0.1.0");
+  smc::app::Runner runner;
+  smc::app::add_dol_command(app, runner);
+  smc::app::add_steady_command(app, runner);
+  smc::app::add_params_command(app, runner);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return runner ? runner() : 0;
+}

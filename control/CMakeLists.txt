@@ -1,0 +1,7 @@
+# control: the code that runs on a target. No Qt, no heap, no exceptions, no RTTI, no clock reads.
+add_library(smc_control STATIC
+  param_spec.cpp
+)
+target_include_directories(smc_control PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(smc_control PRIVATE -fno-exceptions -fno-rtti)
+target_link_libraries(smc_control PRIVATE smc_warnings)

@@ -1,0 +1,91 @@
+#include "model/plant_sim.h"
+
+#include <cmath>
+#include <cstdio>
+
+namespace smc::model {
+
+double stiff_mode_magnitude_per_s(const PlantParams& p) {
+  if (std::isfinite(p.R_c_Ohm)) return p.R_c_Ohm * (1.0 / p.L_m_H + 1.0 / p.L_ls_H + 1.0 / p.L_lr_H);
+  const double Ls = p.L_ls_H + p.L_m_H;
+  const double Lr = p.L_lr_H + p.L_m_H;
+  const double sigma = 1.0 - p.L_m_H * p.L_m_H / (Ls * Lr);
+  return p.R_s_Ohm / (sigma * Ls) + effective_rotor_resistance_Ohm(p) / (sigma * Lr);
+}
+
+double max_stable_step_s(const PlantParams& p, Method m) {
+  return stability_bound(m) / stiff_mode_magnitude_per_s(p);
+}
+
+PlantSimulator::PlantSimulator(const PlantParams& params, IntegratorSettings settings, double J_added_kg_m2,
+                               bool lock_speed)
+    : params_(params), settings_(settings), c_(plant_constants<double>(params_, J_added_kg_m2, lock_speed)) {
+  c_.params = &params_;  // the copy owned here, not the caller's
+}
+
+std::optional<SimFault> PlantSimulator::check(const PlantState<double>& x) const {
+  struct Item {
+    const char* name;
+    double value;
+    double bound;
+    const char* unit;
+  };
+  const Item items[] = {
+      {"i_ds_A", x.i.i_ds_A, kCurrentBound_A, "A"},
+      {"i_qs_A", x.i.i_qs_A, kCurrentBound_A, "A"},
+      {"i_dr_A", x.i.i_dr_A, kCurrentBound_A, "A"},
+      {"i_qr_A", x.i.i_qr_A, kCurrentBound_A, "A"},
+      {"i_dm_A", x.i.i_dm_A, kCurrentBound_A, "A"},
+      {"i_qm_A", x.i.i_qm_A, kCurrentBound_A, "A"},
+      {"omega_r_rad_per_s", x.omega_r_rad_per_s, kSpeedBound_rad_per_s, "rad/s"},
+      {"theta_r_rad", x.theta_r_rad, 1e12, "rad"},
+  };
+  for (const auto& it : items) {
+    if (std::isfinite(it.value) && std::abs(it.value) <= it.bound) continue;
+    SimFault f;
+    f.t_s = t_s_;
+    f.variable = it.name;
+    f.value = it.value;
+    char buf[400];
+    const int n = std::snprintf(buf, sizeof buf, "simulation diverged at t = %.6g s: %s = %g (%s, bound %g %s)",
+                                t_s_, it.name, it.value, std::isfinite(it.value) ? "out of bounds" : "not finite",
+                                it.bound, it.unit);
+    std::string msg(buf, static_cast<std::size_t>(n > 0 ? n : 0));
+    const double h_lim = max_stable_step_s(params_, settings_.method);
+    if (settings_.max_step_s > h_lim) {
+      std::snprintf(buf, sizeof buf, "; the step %.3g us exceeds the %s stability limit of about %.3g us",
+                    settings_.max_step_s * 1e6, settings_.method == Method::rk4 ? "RK4" : "Heun", h_lim * 1e6);
+      msg += buf;
+    }
+    f.message = msg;
+    return f;
+  }
+  return std::nullopt;
+}
+
+std::optional<SimFault> PlantSimulator::advance(double dt_s, const PlantInput<double>& u) {
+  if (fault_) return fault_;
+  if (!(dt_s > 0.0)) return std::nullopt;
+  const auto n = static_cast<long>(std::ceil(dt_s / settings_.max_step_s - 1e-9));
+  const double h = dt_s / static_cast<double>(n < 1 ? 1 : n);
+  const auto f = [&](const PlantState<double>& x) { return plant_derivative(c_, x, u); };
+  for (long k = 0; k < (n < 1 ? 1 : n); ++k) {
+    const PlantState<double> next = integrate_step(settings_.method, f, x_, h);
+    t_s_ += h;
+    if (auto fault = check(next)) {
+      fault_ = fault;
+      return fault_;
+    }
+    x_ = next;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> validate_plant(const PlantParams& p) {
+  auto errors = validate_params(plant_param_table(), p);
+  if (p.stribeck_alt != 0.0 && !(p.F_st > 0.0))
+    errors.push_back("F_st (Fst) must be above 0 rad/s when stribeck_alt = 1 (it divides the speed)");
+  return errors;
+}
+
+}  // namespace smc::model

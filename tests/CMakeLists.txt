@@ -1,0 +1,13 @@
+# Qt Test suites, grouped by folder, registered with ctest and run headless.
+set(CMAKE_AUTOMOC ON)
+function(smc_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE Qt6::Test ${T_LIBS} smc_warnings)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
+endfunction()
+
+add_subdirectory(control)
+add_subdirectory(model)
+add_subdirectory(app)

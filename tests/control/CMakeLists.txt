@@ -1,0 +1,1 @@
+smc_add_test(test_control_basics SOURCES test_control_basics.cpp LIBS smc_control)
