@@ -18,9 +18,6 @@ std::variant<DolSummary, SimFault> run_dol(const PlantParams& p, const DolSettin
   PlantSimulator sim(p, s.integrator, s.J_added_kg_m2);
   DolSummary sum;
   sum.synchronous_speed_rad_per_s = 2.0 * std::numbers::pi * s.supply.frequency_Hz / p.pole_pairs;
-  // Step = the integrator step, adjusted to divide the output interval exactly.
-  const auto per_out = std::max<long>(1, std::lround(std::ceil(s.output_interval_s / s.integrator.max_step_s - 1e-9)));
-  const double h = s.output_interval_s / static_cast<double>(per_out);
   const auto n_out = std::lround(s.duration_s / s.output_interval_s);
 
   auto emit = [&](double t) {
@@ -36,14 +33,13 @@ std::variant<DolSummary, SimFault> run_dol(const PlantParams& p, const DolSettin
 
   emit(0.0);
   for (long k = 1; k <= n_out; ++k) {
-    for (long j = 0; j < per_out; ++j) {
-      // Inputs at the midpoint of each small step: a sampled sinusoid at 100 kHz is far finer than
-      // the electrical time constants; the error is O(h^2) and measured by the convergence test.
-      const double t_mid = (static_cast<double>((k - 1) * per_out + j) + 0.5) * h;
-      PlantInput<double> u = three_phase_supply(s.supply, t_mid);
+    // The supply is continuous, so it is evaluated at the integrator's own stage times.
+    const auto supply = [&s](double t) {
+      PlantInput<double> u = three_phase_supply(s.supply, t);
       u.T_load_N_m = s.load_torque_N_m;
-      if (auto fault = sim.advance(h, u)) return *fault;
-    }
+      return u;
+    };
+    if (auto fault = sim.advance_with(s.output_interval_s, supply)) return *fault;
     emit(static_cast<double>(k) * s.output_interval_s);
   }
   sum.final_speed_rad_per_s = sim.state().omega_r_rad_per_s;
@@ -70,11 +66,10 @@ std::variant<SteadyStateResult, SimFault> run_locked_steady_state(const PlantPar
 
   double sum_T = 0, sum_i2 = 0, sum_p = 0, sum_core = 0;
   long n = 0;
+  const auto supply = [&s](double t) { return three_phase_supply(s, t); };
   for (int per = 0; per < settle_periods + avg_periods; ++per) {
     for (int j = 0; j < steps_per_period; ++j) {
-      const double t_mid = sim.time_s() + 0.5 * h;
-      const PlantInput<double> u = three_phase_supply(s, t_mid);
-      if (auto fault = sim.advance(h, u)) return *fault;
+      if (auto fault = sim.advance_with(h, supply)) return *fault;
       if (per < settle_periods) continue;
       const auto& c = sim.state().i;
       const PlantInput<double> ue = three_phase_supply(s, sim.time_s());

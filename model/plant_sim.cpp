@@ -63,22 +63,9 @@ std::optional<SimFault> PlantSimulator::check(const PlantState<double>& x) const
   return std::nullopt;
 }
 
-std::optional<SimFault> PlantSimulator::advance(double dt_s, const PlantInput<double>& u) {
-  if (fault_) return fault_;
-  if (!(dt_s > 0.0)) return std::nullopt;
+long PlantSimulator::substeps(double dt_s) const {
   const auto n = static_cast<long>(std::ceil(dt_s / settings_.max_step_s - 1e-9));
-  const double h = dt_s / static_cast<double>(n < 1 ? 1 : n);
-  const auto f = [&](const PlantState<double>& x) { return plant_derivative(c_, x, u); };
-  for (long k = 0; k < (n < 1 ? 1 : n); ++k) {
-    const PlantState<double> next = integrate_step(settings_.method, f, x_, h);
-    t_s_ += h;
-    if (auto fault = check(next)) {
-      fault_ = fault;
-      return fault_;
-    }
-    x_ = next;
-  }
-  return std::nullopt;
+  return n < 1 ? 1 : n;
 }
 
 std::vector<std::string> validate_plant(const PlantParams& p) {

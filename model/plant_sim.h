@@ -42,7 +42,13 @@ class PlantSimulator {
 
   /// Advances by dt_s (split in equal sub-steps <= max_step_s). On a fault the state is left at the
   /// last finite value and the fault is returned; later calls return the same fault.
-  std::optional<SimFault> advance(double dt_s, const PlantInput<double>& u);
+  std::optional<SimFault> advance(double dt_s, const PlantInput<double>& u) {
+    return advance_with(dt_s, [&u](double) { return u; });
+  }
+
+  /// As advance(), with inputs that vary continuously in time: input_at(t_s) -> PlantInput<double>.
+  template <typename InputAt>
+  std::optional<SimFault> advance_with(double dt_s, const InputAt& input_at);
 
   const PlantState<double>& state() const { return x_; }
   void set_state(const PlantState<double>& x) { x_ = x; }
@@ -56,6 +62,7 @@ class PlantSimulator {
 
  private:
   std::optional<SimFault> check(const PlantState<double>& x) const;
+  long substeps(double dt_s) const;
 
   PlantParams params_;
   IntegratorSettings settings_;
@@ -64,6 +71,26 @@ class PlantSimulator {
   double t_s_ = 0.0;
   std::optional<SimFault> fault_;
 };
+
+template <typename InputAt>
+std::optional<SimFault> PlantSimulator::advance_with(double dt_s, const InputAt& input_at) {
+  if (fault_) return fault_;
+  if (!(dt_s > 0.0)) return std::nullopt;
+  const long n = substeps(dt_s);
+  const double h = dt_s / static_cast<double>(n);
+  const auto f = [&](double t, const PlantState<double>& x) { return plant_derivative(c_, x, input_at(t)); };
+  const double t0 = t_s_;
+  for (long k = 0; k < n; ++k) {
+    const PlantState<double> next = integrate_step(settings_.method, f, t_s_, x_, h);
+    t_s_ = t0 + static_cast<double>(k + 1) * h;
+    if (auto fault = check(next)) {
+      fault_ = fault;
+      return fault_;
+    }
+    x_ = next;
+  }
+  return std::nullopt;
+}
 
 /// Plant parameter checks beyond single-field ranges (e.g. Stribeck alternative needs Fst > 0).
 std::vector<std::string> validate_plant(const PlantParams& p);

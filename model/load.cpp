@@ -1,0 +1,160 @@
+#include "model/load.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace smc::model {
+
+#define SMC_LOAD_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
+  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &LoadParams::name},
+
+namespace {
+const FieldSpec<LoadParams> kLoadTable[] = {SMC_LOAD_PARAMS(SMC_LOAD_ROW)};
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+// Whole field must be a finite number: "1.5x", "nan" and "inf" are errors, not silently truncated.
+bool parse_number(std::string_view field, double& out) {
+  if (field.empty()) return false;
+  if (field.front() == '+') field.remove_prefix(1);  // from_chars rejects a leading '+'
+  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), out);
+  return ec == std::errc{} && end == field.data() + field.size() && std::isfinite(out);
+}
+
+std::string at_line(std::size_t line) { return "load profile, line " + std::to_string(line) + ": "; }
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::span<const FieldSpec<LoadParams>> load_param_table() { return kLoadTable; }
+
+LoadParams load_preset(LoadCondition c) {
+  LoadParams p;
+  p.condition = static_cast<double>(static_cast<int>(c));
+  p.J_added_kg_m2 = 0.0;
+  p.T0_N_m = 0.0;
+  switch (c) {
+    case LoadCondition::nominal: break;
+    case LoadCondition::high_inertia: p.J_added_kg_m2 = 0.06; break;  // flywheel equal to the rotor
+    case LoadCondition::dc_load:
+      p.T0_N_m = 0.25 * kRatedTorque_N_m;
+      p.ripple_ratio = 0.1;
+      p.ripple_Hz = 100.0;
+      break;
+    case LoadCondition::user_profile: break;
+  }
+  return p;
+}
+
+LoadParams full_rated_dc_load() {
+  LoadParams p = load_preset(LoadCondition::dc_load);
+  p.T0_N_m = kRatedTorque_N_m;
+  return p;
+}
+
+double LoadProfile::torque_at(double t_s) const {
+  if (points.empty()) return 0.0;
+  if (t_s <= points.front().t_s) return points.front().T_N_m;
+  if (t_s >= points.back().t_s) return points.back().T_N_m;
+  const auto hi = std::upper_bound(points.begin(), points.end(), t_s,
+                                   [](double t, const LoadPoint& pt) { return t < pt.t_s; });
+  const auto lo = hi - 1;
+  const double w = (t_s - lo->t_s) / (hi->t_s - lo->t_s);
+  return lo->T_N_m + w * (hi->T_N_m - lo->T_N_m);
+}
+
+std::variant<LoadProfile, std::string> parse_load_profile_csv(std::string_view text) {
+  LoadProfile profile;
+  bool seen_content = false;
+  std::size_t line_no = 0;
+  while (!text.empty()) {
+    const auto nl = text.find('\n');
+    std::string_view line = text.substr(0, nl);
+    text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
+    ++line_no;
+    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    line = trim(line);
+    if (line.empty()) continue;
+
+    std::vector<std::string_view> fields;
+    for (std::size_t start = 0;;) {
+      const auto comma = line.find(',', start);
+      fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
+      if (comma == std::string_view::npos) break;
+      start = comma + 1;
+    }
+    double values[2] = {0.0, 0.0};
+    const bool first_content = !seen_content;
+    seen_content = true;
+    if (first_content) {
+      // A header has no number in it; a first line with some numbers is data and is checked as such.
+      bool any_number = false;
+      for (const auto f : fields) any_number = any_number || parse_number(f, values[0]);
+      if (!any_number) continue;
+    }
+    if (fields.size() != 2)
+      return at_line(line_no) + "expected 2 columns (time [s], torque [N m]) separated by a comma, found " +
+             std::to_string(fields.size());
+    const char* names[2] = {"time", "torque"};
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!parse_number(fields[k], values[k]))
+        return at_line(line_no) + names[k] + " '" + std::string(fields[k]) + "' is not a finite number";
+    if (!profile.points.empty() && !(values[0] > profile.points.back().t_s))
+      return at_line(line_no) + "time " + fmt(values[0]) + " s is not after the previous time " +
+             fmt(profile.points.back().t_s) + " s (times must increase strictly)";
+    profile.points.push_back({values[0], values[1]});
+  }
+  if (profile.points.empty())
+    return "load profile: no data rows in " + std::to_string(line_no) +
+           " line(s); expected lines 'time [s], torque [N m]'";
+  return profile;
+}
+
+std::variant<LoadProfile, std::string> read_load_profile_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "cannot open load profile '" + path + "'";
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  auto result = parse_load_profile_csv(buf.str());
+  if (auto* err = std::get_if<std::string>(&result)) *err = path + ": " + *err;
+  return result;
+}
+
+std::vector<std::string> validate_load(const LoadParams& p, const LoadProfile* profile) {
+  auto errors = validate_params(load_param_table(), p);
+  if (static_cast<int>(p.condition) == static_cast<int>(LoadCondition::user_profile) &&
+      (profile == nullptr || profile->points.empty()))
+    errors.emplace_back("condition = 3 (user torque profile) needs a load profile file");
+  return errors;
+}
+
+double load_ramp(const LoadParams& p, double t_s) {
+  if (p.ramp_duration_s <= 0.0) return t_s >= p.ramp_start_s ? 1.0 : 0.0;
+  return std::clamp((t_s - p.ramp_start_s) / p.ramp_duration_s, 0.0, 1.0);
+}
+
+double load_torque_N_m(const LoadParams& p, const LoadProfile* profile, double t_s) {
+  switch (static_cast<int>(p.condition)) {
+    case static_cast<int>(LoadCondition::dc_load):
+      return p.T0_N_m * load_ramp(p, t_s) *
+             (1.0 + p.ripple_ratio * std::sin(2.0 * std::numbers::pi * p.ripple_Hz * t_s));
+    case static_cast<int>(LoadCondition::user_profile): return profile != nullptr ? profile->torque_at(t_s) : 0.0;
+    default: return 0.0;  // nominal and high inertia: no active torque
+  }
+}
+
+}  // namespace smc::model
