@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(smc_workbench VERSION 0.1.0 LANGUAGES CXX
+project(smc_workbench VERSION 0.2.0 LANGUAGES CXX
         DESCRIPTION "Tuning workbench for sliding-mode position control of an induction machine")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -18,6 +18,9 @@ set(SMC_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefin
 add_library(smc_warnings INTERFACE)
 target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${SMC_WERROR}>:-Werror>)
+# Math functions never report through errno in this project; without it sqrt is one instruction
+# and calls to libm can be inlined. (No -ffast-math: NaN and infinity checks must keep working.)
+add_compile_options(-fno-math-errno)
 if(SMC_SANITIZE)
   add_compile_options(-fsanitize=${SMC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SMC_SANITIZE})
@@ -26,6 +29,7 @@ endif()
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 2.1 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 
 # Dependency direction: app -> ui -> {model, hardware} -> control
 add_subdirectory(control)

@@ -12,10 +12,15 @@ namespace smc::app {
 
 using Runner = std::function<int()>;
 
+inline constexpr const char* kProjectVersion = SMC_VERSION;  // from CMake project()
+
 void add_dol_command(CLI::App& app, Runner& runner);
 void add_steady_command(CLI::App& app, Runner& runner);
 void add_params_command(CLI::App& app, Runner& runner);
 void add_bench_command(CLI::App& app, Runner& runner);
+void add_run_command(CLI::App& app, Runner& runner);
+void add_compare_command(CLI::App& app, Runner& runner);
+void add_check_gains_command(CLI::App& app, Runner& runner);
 
 /// Applies "key=value" overrides to the plant; returns false (after printing why) on any error.
 bool apply_plant_overrides(model::PlantParams& p, const std::vector<std::string>& sets);

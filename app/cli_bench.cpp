@@ -7,17 +7,70 @@
 
 #include "app/cli.h"
 #include "model/experiments.h"
+#include "model/runner.h"
+#include "model/sinks.h"
 
 namespace smc::app {
 namespace {
 
 struct BenchOptions {
+  std::string what = "paper";
   int runs = 11;
   double duration_s = 1.0;
   double step_us = 10.0;
 };
 
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The paper run (2 s, all loops) at default fidelity and with the PWM inverter; accuracy against
+// the same scenario integrated by RK4 at 1 us.
+int run_paper_bench(const BenchOptions& o) {
+  struct Mode {
+    const char* name;
+    model::Scenario s;
+    int runs;
+  };
+  model::Scenario exact = model::paper_scenario();
+  model::Scenario pwm = exact;
+  pwm.inverter.mode = 1;
+  pwm.inverter.dead_time_s = 0;
+  pwm.sim.rk4_step_s = 2e-6;
+  model::Scenario rk4 = exact;
+  rk4.sim.integration = 1;
+  rk4.sim.rk4_step_s = 1e-6;
+  Mode modes[] = {{"default (exact discretisation)", exact, o.runs},
+                  {"high fidelity (SVPWM, RK4 <= 2 us)", pwm, std::max(1, o.runs / 5)},
+                  {"reference (average inverter, RK4 1 us)", rk4, std::max(1, o.runs / 5)}};
+  std::vector<model::Sample> traces[3];
+  for (int m = 0; m < 3; ++m) {
+    std::vector<double> wall;
+    for (int k = 0; k < modes[m].runs; ++k) {
+      model::RecorderSink rec;
+      const auto r = model::run_scenario(modes[m].s, k == 0 ? &rec : nullptr);
+      if (k == 0) traces[m] = std::move(rec.samples);
+      wall.push_back(r.wall_s);
+    }
+    const double med = median_of(wall);
+    const double sim_s = modes[m].s.sim.duration_s;
+    std::printf("paper run, %s: %d runs, median %.3f ms wall per %.3g s run, %.0fx real time\n", modes[m].name,
+                modes[m].runs, med * 1e3, sim_s, sim_s / med);
+  }
+  double err = 0, err_pwm = 0;
+  for (std::size_t k = 0; k < traces[0].size() && k < traces[2].size(); ++k)
+    err = std::max(err, std::abs(traces[0][k].theta_true_rad - traces[2][k].theta_true_rad));
+  for (std::size_t k = 0; k < traces[1].size() && k < traces[2].size(); ++k)
+    err_pwm = std::max(err_pwm, std::abs(traces[1][k].theta_true_rad - traces[2][k].theta_true_rad));
+  std::printf("max |theta(default) - theta(RK4 1 us)| = %.3g rad; PWM mode differs from the average model by "
+              "%.3g rad\n",
+              err, err_pwm);
+  return 0;
+}
+
 int run_bench(const BenchOptions& o) {
+  if (o.what == "paper") return run_paper_bench(o);
   const model::PlantParams p;
   model::DolSettings s;
   s.duration_s = o.duration_s;
@@ -49,6 +102,8 @@ int run_bench(const BenchOptions& o) {
 void add_bench_command(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<BenchOptions>();
   auto* cmd = app.add_subcommand("bench", "Time model runs (median of N) and print the figures");
+  cmd->add_option("what", o->what, "paper: the closed-loop paper run; dol: a direct-on-line start")
+      ->check(CLI::IsMember({"paper", "dol"}))->capture_default_str();
   cmd->add_option("--runs", o->runs, "Number of timed runs")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--duration", o->duration_s, "Simulated time of the DOL start [s]")
       ->check(CLI::Range(1e-3, 100.0))->capture_default_str();

@@ -7,8 +7,11 @@
 int main(int argc, char** argv) {
   CLI::App app{"smc-sim - headless simulator of SMC Workbench (induction machine, sliding-mode control)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "smc-sim 0.1.0");
+  app.set_version_flag("--version", std::string("smc-sim ") + smc::app::kProjectVersion);
   smc::app::Runner runner;
+  smc::app::add_run_command(app, runner);
+  smc::app::add_compare_command(app, runner);
+  smc::app::add_check_gains_command(app, runner);
   smc::app::add_dol_command(app, runner);
   smc::app::add_steady_command(app, runner);
   smc::app::add_params_command(app, runner);

@@ -22,6 +22,13 @@ struct ParamSpec {
   const char* help;    ///< one sentence, names the equation where there is one
 };
 
+/// A table row bound to the field of struct S it describes (V: the field's scalar type).
+template <typename S, typename V = double>
+struct FieldSpec {
+  ParamSpec spec;
+  V S::*field;
+};
+
 enum class ParamCheck { ok, not_a_number, below_min, above_max, not_integer };
 
 /// Checks `value` against the spec's range. Infinity is allowed only where max_value is

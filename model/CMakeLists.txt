@@ -3,9 +3,18 @@ add_library(smc_model STATIC
   plant_params.cpp
   plant_sim.cpp
   experiments.cpp
+  exp_stepper.cpp
+  scenario.cpp
+  closed_loop.cpp
+  metrics.cpp
+  sinks.cpp
+  scenario_io.cpp
+  runner.cpp
+  gain_bounds.cpp
   inverter.cpp
   sensors.cpp
   load.cpp
+  reference_table.cpp
 )
 target_include_directories(smc_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smc_model PRIVATE smc_control smc_warnings)
+target_link_libraries(smc_model PRIVATE smc_control Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)

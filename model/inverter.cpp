@@ -35,15 +35,17 @@ LegEdges leg_edges(double duty, double T_s, double t_d_s, double i_A) {
 
 }  // namespace
 
-std::span<const FieldSpec<InverterParams>> inverter_param_table() { return kInverterTable; }
+std::span<const FieldSpec<InverterParams>> inverter_param_table() {
+  return kInverterTable;
+}
 
 std::vector<std::string> validate_inverter(const InverterParams& p) {
   std::vector<std::string> errors = validate_params(inverter_param_table(), p);
   if (errors.empty() && p.dead_time_s >= 0.5 / p.f_pwm_Hz) {
     char msg[200];
     std::snprintf(msg, sizeof msg,
-                  "dead_time_s (td) = %g s must be below half the carrier period 1/(2 fpwm) = %g s", p.dead_time_s,
-                  0.5 / p.f_pwm_Hz);
+                  "dead_time_s (td) = %g s must be below half the carrier period 1/(2 fpwm) = %g s",
+                  p.dead_time_s, 0.5 / p.f_pwm_Hz);
     errors.emplace_back(msg);
   }
   return errors;
@@ -55,9 +57,11 @@ double linear_limit_V(Modulation m, double V_dc_V) noexcept {
 
 AverageOut average_inverter(const control::DQ<double>& v_ref_V, double V_dc_V) noexcept {
   const double limit = linear_limit_V(Modulation::space_vector, V_dc_V);
-  const double mag = std::hypot(v_ref_V.d, v_ref_V.q);
-  if (mag <= limit) return {v_ref_V, false};
-  const double k = limit / mag;
+  // Squared magnitudes: no sqrt (or hypot) on the common, unclipped path of every tick.
+  const double mag2 = v_ref_V.d * v_ref_V.d + v_ref_V.q * v_ref_V.q;
+  // Rounding tolerance: a reference computed on the circle must not be reported as clipped.
+  if (mag2 <= limit * limit * (1.0 + 2e-12)) return {v_ref_V, false};
+  const double k = limit / std::sqrt(mag2);
   return {{k * v_ref_V.d, k * v_ref_V.q}, true};
 }
 

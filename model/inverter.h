@@ -23,16 +23,16 @@
 namespace smc::model {
 
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
-#define SMC_INVERTER_PARAMS(X)                                                                       \
-  X(V_dc_V, "Vdc", "V", 300.0, 0.0, 1e4, false, true, false,                                         \
-    "DC-link voltage (spec 6, judgement 10); the linear range ends at Vdc/sqrt(3)")                  \
-  X(mode, "inverter mode", "-", 0.0, 0.0, 1.0, true, true, true,                                     \
-    "0: average model (the paper scenario), 1: switching PWM with dead time")                        \
-  X(modulation, "modulation", "-", 1.0, 0.0, 1.0, true, true, true,                                  \
+#define SMC_INVERTER_PARAMS(X)                                                                        \
+  X(V_dc_V, "Vdc", "V", 300.0, 0.0, 1e4, false, true, false,                                          \
+    "DC-link voltage (spec 6, judgement 10); the linear range ends at Vdc/sqrt(3)")                   \
+  X(mode, "inverter mode", "-", 0.0, 0.0, 1.0, true, true, true,                                      \
+    "0: average model (the paper scenario), 1: switching PWM with dead time")                         \
+  X(modulation, "modulation", "-", 1.0, 0.0, 1.0, true, true, true,                                   \
     "PWM only. 0: sinusoidal (linear to Vdc/2), 1: space vector by min-max injection (to Vdc/sqrt3)") \
-  X(f_pwm_Hz, "fpwm", "Hz", 10000.0, 100.0, 1e6, true, true, false,                                  \
-    "Carrier frequency; one regular-sampled period per current-loop tick at the 10 kHz default")     \
-  X(dead_time_s, "td", "s", 2e-6, 0.0, 50e-6, true, true, false,                                     \
+  X(f_pwm_Hz, "fpwm", "Hz", 10000.0, 100.0, 1e6, true, true, false,                                   \
+    "Carrier frequency; one regular-sampled period per current-loop tick at the 10 kHz default")      \
+  X(dead_time_s, "td", "s", 2e-6, 0.0, 50e-6, true, true, false,                                      \
     "PWM only. Blanking time of each leg; must be below half the carrier period")
 
 struct InverterParams {

@@ -30,7 +30,9 @@ bool parse_number(std::string_view field, double& out) {
   return ec == std::errc{} && end == field.data() + field.size() && std::isfinite(out);
 }
 
-std::string at_line(std::size_t line) { return "load profile, line " + std::to_string(line) + ": "; }
+std::string at_line(std::size_t line) {
+  return "load profile, line " + std::to_string(line) + ": ";
+}
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -40,7 +42,9 @@ std::string fmt(double v) {
 
 }  // namespace
 
-std::span<const FieldSpec<LoadParams>> load_param_table() { return kLoadTable; }
+std::span<const FieldSpec<LoadParams>> load_param_table() {
+  return kLoadTable;
+}
 
 LoadParams load_preset(LoadCondition c) {
   LoadParams p;
@@ -48,14 +52,18 @@ LoadParams load_preset(LoadCondition c) {
   p.J_added_kg_m2 = 0.0;
   p.T0_N_m = 0.0;
   switch (c) {
-    case LoadCondition::nominal: break;
-    case LoadCondition::high_inertia: p.J_added_kg_m2 = 0.06; break;  // flywheel equal to the rotor
+    case LoadCondition::nominal:
+      break;
+    case LoadCondition::high_inertia:
+      p.J_added_kg_m2 = 0.06;
+      break;  // flywheel equal to the rotor
     case LoadCondition::dc_load:
       p.T0_N_m = 0.25 * kRatedTorque_N_m;
       p.ripple_ratio = 0.1;
       p.ripple_Hz = 100.0;
       break;
-    case LoadCondition::user_profile: break;
+    case LoadCondition::user_profile:
+      break;
   }
   return p;
 }
@@ -152,8 +160,10 @@ double load_torque_N_m(const LoadParams& p, const LoadProfile* profile, double t
     case static_cast<int>(LoadCondition::dc_load):
       return p.T0_N_m * load_ramp(p, t_s) *
              (1.0 + p.ripple_ratio * std::sin(2.0 * std::numbers::pi * p.ripple_Hz * t_s));
-    case static_cast<int>(LoadCondition::user_profile): return profile != nullptr ? profile->torque_at(t_s) : 0.0;
-    default: return 0.0;  // nominal and high inertia: no active torque
+    case static_cast<int>(LoadCondition::user_profile):
+      return profile != nullptr ? profile->torque_at(t_s) : 0.0;
+    default:
+      return 0.0;  // nominal and high inertia: no active torque
   }
 }
 

@@ -22,18 +22,18 @@ namespace smc::model {
 inline constexpr double kRatedTorque_N_m = 14.96;  ///< 3 hp at 1430 rpm (spec section 4)
 
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
-#define SMC_LOAD_PARAMS(X)                                                                            \
-  X(condition, "condition", "-", 0.0, 0.0, 3.0, true, true, true,                                     \
-    "0: nominal, 1: high inertia, 2: DC-motor load, 3: user torque profile (paper section 6)")        \
-  X(J_added_kg_m2, "J_added", "kg m^2", 0.0, 0.0, 100.0, true, true, false,                           \
-    "Inertia coupled to the shaft; the high-inertia preset adds 0.06 so J doubles to 0.12")           \
-  X(T0_N_m, "T0", "N m", 3.74, -100.0, 100.0, true, true, false,                                      \
-    "DC-load torque; 25 % of rated (judgement 12); full load 14.96 N m exceeds the 9 A gains")        \
-  X(ripple_ratio, "r", "-", 0.1, 0.0, 1.0, true, true, false, "DC-load ripple amplitude / T0")        \
-  X(ripple_Hz, "f_r", "Hz", 100.0, 0.0, 1e5, true, true, false, "DC-load ripple frequency")           \
-  X(ramp_start_s, "t_ramp0", "s", -0.5, -100.0, 100.0, true, true, false,                             \
-    "DC load starts ramping in here, before the reference leaves zero at t = 0")                      \
-  X(ramp_duration_s, "t_ramp", "s", 0.2, 0.0, 100.0, true, true, false,                               \
+#define SMC_LOAD_PARAMS(X)                                                                     \
+  X(condition, "condition", "-", 0.0, 0.0, 3.0, true, true, true,                              \
+    "0: nominal, 1: high inertia, 2: DC-motor load, 3: user torque profile (paper section 6)") \
+  X(J_added_kg_m2, "J_added", "kg m^2", 0.0, 0.0, 100.0, true, true, false,                    \
+    "Inertia coupled to the shaft; the high-inertia preset adds 0.06 so J doubles to 0.12")    \
+  X(T0_N_m, "T0", "N m", 3.74, -100.0, 100.0, true, true, false,                               \
+    "DC-load torque; 25 % of rated (judgement 12); full load 14.96 N m exceeds the 9 A gains") \
+  X(ripple_ratio, "r", "-", 0.1, 0.0, 1.0, true, true, false, "DC-load ripple amplitude / T0") \
+  X(ripple_Hz, "f_r", "Hz", 100.0, 0.0, 1e5, true, true, false, "DC-load ripple frequency")    \
+  X(ramp_start_s, "t_ramp0", "s", -0.5, -100.0, 100.0, true, true, false,                      \
+    "DC load starts ramping in here, before the reference leaves zero at t = 0")               \
+  X(ramp_duration_s, "t_ramp", "s", 0.2, 0.0, 100.0, true, true, false,                        \
     "Duration of the linear DC-load ramp; 0 applies T0 as a step")
 
 struct LoadParams {

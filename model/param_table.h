@@ -1,6 +1,6 @@
 #pragma once
-// Generic helpers over a parameter table: a table is a span of FieldSpec<S>, each row a
-// control::ParamSpec plus the member of S it describes. The table is the single definition;
+// Generic helpers over a parameter table: a table is a span of control::FieldSpec<S, V>, each row
+// a control::ParamSpec plus the member of S it describes. The table is the single definition;
 // these helpers look keys up, set values with validation and list every violation.
 #include <cmath>
 #include <cstdio>
@@ -14,11 +14,7 @@
 
 namespace smc::model {
 
-template <typename S>
-struct FieldSpec {
-  control::ParamSpec spec;
-  double S::*field;
-};
+using control::FieldSpec;
 
 /// "R_s_Ohm (Rs) = -1 is below the allowed range (0, 100] Ohm"
 inline std::string param_error_message(const control::ParamSpec& spec, double value,
@@ -30,19 +26,19 @@ inline std::string param_error_message(const control::ParamSpec& spec, double va
   return std::string(head) + control::describe(check) + " " + range;
 }
 
-template <typename S>
-const FieldSpec<S>* find_param(std::span<const FieldSpec<S>> table, std::string_view key) {
+template <typename S, typename V>
+const FieldSpec<S, V>* find_param(std::span<const FieldSpec<S, V>> table, std::string_view key) {
   for (const auto& row : table)
     if (key == row.spec.key || key == row.spec.symbol) return &row;
   return nullptr;
 }
 
 /// Every out-of-range value of `s`, one message each (empty: valid).
-template <typename S>
-std::vector<std::string> validate_params(std::span<const FieldSpec<S>> table, const S& s) {
+template <typename S, typename V>
+std::vector<std::string> validate_params(std::span<const FieldSpec<S, V>> table, const S& s) {
   std::vector<std::string> errors;
   for (const auto& row : table) {
-    const double v = s.*row.field;
+    const double v = static_cast<double>(s.*row.field);
     const auto check = control::check_param(row.spec, v);
     if (check != control::ParamCheck::ok) errors.push_back(param_error_message(row.spec, v, check));
   }
@@ -51,22 +47,22 @@ std::vector<std::string> validate_params(std::span<const FieldSpec<S>> table, co
 
 /// Sets `key` to `value` if the key exists and the value is in range; otherwise returns why not
 /// and leaves `s` unchanged.
-template <typename S>
-std::optional<std::string> set_param(std::span<const FieldSpec<S>> table, S& s, std::string_view key,
+template <typename S, typename V>
+std::optional<std::string> set_param(std::span<const FieldSpec<S, V>> table, S& s, std::string_view key,
                                      double value) {
   const auto* row = find_param(table, key);
   if (row == nullptr) return "unknown parameter '" + std::string(key) + "'";
   const auto check = control::check_param(row->spec, value);
   if (check != control::ParamCheck::ok) return param_error_message(row->spec, value, check);
-  s.*(row->field) = value;
+  s.*(row->field) = static_cast<V>(value);
   return std::nullopt;
 }
 
 /// A struct whose every field holds its table default.
-template <typename S>
-S defaults_from(std::span<const FieldSpec<S>> table) {
+template <typename S, typename V>
+S defaults_from(std::span<const FieldSpec<S, V>> table) {
   S s{};
-  for (const auto& row : table) s.*(row.field) = row.spec.default_value;
+  for (const auto& row : table) s.*(row.field) = static_cast<V>(row.spec.default_value);
   return s;
 }
 

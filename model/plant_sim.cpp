@@ -23,7 +23,7 @@ PlantSimulator::PlantSimulator(const PlantParams& params, IntegratorSettings set
   c_.params = &params_;  // the copy owned here, not the caller's
 }
 
-std::optional<SimFault> PlantSimulator::check(const PlantState<double>& x) const {
+std::optional<SimFault> check_plant_state(const PlantState<double>& x, double t_s) {
   struct Item {
     const char* name;
     double value;
@@ -43,24 +43,30 @@ std::optional<SimFault> PlantSimulator::check(const PlantState<double>& x) const
   for (const auto& it : items) {
     if (std::isfinite(it.value) && std::abs(it.value) <= it.bound) continue;
     SimFault f;
-    f.t_s = t_s_;
+    f.t_s = t_s;
     f.variable = it.name;
     f.value = it.value;
-    char buf[400];
-    const int n = std::snprintf(buf, sizeof buf, "simulation diverged at t = %.6g s: %s = %g (%s, bound %g %s)",
-                                t_s_, it.name, it.value, std::isfinite(it.value) ? "out of bounds" : "not finite",
-                                it.bound, it.unit);
-    std::string msg(buf, static_cast<std::size_t>(n > 0 ? n : 0));
-    const double h_lim = max_stable_step_s(params_, settings_.method);
-    if (settings_.max_step_s > h_lim) {
-      std::snprintf(buf, sizeof buf, "; the step %.3g us exceeds the %s stability limit of about %.3g us",
-                    settings_.max_step_s * 1e6, settings_.method == Method::rk4 ? "RK4" : "Heun", h_lim * 1e6);
-      msg += buf;
-    }
-    f.message = msg;
+    char buf[300];
+    const int n = std::snprintf(buf, sizeof buf, "simulation diverged at t = %.6g s: %s = %g (%s, bound %g %s)", t_s,
+                                it.name, it.value, std::isfinite(it.value) ? "out of bounds" : "not finite", it.bound,
+                                it.unit);
+    f.message.assign(buf, static_cast<std::size_t>(n > 0 ? n : 0));
     return f;
   }
   return std::nullopt;
+}
+
+std::optional<SimFault> PlantSimulator::check(const PlantState<double>& x) const {
+  auto f = check_plant_state(x, t_s_);
+  if (!f) return f;
+  const double h_lim = max_stable_step_s(params_, settings_.method);
+  if (settings_.max_step_s > h_lim) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "; the step %.3g us exceeds the %s stability limit of about %.3g us",
+                  settings_.max_step_s * 1e6, settings_.method == Method::rk4 ? "RK4" : "Heun", h_lim * 1e6);
+    f->message += buf;
+  }
+  return f;
 }
 
 long PlantSimulator::substeps(double dt_s) const {

@@ -2,6 +2,8 @@
 // PlantSimulator: advances the plant (plant.h) in double precision over an interval with the inputs
 // held, in fixed sub-steps of at most max_step_s, and stops with a SimFault - the time, the variable
 // and its value - as soon as a state is non-finite or beyond physical bounds. It never returns NaN.
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +36,18 @@ double max_stable_step_s(const PlantParams& p, Method m);
 /// Bounds beyond which the state is called diverged (well past any physical value of the rig).
 inline constexpr double kCurrentBound_A = 1e4;
 inline constexpr double kSpeedBound_rad_per_s = 1e4;
+
+/// Fast test of the same bounds (NaN compares false, so it fails the test too).
+inline bool plant_state_plausible(const PlantState<double>& x) {
+  const auto& i = x.i;
+  const double m = std::max({std::abs(i.i_ds_A), std::abs(i.i_qs_A), std::abs(i.i_dr_A), std::abs(i.i_qr_A),
+                             std::abs(i.i_dm_A), std::abs(i.i_qm_A)});
+  return m <= kCurrentBound_A && std::abs(x.omega_r_rad_per_s) <= kSpeedBound_rad_per_s &&
+         std::abs(x.theta_r_rad) <= 1e12;
+}
+
+/// A fault when any state is non-finite or beyond the bounds above, naming the variable.
+std::optional<SimFault> check_plant_state(const PlantState<double>& x, double t_s);
 
 class PlantSimulator {
  public:

@@ -13,9 +13,13 @@ namespace {
 const FieldSpec<SensorParams> kSensorTable[] = {SMC_SENSOR_PARAMS(SMC_SENSOR_ROW)};
 }
 
-std::span<const FieldSpec<SensorParams>> sensor_param_table() { return kSensorTable; }
+std::span<const FieldSpec<SensorParams>> sensor_param_table() {
+  return kSensorTable;
+}
 
-std::vector<std::string> validate_sensors(const SensorParams& p) { return validate_params(sensor_param_table(), p); }
+std::vector<std::string> validate_sensors(const SensorParams& p) {
+  return validate_params(sensor_param_table(), p);
+}
 
 double encoder_count_rad(double encoder_lines) {
   return encoder_lines > 0.0 ? 2.0 * std::numbers::pi / (4.0 * encoder_lines) : 0.0;

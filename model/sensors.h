@@ -19,16 +19,16 @@
 namespace smc::model {
 
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
-#define SMC_SENSOR_PARAMS(X)                                                                           \
-  X(encoder_lines, "lines", "-", 0.0, 0.0, 1e6, true, true, true,                                      \
-    "Encoder lines per revolution (4 counts each, quadrature); 0: ideal position and speed")           \
-  X(speed_filter_Hz, "f_speed", "Hz", 0.0, 0.0, 1e5, true, true, false,                                \
-    "First-order low-pass cut-off on the speed estimate (the true speed when lines = 0); 0: none")     \
-  X(current_offset_A, "i_offset", "A", 0.0, -10.0, 10.0, true, true, false,                            \
-    "Offset added to every measured phase current (also with an ideal ADC)")                           \
-  X(adc_bits, "adc bits", "-", 0.0, 0.0, 24.0, true, true, true,                                       \
-    "Current ADC resolution over +-I_fs, rounded to the nearest step; 0: ideal (no step, no clamp)")   \
-  X(current_full_scale_A, "I_fs", "A", 50.0, 0.0, 1e4, false, true, false,                             \
+#define SMC_SENSOR_PARAMS(X)                                                                         \
+  X(encoder_lines, "lines", "-", 0.0, 0.0, 1e6, true, true, true,                                    \
+    "Encoder lines per revolution (4 counts each, quadrature); 0: ideal position and speed")         \
+  X(speed_filter_Hz, "f_speed", "Hz", 0.0, 0.0, 1e5, true, true, false,                              \
+    "First-order low-pass cut-off on the speed estimate (the true speed when lines = 0); 0: none")   \
+  X(current_offset_A, "i_offset", "A", 0.0, -10.0, 10.0, true, true, false,                          \
+    "Offset added to every measured phase current (also with an ideal ADC)")                         \
+  X(adc_bits, "adc bits", "-", 0.0, 0.0, 24.0, true, true, true,                                     \
+    "Current ADC resolution over +-I_fs, rounded to the nearest step; 0: ideal (no step, no clamp)") \
+  X(current_full_scale_A, "I_fs", "A", 50.0, 0.0, 1e4, false, true, false,                           \
     "Current sensor full scale; readings clamp to +-I_fs when adc_bits > 0")
 
 struct SensorParams {

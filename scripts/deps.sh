@@ -3,7 +3,7 @@
 # when one is missing (idempotent, non-interactive).
 SMC_PACKAGES=(
   cmake ninja-build g++ pkg-config
-  qt6-base-dev qt6-serialport-dev libqcustomplot-dev libeigen3-dev libcli11-dev
+  qt6-base-dev qt6-serialport-dev libqcustomplot-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
 )
 
 smc_install_deps() {

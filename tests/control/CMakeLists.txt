@@ -1,1 +1,5 @@
 smc_add_test(test_control_basics SOURCES test_control_basics.cpp LIBS smc_control)
+smc_add_test(test_reference SOURCES test_reference.cpp LIBS smc_control)
+smc_add_test(test_controllers SOURCES test_controllers.cpp LIBS smc_control)
+smc_add_test(test_super_twisting SOURCES test_super_twisting.cpp LIBS smc_control)
+smc_add_test(test_control_no_alloc SOURCES test_control_no_alloc.cpp LIBS smc_control)

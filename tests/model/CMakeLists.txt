@@ -4,3 +4,8 @@ smc_add_test(test_steady_state SOURCES test_steady_state.cpp LIBS smc_model smc_
 smc_add_test(test_power_balance SOURCES test_power_balance.cpp LIBS smc_model smc_control)
 smc_add_test(test_friction SOURCES test_friction.cpp LIBS smc_model smc_control)
 smc_add_test(test_integrator SOURCES test_integrator.cpp LIBS smc_model smc_control Eigen3::Eigen)
+smc_add_test(test_inverter SOURCES test_inverter.cpp LIBS smc_model smc_control)
+smc_add_test(test_sensors SOURCES test_sensors.cpp LIBS smc_model smc_control)
+smc_add_test(test_load SOURCES test_load.cpp LIBS smc_model smc_control)
+smc_add_test(test_validation SOURCES test_validation.cpp LIBS smc_model smc_control)
+smc_add_test(test_reference_table SOURCES test_reference_table.cpp LIBS smc_model smc_control)

@@ -25,7 +25,9 @@ InverterParams pwm_params(Modulation m, double dead_time_s) {
   return p;
 }
 
-DQ<double> polar(double mag, double angle) { return {mag * std::cos(angle), mag * std::sin(angle)}; }
+DQ<double> polar(double mag, double angle) {
+  return {mag * std::cos(angle), mag * std::sin(angle)};
+}
 
 // Segments must tile [0, T] in order: durations positive, last end exactly T, at most 7.
 bool tiles_period(const PwmPeriod& pp) {
@@ -63,6 +65,10 @@ class TestInverter : public QObject {
     QCOMPARE(inside.v_V.d, 100.0);
     QCOMPARE(inside.v_V.q, -120.0);
     QVERIFY(!inside.saturated);
+    // Just inside (the limit itself) is untouched; just beyond is already scaled back to it.
+    QVERIFY(!average_inverter(polar(limit, 0.4), kVdc).saturated);
+    const auto beyond = average_inverter(polar(limit * (1 + 1e-6), 0.4), kVdc);
+    QVERIFY(beyond.saturated && std::abs(std::hypot(beyond.v_V.d, beyond.v_V.q) - limit) < 1e-9);
     for (double angle = -3.0; angle < 3.2; angle += 0.7) {
       const auto out = average_inverter(polar(400.0, angle), kVdc);
       QVERIFY(out.saturated);
@@ -102,8 +108,14 @@ class TestInverter : public QObject {
     QVERIFY(!sv_pp.saturated);
     const auto sv_avg = period_average(sv_pp);
     QVERIFY(std::abs(sv_avg.d - 165.0) < 1e-9 && std::abs(sv_avg.q) < 1e-9);
-    // Beyond Vdc/sqrt(3) both clip.
-    QVERIFY(pwm_period(pwm_params(Modulation::space_vector, 0.0), {180.0, 0.0}, {0, 0, 0}).saturated);
+    // Vdc/sqrt(3) is the hexagon's inscribed circle, touched at 30 deg (between two active vectors):
+    // there v_a - v_c = sqrt(3)|v| exceeds Vdc just beyond 173.2 V. At 0 deg the hexagon reaches
+    // (2/3) Vdc = 200 V, so 180 V still fits there (v_a + v0 = 135 V, d_a = 0.95).
+    const auto sv = pwm_params(Modulation::space_vector, 0.0);
+    QVERIFY(pwm_period(sv, polar(175.0, std::numbers::pi / 6), {0, 0, 0}).saturated);
+    QVERIFY(!pwm_period(sv, polar(173.0, std::numbers::pi / 6), {0, 0, 0}).saturated);
+    QVERIFY(!pwm_period(sv, {180.0, 0.0}, {0, 0, 0}).saturated);
+    QVERIFY(pwm_period(sv, {201.0, 0.0}, {0, 0, 0}).saturated);
   }
 
   void spaceVectorSequenceByHand() {
@@ -134,9 +146,9 @@ class TestInverter : public QObject {
       double dvd, dvq;
     };
     const Case cases[] = {
-        {{5.0, 0.0, 0.0}, -(2.0 / 3.0) * e, 0.0},           // only a: S_a - td/T
-        {{-5.0, 0.0, 0.0}, +(2.0 / 3.0) * e, 0.0},          // only a, negative: S_a + td/T
-        {{5.0, -2.0, -3.0}, -(4.0 / 3.0) * e, 0.0},         // a out, b and c in: (-1 - 1/2 - 1/2)(2/3)e
+        {{5.0, 0.0, 0.0}, -(2.0 / 3.0) * e, 0.0},          // only a: S_a - td/T
+        {{-5.0, 0.0, 0.0}, +(2.0 / 3.0) * e, 0.0},         // only a, negative: S_a + td/T
+        {{5.0, -2.0, -3.0}, -(4.0 / 3.0) * e, 0.0},        // a out, b and c in: (-1 - 1/2 - 1/2)(2/3)e
         {{0.0, 4.0, 0.0}, +(1.0 / 3.0) * e, -e / kSqrt3},  // only b: (2/3)(-1/2)(-e), (-e)/sqrt(3)
     };
     for (const auto m : {Modulation::sinusoidal, Modulation::space_vector}) {
@@ -159,8 +171,13 @@ class TestInverter : public QObject {
     QVERIFY(std::abs(avg.d + 149.0) < 1e-9 && std::abs(avg.q) < 1e-9);
     // A leg clamped at d = 1 never switches, so a negative current cannot lengthen it: the result is
     // the saturated 155 V of the sinusoidal case above, unchanged by dead time on leg a.
-    const auto sat = period_average(pwm_period(p, {165.0, 0.0}, {-1.0, 0.0, 0.0}));
-    QVERIFY(std::abs(sat.d - 155.0) < 1e-9);
+    for (const double i_a : {-1.0, 1.0}) {
+      const auto sat = period_average(pwm_period(p, {165.0, 0.0}, {i_a, 0.0, 0.0}));
+      QVERIFY(std::abs(sat.d - 155.0) < 1e-9);
+      // Likewise at d = 0: v = (-165, 0) gives d_a = 0, d_b = d_c = 0.775, v_ds = 200 (0 - 0.775).
+      const auto off = period_average(pwm_period(p, {-165.0, 0.0}, {i_a, 0.0, 0.0}));
+      QVERIFY(std::abs(off.d + 155.0) < 1e-9);
+    }
     // Falling edge late near d -> 1 is clamped to the period end: the segments still tile [0, T].
     for (double v = 140.0; v < 150.0; v += 0.5)
       QVERIFY(tiles_period(pwm_period(p, {v, 0.0}, {-1.0, 1.0, -1.0})));

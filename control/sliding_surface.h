@@ -1,0 +1,66 @@
+#pragma once
+// The sliding variable shared by every position controller, eq. (9):
+//
+//   theta_err = theta - theta_ref,  omega_err = omega - omega_ref   (measured minus reference)
+//   s = omega_err + beta*theta_err                                    [rad/s]
+//
+// Inputs: references and measurements [rad, rad/s], the controller's beta [1/s].
+// Outputs: the errors and s. Also the signum and saturation functions the laws share.
+// s = 0 with beta > 0 is the stable first-order error dynamics theta_err' = -beta*theta_err.
+#include <algorithm>
+
+#include "control/controller_params.h"
+#include "control/scalar.h"
+
+namespace smc::control {
+
+struct TrackingErrors {
+  real_t theta_err_rad;
+  real_t omega_err_rad_per_s;
+};
+
+constexpr TrackingErrors tracking_errors(real_t theta_ref_rad, real_t omega_ref_rad_per_s, real_t theta_rad,
+                                         real_t omega_rad_per_s) noexcept {
+  return {theta_rad - theta_ref_rad, omega_rad_per_s - omega_ref_rad_per_s};
+}
+
+/// s = omega_err + beta*theta_err (eq. 9).
+constexpr real_t sliding_variable(const TrackingErrors& e, real_t beta_per_s) noexcept {
+  return e.omega_err_rad_per_s + beta_per_s * e.theta_err_rad;
+}
+
+/// The beta each controller's s uses. PPI has no surface of its own; it reports s with beta = KPP
+/// because with speed feed-forward its speed-loop error is exactly -s:
+///   omega* - omega = KPP*(theta_ref - theta) + omega_ref - omega = -(omega_err + KPP*theta_err).
+/// So PPI and the sliding-mode laws can be compared on the same plot of s.
+constexpr real_t sliding_beta_per_s(ControllerKind kind, const ControllerGains& g) noexcept {
+  switch (kind) {
+    case ControllerKind::hosm:
+      return g.hosm_beta_per_s;
+    case ControllerKind::sgn:
+      return g.sgn_beta_per_s;
+    case ControllerKind::slotine:
+      return g.slot_beta_per_s;
+    case ControllerKind::ppi:
+      return g.ppi_KPP_per_s;
+    case ControllerKind::sigmoid:
+      return g.sigmoid_beta_per_s;
+    case ControllerKind::lpf_sgn:
+      return g.lpf_beta_per_s;
+    case ControllerKind::reaching_law:
+      return g.rl_beta_per_s;
+  }
+  return g.hosm_beta_per_s;
+}
+
+/// sgn(0) = 0 (eq. 13); also 0 for NaN, so a NaN s never drives a switching term.
+constexpr real_t sgn(real_t x) noexcept {
+  return x > real_t(0) ? real_t(1) : (x < real_t(0) ? real_t(-1) : real_t(0));
+}
+
+/// sat(x) = x for |x| <= 1, sgn(x) otherwise (eq. 14).
+constexpr real_t sat(real_t x) noexcept {
+  return std::clamp(x, real_t(-1), real_t(1));
+}
+
+}  // namespace smc::control

@@ -1,0 +1,95 @@
+#include "control/vector_control.h"
+
+#include <cmath>
+
+#include "control/transforms.h"
+
+namespace smc::control {
+
+namespace {
+constexpr real_t kTwoPi = real_t(6.283185307179586);
+constexpr real_t kPi = real_t(3.141592653589793);
+}  // namespace
+
+CurrentLoopGains derive_current_loop(const DriveParams& p) noexcept {
+  const real_t Ls = p.est_L_ls_H + p.est_L_m_H;
+  const real_t Lr = p.est_L_lr_H + p.est_L_m_H;
+  const real_t sigma = real_t(1) - p.est_L_m_H * p.est_L_m_H / (Ls * Lr);
+  const real_t wc = kTwoPi * p.current_bandwidth_Hz;
+  const real_t k = p.est_L_m_H / Lr;
+  CurrentLoopGains g{};
+  g.Kp_V_per_A = wc * sigma * Ls;
+  g.Ki_V_per_A_s = wc * (p.est_R_s_Ohm + p.est_R_r_Ohm * k * k);
+  g.sigma_Ls_H = sigma * Ls;
+  g.Lm2_over_Lr_H = p.est_L_m_H * k;
+  g.slip_gain_per_s = p.est_R_r_Ohm / Lr;
+  g.pole_pairs = p.est_pole_pairs;
+  return g;
+}
+
+VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
+                                     const VectorControlIn& in, real_t dt_s) noexcept {
+  VectorControlOut out{};
+  const real_t i_d_ref = in.i_dse_ref_A;
+  const real_t omega_sl = i_d_ref > real_t(0) ? g.slip_gain_per_s * in.i_qse_ref_A / i_d_ref : real_t(0);
+  const real_t omega_e = g.pole_pairs * in.omega_r_rad_per_s + omega_sl;
+
+  const real_t c = std::cos(s.theta_e_rad);
+  const real_t sn = std::sin(s.theta_e_rad);
+  const DQ<real_t> ie = park(DQ<real_t>{in.i_ds_A, in.i_qs_A}, c, sn);
+
+  const real_t e_d = i_d_ref - ie.d;
+  const real_t e_q = in.i_qse_ref_A - ie.q;
+  const real_t int_d = s.int_d_V + g.Ki_V_per_A_s * e_d * dt_s;
+  const real_t int_q = s.int_q_V + g.Ki_V_per_A_s * e_q * dt_s;
+  real_t v_d = g.Kp_V_per_A * e_d + int_d;
+  real_t v_q = g.Kp_V_per_A * e_q + int_q;
+  if (p.decoupling != real_t(0)) {
+    v_d -= omega_e * g.sigma_Ls_H * ie.q;
+    v_q += omega_e * (g.sigma_Ls_H * ie.d + g.Lm2_over_Lr_H * i_d_ref);
+  }
+  const real_t v_max2 = in.v_dc_V * in.v_dc_V / real_t(3);
+  const real_t v_mag2 = v_d * v_d + v_q * v_q;
+  out.voltage_limited = v_mag2 > v_max2;
+  if (out.voltage_limited) {
+    const real_t k = std::sqrt(v_max2 / v_mag2);
+    v_d *= k;
+    v_q *= k;
+  } else {
+    s.int_d_V = int_d;  // integrate only while the voltage is not limited (anti-windup)
+    s.int_q_V = int_q;
+  }
+
+  // Output angle theta_e + a: rotate (c, sn) by the small advance a instead of a second sincos;
+  // the series is exact to rounding for |a| < 0.05 rad (|w_e| < 330 rad/s at 10 kHz).
+  const real_t a = p.delay_compensation != real_t(0) ? real_t(1.5) * omega_e * dt_s : real_t(0);
+  real_t ca, sa;
+  if (std::abs(a) < real_t(0.05)) {
+    const real_t a2 = a * a;
+    constexpr real_t k2 = real_t(1) / 2, k12 = real_t(1) / 12, k30 = real_t(1) / 30;
+    constexpr real_t k6 = real_t(1) / 6, k20 = real_t(1) / 20, k42 = real_t(1) / 42;
+    ca = real_t(1) - a2 * k2 * (real_t(1) - a2 * k12 * (real_t(1) - a2 * k30));
+    sa = a * (real_t(1) - a2 * k6 * (real_t(1) - a2 * k20 * (real_t(1) - a2 * k42)));
+  } else {
+    ca = std::cos(a);
+    sa = std::sin(a);
+  }
+  const DQ<real_t> vs = inverse_park(DQ<real_t>{v_d, v_q}, c * ca - sn * sa, sn * ca + c * sa);
+
+  out.v_ds_ref_V = vs.d;
+  out.v_qs_ref_V = vs.q;
+  out.i_dse_A = ie.d;
+  out.i_qse_A = ie.q;
+  out.v_dse_V = v_d;
+  out.v_qse_V = v_q;
+  out.theta_e_rad = s.theta_e_rad;
+  out.omega_e_rad_per_s = omega_e;
+
+  real_t th = s.theta_e_rad + omega_e * dt_s;
+  if (th > kPi) th -= kTwoPi;
+  if (th < -kPi) th += kTwoPi;
+  s.theta_e_rad = th;
+  return out;
+}
+
+}  // namespace smc::control

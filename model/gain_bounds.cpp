@@ -1,0 +1,50 @@
+#include "model/gain_bounds.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace smc::model {
+
+GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
+  GainBounds b;
+  const auto& p = s.plant;
+  const double Lr = p.L_lr_H + p.L_m_H;
+  b.Kt_N_m_per_A = 1.5 * p.pole_pairs * p.L_m_H * p.L_m_H / Lr * static_cast<double>(s.drive.i_dse_ref_A);
+  const double J = p.J_kg_m2 + s.load.J_added_kg_m2;
+  b.gamma_nominal = b.Kt_N_m_per_A * static_cast<double>(s.gains.hosm_u_max_A) / J;
+  b.Gamma_m = b.gamma_nominal * (1.0 - gamma_uncertainty);
+  b.Gamma_M = b.gamma_nominal * (1.0 + gamma_uncertainty);
+
+  // Sweep the reference on a fine grid; jerk by differencing the acceleration.
+  const double T = s.sim.duration_s;
+  const double dt = 1e-4;
+  const control::ReferenceTable view = s.reference_table ? s.reference_table->view() : control::ReferenceTable{};
+  const auto* table = s.reference_table ? &view : nullptr;
+  double a_max = 0, jerk_max = 0, fr_max = 0;
+  double a_prev = 0;
+  for (double t = 0; t <= T; t += dt) {
+    const auto r = control::reference_at(s.reference, table, static_cast<control::real_t>(t));
+    const double a = r.alpha_rad_per_s2, w = r.omega_rad_per_s;
+    if (t > 0) jerk_max = std::max(jerk_max, std::abs(a - a_prev) / dt);
+    a_prev = a;
+    a_max = std::max(a_max, std::abs(a));
+    if (p.friction_enabled != 0.0)
+      fr_max = std::max(fr_max, std::abs((p.F_v_N_m_s_per_rad + 2.0 * p.F_w_N_m_s2_per_rad2 * std::abs(w)) * a));
+  }
+  // A jump of the acceleration (cos1 at t = 0 and T) is an impulse of jerk; the grid shows it as
+  // |jump|/dt, which is the honest reading: Phi is unbounded there in the continuous limit.
+  b.phi.reference_jerk = jerk_max;
+  b.phi.beta_accel = static_cast<double>(s.gains.hosm_beta_per_s) * a_max;
+  b.phi.smooth_friction = fr_max / J;
+  if (p.friction_enabled != 0.0)
+    b.phi.coulomb_reversal = (p.F_c_N_m + p.F_s_N_m) / p.delta_fric_rad_per_s * a_max / J;
+  const auto cond = static_cast<LoadCondition>(static_cast<int>(s.load.condition));
+  if (cond == LoadCondition::dc_load) {
+    const double ripple = std::abs(s.load.T0_N_m) * s.load.ripple_ratio * 2.0 * std::numbers::pi * s.load.ripple_Hz;
+    const double ramp = s.load.ramp_duration_s > 0 ? std::abs(s.load.T0_N_m) / s.load.ramp_duration_s : 0.0;
+    b.phi.load_rate = (ripple + ramp) / J;
+  }
+  return b;
+}
+
+}  // namespace smc::model

@@ -1,0 +1,248 @@
+#include "model/reference_table.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <optional>
+#include <type_traits>
+
+namespace smc::model {
+
+// The view points straight into the vectors; a float real_t would need real_t storage here.
+static_assert(std::is_same_v<control::real_t, double>, "OwnedReferenceTable stores double columns");
+
+control::ReferenceTable OwnedReferenceTable::view() const {
+  control::ReferenceTable v;
+  v.t_s = t.data();
+  v.theta_rad = theta.data();
+  v.omega_rad_per_s = omega.size() == t.size() ? omega.data() : nullptr;
+  v.alpha_rad_per_s2 = alpha.size() == t.size() ? alpha.data() : nullptr;
+  v.count = t.size();
+  return v;
+}
+
+namespace {
+
+constexpr const char* kColumnNames[4] = {"t [s]", "theta [rad]", "omega [rad/s]", "alpha [rad/s^2]"};
+
+std::string at_line(std::size_t line, const std::string& what) {
+  return "line " + std::to_string(line) + ": " + what;
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// 'text' (built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string).
+std::string quoted(std::string_view text) {
+  std::string q(1, '\'');
+  q.append(text);
+  q.push_back('\'');
+  return q;
+}
+
+std::string_view trim(std::string_view s) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  const char sep = line.find(',') != std::string_view::npos   ? ','
+                   : line.find(';') != std::string_view::npos ? ';'
+                                                              : ' ';
+  if (sep == ' ') {  // runs of blanks separate
+    std::size_t i = 0;
+    while (i < line.size()) {
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      std::size_t j = i;
+      while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
+      if (j > i) fields.push_back(line.substr(i, j - i));
+      i = j;
+    }
+    return fields;
+  }
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t end = line.find(sep, start);
+    fields.push_back(
+        trim(line.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start)));
+    if (end == std::string_view::npos) break;
+    start = end + 1;
+  }
+  return fields;
+}
+
+std::optional<double> parse_number(std::string_view s) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// Monotone-safe slopes: the second-order three-point slope at interior nodes, zero at local extrema of
+// the data and limited to 3 min(|secant left|, |secant right|) (Hyman 1983); that box lies inside the
+// Fritsch-Carlson monotonicity region, so the Hermite interpolant stays monotone wherever the data are.
+// (A harmonic-mean PCHIP would be as safe but flattens the slope next to every extremum.)
+std::vector<double> monotone_slopes(const std::vector<double>& t, const std::vector<double>& y) {
+  const std::size_t n = t.size();
+  std::vector<double> h(n - 1), delta(n - 1), d(n, 0.0);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    h[i] = t[i + 1] - t[i];
+    delta[i] = (y[i + 1] - y[i]) / h[i];
+  }
+  if (n == 2) {
+    d[0] = d[1] = delta[0];
+    return d;
+  }
+  const auto limit = [](double s, double bound) { return std::clamp(s, -bound, bound); };
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    if (delta[k - 1] * delta[k] <= 0.0) continue;  // local extremum or flat: zero slope, no overshoot
+    const double centred = (h[k] * delta[k - 1] + h[k - 1] * delta[k]) / (h[k - 1] + h[k]);
+    d[k] = limit(centred, 3.0 * std::min(std::abs(delta[k - 1]), std::abs(delta[k])));
+  }
+  // Non-centred three-point ends, limited the same way so the end intervals stay monotone.
+  const auto end_slope = [&limit](double h0, double h1, double d0, double d1) {
+    const double s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+    return s * d0 <= 0.0 ? 0.0 : limit(s, 3.0 * std::abs(d0));
+  };
+  d[0] = end_slope(h[0], h[1], delta[0], delta[1]);
+  d[n - 1] = end_slope(h[n - 2], h[n - 3], delta[n - 2], delta[n - 3]);
+  return d;
+}
+
+// Node accelerations of the cubic Hermite interpolant of (theta, omega): one-sided second derivatives
+// 6 dy/h^2 - (4 m0 + 2 m1)/h (right of node i) and -6 dy/h^2 + (2 m0 + 4 m1)/h (left of node i+1).
+std::vector<double> hermite_alpha(const std::vector<double>& t, const std::vector<double>& y,
+                                  const std::vector<double>& w) {
+  const std::size_t n = t.size();
+  std::vector<double> a(n, 0.0);
+  std::vector<int> sides(n, 0);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double h = t[i + 1] - t[i];
+    const double dy = y[i + 1] - y[i];
+    a[i] += 6.0 * dy / (h * h) - (4.0 * w[i] + 2.0 * w[i + 1]) / h;
+    a[i + 1] += -6.0 * dy / (h * h) + (2.0 * w[i] + 4.0 * w[i + 1]) / h;
+    ++sides[i];
+    ++sides[i + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) a[i] /= sides[i];
+  return a;
+}
+
+// The mean-value check of the header: the first interval where y's increment is not explained by its
+// derivative column dy, or nullopt.
+std::optional<std::string> check_derivative(const std::vector<double>& t, const std::vector<double>& y,
+                                            const std::vector<double>& dy,
+                                            const std::vector<std::size_t>& lines, const char* y_name,
+                                            const char* dy_name) {
+  const auto [lo, hi] = std::minmax_element(y.begin(), y.end());
+  const double range_tol = kTableRangeTol * (*hi - *lo);
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    const double h = t[i + 1] - t[i];
+    const double inc = y[i + 1] - y[i];
+    const double motion = h * std::max({std::abs(dy[i]), std::abs(dy[i + 1]), std::abs(inc / h)});
+    const double tol = kTableRelTol * motion + range_tol + 1e-12;
+    const double low = h * std::min(dy[i], dy[i + 1]) - tol;
+    const double high = h * std::max(dy[i], dy[i + 1]) + tol;
+    if (inc < low || inc > high)
+      return at_line(lines[i + 1], std::string(dy_name) + " is inconsistent with " + y_name + ": " + y_name +
+                                       " changes by " + fmt(inc) + " from line " + std::to_string(lines[i]) +
+                                       ", but " + dy_name + " over the interval allows only [" + fmt(low) +
+                                       ", " + fmt(high) +
+                                       "] (trapezoid rule: " + fmt(0.5 * h * (dy[i] + dy[i + 1])) + ")");
+  }
+  return std::nullopt;
+}
+
+std::variant<OwnedReferenceTable, std::string> parse(std::string_view text) {
+  OwnedReferenceTable tb;
+  std::vector<std::size_t> lines;  // source line of each row
+  std::size_t columns = 0;         // 0: not yet known
+  std::size_t header_line = 0;
+  std::size_t line_no = 0;
+  bool first_content = true;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t eol = text.find('\n', pos);
+    std::string_view line =
+        text.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos);
+    pos = eol == std::string_view::npos ? text.size() + 1 : eol + 1;
+    ++line_no;
+    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    line = trim(line);
+    if (line.empty()) continue;
+    const auto fields = split_fields(line);
+    const bool is_header = first_content && !parse_number(fields.front());
+    first_content = false;
+    if (columns == 0 && (fields.size() < 2 || fields.size() > 4))
+      return at_line(line_no, "found " + std::to_string(fields.size()) +
+                                  " column(s); expected 2 to 4: t [s], " +
+                                  "theta [rad], optionally omega [rad/s], optionally alpha [rad/s^2]");
+    if (is_header) {
+      columns = fields.size();
+      header_line = line_no;
+      continue;
+    }
+    if (columns == 0) columns = fields.size();
+    if (fields.size() != columns)
+      return at_line(line_no,
+                     "found " + std::to_string(fields.size()) + " column(s); expected " +
+                         std::to_string(columns) + " as " +
+                         (header_line != 0 ? "in the header on line " + std::to_string(header_line)
+                                           : "in the first row on line " + std::to_string(lines.front())));
+    double v[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t c = 0; c < columns; ++c) {
+      const auto x = parse_number(fields[c]);
+      if (!x)
+        return at_line(line_no, quoted(fields[c]) + " in column " + std::to_string(c + 1) + " (" +
+                                    kColumnNames[c] + ") is not a finite number");
+      v[c] = *x;
+    }
+    if (!tb.t.empty() && !(v[0] > tb.t.back()))
+      return at_line(line_no, "time " + fmt(v[0]) + " s is not greater than " + fmt(tb.t.back()) +
+                                  " s on line " + std::to_string(lines.back()) +
+                                  " (time must strictly increase)");
+    tb.t.push_back(v[0]);
+    tb.theta.push_back(v[1]);
+    if (columns >= 3) tb.omega.push_back(v[2]);
+    if (columns == 4) tb.alpha.push_back(v[3]);
+    lines.push_back(line_no);
+  }
+  if (tb.t.size() < 2)
+    return tb.t.empty() ? at_line(line_no, "no data rows; a table needs at least 2")
+                        : at_line(lines.front(), "only one data row; a table needs at least 2");
+
+  if (columns >= 3) {
+    if (auto err = check_derivative(tb.t, tb.theta, tb.omega, lines, "theta", "omega")) return *err;
+  } else {
+    tb.omega = monotone_slopes(tb.t, tb.theta);
+    tb.omega_derived = true;
+  }
+  if (columns == 4) {
+    if (auto err = check_derivative(tb.t, tb.omega, tb.alpha, lines, "omega", "alpha")) return *err;
+  } else {
+    tb.alpha = hermite_alpha(tb.t, tb.theta, tb.omega);
+    tb.alpha_derived = true;
+  }
+  return tb;
+}
+
+}  // namespace
+
+std::variant<OwnedReferenceTable, std::string> parse_reference_table_csv(std::string_view text) {
+  try {
+    return parse(text);
+  } catch (const std::exception& e) {  // allocation failure: report, do not let it escape
+    return std::string("reference table: ") + e.what();
+  }
+}
+
+}  // namespace smc::model

@@ -1,0 +1,26 @@
+#pragma once
+// Runs a scenario to completion with the metrics attached, and writes the run report (run.json):
+// the resolved scenario, metrics, outcome, verdict, project version and timing.
+#include <atomic>
+#include <string>
+
+#include "model/closed_loop.h"
+#include "model/metrics.h"
+
+namespace smc::model {
+
+struct RunReport {
+  Metrics metrics;
+  RunOutcome outcome;
+  std::string verdict;  ///< empty when the reference was tracked
+  double wall_s = 0.0;
+  double simulated_s = 0.0;
+};
+
+/// Validates nothing: the scenario must be valid. `extra` (may be null) receives every sample too.
+RunReport run_scenario(const Scenario& s, SampleSink* extra = nullptr, const std::atomic<bool>* stop = nullptr);
+
+/// run.json text for a finished run.
+std::string run_report_json(const Scenario& s, const RunReport& r, const char* project_version);
+
+}  // namespace smc::model

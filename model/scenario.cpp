@@ -1,0 +1,70 @@
+#include "model/scenario.h"
+
+#include <cmath>
+
+#include "model/plant_sim.h"
+
+namespace smc::model {
+
+#define SMC_SIM_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
+  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &SimParams::name},
+namespace {
+const FieldSpec<SimParams> kSimTable[] = {SMC_SIM_PARAMS(SMC_SIM_ROW)};
+
+template <typename S, typename V>
+void append(std::vector<std::string>& out, const char* group, std::span<const FieldSpec<S, V>> table, const S& s) {
+  for (auto& e : validate_params(table, s)) out.push_back(std::string(group) + "." + e);
+}
+}  // namespace
+
+std::span<const FieldSpec<SimParams>> sim_param_table() { return kSimTable; }
+
+Scenario paper_scenario(control::ControllerKind c, LoadCondition condition) {
+  Scenario s;
+  s.name = std::string("paper-") + control::controller_name(c);
+  s.controller = c;
+  s.load = load_preset(condition);
+  return s;
+}
+
+std::vector<std::string> validate_scenario(const Scenario& s) {
+  std::vector<std::string> e;
+  for (auto& m : validate_plant(s.plant)) e.push_back("plant." + m);
+  for (auto& m : validate_inverter(s.inverter)) e.push_back("inverter." + m);
+  for (auto& m : validate_sensors(s.sensors)) e.push_back("sensors." + m);
+  for (auto& m : validate_load(s.load, s.load_profile ? &*s.load_profile : nullptr)) e.push_back("load." + m);
+  append(e, "drive", control::drive_param_table(), s.drive);
+  append(e, "gains", control::controller_gain_table(), s.gains);
+  append(e, "reference", control::reference_param_table(), s.reference);
+  append(e, "sim", sim_param_table(), s.sim);
+  if (static_cast<control::ReferenceKind>(static_cast<int>(s.reference.ref_kind)) == control::ReferenceKind::table &&
+      !s.reference_table)
+    e.push_back("reference.ref_kind = table needs a reference table");
+  // The exact stepper integrates one current-loop period; RK4 must divide it.
+  const double Tc = 1.0 / static_cast<double>(s.drive.f_current_Hz);
+  if (s.inverter.mode != 0.0 && std::abs(s.inverter.f_pwm_Hz - static_cast<double>(s.drive.f_current_Hz)) > 1e-9)
+    e.push_back("inverter.f_pwm_Hz must equal drive.f_current_Hz (one regular-sampled PWM period per tick)");
+  if (s.sim.integration != 0.0 && s.sim.rk4_step_s > Tc)
+    e.push_back("sim.rk4_step_s must not exceed the current-loop period");
+  return e;
+}
+
+control::DriveParams effective_drive(const Scenario& s) {
+  control::DriveParams d = s.drive;
+  if (s.sim.estimates_follow_plant != 0.0) {
+    d.est_R_s_Ohm = static_cast<control::real_t>(s.plant.R_s_Ohm);
+    d.est_L_ls_H = static_cast<control::real_t>(s.plant.L_ls_H);
+    d.est_L_m_H = static_cast<control::real_t>(s.plant.L_m_H);
+    d.est_L_lr_H = static_cast<control::real_t>(s.plant.L_lr_H);
+    d.est_R_r_Ohm = static_cast<control::real_t>(effective_rotor_resistance_Ohm(s.plant));
+    d.est_pole_pairs = static_cast<control::real_t>(s.plant.pole_pairs);
+  }
+  return d;
+}
+
+double start_time_s(const Scenario& s) {
+  const bool dc = static_cast<LoadCondition>(static_cast<int>(s.load.condition)) == LoadCondition::dc_load;
+  return dc ? std::min(0.0, s.load.ramp_start_s) : 0.0;
+}
+
+}  // namespace smc::model

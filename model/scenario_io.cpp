@@ -1,0 +1,281 @@
+#include "model/scenario_io.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace smc::model {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kFormat = "smc-workbench-scenario";
+
+const char* const kConditionNames[] = {"nominal", "inertia", "dcload", "profile"};
+
+json number_to_json(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+
+std::optional<double> json_to_number(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    const auto& s = j.get_ref<const std::string&>();
+    if (s == "inf") return INFINITY;
+    if (s == "-inf") return -INFINITY;
+  }
+  return std::nullopt;
+}
+
+template <typename S, typename V>
+json group_to_json(std::span<const FieldSpec<S, V>> table, const S& s) {
+  json g = json::object();
+  for (const auto& row : table) g[row.spec.key] = number_to_json(static_cast<double>(s.*row.field));
+  return g;
+}
+
+// Reads the group's keys into s; `by_symbol` accepts the paper's symbols (version 1 documents).
+template <typename S, typename V>
+std::optional<std::string> group_from_json(const char* group, std::span<const FieldSpec<S, V>> table, const json& g,
+                                           S& s, bool by_symbol) {
+  if (!g.is_object()) return std::string(group) + " must be an object";
+  for (const auto& [key, value] : g.items()) {
+    const FieldSpec<S, V>* row = nullptr;
+    for (const auto& r : table)
+      if (key == r.spec.key || (by_symbol && key == r.spec.symbol)) row = &r;
+    // Named values of the two enumerations.
+    json v = value;
+    if (value.is_string() && std::string(group) == "load" && key == "condition")
+      if (auto c = parse_load_condition(value.template get<std::string>())) v = static_cast<int>(*c);
+    if (value.is_string() && std::string(group) == "reference" && key == "ref_kind")
+      if (auto k = control::parse_reference_kind(value.template get<std::string>())) v = static_cast<int>(*k);
+    if (row == nullptr) return "unknown key " + std::string(group) + "." + key;
+    const auto num = json_to_number(v);
+    if (!num) return std::string(group) + "." + key + " must be a number (got " + std::string(value.type_name()) + ")";
+    if (auto err = set_param(table, s, row->spec.key, *num)) return std::string(group) + "." + *err;
+  }
+  return std::nullopt;
+}
+
+std::string rows_to_csv(const json& rows, const char* what, std::size_t min_cols, std::size_t max_cols,
+                        std::string& error) {
+  if (!rows.is_array()) {
+    error = std::string(what) + " must be an array of rows";
+    return {};
+  }
+  std::ostringstream csv;
+  csv.precision(17);
+  std::size_t line = 0;
+  for (const auto& r : rows) {
+    ++line;
+    if (!r.is_array() || r.size() < min_cols || r.size() > max_cols) {
+      error = std::string(what) + " row " + std::to_string(line) + " must have " + std::to_string(min_cols) +
+              (min_cols == max_cols ? "" : " to " + std::to_string(max_cols)) + " numbers";
+      return {};
+    }
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      if (!r[k].is_number()) {
+        error = std::string(what) + " row " + std::to_string(line) + " holds a non-number";
+        return {};
+      }
+      csv << (k ? "," : "") << r[k].get<double>();
+    }
+    csv << "\n";
+  }
+  return csv.str();
+}
+
+// Version 1 -> 2: "condition" moved into the load group.
+void migrate_v1(json& doc) {
+  if (doc.contains("condition")) {
+    doc["load"]["condition"] = doc["condition"];
+    doc.erase("condition");
+  }
+  doc["version"] = 2;
+}
+
+std::variant<Scenario, std::string> from_doc(json doc) {
+  if (!doc.is_object()) return std::string("a scenario must be a JSON object");
+  if (!doc.contains("format") || doc["format"] != kFormat)
+    return std::string("not a scenario document (\"format\" must be \"") + kFormat + "\")";
+  if (!doc.contains("version") || !doc["version"].is_number_integer())
+    return std::string("\"version\" must be an integer");
+  const int version = doc["version"].get<int>();
+  if (version > kScenarioFormatVersion)
+    return "scenario format version " + std::to_string(version) + " is newer than this program understands (" +
+           std::to_string(kScenarioFormatVersion) + "); update SMC Workbench";
+  if (version < 1) return "scenario format version " + std::to_string(version) + " is not valid";
+  const bool by_symbol = version == 1;
+  if (version == 1) migrate_v1(doc);
+
+  Scenario s;
+  for (const auto& [key, value] : doc.items()) {
+    std::optional<std::string> err;
+    if (key == "format" || key == "version") continue;
+    if (key == "name" || key == "description") {
+      if (!value.is_string()) return key + " must be a string";
+      (key == "name" ? s.name : s.description) = value.get<std::string>();
+    } else if (key == "controller") {
+      control::ControllerKind k{};
+      if (!value.is_string() || !control::parse_controller(value.get<std::string>().c_str(), k))
+        return std::string("controller must be one of hosm, sgn, slotine, ppi, sigmoid, lpf-sgn, reaching-law");
+      s.controller = k;
+    } else if (key == "plant") {
+      err = group_from_json("plant", plant_param_table(), value, s.plant, by_symbol);
+    } else if (key == "inverter") {
+      err = group_from_json("inverter", inverter_param_table(), value, s.inverter, by_symbol);
+    } else if (key == "sensors") {
+      err = group_from_json("sensors", sensor_param_table(), value, s.sensors, by_symbol);
+    } else if (key == "load") {
+      // The condition's preset first, then the document's explicit values over it.
+      if (value.is_object() && value.contains("condition")) {
+        LoadParams tmp;
+        if (auto e = group_from_json("load", load_param_table(), json{{"condition", value["condition"]}}, tmp, false))
+          return *e;
+        s.load = load_preset(static_cast<LoadCondition>(static_cast<int>(tmp.condition)));
+      }
+      err = group_from_json("load", load_param_table(), value, s.load, by_symbol);
+    } else if (key == "drive") {
+      err = group_from_json("drive", control::drive_param_table(), value, s.drive, by_symbol);
+    } else if (key == "gains") {
+      err = group_from_json("gains", control::controller_gain_table(), value, s.gains, by_symbol);
+    } else if (key == "reference") {
+      err = group_from_json("reference", control::reference_param_table(), value, s.reference, by_symbol);
+    } else if (key == "sim") {
+      err = group_from_json("sim", sim_param_table(), value, s.sim, by_symbol);
+    } else if (key == "load_profile") {
+      std::string e;
+      const auto csv = rows_to_csv(value, "load_profile", 2, 2, e);
+      if (!e.empty()) return e;
+      auto p = parse_load_profile_csv(csv);
+      if (auto* msg = std::get_if<std::string>(&p)) return "load_profile: " + *msg;
+      s.load_profile = std::get<LoadProfile>(std::move(p));
+    } else if (key == "reference_table") {
+      std::string e;
+      const auto csv = rows_to_csv(value, "reference_table", 2, 4, e);
+      if (!e.empty()) return e;
+      auto t = parse_reference_table_csv(csv);
+      if (auto* msg = std::get_if<std::string>(&t)) return "reference_table: " + *msg;
+      s.reference_table = std::get<OwnedReferenceTable>(std::move(t));
+    } else {
+      return "unknown key " + key;
+    }
+    if (err) return *err;
+  }
+  const auto problems = validate_scenario(s);
+  if (!problems.empty()) return problems.front();
+  return s;
+}
+
+}  // namespace
+
+const char* load_condition_name(LoadCondition c) {
+  const auto i = static_cast<std::size_t>(c);
+  return i < 4 ? kConditionNames[i] : "?";
+}
+
+std::optional<LoadCondition> parse_load_condition(std::string_view name) {
+  for (std::size_t i = 0; i < 4; ++i)
+    if (name == kConditionNames[i]) return static_cast<LoadCondition>(i);
+  if (name == "high-inertia") return LoadCondition::high_inertia;
+  return std::nullopt;
+}
+
+std::variant<Scenario, std::string> scenario_from_json(std::string_view text) {
+  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) return std::string("not valid JSON");
+  return from_doc(std::move(doc));
+}
+
+std::string scenario_to_json(const Scenario& s) {
+  json doc;
+  doc["format"] = kFormat;
+  doc["version"] = kScenarioFormatVersion;
+  doc["name"] = s.name;
+  doc["description"] = s.description;
+  doc["controller"] = control::controller_name(s.controller);
+  doc["plant"] = group_to_json(plant_param_table(), s.plant);
+  doc["inverter"] = group_to_json(inverter_param_table(), s.inverter);
+  doc["sensors"] = group_to_json(sensor_param_table(), s.sensors);
+  doc["load"] = group_to_json(load_param_table(), s.load);
+  doc["drive"] = group_to_json(control::drive_param_table(), s.drive);
+  doc["gains"] = group_to_json(control::controller_gain_table(), s.gains);
+  doc["reference"] = group_to_json(control::reference_param_table(), s.reference);
+  doc["sim"] = group_to_json(sim_param_table(), s.sim);
+  if (s.load_profile) {
+    json rows = json::array();
+    for (const auto& p : s.load_profile->points) rows.push_back({p.t_s, p.T_N_m});
+    doc["load_profile"] = rows;
+  }
+  if (s.reference_table) {
+    json rows = json::array();
+    const auto& t = *s.reference_table;
+    for (std::size_t k = 0; k < t.t.size(); ++k) rows.push_back({t.t[k], t.theta[k], t.omega[k], t.alpha[k]});
+    doc["reference_table"] = rows;
+  }
+  return doc.dump(2) + "\n";
+}
+
+std::variant<Scenario, std::string> load_scenario_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "cannot open scenario '" + path + "'";
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  auto r = scenario_from_json(ss.str());
+  if (auto* e = std::get_if<std::string>(&r)) return path + ": " + *e;
+  return r;
+}
+
+std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0) return "expected key=value, got '" + std::string(assignment) + "'";
+  const std::string path(assignment.substr(0, eq));
+  const std::string text(assignment.substr(eq + 1));
+  if (path == "controller") {
+    control::ControllerKind k{};
+    if (!control::parse_controller(text.c_str(), k)) return "unknown controller '" + text + "'";
+    s.controller = k;
+    return std::nullopt;
+  }
+  json value;
+  char* end = nullptr;
+  const double num = std::strtod(text.c_str(), &end);
+  if (!text.empty() && end && *end == '\0') value = num;
+  else value = text;  // "inf", or a name for condition / ref_kind
+
+  // Build a one-key document over the current scenario and read it back through the same path.
+  json doc = json::parse(scenario_to_json(s));
+  std::string group, key;
+  const auto dot = path.find('.');
+  if (dot != std::string::npos) {
+    group = path.substr(0, dot);
+    key = path.substr(dot + 1);
+  } else {
+    int hits = 0;
+    for (const char* g : {"plant", "inverter", "sensors", "load", "drive", "gains", "reference", "sim"})
+      if (doc[g].contains(path)) {
+        group = g;
+        ++hits;
+      }
+    if (hits != 1)
+      return hits == 0 ? "unknown parameter '" + path + "'" : "'" + path + "' is ambiguous; write group." + path;
+    key = path;
+  }
+  if (!doc.contains(group) || !doc[group].is_object()) return "unknown group '" + group + "'";
+  if (!doc[group].contains(key)) return "unknown key " + group + "." + key;
+  if (group == "load" && key == "condition") {
+    // A new condition brings its preset, like choosing it in a file.
+    doc["load"] = json{{"condition", value}};
+  } else {
+    doc[group][key] = value;
+  }
+  auto r = from_doc(std::move(doc));
+  if (auto* e = std::get_if<std::string>(&r)) return *e;
+  s = std::get<Scenario>(std::move(r));
+  return std::nullopt;
+}
+
+}  // namespace smc::model

@@ -1,0 +1,37 @@
+#pragma once
+// Scenario documents: versioned JSON (format "smc-workbench-scenario", version 2).
+//
+//   { "format": "smc-workbench-scenario", "version": 2, "name": "...", "description": "...",
+//     "controller": "hosm", "plant": {...}, "inverter": {...}, "sensors": {...}, "load": {...},
+//     "drive": {...}, "gains": {...}, "reference": {...}, "sim": {...},
+//     "load_profile": [[t_s, T_N_m], ...], "reference_table": [[t_s, theta_rad(, omega, alpha)], ...] }
+//
+// Each group holds parameter keys of its table (units in the key); missing keys keep their default,
+// so a preset lists only what differs. An unknown key, a wrong type or an out-of-range value is an
+// error naming the key ("gains.hosm_W"). Infinity is written "inf". Version 1 documents (keys by the
+// paper's symbols, e.g. "Rs", and "condition" at the top level) are migrated on load.
+// `load.condition` and `reference.ref_kind` also accept their names ("dcload", "cos1").
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "model/scenario.h"
+
+namespace smc::model {
+
+inline constexpr int kScenarioFormatVersion = 2;
+
+std::variant<Scenario, std::string> scenario_from_json(std::string_view text);
+std::string scenario_to_json(const Scenario& s);
+
+std::variant<Scenario, std::string> load_scenario_file(const std::string& path);
+
+/// Applies "group.key=value" (or a key unique across groups, or controller=NAME); an error names why.
+std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view assignment);
+
+/// Condition names: "nominal", "inertia", "dcload", "profile".
+const char* load_condition_name(LoadCondition c);
+std::optional<LoadCondition> parse_load_condition(std::string_view name);
+
+}  // namespace smc::model
