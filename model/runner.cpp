@@ -1,6 +1,8 @@
 #include "model/runner.h"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "model/scenario_io.h"
@@ -21,7 +23,33 @@ RunReport run_scenario(const Scenario& s, SampleSink* extra, const std::atomic<b
   r.metrics = metrics.metrics();
   r.simulated_s = r.outcome.t_end_s - start_time_s(s);
   r.verdict = r.outcome.fault ? r.outcome.fault->message : tracking_verdict(r.metrics);
+  if (!r.outcome.fault && !r.verdict.empty()) r.verdict += load_capacity_note(s);
   return r;
+}
+
+std::string load_capacity_note(const Scenario& s) {
+  const auto cond = static_cast<LoadCondition>(static_cast<int>(s.load.condition));
+  if (cond != LoadCondition::dc_load) return {};
+  const double Lr = s.plant.L_lr_H + s.plant.L_m_H;
+  const double Kt = 1.5 * s.plant.pole_pairs * s.plant.L_m_H * s.plant.L_m_H / Lr * s.drive.i_dse_ref_A;
+  const double needed_A = std::abs(s.load.T0_N_m) * (1.0 + s.load.ripple_ratio) / Kt;
+  const auto& g = s.gains;
+  double bound_A = g.i_q_limit_A;
+  const char* which = "i_q_limit_A";
+  using control::ControllerKind;
+  switch (s.controller) {
+    case ControllerKind::hosm: bound_A = std::min(bound_A, g.hosm_u_max_A), which = "hosm_u_max_A"; break;
+    case ControllerKind::sgn: bound_A = std::min(bound_A, g.sgn_k_A), which = "sgn_k_A"; break;
+    case ControllerKind::slotine: bound_A = std::min(bound_A, g.slot_k_A), which = "slot_k_A"; break;
+    default: break;
+  }
+  if (needed_A <= bound_A) return {};
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "; holding the DC load of %.3g N m (with ripple) needs about %.3g A of i*_qse, above the "
+                "controller's %.3g A output bound (%s)",
+                std::abs(s.load.T0_N_m) * (1.0 + s.load.ripple_ratio), needed_A, bound_A, which);
+  return buf;
 }
 
 std::string run_report_json(const Scenario& s, const RunReport& r, const char* project_version) {
