@@ -57,6 +57,10 @@ int run_check(const CheckOptions& o) {
   std::printf("|phi| bound, term by term [rad/s^3]: reference jerk %.4g, beta*alpha_ref %.4g, load rate %.4g, "
               "viscous+windage %.4g, Coulomb+static at reversal %.4g\n",
               b.phi.reference_jerk, b.phi.beta_accel, b.phi.load_rate, b.phi.smooth_friction, b.phi.coulomb_reversal);
+  if (b.phi.reference_accel_jump > 0)
+    std::printf("note: the reference acceleration jumps by %.4g rad/s^2 (cos1 at t = 0 and T); phi is an impulse "
+                "there, which no finite Phi bounds - the smooth reference avoids it\n",
+                b.phi.reference_accel_jump);
   const auto Gm = static_cast<control::real_t>(b.Gamma_m), GM = static_cast<control::real_t>(b.Gamma_M);
   report("without the Coulomb/static term", W, lambda, rho,
          {static_cast<control::real_t>(b.phi.without_coulomb()), Gm, GM});

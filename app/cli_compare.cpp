@@ -21,16 +21,21 @@ struct CompareOptions {
 };
 
 // The paper's experimental figures (Figs. 12-13); empty where the paper gives none.
+bool in_paper(const std::string& c) { return c == "hosm" || c == "sgn" || c == "slotine" || c == "ppi"; }
+
 std::string paper_theta(const std::string& c, const std::string& cond) {
+  if (!in_paper(c)) return "";
   if (cond == "nominal") return c == "ppi" ? "0.12" : "0.025";
   if (cond == "inertia") return c == "ppi" ? "0.12" : (c == "hosm" || c == "slotine") ? "0.05" : "";
   return "";
 }
 std::string paper_omega(const std::string& c, const std::string& cond) {
+  if (!in_paper(c)) return "";
   if (cond != "nominal") return cond == "inertia" && c == "sgn" ? "~PPI's" : "";
   return c == "hosm" ? "0.40" : c == "slotine" ? "0.40" : c == "sgn" ? "1.0" : c == "ppi" ? "0.70" : "";
 }
-std::string paper_current(const std::string& cond) {
+std::string paper_current(const std::string& c, const std::string& cond) {
+  if (!in_paper(c)) return "";
   return cond == "nominal" ? "3.5" : cond == "inertia" ? "5.0" : "";
 }
 
@@ -43,9 +48,10 @@ std::string fmt(double v) {
 int run_compare(const CompareOptions& o) {
   const bool md = o.format == "md";
   std::ostringstream out;
-  const char* cols[] = {"controller",   "condition",        "max |theta_err| [rad]", "paper",
-                        "max |omega_err| [rad/s]", "paper", "max |i*_qse| [A]", "paper (within)",
-                        "max |s| [rad/s]", "TV(i*) [A/s]", "RMS(i* - mean) [A]", "verdict"};
+  // No '|' in the names: they are Markdown table cells.
+  const char* cols[] = {"controller",         "condition",      "theta_err max [rad]", "paper",
+                        "omega_err max [rad/s]", "paper",       "i*_qse max [A]",      "paper (within)",
+                        "s max [rad/s]",      "TV(i*) [A/s]",   "RMS(i* - mean) [A]",  "verdict"};
   for (std::size_t k = 0; k < std::size(cols); ++k) out << (md ? "| " : k ? "," : "") << cols[k] << (md ? " " : "");
   out << (md ? "|\n" : "\n");
   if (md) {
@@ -70,7 +76,7 @@ int run_compare(const CompareOptions& o) {
                                    fmt(m.omega_err_max_rad_per_s),
                                    paper_omega(c, cond),
                                    fmt(m.i_qse_ref_max_A),
-                                   paper_current(cond),
+                                   paper_current(c, cond),
                                    fmt(m.s_max_rad_per_s),
                                    fmt(m.chattering_tv_A_per_s),
                                    fmt(m.chattering_rms_A),
