@@ -53,10 +53,11 @@ int run_paper_bench(const BenchOptions& o) {
       if (k == 0) traces[m] = std::move(rec.samples);
       wall.push_back(r.wall_s);
     }
+    const double first = wall.front();
     const double med = median_of(wall);
     const double sim_s = modes[m].s.sim.duration_s;
-    std::printf("paper run, %s: %d runs, median %.3f ms wall per %.3g s run, %.0fx real time\n", modes[m].name,
-                modes[m].runs, med * 1e3, sim_s, sim_s / med);
+    std::printf("paper run, %s: %d runs, median %.3f ms wall per %.3g s run, %.0fx real time (first run %.3f ms)\n",
+                modes[m].name, modes[m].runs, med * 1e3, sim_s, sim_s / med, first * 1e3);
   }
   double err = 0, err_pwm = 0;
   for (std::size_t k = 0; k < traces[0].size() && k < traces[2].size(); ++k)

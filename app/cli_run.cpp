@@ -7,6 +7,7 @@
 #include "app/cli.h"
 #include "app/scenario_args.h"
 #include "model/runner.h"
+#include "model/scenario_io.h"
 #include "model/sinks.h"
 
 namespace smc::app {
@@ -48,10 +49,22 @@ int run_run(const RunOptions& o) {
     }
   }
   std::filesystem::rename(tmp, dir / "run.json", ec);
+  if (ec) {
+    std::cerr << "error: cannot write '" << (dir / "run.json").string() << "': " << ec.message() << "\n";
+    return 1;
+  }
   const auto& m = report.metrics;
-  std::printf("%s: %s, max |theta_err| %.4g rad, max |omega_err| %.4g rad/s, max |i*_qse| %.3g A, "
+  // Name what actually ran: --controller/--condition may differ from the scenario's name, and a run
+  // that completed without tracking must not read as a success.
+  const bool completed = report.outcome.end == model::RunOutcome::End::completed;
+  const char* status = report.outcome.fault ? "diverged"
+                       : !completed          ? "stopped"
+                       : report.verdict.empty() ? "completed"
+                                                : "completed, TRACKING LOST";
+  const auto condition = static_cast<model::LoadCondition>(static_cast<int>(s->load.condition));
+  std::printf("%s (%s, %s): %s, max |theta_err| %.4g rad, max |omega_err| %.4g rad/s, max |i*_qse| %.3g A, "
               "%.3g s simulated in %.3g s\n",
-              s->name.c_str(), report.outcome.end == model::RunOutcome::End::completed ? "completed" : "stopped",
+              s->name.c_str(), control::controller_name(s->controller), model::load_condition_name(condition), status,
               m.theta_err_max_rad, m.omega_err_max_rad_per_s, m.i_qse_ref_max_A, report.simulated_s, report.wall_s);
   if (!report.verdict.empty()) {
     std::cerr << (report.outcome.fault ? "error: " : "warning: ") << report.verdict << "\n";

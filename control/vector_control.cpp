@@ -9,6 +9,19 @@ namespace smc::control {
 namespace {
 constexpr real_t kTwoPi = real_t(6.283185307179586);
 constexpr real_t kPi = real_t(3.141592653589793);
+// cos and sin of a small angle by their series, exact to rounding for |a| < 0.05 rad; else libm.
+void cos_sin(real_t a, real_t& ca, real_t& sa) noexcept {
+  if (std::abs(a) < real_t(0.05)) {
+    constexpr real_t k2 = real_t(1) / 2, k12 = real_t(1) / 12, k30 = real_t(1) / 30;
+    constexpr real_t k6 = real_t(1) / 6, k20 = real_t(1) / 20, k42 = real_t(1) / 42;
+    const real_t a2 = a * a;
+    ca = real_t(1) - a2 * k2 * (real_t(1) - a2 * k12 * (real_t(1) - a2 * k30));
+    sa = a * (real_t(1) - a2 * k6 * (real_t(1) - a2 * k20 * (real_t(1) - a2 * k42)));
+  } else {
+    ca = std::cos(a);
+    sa = std::sin(a);
+  }
+}
 }  // namespace
 
 CurrentLoopGains derive_current_loop(const DriveParams& p) noexcept {
@@ -34,8 +47,14 @@ VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParam
   const real_t omega_sl = i_d_ref > real_t(0) ? g.slip_gain_per_s * in.i_qse_ref_A / i_d_ref : real_t(0);
   const real_t omega_e = g.pole_pairs * in.omega_r_rad_per_s + omega_sl;
 
-  const real_t c = std::cos(s.theta_e_rad);
-  const real_t sn = std::sin(s.theta_e_rad);
+  // cos/sin of theta_e are carried in the state and turned by each tick's increment; they are
+  // recomputed from the angle every kResyncTicks ticks (and after a reset) so rounding cannot drift.
+  if (s.ticks_since_resync == 0) {
+    s.cos_theta_e = std::cos(s.theta_e_rad);
+    s.sin_theta_e = std::sin(s.theta_e_rad);
+  }
+  const real_t c = s.cos_theta_e;
+  const real_t sn = s.sin_theta_e;
   const DQ<real_t> ie = park(DQ<real_t>{in.i_ds_A, in.i_qs_A}, c, sn);
 
   const real_t e_d = i_d_ref - ie.d;
@@ -85,10 +104,16 @@ VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParam
   out.theta_e_rad = s.theta_e_rad;
   out.omega_e_rad_per_s = omega_e;
 
-  real_t th = s.theta_e_rad + omega_e * dt_s;
+  const real_t d_th = omega_e * dt_s;
+  real_t th = s.theta_e_rad + d_th;
   if (th > kPi) th -= kTwoPi;
   if (th < -kPi) th += kTwoPi;
   s.theta_e_rad = th;
+  real_t cd, sd;
+  cos_sin(d_th, cd, sd);
+  s.cos_theta_e = c * cd - sn * sd;
+  s.sin_theta_e = sn * cd + c * sd;
+  if (++s.ticks_since_resync >= kResyncTicks) s.ticks_since_resync = 0;
   return out;
 }
 

@@ -28,10 +28,15 @@ struct CurrentLoopGains {
 /// Gains tuned for the bandwidth from the controller's machine estimates.
 CurrentLoopGains derive_current_loop(const DriveParams& p) noexcept;
 
+inline constexpr int kResyncTicks = 64;  ///< cos/sin of theta_e recomputed from the angle this often
+
 struct VectorControlState {
   real_t theta_e_rad = 0;  ///< rotor-flux angle at the next sampling instant
   real_t int_d_V = 0;
   real_t int_q_V = 0;
+  real_t cos_theta_e = 1;  ///< carried with theta_e (see kResyncTicks)
+  real_t sin_theta_e = 0;
+  int ticks_since_resync = 0;  ///< 0: recompute cos/sin from theta_e on the next tick
 };
 
 struct VectorControlIn {

@@ -152,8 +152,9 @@ bool ClosedLoop::advance(long n, SampleSink& sink) {
   if (done_) return false;
   for (long k = 0; k < n * n_pos_ && tick_ < ticks_total_; ++k) {
     tick(sink);
-    // Checked every tick, before the next sample is built: nothing non-finite reaches a sink.
-    if (!plant_state_plausible(x_))
+    // Checked before every position tick (samples are built only there): nothing non-finite reaches
+    // a sink, and a divergence is caught within one position period.
+    if (pos_phase_ == 0 && !plant_state_plausible(x_))
       if (auto fault = check_plant_state(x_, time_s())) {
         outcome_.end = RunOutcome::End::diverged;
         outcome_.fault = fault;

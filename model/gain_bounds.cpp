@@ -15,25 +15,31 @@ GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
   b.Gamma_m = b.gamma_nominal * (1.0 - gamma_uncertainty);
   b.Gamma_M = b.gamma_nominal * (1.0 + gamma_uncertainty);
 
-  // Sweep the reference on a fine grid; jerk by differencing the acceleration.
+  // Sweep the reference; jerk by a central difference of the acceleration, and acceleration jumps
+  // (cos1 at t = 0 and T) told apart: for a jump, doubling the difference span does not double it.
   const double T = s.sim.duration_s;
-  const double dt = 1e-4;
+  const double dt = 1e-4, eps = 1e-6;
   const control::ReferenceTable view = s.reference_table ? s.reference_table->view() : control::ReferenceTable{};
   const auto* table = s.reference_table ? &view : nullptr;
-  double a_max = 0, jerk_max = 0, fr_max = 0;
-  double a_prev = 0;
+  const auto alpha = [&](double t) {
+    return static_cast<double>(control::reference_at(s.reference, table, static_cast<control::real_t>(t)).alpha_rad_per_s2);
+  };
+  double a_max = 0, jerk_max = 0, jump_max = 0, fr_max = 0;
   for (double t = 0; t <= T; t += dt) {
     const auto r = control::reference_at(s.reference, table, static_cast<control::real_t>(t));
     const double a = r.alpha_rad_per_s2, w = r.omega_rad_per_s;
-    if (t > 0) jerk_max = std::max(jerk_max, std::abs(a - a_prev) / dt);
-    a_prev = a;
+    const double d1 = alpha(t + eps) - alpha(t - eps);
+    const double d2 = alpha(t + 2 * eps) - alpha(t - 2 * eps);
+    if (std::abs(d1) > 1e-9 && std::abs(d2) < 1.5 * std::abs(d1))
+      jump_max = std::max(jump_max, std::abs(d1));
+    else
+      jerk_max = std::max(jerk_max, std::abs(d1) / (2 * eps));
     a_max = std::max(a_max, std::abs(a));
     if (p.friction_enabled != 0.0)
       fr_max = std::max(fr_max, std::abs((p.F_v_N_m_s_per_rad + 2.0 * p.F_w_N_m_s2_per_rad2 * std::abs(w)) * a));
   }
-  // A jump of the acceleration (cos1 at t = 0 and T) is an impulse of jerk; the grid shows it as
-  // |jump|/dt, which is the honest reading: Phi is unbounded there in the continuous limit.
   b.phi.reference_jerk = jerk_max;
+  b.phi.reference_accel_jump = jump_max;
   b.phi.beta_accel = static_cast<double>(s.gains.hosm_beta_per_s) * a_max;
   b.phi.smooth_friction = fr_max / J;
   if (p.friction_enabled != 0.0)

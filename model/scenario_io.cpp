@@ -46,13 +46,24 @@ std::optional<std::string> group_from_json(const char* group, std::span<const Fi
     const FieldSpec<S, V>* row = nullptr;
     for (const auto& r : table)
       if (key == r.spec.key || (by_symbol && key == r.spec.symbol)) row = &r;
-    // Named values of the two enumerations.
-    json v = value;
-    if (value.is_string() && std::string(group) == "load" && key == "condition")
-      if (auto c = parse_load_condition(value.template get<std::string>())) v = static_cast<int>(*c);
-    if (value.is_string() && std::string(group) == "reference" && key == "ref_kind")
-      if (auto k = control::parse_reference_kind(value.template get<std::string>())) v = static_cast<int>(*k);
     if (row == nullptr) return "unknown key " + std::string(group) + "." + key;
+    // Named values of the two enumerations, looked up by the row so that a version-1 symbol
+    // ("ref") takes names too; a string that is no name is refused with the names it could be.
+    json v = value;
+    const std::string_view field = row->spec.key;
+    const std::string where = std::string(group) + "." + std::string(field);
+    if (value.is_string() && std::string(group) == "load" && field == "condition") {
+      const auto& name = value.template get_ref<const std::string&>();
+      const auto c = parse_load_condition(name);
+      if (!c) return where + ": unknown condition '" + name + "' (nominal, inertia, dcload or profile)";
+      v = static_cast<int>(*c);
+    }
+    if (value.is_string() && std::string(group) == "reference" && field == "ref_kind") {
+      const auto& name = value.template get_ref<const std::string&>();
+      const auto k = control::parse_reference_kind(name);
+      if (!k) return where + ": unknown reference kind '" + name + "' (cos1, smooth, step, trapezoid, sinusoid or table)";
+      v = static_cast<int>(*k);
+    }
     const auto num = json_to_number(v);
     if (!num) return std::string(group) + "." + key + " must be a number (got " + std::string(value.type_name()) + ")";
     if (auto err = set_param(table, s, row->spec.key, *num)) return std::string(group) + "." + *err;
@@ -165,8 +176,13 @@ std::variant<Scenario, std::string> from_doc(json doc) {
     }
     if (err) return *err;
   }
+  // Every problem, not just the first, so that one edit of the file can fix them all.
   const auto problems = validate_scenario(s);
-  if (!problems.empty()) return problems.front();
+  if (!problems.empty()) {
+    std::string all;
+    for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
+    return all;
+  }
   return s;
 }
 
@@ -185,8 +201,16 @@ std::optional<LoadCondition> parse_load_condition(std::string_view name) {
 }
 
 std::variant<Scenario, std::string> scenario_from_json(std::string_view text) {
-  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) return std::string("not valid JSON");
+  // The parser's own message says where and why (a truncated file: "unexpected end of input").
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    const auto at = what.find("parse error");
+    if (at != std::string::npos) what.erase(0, at);
+    return "not valid JSON (" + what + ")";
+  }
   return from_doc(std::move(doc));
 }
 
