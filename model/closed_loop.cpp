@@ -23,6 +23,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario)
   ticks_total_ = std::lround((sc_.sim.duration_s - t_start_s_) / Tc_s_);
   if (sc_.sim.integration == 0.0 && sc_.inverter.mode == 0.0) exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
+  delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
+  meas_delay_ = static_cast<std::size_t>(std::lround(sc_.sim.measurement_delay_ticks));
   initialise();
 }
 
@@ -36,6 +38,8 @@ void ClosedLoop::initialise() {
     v_pending_ = {static_cast<double>(vc_state_.int_d_V), 0.0};
   }
   control::reset(pc_state_);
+  // The delayed measurements start as the shaft at rest.
+  for (auto& e : meas_fifo_) e = EncoderSample{x_.theta_r_rad, x_.omega_r_rad_per_s};
 }
 
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m) {
@@ -79,7 +83,15 @@ void ClosedLoop::tick(SampleSink& sink) {
   // 1. Position/speed controller at its own rate.
   if (pos_phase_ == 0) {
     const double T_pos = Tc_s_ * static_cast<double>(n_pos_);
-    enc_ = encoder_.sample(x_.theta_r_rad, x_.omega_r_rad_per_s, T_pos);
+    const EncoderSample now = encoder_.sample(x_.theta_r_rad, x_.omega_r_rad_per_s, T_pos);
+    // Measurement delay: a short FIFO of encoder samples (a delay of 0 uses the sample at once).
+    if (meas_delay_ == 0) {
+      enc_ = now;
+    } else {
+      enc_ = meas_fifo_[meas_pos_];
+      meas_fifo_[meas_pos_] = now;
+      meas_pos_ = (meas_pos_ + 1) % meas_delay_;
+    }
     const auto* table = sc_.reference_table ? &table_view_ : nullptr;
     ref_ = control::reference_at(sc_.reference, table, static_cast<real_t>(t));
     const control::PositionControllerIn in{ref_.theta_rad, ref_.omega_rad_per_s,
@@ -99,9 +111,10 @@ void ClosedLoop::tick(SampleSink& sink) {
                                      static_cast<real_t>(enc_.omega_meas_rad_per_s), drive_.i_dse_ref_A,
                                      pc_out_.i_qse_ref_A, static_cast<real_t>(sc_.inverter.V_dc_V)};
   const auto vout = control::vector_control_step(gains_, drive_, vc_state_, vin, static_cast<real_t>(Tc_s_));
-  // 3. One-sample computation delay: apply last tick's command, keep this one for the next.
-  const control::DQ<double> v_apply = v_pending_;
-  v_pending_ = {static_cast<double>(vout.v_ds_ref_V), static_cast<double>(vout.v_qs_ref_V)};
+  // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
+  const control::DQ<double> v_new{static_cast<double>(vout.v_ds_ref_V), static_cast<double>(vout.v_qs_ref_V)};
+  const control::DQ<double> v_apply = delay_ticks_ == 0 ? v_new : v_pending_;
+  v_pending_ = v_new;
   const double T_load = load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_);
 
   // 5. The sample describes the instant t (before the plant moves on).

@@ -10,6 +10,7 @@
 //
 // Inputs: a valid Scenario. Outputs: samples to a SampleSink; a RunOutcome with the time and cause
 // if the run stopped early (divergence, stop request).
+#include <array>
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -77,6 +78,10 @@ class ClosedLoop {
   control::DQ<double> v_pending_{0.0, 0.0};  ///< computed last tick, applied this tick
   bool inverter_saturated_ = false;
   bool ideal_current_sensors_ = true;
+  long delay_ticks_ = 1;
+  std::size_t meas_delay_ = 0;
+  std::array<EncoderSample, 16> meas_fifo_{};
+  std::size_t meas_pos_ = 0;
   RunOutcome outcome_;
   bool done_ = false;
 };

@@ -31,7 +31,11 @@ enum class PlantIntegration { exact = 0, rk4 = 1 };
   X(initially_fluxed, "fluxed", "-", 1.0, 0.0, 1.0, true, true, true,                                      \
     "1: start at rest with the rotor flux built up (i_ds = i*_dse), as a drive is before a test")          \
   X(estimates_follow_plant, "hats = plant", "-", 1.0, 0.0, 1.0, true, true, true,                          \
-    "1: the controller's machine estimates are the plant's (Rc ignored); 0: use drive.est_* as given")
+    "1: the controller's machine estimates are the plant's (Rc ignored); 0: use drive.est_* as given")     \
+  X(computation_delay_ticks, "delay", "-", 1.0, 0.0, 1.0, true, true, true,                                \
+    "Current-loop periods between sampling and applying the voltage (1: the usual one-sample delay)")      \
+  X(measurement_delay_ticks, "meas. delay", "-", 0.0, 0.0, 16.0, true, true, true,                         \
+    "Position-controller periods by which the measured position and speed lag the shaft")
 
 struct SimParams {
   SMC_SIM_PARAMS(SMC_DECLARE_FIELD)
