@@ -6,18 +6,11 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include "run_smc_sim.h"
+
 namespace {
-struct Result {
-  int code;
-  QString out, err;
-};
-Result run(const QStringList& args) {
-  QProcess p;
-  p.start(QStringLiteral(SMC_SIM_PATH), args);
-  if (!p.waitForFinished(120000)) return {-1, {}, QStringLiteral("timeout")};
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAllStandardOutput()),
-          QString::fromUtf8(p.readAllStandardError())};
-}
+using Result = SimResult;
+Result run(const QStringList& args) { return run_smc_sim(args); }
 }  // namespace
 
 class TestSmcSimCli : public QObject {

@@ -10,23 +10,16 @@
 #include <QSet>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include "run_smc_sim.h"
 #include <cmath>
 #include <numbers>
 
 #include "model/metrics.h"
 
 namespace {
-struct Result {
-  int code;
-  QString out, err;
-};
-Result run(const QStringList& args) {
-  QProcess p;
-  p.start(QStringLiteral(SMC_SIM_PATH), args);
-  if (!p.waitForFinished(600000)) return {-1, {}, QStringLiteral("timeout")};
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2,
-          QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
-}
+using Result = SimResult;
+Result run(const QStringList& args) { return run_smc_sim(args); }
 
 QString preset(const char* file) {
   return QStringLiteral(SMC_SCENARIOS_DIR "/") + file;
