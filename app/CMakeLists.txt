@@ -12,3 +12,12 @@ add_executable(smc-sim
 target_link_libraries(smc-sim PRIVATE smc_model smc_control CLI11::CLI11 smc_warnings)
 install(TARGETS smc-sim RUNTIME DESTINATION bin)
 target_compile_definitions(smc-sim PRIVATE SMC_VERSION="${PROJECT_VERSION}")
+
+# smc-workbench: the GUI (issue 4), a thin shell over ui/.
+add_executable(smc-workbench workbench_main.cpp)
+set_target_properties(smc-workbench PROPERTIES AUTOMOC ON)
+target_link_libraries(smc-workbench PRIVATE smc_ui Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control smc_warnings)
+target_compile_definitions(smc-workbench PRIVATE SMC_VERSION="${PROJECT_VERSION}")
+install(TARGETS smc-workbench RUNTIME DESTINATION bin)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/smc-workbench.desktop DESTINATION share/applications)
+install(FILES ${PROJECT_SOURCE_DIR}/resources/smc-workbench.svg DESTINATION share/icons/hicolor/scalable/apps)

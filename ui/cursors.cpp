@@ -1,0 +1,86 @@
+#include "ui/cursors.h"
+
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHeaderView>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <algorithm>
+
+#include "ui/run_list_model.h"
+
+namespace smc::ui {
+
+std::size_t sample_index_at(const std::vector<model::Sample>& samples, double t_s) {
+  const auto it = std::upper_bound(samples.begin(), samples.end(), t_s,
+                                   [](double t, const model::Sample& s) { return t < s.t_s; });
+  return it == samples.begin() ? 0 : static_cast<std::size_t>(it - samples.begin()) - 1;
+}
+
+std::vector<CursorRow> cursor_rows(const RunListModel& runs, const std::vector<TraceDef>& traces, double t_a,
+                                   double t_b) {
+  std::vector<CursorRow> rows;
+  for (const auto& r : runs.runs()) {
+    if (!r->visible || r->samples.empty()) continue;
+    const auto& sa = r->samples[sample_index_at(r->samples, t_a)];
+    const auto& sb = r->samples[sample_index_at(r->samples, t_b)];
+    for (const auto& t : traces)
+      rows.push_back({r->name, t.label, sa.t_s, sb.t_s, sa.*t.field, sb.*t.field, sb.*t.field - sa.*t.field});
+  }
+  return rows;
+}
+
+CursorPanel::CursorPanel(const RunListModel& runs, std::vector<TraceDef> traces, QWidget* parent)
+    : QWidget(parent), runs_(runs), traces_(std::move(traces)) {
+  auto* lay = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  table_ = new QTableWidget(0, 5, this);
+  table_->setObjectName("cursorTable");
+  table_->setHorizontalHeaderLabels({tr("Run"), tr("Trace"), tr("at A"), tr("at B"), tr("B - A")});
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->verticalHeader()->hide();
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  a_ = new QDoubleSpinBox(this);
+  b_ = new QDoubleSpinBox(this);
+  for (auto* s : {a_, b_}) {
+    s->setDecimals(5);
+    s->setRange(-1e4, 1e4);
+    s->setSingleStep(1e-3);
+    s->setSuffix(" s");
+    s->setKeyboardTracking(false);
+    connect(s, &QDoubleSpinBox::valueChanged, this, [this] {
+      refresh();
+      emit cursorsChanged(t_a(), t_b());
+    });
+  }
+  a_->setObjectName("cursorA");
+  b_->setObjectName("cursorB");
+  a_->setValue(0.325);
+  b_->setValue(0.65);
+  form->addRow(tr("Cursor A (Ctrl+click)"), a_);
+  form->addRow(tr("Cursor B (Shift+click)"), b_);
+  lay->addLayout(form);
+  lay->addWidget(table_);
+}
+
+double CursorPanel::t_a() const { return a_->value(); }
+double CursorPanel::t_b() const { return b_->value(); }
+
+void CursorPanel::set_cursor(int which, double t) { (which == 0 ? a_ : b_)->setValue(t); }
+
+void CursorPanel::refresh() {
+  const auto rows = cursor_rows(runs_, traces_, t_a(), t_b());
+  table_->setRowCount(static_cast<int>(rows.size()));
+  for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
+    const auto& r = rows[static_cast<std::size_t>(i)];
+    const QString cells[] = {r.run, r.trace, QString::number(r.a, 'g', 6), QString::number(r.b, 'g', 6),
+                             QString::number(r.delta, 'g', 6)};
+    for (int c = 0; c < 5; ++c) {
+      auto* item = new QTableWidgetItem(cells[c]);
+      if (c >= 2) item->setData(Qt::UserRole, c == 2 ? r.a : c == 3 ? r.b : r.delta);
+      table_->setItem(i, c, item);
+    }
+  }
+}
+
+}  // namespace smc::ui

@@ -1,0 +1,30 @@
+#pragma once
+// Writing a run's samples and the plots to files. Every write is atomic (QSaveFile: the target is
+// replaced only once complete). Each function returns an empty string on success, else the reason.
+//   CSV: model::sample_csv_header() (names with units), one row per sample, %.17g (round-trips)
+//   MAT: MATLAB 5 file (matio), one double column vector per sample column (t, theta_ref, ...,
+//        flags), plus `scenario` (char: the scenario JSON) - readable by MATLAB and scipy.io.loadmat
+//   plots: .png, .pdf, .svg by the file's suffix
+#include <QByteArray>
+#include <QString>
+#include <limits>
+
+#include "ui/run.h"
+
+class QCustomPlot;
+
+namespace smc::ui {
+
+struct TimeRange {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool contains(double t) const { return t >= lo && t <= hi; }
+};
+
+QString write_file_atomic(const QString& path, const QByteArray& bytes);
+QByteArray samples_csv(const std::vector<model::Sample>& samples, TimeRange range = {});
+QString export_csv(const Run& run, const QString& path, TimeRange range = {});
+QString export_mat(const Run& run, const QString& path, TimeRange range = {});
+QString export_plot(QCustomPlot* plot, const QString& path, int width = 0, int height = 0);
+
+}  // namespace smc::ui

@@ -1,0 +1,315 @@
+#include "ui/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QClipboard>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QScrollArea>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTableView>
+#include <QToolBar>
+
+#include "ui/cursors.h"
+#include "ui/metrics_table.h"
+#include "ui/plot_panels.h"
+#include "ui/scenario_panel.h"
+
+namespace smc::ui {
+
+MainWindow::MainWindow(bool use_settings, QWidget* parent)
+    : QMainWindow(parent), use_settings_(use_settings) {
+  setWindowTitle(tr("SMC Workbench"));
+  setWindowIcon(QIcon::fromTheme("smc-workbench"));
+  panel_ = new ScenarioPanel(this);
+  plots_ = new PlotPanels(this);
+  setCentralWidget(plots_);
+  build_actions();
+  build_docks();
+  build_menus();
+
+  st_state_ = new QLabel(tr("idle"), this);
+  st_sim_ = new QLabel(this);
+  st_wall_ = new QLabel(this);
+  st_rtf_ = new QLabel(this);
+  for (auto* l : {st_state_, st_sim_, st_wall_, st_rtf_}) {
+    l->setMinimumWidth(l == st_state_ ? 70 : 150);
+    statusBar()->addPermanentWidget(l);
+  }
+  status_timer_.setInterval(100);
+  connect(&status_timer_, &QTimer::timeout, this, &MainWindow::update_status);
+
+  debounce_.setSingleShot(true);
+  debounce_.setInterval(30);
+  connect(&debounce_, &QTimer::timeout, this, &MainWindow::on_debounce);
+  connect(panel_, &ScenarioPanel::changed, this, &MainWindow::on_scenario_changed);
+  connect(&worker_, &SimWorker::samplesArrived, this, &MainWindow::on_samples);
+  connect(&worker_, &SimWorker::finished, this, &MainWindow::on_finished);
+
+  connect(&runs_, &RunListModel::runAdded, this, [this](int id) {
+    const Run* r = runs_.find(id);
+    plots_->add_run(id, r->name, r->colour);
+    if (!r->samples.empty()) plots_->append(id, r->samples);
+    if (!r->visible) plots_->set_run_visible(id, false);
+  });
+  connect(&runs_, &RunListModel::runAboutToBeRemoved, this, [this](int id) {
+    if (id == current_) worker_.stop();
+    plots_->remove_run(id);
+  });
+  connect(&runs_, &RunListModel::rowsRemoved, this, [this] {
+    metrics_->refresh(runs_);
+    cursors_->refresh();
+  });
+  connect(&runs_, &RunListModel::runChanged, this, [this](int id) {
+    const Run* r = runs_.find(id);
+    plots_->set_run_visible(id, r->visible);
+    plots_->rename_run(id, r->name);
+    metrics_->refresh(runs_);
+    cursors_->refresh();
+  });
+  connect(cursors_, &CursorPanel::cursorsChanged, plots_, &PlotPanels::set_cursors);
+  connect(plots_->main_figure(), &StackedPlot::cursorClicked, cursors_, &CursorPanel::set_cursor);
+  plots_->set_cursors(cursors_->t_a(), cursors_->t_b());
+  plots_->set_phi(panel_->scenario().gains.slot_phi_rad_per_s);
+
+  resize(1400, 900);
+  if (use_settings_) {
+    QSettings st;
+    restoreGeometry(st.value("window/geometry").toByteArray());
+    restoreState(st.value("window/state").toByteArray());
+    recent_ = st.value("recent").toStringList();
+    pacing_->setCurrentIndex(st.value("pacing", 0).toInt());
+    auto_rerun_->setChecked(st.value("auto_rerun", false).toBool());
+    session_data_->setChecked(st.value("session_with_data", true).toBool());
+  }
+  rebuild_recent_menu();
+  update_actions();
+  update_status();
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::build_actions() {
+  auto* tb = addToolBar(tr("Run"));
+  tb->setObjectName("runToolbar");
+  run_ = tb->addAction(QIcon::fromTheme("media-playback-start"), tr("Run"));
+  run_->setShortcut(Qt::Key_F5);
+  run_->setToolTip(tr("Run the scenario (F5)"));
+  stop_ = tb->addAction(QIcon::fromTheme("media-playback-stop"), tr("Stop"));
+  stop_->setShortcuts({QKeySequence(Qt::Key_Escape), QKeySequence(Qt::SHIFT | Qt::Key_F5)});
+  stop_->setToolTip(tr("Stop the run (Esc, Shift+F5)"));
+  pause_ = tb->addAction(QIcon::fromTheme("media-playback-pause"), tr("Pause"));
+  pause_->setCheckable(true);
+  pause_->setShortcut(Qt::Key_F6);
+  pause_->setToolTip(tr("Pause / resume the run (F6)"));
+  run_all_ = tb->addAction(tr("Run all controllers"));
+  run_all_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_F5));
+  run_all_->setToolTip(tr("The paper's comparison: HOSM, signum, Slotine and PPI on this scenario (Ctrl+F5)"));
+  tb->addSeparator();
+  tb->addWidget(new QLabel(tr(" Pacing "), tb));
+  pacing_ = new QComboBox(tb);
+  pacing_->setObjectName("pacing");
+  pacing_->addItems({tr("as fast as possible"), tr("real time"), tr("slow motion (x0.1)")});
+  tb->addWidget(pacing_);
+  tb->addSeparator();
+  auto_rerun_ = tb->addAction(tr("Auto re-run"));
+  auto_rerun_->setCheckable(true);
+  auto_rerun_->setToolTip(tr("Re-simulate on every gain edit, replacing the previous live run"));
+  freeze_ = tb->addAction(tr("Freeze view"));
+  freeze_->setCheckable(true);
+  freeze_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_F));
+  autoscale_ = tb->addAction(tr("Autoscale"));
+  autoscale_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
+  clear_ = tb->addAction(QIcon::fromTheme("edit-clear"), tr("Clear"));
+  clear_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+  clear_->setToolTip(tr("Remove every run except the pinned baselines (Ctrl+L)"));
+  visible_range_ = new QAction(tr("Export visible time range only"), this);
+  visible_range_->setCheckable(true);
+  session_data_ = new QAction(tr("Save sessions with run data"), this);
+  session_data_->setCheckable(true);
+  session_data_->setChecked(true);
+
+  connect(run_, &QAction::triggered, this, &MainWindow::start_run);
+  connect(stop_, &QAction::triggered, this, &MainWindow::stop_run);
+  connect(pause_, &QAction::toggled, this, [this](bool p) {
+    worker_.set_paused(p);
+    pause_->setText(p ? tr("Resume") : tr("Pause"));
+    update_status();
+  });
+  connect(run_all_, &QAction::triggered, this, &MainWindow::run_all_controllers);
+  connect(clear_, &QAction::triggered, this, &MainWindow::clear_runs);
+  connect(freeze_, &QAction::toggled, plots_, &PlotPanels::set_frozen);
+  connect(autoscale_, &QAction::triggered, this, [this] {
+    plots_->autoscale();
+    plots_->replot_queued();
+  });
+}
+
+void MainWindow::build_docks() {
+  auto* sd = new QDockWidget(tr("Scenario"), this);
+  sd->setObjectName("scenarioDock");
+  auto* scroll = new QScrollArea(sd);
+  scroll->setWidget(panel_);
+  scroll->setWidgetResizable(true);
+  sd->setWidget(scroll);
+  addDockWidget(Qt::LeftDockWidgetArea, sd);
+
+  auto* rd = new QDockWidget(tr("Runs"), this);
+  rd->setObjectName("runsDock");
+  run_view_ = new QTableView(rd);
+  run_view_->setObjectName("runList");
+  run_view_->setModel(&runs_);
+  run_view_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  run_view_->setSelectionMode(QAbstractItemView::SingleSelection);
+  run_view_->horizontalHeader()->setStretchLastSection(true);
+  run_view_->verticalHeader()->hide();
+  run_view_->setContextMenuPolicy(Qt::ActionsContextMenu);
+  auto* del = new QAction(tr("Delete run"), run_view_);
+  del->setShortcut(QKeySequence::Delete);
+  del->setShortcutContext(Qt::WidgetShortcut);
+  connect(del, &QAction::triggered, this, [this] {
+    if (int id = selected_run(); id >= 0) runs_.remove(id);
+  });
+  auto* pin = new QAction(tr("Pin as baseline"), run_view_);
+  connect(pin, &QAction::triggered, this, [this] {
+    if (int id = selected_run(); id >= 0) runs_.set_baseline(id, !runs_.find(id)->baseline);
+  });
+  run_view_->addActions({del, pin});
+  rd->setWidget(run_view_);
+  addDockWidget(Qt::BottomDockWidgetArea, rd);
+
+  auto* md = new QDockWidget(tr("Metrics"), this);
+  md->setObjectName("metricsDock");
+  metrics_ = new MetricsTable(md);
+  md->setWidget(metrics_);
+  addDockWidget(Qt::BottomDockWidgetArea, md);
+
+  auto* cd = new QDockWidget(tr("Cursors"), this);
+  cd->setObjectName("cursorsDock");
+  cursors_ = new CursorPanel(runs_, PlotPanels::main_traces(), cd);
+  cd->setWidget(cursors_);
+  addDockWidget(Qt::RightDockWidgetArea, cd);
+}
+
+void MainWindow::build_menus() {
+  auto* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("Open scenario..."), this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open scenario"), {}, tr("Scenario (*.json)"));
+    if (!p.isEmpty())
+      if (QString e = load_scenario_file(p); !e.isEmpty()) error(tr("Open scenario"), e);
+  });
+  file->addAction(tr("Open session..."), QKeySequence::Open, this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open session"), {}, tr("Session (*.smcsession *.json)"));
+    if (!p.isEmpty())
+      if (QString e = open_session(p); !e.isEmpty()) error(tr("Open session"), e);
+  });
+  recent_menu_ = file->addMenu(tr("Recent sessions"));
+  file->addAction(tr("Save session..."), QKeySequence::Save, this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Save session"), {}, tr("Session (*.smcsession)"));
+    if (!p.isEmpty())
+      if (QString e = save_session(p, session_data_->isChecked()); !e.isEmpty()) error(tr("Save session"), e);
+  });
+  file->addAction(session_data_);
+  file->addSeparator();
+  auto exp = [this](const QString& title, const QString& filter, auto fn) {
+    return [this, title, filter, fn] {
+      const int id = selected_run();
+      if (id < 0) return error(title, tr("No run to export"));
+      const QString p = QFileDialog::getSaveFileName(this, title, {}, filter);
+      if (!p.isEmpty())
+        if (QString e = (this->*fn)(id, p); !e.isEmpty()) error(title, e);
+    };
+  };
+  file->addAction(tr("Export run as CSV..."), this, exp(tr("Export CSV"), tr("CSV (*.csv)"), &MainWindow::export_csv));
+  file->addAction(tr("Export run as MAT..."), this, exp(tr("Export MAT"), tr("MATLAB (*.mat)"), &MainWindow::export_mat));
+  file->addAction(visible_range_);
+  file->addAction(tr("Export plot (PNG, PDF, SVG)..."), this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Export plot"), {}, tr("Image (*.png *.pdf *.svg)"));
+    if (!p.isEmpty())
+      if (QString e = export_plot(p); !e.isEmpty()) error(tr("Export plot"), e);
+  });
+  file->addAction(tr("Copy plot image"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_C), this, [this] {
+    if (auto* p = plots_->current_plot()) QApplication::clipboard()->setPixmap(p->toPixmap());
+  });
+  file->addSeparator();
+  file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
+  auto* run = menuBar()->addMenu(tr("&Run"));
+  run->addActions({run_, stop_, pause_, run_all_, auto_rerun_, clear_});
+  auto* view = menuBar()->addMenu(tr("&View"));
+  view->addActions({freeze_, autoscale_});
+  view->addAction(tr("Copy metrics"), this, [this] { metrics_->copy(); });
+  for (auto* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  worker_.stop();
+  save_settings();
+  e->accept();
+}
+
+void MainWindow::save_settings() {
+  if (!use_settings_) return;
+  QSettings st;
+  st.setValue("window/geometry", saveGeometry());
+  st.setValue("window/state", saveState());
+  st.setValue("recent", recent_);
+  st.setValue("pacing", pacing_->currentIndex());
+  st.setValue("auto_rerun", auto_rerun_->isChecked());
+  st.setValue("session_with_data", session_data_->isChecked());
+}
+
+void MainWindow::add_recent(const QString& path) {
+  recent_.removeAll(path);
+  recent_.prepend(path);
+  while (recent_.size() > 8) recent_.removeLast();
+  rebuild_recent_menu();
+  save_settings();
+}
+
+void MainWindow::rebuild_recent_menu() {
+  recent_menu_->clear();
+  for (const QString& p : recent_)
+    recent_menu_->addAction(p, this, [this, p] {
+      if (QString e = open_session(p); !e.isEmpty()) error(tr("Open session"), e);
+    });
+  recent_menu_->setEnabled(!recent_.isEmpty());
+}
+
+void MainWindow::error(const QString& title, const QString& message) {
+  last_error_ = message;
+  statusBar()->showMessage(message, 10000);
+  if (!quiet_) QMessageBox::warning(this, title, message);
+}
+
+void MainWindow::set_pacing(Pacing p) { pacing_->setCurrentIndex(static_cast<int>(p)); }
+Pacing MainWindow::pacing() const { return static_cast<Pacing>(pacing_->currentIndex()); }
+
+void MainWindow::update_actions() {
+  run_->setEnabled(panel_->valid());
+  run_->setToolTip(panel_->valid() ? tr("Run the scenario (F5)") : panel_->errors().join('\n'));
+  run_all_->setEnabled(panel_->valid());
+  stop_->setEnabled(worker_.running() || !queue_.empty());
+  pause_->setEnabled(worker_.running());
+}
+
+void MainWindow::update_status() {
+  const bool on = worker_.running();
+  st_state_->setText(!on ? tr("idle") : worker_.paused() ? tr("paused") : tr("running"));
+  const double sim = on ? worker_.sim_time_s() - t_begin_ : 0.0;
+  const Run* r = runs_.find(current_);
+  const double sim_s = on ? sim : (r && !r->samples.empty() ? r->samples.back().t_s - r->samples.front().t_s : 0.0);
+  const double wall = worker_.wall_time_s();
+  st_sim_->setText(tr("simulated %1 s").arg(sim_s, 0, 'f', 3));
+  st_wall_->setText(tr("wall %1 s").arg(wall, 0, 'f', 3));
+  st_rtf_->setText(wall > 0 ? tr("real-time factor %1").arg(sim_s / wall, 0, 'f', 1) : QString());
+}
+
+}  // namespace smc::ui

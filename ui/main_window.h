@@ -1,0 +1,133 @@
+#pragma once
+// The workbench main window: the scenario dock, the plots, the run list, the metrics table, the
+// cursor readout; the toolbar (Run F5, Stop Esc / Shift+F5, Pause/Resume F6, Run all Ctrl+F5,
+// pacing, Clear, auto re-run, freeze, autoscale); exports and sessions; the status bar.
+// Runs are simulated by SimWorker (a worker thread); this window only appends what arrives.
+#include <QMainWindow>
+#include <deque>
+
+#include "ui/exporter.h"
+#include "ui/run_list_model.h"
+#include "ui/session_io.h"
+#include "ui/sim_worker.h"
+
+class QAction;
+class QComboBox;
+class QLabel;
+class QTableView;
+
+namespace smc::ui {
+
+class ScenarioPanel;
+class PlotPanels;
+class MetricsTable;
+class CursorPanel;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  /// use_settings: restore and save layout, recent files and preferences with QSettings.
+  explicit MainWindow(bool use_settings = true, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  ScenarioPanel* scenarioPanel() const { return panel_; }
+  PlotPanels* plots() const { return plots_; }
+  MetricsTable* metricsTable() const { return metrics_; }
+  CursorPanel* cursorPanel() const { return cursors_; }
+  RunListModel* runs() { return &runs_; }
+  QAction* runAction() const { return run_; }
+  QAction* stopAction() const { return stop_; }
+  QAction* pauseAction() const { return pause_; }
+  QAction* runAllAction() const { return run_all_; }
+  QAction* autoRerunAction() const { return auto_rerun_; }
+  QAction* visibleRangeAction() const { return visible_range_; }
+  bool running() const { return worker_.running(); }
+  void set_pacing(Pacing p);
+  Pacing pacing() const;
+
+  /// Starts the panel's scenario (queued if a run is in progress). False if it is invalid.
+  bool start_run();
+  void stop_run();  ///< stops the current run and drops the queue
+  bool run_all_controllers();  ///< false if the scenario is invalid
+  void clear_runs();  ///< removes every run except pinned baselines
+
+  QString load_scenario_file(const QString& path);  ///< empty on success
+  /// The run an export applies to: the selected one, else the most recent.
+  int selected_run() const;
+  QString export_csv(int id, const QString& path);
+  QString export_mat(int id, const QString& path);
+  QString export_plot(const QString& path);  ///< the current tab
+  /// CSV and MAT of every finished run, the main figure as PNG, PDF and SVG, metrics.tsv.
+  QString export_all(const QString& dir);
+  Session session() const;
+  QString save_session(const QString& path, bool with_data = true);
+  QString open_session(const QString& path);
+  QImage screenshot();
+
+ signals:
+  void runStarted(int id);
+  void runFinished(int id);
+  void idle();  ///< no run in progress and none queued
+
+ protected:
+  void closeEvent(QCloseEvent* e) override;
+
+ private:
+  void build_actions();
+  void build_docks();
+  void build_menus();
+  void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
+  void start_next();
+  void on_samples(const std::vector<model::Sample>& batch);
+  void on_finished(const RunResult& r);
+  void on_scenario_changed();
+  void on_debounce();
+  void update_actions();
+  void update_status();
+  void add_recent(const QString& path);
+  void rebuild_recent_menu();
+  void error(const QString& title, const QString& message);
+  void save_settings();
+  TimeRange export_range() const;
+
+  bool use_settings_;
+  ScenarioPanel* panel_;
+  PlotPanels* plots_;
+  RunListModel runs_;
+  QTableView* run_view_ = nullptr;
+  MetricsTable* metrics_ = nullptr;
+  CursorPanel* cursors_ = nullptr;
+  SimWorker worker_;
+  QAction *run_, *stop_, *pause_, *run_all_, *clear_, *auto_rerun_, *freeze_, *autoscale_, *visible_range_;
+  QAction* session_data_;
+  QComboBox* pacing_;
+  QMenu* recent_menu_ = nullptr;
+  QStringList recent_;
+  QLabel *st_state_, *st_sim_, *st_wall_, *st_rtf_;
+  QTimer status_timer_;
+  QTimer debounce_;
+  struct Pending {
+    model::Scenario scenario;
+    bool live;
+    QString name;
+    QColor colour;
+    bool baseline = false;
+    bool visible = true;
+  };
+  std::deque<Pending> queue_;
+  int current_ = -1;
+  double t_begin_ = 0.0;
+  bool rerun_pending_ = false;
+  bool quiet_ = false;  ///< no message boxes (automation / tests)
+
+  friend class MainWindowTest;
+
+ public:
+  void set_quiet(bool q) { quiet_ = q; }
+  QString last_error() const { return last_error_; }
+
+ private:
+  QString last_error_;
+};
+
+}  // namespace smc::ui

@@ -1,0 +1,248 @@
+// MainWindow: running, live tuning, exports and sessions.
+#include <QDir>
+#include <QItemSelectionModel>
+#include <QTableView>
+
+#include "model/scenario_io.h"
+#include "ui/cursors.h"
+#include "ui/main_window.h"
+#include "ui/metrics_table.h"
+#include "ui/plot_panels.h"
+#include "ui/scenario_panel.h"
+
+namespace smc::ui {
+
+bool MainWindow::start_run() {
+  if (!panel_->valid()) return false;
+  start(panel_->scenario(), false);
+  return true;
+}
+
+bool MainWindow::run_all_controllers() {
+  if (!panel_->valid()) return false;
+  for (auto k : {control::ControllerKind::hosm, control::ControllerKind::sgn, control::ControllerKind::slotine,
+                 control::ControllerKind::ppi}) {
+    model::Scenario s = panel_->scenario();
+    s.controller = k;
+    s.name = std::string("paper-") + control::controller_name(k);
+    start(s, false);
+  }
+  return true;
+}
+
+void MainWindow::stop_run() {
+  queue_.clear();
+  rerun_pending_ = false;
+  worker_.stop();
+  update_actions();
+}
+
+void MainWindow::clear_runs() {
+  std::vector<int> ids;
+  for (const auto& r : runs_.runs())
+    if (!r->baseline) ids.push_back(r->id);
+  queue_.clear();
+  for (int id : ids) runs_.remove(id);
+  update_actions();
+}
+
+void MainWindow::start(const model::Scenario& s, bool live, const QString& name, QColor colour) {
+  queue_.push_back({s, live, name, colour});
+  if (!worker_.running()) start_next();
+  update_actions();
+}
+
+void MainWindow::start_next() {
+  if (queue_.empty()) {
+    update_actions();
+    update_status();
+    emit idle();
+    return;
+  }
+  Pending p = std::move(queue_.front());
+  queue_.pop_front();
+  if (p.live) {  // a live run replaces the previous live run; baselines stay
+    std::vector<int> old;
+    for (const auto& r : runs_.runs())
+      if (r->live && !r->baseline) old.push_back(r->id);
+    for (int id : old) runs_.remove(id);
+  }
+  Run run;
+  run.scenario = p.scenario;
+  run.live = p.live;
+  run.name = p.name;
+  run.colour = p.colour;
+  run.baseline = p.baseline;
+  run.visible = p.visible;
+  const double duration = p.scenario.sim.duration_s;
+  run.samples.reserve(static_cast<std::size_t>(duration * p.scenario.drive.f_current_Hz /
+                                               (p.scenario.drive.position_divider * p.scenario.sim.output_divider)) + 16);
+  current_ = runs_.add(std::move(run));
+  t_begin_ = model::start_time_s(p.scenario);
+  plots_->set_phi(p.scenario.gains.slot_phi_rad_per_s);
+  plots_->follow(std::min(0.0, t_begin_), duration);
+  worker_.set_paused(pause_->isChecked());
+  worker_.start(p.scenario, pacing());
+  status_timer_.start();
+  update_actions();
+  update_status();
+  emit runStarted(current_);
+}
+
+void MainWindow::on_samples(const std::vector<model::Sample>& batch) {
+  Run* r = runs_.find(current_);
+  if (!r) return;  // deleted while running: the worker is being stopped
+  r->samples.insert(r->samples.end(), batch.begin(), batch.end());
+  plots_->append(current_, batch);
+  plots_->follow(std::min(0.0, t_begin_), r->scenario.sim.duration_s);
+}
+
+void MainWindow::on_finished(const RunResult& result) {
+  const int id = current_;
+  status_timer_.stop();
+  if (Run* r = runs_.find(id)) {
+    r->metrics = result.metrics;
+    r->end = result.outcome.end;
+    if (result.outcome.fault) error(tr("Run"), QString::fromStdString(result.outcome.fault->message));
+    runs_.mark_complete(id);  // refreshes the metrics table and cursors
+    if (rerun_pending_ && r->live && r->end == model::RunOutcome::End::stopped) runs_.remove(id);
+  }
+  if (rerun_pending_) {
+    rerun_pending_ = false;
+    if (panel_->valid()) queue_.push_front({panel_->scenario(), true, {}, {}});
+  }
+  update_status();
+  emit runFinished(id);
+  start_next();
+}
+
+void MainWindow::on_scenario_changed() {
+  update_actions();
+  if (auto_rerun_->isChecked() && panel_->valid()) debounce_.start();  // restarts: debounced
+}
+
+void MainWindow::on_debounce() {
+  if (!panel_->valid()) return;
+  const Run* r = runs_.find(current_);
+  if (worker_.running() && r && r->live) {  // replace the live run in progress
+    rerun_pending_ = true;
+    worker_.stop();
+    return;
+  }
+  start(panel_->scenario(), true);
+}
+
+QString MainWindow::load_scenario_file(const QString& path) {
+  auto r = model::load_scenario_file(path.toStdString());
+  if (auto* e = std::get_if<std::string>(&r)) return QString::fromStdString(*e);
+  panel_->setScenario(std::get<model::Scenario>(r));
+  if (!panel_->valid()) return panel_->errors().join('\n');
+  return {};
+}
+
+int MainWindow::selected_run() const {
+  const auto rows = run_view_->selectionModel() ? run_view_->selectionModel()->selectedRows() : QModelIndexList{};
+  if (!rows.isEmpty()) return runs_.id_at(rows.front().row());
+  return runs_.runs().empty() ? -1 : runs_.runs().back()->id;
+}
+
+TimeRange MainWindow::export_range() const {
+  if (!visible_range_->isChecked()) return {};
+  const auto r = plots_->main_figure()->x_range();
+  return {r.lower, r.upper};
+}
+
+QString MainWindow::export_csv(int id, const QString& path) {
+  const Run* r = runs_.find(id);
+  return r ? ui::export_csv(*r, path, export_range()) : tr("no such run");
+}
+
+QString MainWindow::export_mat(int id, const QString& path) {
+  const Run* r = runs_.find(id);
+  return r ? ui::export_mat(*r, path, export_range()) : tr("no such run");
+}
+
+QString MainWindow::export_plot(const QString& path) {
+  QCustomPlot* p = plots_->current_plot();
+  return p ? ui::export_plot(p, path) : tr("no plot");
+}
+
+QString MainWindow::export_all(const QString& dir) {
+  if (!QDir().mkpath(dir)) return tr("cannot create '%1'").arg(dir);
+  const QDir d(dir);
+  for (const auto& r : runs_.runs()) {
+    if (!r->complete) continue;
+    const QString base = d.filePath(QStringLiteral("run%1-%2").arg(r->id).arg(QString::fromUtf8(control::controller_name(r->scenario.controller))));
+    if (QString e = ui::export_csv(*r, base + ".csv", export_range()); !e.isEmpty()) return e;
+    if (QString e = ui::export_mat(*r, base + ".mat", export_range()); !e.isEmpty()) return e;
+  }
+  plots_->main_figure()->replot();
+  for (const char* ext : {"png", "pdf", "svg"})
+    if (QString e = ui::export_plot(plots_->main_figure(), d.filePath(QStringLiteral("plots.%1").arg(ext)), 1200, 900);
+        !e.isEmpty())
+      return e;
+  metrics_->clearSelection();
+  return write_file_atomic(d.filePath("metrics.tsv"), metrics_->to_tsv().toUtf8());
+}
+
+Session MainWindow::session() const {
+  Session s;
+  s.scenario = panel_->scenario();
+  for (const auto& r : runs_.runs()) {
+    if (!r->complete) continue;
+    s.runs.push_back({r->name, r->colour, r->visible, r->baseline, r->scenario, true, r->samples});
+  }
+  const auto x = plots_->main_figure()->x_range();
+  s.view = {x.lower, x.upper, plots_->currentIndex(), cursors_->t_a(), cursors_->t_b(), plots_->frozen()};
+  return s;
+}
+
+QString MainWindow::save_session(const QString& path, bool with_data) {
+  if (QString e = save_session_file(path, session(), with_data); !e.isEmpty()) return e;
+  add_recent(path);
+  return {};
+}
+
+QString MainWindow::open_session(const QString& path) {
+  auto loaded = load_session_file(path);
+  if (auto* e = std::get_if<QString>(&loaded)) return *e;
+  Session& s = std::get<Session>(loaded);
+  stop_run();
+  runs_.clear();
+  panel_->setScenario(s.scenario);
+  for (auto& sr : s.runs) {
+    if (sr.has_data) {
+      Run r;
+      r.name = sr.name;
+      r.colour = sr.colour;
+      r.scenario = sr.scenario;
+      r.samples = std::move(sr.samples);
+      r.metrics = metrics_of(r.scenario, r.samples);
+      r.baseline = sr.baseline;
+      r.complete = true;
+      const int id = runs_.add(std::move(r));
+      runs_.set_visible(id, sr.visible);
+    } else {
+      queue_.push_back({sr.scenario, false, sr.name, sr.colour, sr.baseline, sr.visible});  // re-simulated
+    }
+  }
+  if (!worker_.running()) start_next();
+  metrics_->refresh(runs_);
+  freeze_->setChecked(s.view.frozen);
+  plots_->setCurrentIndex(s.view.tab);
+  cursors_->set_cursor(0, s.view.cursor_a_s);
+  cursors_->set_cursor(1, s.view.cursor_b_s);
+  if (!s.view.frozen) plots_->autoscale();
+  plots_->main_figure()->set_x_range(QCPRange(s.view.t_lo_s, s.view.t_hi_s));
+  plots_->replot_queued();
+  add_recent(path);
+  return {};
+}
+
+QImage MainWindow::screenshot() {
+  for (auto* f : plots_->time_figures()) f->replot();
+  plots_->phase_figure()->replot();
+  return grab().toImage();
+}
+
+}  // namespace smc::ui

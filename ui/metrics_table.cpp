@@ -1,0 +1,101 @@
+#include "ui/metrics_table.h"
+
+#include <QApplication>
+#include <QClipboard>
+#include <QHeaderView>
+#include <QKeyEvent>
+#include <optional>
+
+#include "model/metrics.h"
+#include "ui/run_list_model.h"
+
+namespace smc::ui {
+namespace {
+
+class NumberItem : public QTableWidgetItem {
+ public:
+  explicit NumberItem(double v) : QTableWidgetItem(QString::number(v, 'g', 6)) {
+    setData(Qt::UserRole, v);
+    setToolTip(QString::number(v, 'g', 17));
+  }
+  bool operator<(const QTableWidgetItem& o) const override {
+    return data(Qt::UserRole).toDouble() < o.data(Qt::UserRole).toDouble();
+  }
+};
+
+}  // namespace
+
+MetricsTable::MetricsTable(QWidget* parent) : QTableWidget(parent) {
+  setObjectName("metricsTable");
+  setColumnCount(1 + static_cast<int>(std::size(model::kMetricFields)));
+  QStringList headers{tr("Run")};
+  for (const auto& f : model::kMetricFields)
+    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label), QString::fromUtf8(f.unit));
+  setHorizontalHeaderLabels(headers);
+  for (int c = 1; c < columnCount(); ++c)
+    horizontalHeaderItem(c)->setToolTip(QString::fromUtf8(model::kMetricFields[c - 1].key));
+  setEditTriggers(NoEditTriggers);
+  setSortingEnabled(true);
+  verticalHeader()->hide();
+}
+
+void MetricsTable::refresh(const RunListModel& runs) {
+  setSortingEnabled(false);
+  setRowCount(0);
+  for (const auto& r : runs.runs()) {
+    if (!r->visible || !r->complete) continue;
+    const int row = rowCount();
+    insertRow(row);
+    auto* name = new QTableWidgetItem(r->name);
+    name->setForeground(r->colour);
+    setItem(row, 0, name);
+    for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c)
+      setItem(row, c + 1, new NumberItem(r->metrics.*(model::kMetricFields[c].field)));
+  }
+  setSortingEnabled(true);
+  resizeColumnsToContents();
+}
+
+std::optional<double> MetricsTable::value(const QString& run, int field) const {
+  for (int row = 0; row < rowCount(); ++row)
+    if (item(row, 0) && item(row, 0)->text() == run) return item(row, field + 1)->data(Qt::UserRole).toDouble();
+  return std::nullopt;
+}
+
+QString MetricsTable::to_tsv() const {
+  const auto ranges = selectedRanges();
+  auto selected = [&](int row, int col) {
+    if (ranges.isEmpty()) return true;
+    for (const auto& r : ranges)
+      if (row >= r.topRow() && row <= r.bottomRow() && col >= r.leftColumn() && col <= r.rightColumn()) return true;
+    return false;
+  };
+  QStringList lines;
+  QStringList head;
+  for (int c = 0; c < columnCount(); ++c) head << horizontalHeaderItem(c)->text();
+  lines << head.join('\t');
+  for (int row = 0; row < rowCount(); ++row) {
+    QStringList cells;
+    bool any = false;
+    for (int c = 0; c < columnCount(); ++c) {
+      const bool s = selected(row, c);
+      any = any || s;
+      const auto* it = item(row, c);
+      cells << (!it ? QString() : c == 0 ? it->text() : QString::number(it->data(Qt::UserRole).toDouble(), 'g', 17));
+    }
+    if (any) lines << cells.join('\t');
+  }
+  return lines.join('\n') + '\n';
+}
+
+void MetricsTable::copy() const { QApplication::clipboard()->setText(to_tsv()); }
+
+void MetricsTable::keyPressEvent(QKeyEvent* e) {
+  if (e->matches(QKeySequence::Copy)) {
+    copy();
+    return;
+  }
+  QTableWidget::keyPressEvent(e);
+}
+
+}  // namespace smc::ui

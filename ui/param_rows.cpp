@@ -1,0 +1,87 @@
+#include "ui/param_rows.h"
+
+#include <QLocale>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace smc::ui {
+
+std::vector<ParamRow> pick(const std::vector<ParamRow>& rows, std::initializer_list<const char*> keys) {
+  std::vector<ParamRow> out;
+  for (const char* k : keys)
+    for (const auto& r : rows)
+      if (std::strcmp(r.spec->key, k) == 0) out.push_back(r);
+  return out;
+}
+
+bool gain_applies(const char* key, control::ControllerKind kind) {
+  if (std::strcmp(key, "i_q_limit_A") == 0) return true;
+  const char* prefix = "";
+  switch (kind) {
+    case control::ControllerKind::hosm: prefix = "hosm_"; break;
+    case control::ControllerKind::sgn: prefix = "sgn_"; break;
+    case control::ControllerKind::slotine: prefix = "slot_"; break;
+    case control::ControllerKind::ppi: prefix = "ppi_"; break;
+    case control::ControllerKind::sigmoid: prefix = "sigmoid_"; break;
+    case control::ControllerKind::lpf_sgn: prefix = "lpf_"; break;
+    case control::ControllerKind::reaching_law: prefix = "rl_"; break;
+  }
+  return std::strncmp(key, prefix, std::strlen(prefix)) == 0;
+}
+
+bool reference_field_applies(const char* key, control::ReferenceKind kind) {
+  using K = control::ReferenceKind;
+  auto starts = [key](const char* p) { return std::strncmp(key, p, std::strlen(p)) == 0; };
+  switch (kind) {
+    case K::cos1:
+    case K::smooth: return starts("cos_");
+    case K::step: return starts("step_");
+    case K::trapezoid: return starts("trap_");
+    case K::sinusoid: return starts("sin_");
+    case K::table: return false;
+  }
+  return false;
+}
+
+QString pretty_symbol(const char* symbol) {
+  static const std::pair<const char*, const char*> greek[] = {
+      {"lambda", "&lambda;"}, {"omega", "&omega;"}, {"theta", "&theta;"}, {"delta", "&delta;"},
+      {"beta", "&beta;"},     {"rho", "&rho;"},     {"phi", "&phi;"},     {"psi", "&psi;"}};
+  QString s = QString::fromUtf8(symbol);
+  QString sub;
+  const auto us = s.indexOf('_');
+  if (us > 0) {
+    sub = s.mid(us + 1);
+    s = s.left(us);
+  }
+  for (const auto& [word, entity] : greek) s.replace(QString::fromLatin1(word), QString::fromLatin1(entity));
+  if (s.startsWith("KP") || s.startsWith("KI")) {  // KPP -> K_PP, as printed in the paper
+    sub = s.mid(1);
+    s = s.left(1);
+  }
+  return sub.isEmpty() ? s : s + "<sub>" + sub + "</sub>";
+}
+
+QString param_tooltip(const control::ParamSpec& spec) {
+  char range[96];
+  control::format_range(spec, range, sizeof range);
+  return QStringLiteral("%1\nRange %2. Key %3.")
+      .arg(QString::fromUtf8(spec.help), QString::fromUtf8(range), QString::fromUtf8(spec.key));
+}
+
+double parse_value(const QString& text) {
+  const QString t = text.trimmed();
+  if (t.compare("inf", Qt::CaseInsensitive) == 0) return std::numeric_limits<double>::infinity();
+  if (t.compare("-inf", Qt::CaseInsensitive) == 0) return -std::numeric_limits<double>::infinity();
+  bool ok = false;
+  const double v = QLocale::c().toDouble(t, &ok);
+  return ok ? v : std::numeric_limits<double>::quiet_NaN();
+}
+
+QString format_value(double v) {
+  if (std::isinf(v)) return v > 0 ? QStringLiteral("inf") : QStringLiteral("-inf");
+  return QString::number(v, 'g', QLocale::FloatingPointShortest);
+}
+
+}  // namespace smc::ui

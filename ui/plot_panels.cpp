@@ -1,0 +1,154 @@
+#include "ui/plot_panels.h"
+
+namespace smc::ui {
+
+using model::Sample;
+
+std::vector<TraceDef> PlotPanels::main_traces() {
+  return {{"theta_err [rad]", &Sample::theta_err_rad},
+          {"omega_err [rad/s]", &Sample::omega_err_rad_per_s},
+          {"i*_qse [A]", &Sample::i_qse_ref_A},
+          {"i_qse [A]", &Sample::i_qse_A, Qt::DashLine},
+          {"s [rad/s]", &Sample::s_rad_per_s}};
+}
+
+PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
+  setObjectName("plots");
+  const auto mt = main_traces();
+  main_ = new StackedPlot({{tr("position error [rad]"), {mt[0]}},
+                           {tr("speed error [rad/s]"), {mt[1]}},
+                           {tr("control current [A]"), {mt[2], mt[3]}},
+                           {tr("s [rad/s]"), {mt[4]}}},
+                          this);
+  main_->setObjectName("mainFigure");
+  auto* refs = new StackedPlot({{tr("position [rad]"),
+                                 {{"theta_ref", &Sample::theta_ref_rad, Qt::DashLine}, {"theta", &Sample::theta_rad}}},
+                                {tr("speed [rad/s]"),
+                                 {{"omega_ref", &Sample::omega_ref_rad_per_s, Qt::DashLine},
+                                  {"omega", &Sample::omega_rad_per_s}}}},
+                               this);
+  auto* fric = new StackedPlot({{tr("friction torque [N m]"),
+                                 {{"T_fric", &Sample::T_fric_N_m},
+                                  {"T_visc", &Sample::T_visc_N_m, Qt::DashLine},
+                                  {"T_wind", &Sample::T_wind_N_m, Qt::DotLine},
+                                  {"T_coul", &Sample::T_coul_N_m, Qt::DashDotLine},
+                                  {"T_strib", &Sample::T_strib_N_m, Qt::DashDotDotLine}}}},
+                               this);
+  auto* cur = new StackedPlot({{tr("stator current [A]"),
+                                {{"i_ds", &Sample::i_ds_A}, {"i_qs", &Sample::i_qs_A, Qt::DashLine}}},
+                               {tr("rotor flux [Wb]"), {{"psi_r", &Sample::psi_r_Wb}}}},
+                              this);
+  figures_ = {main_, refs, fric, cur};
+  phase_ = new QCustomPlot(this);
+  phase_->setObjectName("phaseFigure");
+  phase_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
+  phase_->xAxis->setLabel(tr("s [rad/s]"));
+  phase_->yAxis->setLabel(tr("ds/dt [rad/s^2]"));
+  phase_->legend->setVisible(true);
+  addTab(main_, tr("Errors and control"));
+  addTab(refs, tr("References"));
+  addTab(phase_, tr("Phase portrait"));
+  addTab(fric, tr("Friction"));
+  addTab(cur, tr("Currents and flux"));
+  // One time axis: moving it in any figure moves all of them.
+  for (auto* f : figures_)
+    connect(f, &StackedPlot::xRangeChanged, this, [this, f](const QCPRange& r) {
+      for (auto* o : figures_)
+        if (o != f && o->x_range() != r) o->set_x_range(r);
+      for (auto* o : figures_)
+        if (o != f) o->replot(QCustomPlot::rpQueuedReplot);
+    });
+}
+
+void PlotPanels::add_run(int id, const QString& name, const QColor& colour) {
+  for (auto* f : figures_) f->add_run(id, name, colour);
+  auto* c = new QCPCurve(phase_->xAxis, phase_->yAxis);
+  c->setPen(QPen(colour, 1.0));
+  c->setName(name);
+  phase_runs_[id] = {c, 0.0, 0.0, false};
+}
+
+void PlotPanels::remove_run(int id) {
+  for (auto* f : figures_) f->remove_run(id);
+  if (auto it = phase_runs_.find(id); it != phase_runs_.end()) {
+    phase_->removePlottable(it->second.curve);
+    phase_runs_.erase(it);
+  }
+  replot_queued();
+}
+
+void PlotPanels::clear() {
+  std::vector<int> ids;
+  for (const auto& [id, pr] : phase_runs_) ids.push_back(id);
+  for (int id : ids) remove_run(id);
+}
+
+void PlotPanels::set_run_visible(int id, bool visible) {
+  for (auto* f : figures_) f->set_run_visible(id, visible);
+  if (auto it = phase_runs_.find(id); it != phase_runs_.end()) {
+    it->second.curve->setVisible(visible);
+    if (visible) it->second.curve->addToLegend(); else it->second.curve->removeFromLegend();
+  }
+  replot_queued();
+}
+
+void PlotPanels::rename_run(int id, const QString& name) {
+  for (auto* f : figures_) f->rename_run(id, name);
+  if (auto it = phase_runs_.find(id); it != phase_runs_.end()) it->second.curve->setName(name);
+  replot_queued();
+}
+
+void PlotPanels::append(int id, const std::vector<model::Sample>& batch) {
+  for (auto* f : figures_) f->append(id, batch);
+  auto it = phase_runs_.find(id);
+  if (it == phase_runs_.end()) return;
+  auto& pr = it->second;
+  QVector<double> t, x, y;
+  t.reserve(static_cast<qsizetype>(batch.size()));
+  x.reserve(t.capacity());
+  y.reserve(t.capacity());
+  for (const auto& s : batch) {
+    // ds/dt by the backward difference of consecutive samples (curve parameter: time).
+    if (pr.has_prev && s.t_s > pr.t_prev) {
+      t << s.t_s;
+      x << s.s_rad_per_s;
+      y << (s.s_rad_per_s - pr.s_prev) / (s.t_s - pr.t_prev);
+    }
+    pr.t_prev = s.t_s;
+    pr.s_prev = s.s_rad_per_s;
+    pr.has_prev = true;
+  }
+  pr.curve->addData(t, x, y, true);
+}
+
+int PlotPanels::phase_points(int id) const {
+  auto it = phase_runs_.find(id);
+  return it == phase_runs_.end() ? 0 : it->second.curve->dataCount();
+}
+
+void PlotPanels::set_cursors(double t_a, double t_b) {
+  for (auto* f : figures_) f->set_cursors(t_a, t_b);
+  replot_queued();
+}
+
+void PlotPanels::follow(double t_lo, double t_hi) {
+  t_lo_ = t_lo;
+  t_hi_ = t_hi;
+  if (!frozen_) autoscale();
+  replot_queued();
+}
+
+void PlotPanels::autoscale() {
+  if (t_hi_ > t_lo_) main_->set_x_range(QCPRange(t_lo_, t_hi_));  // the others follow
+  for (auto* f : figures_) f->autoscale_y();
+  phase_->rescaleAxes(true);
+}
+
+void PlotPanels::replot_queued() {
+  for (auto* f : figures_) f->replot(QCustomPlot::rpQueuedReplot);
+  phase_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+QCustomPlot* PlotPanels::current_plot() const { return qobject_cast<QCustomPlot*>(currentWidget()); }
+
+}  // namespace smc::ui

@@ -1,0 +1,61 @@
+#pragma once
+// The plot area: tabs of figures over one synchronised time axis.
+//   "Errors and control" - four stacked panels: position error, speed error, control current
+//                          (i*_qse solid, measured i_qse dashed), sliding variable s with the +-phi band
+//   "References"         - theta_ref / theta, omega_ref / omega
+//   "Phase portrait"     - (s, ds/dt), as in the paper's Fig. 2
+//   "Friction"           - the friction torque terms (Fig. 10)
+//   "Currents and flux"  - stator currents i_ds, i_qs (stationary frame) and rotor flux |psi_r|
+// Runs are overlaid; replots are queued (one per frame); "freeze" keeps the view still while data
+// keeps arriving.
+#include <QTabWidget>
+#include <map>
+
+#include "ui/stacked_plot.h"
+
+namespace smc::ui {
+
+class PlotPanels : public QTabWidget {
+  Q_OBJECT
+ public:
+  explicit PlotPanels(QWidget* parent = nullptr);
+
+  void add_run(int id, const QString& name, const QColor& colour);
+  void remove_run(int id);
+  void set_run_visible(int id, bool visible);
+  void rename_run(int id, const QString& name);
+  void append(int id, const std::vector<model::Sample>& batch);
+  void clear();
+
+  void set_phi(double phi_rad_per_s) { main_->set_band(3, phi_rad_per_s); }
+  void set_cursors(double t_a, double t_b);
+  void set_frozen(bool frozen) { frozen_ = frozen; }
+  bool frozen() const { return frozen_; }
+  /// Follows the data unless frozen: x over [t_lo, t_hi], y autoscaled. Then one queued replot.
+  void follow(double t_lo, double t_hi);
+  void autoscale();
+  void replot_queued();
+
+  StackedPlot* main_figure() const { return main_; }
+  std::vector<StackedPlot*> time_figures() const { return figures_; }
+  QCustomPlot* phase_figure() const { return phase_; }
+  QCustomPlot* current_plot() const;
+  /// Points of run `id` in the phase portrait.
+  int phase_points(int id) const;
+  static std::vector<TraceDef> main_traces();
+
+ private:
+  StackedPlot* main_;
+  std::vector<StackedPlot*> figures_;
+  QCustomPlot* phase_;
+  struct PhaseRun {
+    QCPCurve* curve;
+    double t_prev, s_prev;
+    bool has_prev;
+  };
+  std::map<int, PhaseRun> phase_runs_;
+  bool frozen_ = false;
+  double t_lo_ = 0, t_hi_ = 1;
+};
+
+}  // namespace smc::ui

@@ -1,0 +1,58 @@
+#pragma once
+// The scenario dock: controller, generated gain editor with inline validation, the super-twisting
+// gain-condition indicator (eq. 8), load condition with the DC amplitude, friction, reference and
+// its parameters, rates, run length, "reset to paper values". The panel owns the edited Scenario;
+// changed() fires on every edit, errors() lists why the scenario cannot run (empty: it can).
+#include <QWidget>
+
+#include "model/scenario.h"
+
+class QComboBox;
+class QCheckBox;
+class QLabel;
+class QLineEdit;
+
+namespace smc::ui {
+
+class ParamForm;
+
+class ScenarioPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ScenarioPanel(QWidget* parent = nullptr);
+
+  model::Scenario scenario() const { return scenario_; }
+  void setScenario(const model::Scenario& s);
+  QStringList errors() const { return errors_; }
+  bool valid() const { return errors_.isEmpty(); }
+
+  ParamForm* gainEditor() const { return gains_; }
+  QComboBox* controllerCombo() const { return controller_; }
+  QLabel* messageLabel() const { return message_; }
+  QLabel* gainConditionLabel() const { return condition_; }
+  void resetToPaper();
+
+ signals:
+  void changed();
+
+ private:
+  void on_edited();
+  void refresh_filters();
+  void refresh_condition();
+
+  model::Scenario scenario_;
+  QStringList errors_;
+  QComboBox* controller_;
+  ParamForm* gains_;
+  QLabel* condition_;
+  QComboBox* load_;
+  ParamForm* dc_amplitude_;
+  QCheckBox* friction_;
+  QComboBox* reference_;
+  ParamForm* reference_form_;
+  ParamForm* rates_;
+  QLabel* message_;
+  bool loading_ = false;
+};
+
+}  // namespace smc::ui

@@ -1,0 +1,188 @@
+#include "ui/stacked_plot.h"
+
+#include <cmath>
+
+namespace smc::ui {
+
+StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
+    : QCustomPlot(parent), panels_(std::move(panels)) {
+  setInteractions(QCP::iRangeDrag | QCP::iRangeZoom | QCP::iSelectAxes);
+  setNoAntialiasingOnDrag(true);
+  auto* margins = new QCPMarginGroup(this);
+  for (std::size_t k = 0; k < panels_.size(); ++k) {
+    QCPAxisRect* r = k == 0 ? axisRect() : new QCPAxisRect(this);
+    if (k > 0) plotLayout()->addElement(static_cast<int>(k), 0, r);
+    r->setMarginGroup(QCP::msLeft | QCP::msRight, margins);
+    r->axis(QCPAxis::atLeft)->setLabel(panels_[k].y_label);
+    r->axis(QCPAxis::atBottom)->setLabel(k + 1 == panels_.size() ? tr("t [s]") : QString());
+    r->setRangeDrag(Qt::Horizontal | Qt::Vertical);
+    r->setRangeZoom(Qt::Horizontal | Qt::Vertical);
+    for (auto* ax : r->axes()) ax->setSelectableParts(QCPAxis::spAxis | QCPAxis::spTickLabels);
+    connect(r->axis(QCPAxis::atBottom), qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
+            [this](const QCPRange& range) {
+              if (syncing_) return;
+              syncing_ = true;  // one shared time axis: every panel follows the one moved
+              for (auto* o : rects_) o->axis(QCPAxis::atBottom)->setRange(range);
+              syncing_ = false;
+              emit xRangeChanged(range);
+            });
+    auto* a = new QCPItemStraightLine(this);
+    auto* b = new QCPItemStraightLine(this);
+    for (auto* line : {a, b}) {
+      line->setClipAxisRect(r);
+      for (auto* p : {line->point1, line->point2}) p->setAxes(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
+      line->setVisible(false);
+      line->setSelectable(false);
+    }
+    a->setPen(QPen(QColor(0, 90, 200), 1, Qt::DashLine));
+    b->setPen(QPen(QColor(200, 90, 0), 1, Qt::DashLine));
+    QCPLegend* lg = legend;
+    if (k > 0) {
+      lg = new QCPLegend;
+      r->insetLayout()->addElement(lg, Qt::AlignTop | Qt::AlignRight);
+      lg->setLayer("legend");
+    }
+    lg->setVisible(true);
+    lg->setFont(QFont(font().family(), 7));
+    lg->setBrush(QColor(255, 255, 255, 200));
+    lg->setRowSpacing(-3);
+    legends_.push_back(lg);
+    cursor_a_.push_back(a);
+    cursor_b_.push_back(b);
+    rects_.push_back(r);
+  }
+  setAutoAddPlottableToLegend(false);
+  connect(this, &QCustomPlot::selectionChangedByUser, this, &StackedPlot::on_selection);
+  connect(this, &QCustomPlot::mousePress, this, [this](QMouseEvent* e) {
+    const int which = e->modifiers() & Qt::ControlModifier ? 0 : e->modifiers() & Qt::ShiftModifier ? 1 : -1;
+    if (which < 0) return;
+    for (auto* r : rects_)
+      if (r->rect().contains(e->pos())) {
+        emit cursorClicked(which, r->axis(QCPAxis::atBottom)->pixelToCoord(e->pos().x()));
+        return;
+      }
+  });
+}
+
+void StackedPlot::on_selection() {
+  for (auto* r : rects_) {
+    const bool x = r->axis(QCPAxis::atBottom)->selectedParts() != QCPAxis::spNone;
+    const bool y = r->axis(QCPAxis::atLeft)->selectedParts() != QCPAxis::spNone;
+    const Qt::Orientations o = x ? Qt::Horizontal : y ? Qt::Vertical : (Qt::Horizontal | Qt::Vertical);
+    r->setRangeDrag(o);
+    r->setRangeZoom(o);
+  }
+}
+
+void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
+  auto& per_panel = graphs_[id];
+  per_panel.assign(panels_.size(), {});
+  for (std::size_t k = 0; k < panels_.size(); ++k)
+    for (const auto& t : panels_[k].traces) {
+      auto* g = addGraph(rects_[k]->axis(QCPAxis::atBottom), rects_[k]->axis(QCPAxis::atLeft));
+      g->setPen(QPen(colour, 1.2, t.style));
+      g->setName(panels_[k].traces.size() > 1 ? name + ": " + t.label : name);
+      g->setAdaptiveSampling(true);
+      g->addToLegend(legends_[k]);
+      per_panel[k].push_back(g);
+    }
+}
+
+void StackedPlot::remove_run(int id) {
+  auto it = graphs_.find(id);
+  if (it == graphs_.end()) return;
+  // A plottable removes itself only from the plot's default legend: the panels' own go first.
+  for (std::size_t k = 0; k < it->second.size(); ++k)
+    for (auto* g : it->second[k]) {
+      g->removeFromLegend(legends_[k]);
+      removeGraph(g);
+    }
+  graphs_.erase(it);
+}
+
+void StackedPlot::set_run_visible(int id, bool visible) {
+  auto it = graphs_.find(id);
+  if (it == graphs_.end()) return;
+  for (std::size_t k = 0; k < it->second.size(); ++k)
+    for (auto* g : it->second[k]) {
+      g->setVisible(visible);
+      if (visible) g->addToLegend(legends_[k]); else g->removeFromLegend(legends_[k]);
+    }
+}
+
+void StackedPlot::rename_run(int id, const QString& name) {
+  auto it = graphs_.find(id);
+  if (it == graphs_.end()) return;
+  for (std::size_t k = 0; k < panels_.size(); ++k)
+    for (std::size_t j = 0; j < panels_[k].traces.size(); ++j)
+      it->second[k][j]->setName(panels_[k].traces.size() > 1 ? name + ": " + panels_[k].traces[j].label : name);
+}
+
+void StackedPlot::append(int id, const std::vector<model::Sample>& batch) {
+  auto it = graphs_.find(id);
+  if (it == graphs_.end() || batch.empty()) return;
+  QVector<double> keys(static_cast<qsizetype>(batch.size()));
+  QVector<double> values(keys.size());
+  for (std::size_t i = 0; i < batch.size(); ++i) keys[static_cast<qsizetype>(i)] = batch[i].t_s;
+  for (std::size_t k = 0; k < panels_.size(); ++k)
+    for (std::size_t j = 0; j < panels_[k].traces.size(); ++j) {
+      const auto field = panels_[k].traces[j].field;
+      for (std::size_t i = 0; i < batch.size(); ++i) values[static_cast<qsizetype>(i)] = batch[i].*field;
+      it->second[k][j]->addData(keys, values, true);
+    }
+}
+
+std::vector<QCPGraph*> StackedPlot::graphs(int id, int k) const {
+  auto it = graphs_.find(id);
+  if (it == graphs_.end()) return {};
+  return it->second[static_cast<std::size_t>(k)];
+}
+
+void StackedPlot::set_x_range(const QCPRange& r) { rects_.front()->axis(QCPAxis::atBottom)->setRange(r); }
+
+void StackedPlot::autoscale_y() {
+  for (auto* r : rects_) {
+    bool any = false;
+    for (auto* g : r->graphs()) any = any || (g->visible() && !g->data()->isEmpty());
+    if (any) r->axis(QCPAxis::atLeft)->rescale(true);
+    auto range = r->axis(QCPAxis::atLeft)->range();
+    const double pad = 0.05 * (range.size() > 0 ? range.size() : 1.0);
+    r->axis(QCPAxis::atLeft)->setRange(range.lower - pad, range.upper + pad);
+  }
+}
+
+void StackedPlot::set_band(int k, double half_width) {
+  auto* r = rects_[static_cast<std::size_t>(k)];
+  if (!band_) {
+    band_ = new QCPItemRect(this);
+    band_->setClipAxisRect(r);
+    for (auto* p : {band_->topLeft, band_->bottomRight}) {
+      p->setAxes(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
+      p->setAxisRect(r);
+      p->setTypeX(QCPItemPosition::ptAxisRectRatio);
+      p->setTypeY(QCPItemPosition::ptPlotCoords);
+    }
+    band_->setPen(QPen(QColor(120, 120, 120), 1, Qt::DotLine));
+    band_->setBrush(QColor(120, 160, 255, 40));
+    band_->setSelectable(false);
+  }
+  band_->topLeft->setCoords(0.0, half_width);
+  band_->bottomRight->setCoords(1.0, -half_width);
+}
+
+void StackedPlot::set_cursors(double t_a, double t_b) {
+  for (std::size_t k = 0; k < rects_.size(); ++k) {
+    cursor_a_[k]->setVisible(std::isfinite(t_a));
+    cursor_b_[k]->setVisible(std::isfinite(t_b));
+    if (std::isfinite(t_a)) {
+      cursor_a_[k]->point1->setCoords(t_a, 0.0);
+      cursor_a_[k]->point2->setCoords(t_a, 1.0);
+    }
+    if (std::isfinite(t_b)) {
+      cursor_b_[k]->point1->setCoords(t_b, 0.0);
+      cursor_b_[k]->point2->setCoords(t_b, 1.0);
+    }
+  }
+}
+
+}  // namespace smc::ui

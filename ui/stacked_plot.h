@@ -1,0 +1,64 @@
+#pragma once
+// A QCustomPlot with panels stacked vertically over one time axis. Each panel holds traces
+// (a Sample field each); each run gets one graph per trace, in the run's colour, the trace's pen
+// style telling traces of one run apart. Samples are appended in bulk; the caller replots
+// (queued) once per frame. Zoom and pan by wheel and drag; with an axis selected, only along it.
+#include <map>
+#include <qcustomplot.h>
+#include <vector>
+
+#include "model/sample.h"
+
+namespace smc::ui {
+
+struct TraceDef {
+  QString label;  ///< rich names are not supported by QCustomPlot legends: plain text
+  double model::Sample::*field;
+  Qt::PenStyle style = Qt::SolidLine;
+};
+struct PanelDef {
+  QString y_label;
+  std::vector<TraceDef> traces;
+};
+
+class StackedPlot : public QCustomPlot {
+  Q_OBJECT
+ public:
+  StackedPlot(std::vector<PanelDef> panels, QWidget* parent = nullptr);
+
+  void add_run(int id, const QString& name, const QColor& colour);
+  void remove_run(int id);
+  void set_run_visible(int id, bool visible);
+  void rename_run(int id, const QString& name);
+  void append(int id, const std::vector<model::Sample>& batch);
+
+  int panel_count() const { return static_cast<int>(panels_.size()); }
+  QCPAxisRect* panel(int k) const { return rects_[static_cast<std::size_t>(k)]; }
+  /// The graphs of a run in panel k (one per trace), empty if the run is unknown.
+  std::vector<QCPGraph*> graphs(int id, int k) const;
+  const std::vector<PanelDef>& panel_defs() const { return panels_; }
+
+  void set_x_range(const QCPRange& r);
+  QCPRange x_range() const { return rects_.front()->axis(QCPAxis::atBottom)->range(); }
+  void autoscale_y();
+  /// Draws a band |y| <= half_width in panel k (the boundary layer +-phi).
+  void set_band(int k, double half_width);
+  /// Cursor lines at t_a, t_b in every panel (NaN hides a cursor).
+  void set_cursors(double t_a, double t_b);
+
+ signals:
+  void xRangeChanged(const QCPRange& r);
+  void cursorClicked(int which, double t);  ///< Ctrl+click: A (0), Shift+click: B (1)
+
+ private:
+  void on_selection();
+  std::vector<PanelDef> panels_;
+  std::vector<QCPAxisRect*> rects_;
+  std::vector<QCPLegend*> legends_;  ///< one per panel, inside it
+  std::map<int, std::vector<std::vector<QCPGraph*>>> graphs_;  ///< run -> panel -> traces
+  std::vector<QCPItemStraightLine*> cursor_a_, cursor_b_;
+  QCPItemRect* band_ = nullptr;
+  bool syncing_ = false;
+};
+
+}  // namespace smc::ui
