@@ -17,6 +17,7 @@ inline constexpr const char* kProjectVersion = SMC_VERSION;  // from CMake proje
 void add_dol_command(CLI::App& app, Runner& runner);
 void add_steady_command(CLI::App& app, Runner& runner);
 void add_params_command(CLI::App& app, Runner& runner);
+void add_schema_command(CLI::App& app, Runner& runner);
 void add_bench_command(CLI::App& app, Runner& runner);
 void add_run_command(CLI::App& app, Runner& runner);
 void add_compare_command(CLI::App& app, Runner& runner);

@@ -56,17 +56,19 @@ int run_paper_bench(const BenchOptions& o) {
     const double first = wall.front();
     const double med = median_of(wall);
     const double sim_s = modes[m].s.sim.duration_s;
-    std::printf("paper run, %s: %d runs, median %.3f ms wall per %.3g s run, %.0fx real time (first run %.3f ms)\n",
-                modes[m].name, modes[m].runs, med * 1e3, sim_s, sim_s / med, first * 1e3);
+    std::printf(
+        "paper run, %s: %d runs, median %.3f ms wall per %.3g s run, %.0fx real time (first run %.3f ms)\n",
+        modes[m].name, modes[m].runs, med * 1e3, sim_s, sim_s / med, first * 1e3);
   }
   double err = 0, err_pwm = 0;
   for (std::size_t k = 0; k < traces[0].size() && k < traces[2].size(); ++k)
     err = std::max(err, std::abs(traces[0][k].theta_true_rad - traces[2][k].theta_true_rad));
   for (std::size_t k = 0; k < traces[1].size() && k < traces[2].size(); ++k)
     err_pwm = std::max(err_pwm, std::abs(traces[1][k].theta_true_rad - traces[2][k].theta_true_rad));
-  std::printf("max |theta(default) - theta(RK4 1 us)| = %.3g rad; PWM mode differs from the average model by "
-              "%.3g rad\n",
-              err, err_pwm);
+  std::printf(
+      "max |theta(default) - theta(RK4 1 us)| = %.3g rad; PWM mode differs from the average model by "
+      "%.3g rad\n",
+      err, err_pwm);
   return 0;
 }
 
@@ -91,10 +93,11 @@ int run_bench(const BenchOptions& o) {
   std::sort(wall.begin(), wall.end());
   const double median = wall[wall.size() / 2];
   const double steps = o.duration_s / s.integrator.max_step_s;
-  std::printf("dol %.3g s simulated, RK4 h = %.3g us, %d runs: median %.2f ms wall (min %.2f, max %.2f), "
-              "%.0fx real time, %.1f ns per step  [checksum %.6g]\n",
-              o.duration_s, o.step_us, o.runs, median * 1e3, wall.front() * 1e3, wall.back() * 1e3,
-              o.duration_s / median, median / steps * 1e9, sink_guard);
+  std::printf(
+      "dol %.3g s simulated, RK4 h = %.3g us, %d runs: median %.2f ms wall (min %.2f, max %.2f), "
+      "%.0fx real time, %.1f ns per step  [checksum %.6g]\n",
+      o.duration_s, o.step_us, o.runs, median * 1e3, wall.front() * 1e3, wall.back() * 1e3,
+      o.duration_s / median, median / steps * 1e9, sink_guard);
   return 0;
 }
 
@@ -104,11 +107,17 @@ void add_bench_command(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<BenchOptions>();
   auto* cmd = app.add_subcommand("bench", "Time model runs (median of N) and print the figures");
   cmd->add_option("what", o->what, "paper: the closed-loop paper run; dol: a direct-on-line start")
-      ->check(CLI::IsMember({"paper", "dol"}))->capture_default_str();
-  cmd->add_option("--runs", o->runs, "Number of timed runs")->check(CLI::Range(1, 1000))->capture_default_str();
+      ->check(CLI::IsMember({"paper", "dol"}))
+      ->capture_default_str();
+  cmd->add_option("--runs", o->runs, "Number of timed runs")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--duration", o->duration_s, "Simulated time of the DOL start [s]")
-      ->check(CLI::Range(1e-3, 100.0))->capture_default_str();
-  cmd->add_option("--step-us", o->step_us, "RK4 step [us]")->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::Range(1e-3, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--step-us", o->step_us, "RK4 step [us]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->callback([o, &runner] { runner = [o] { return run_bench(*o); }; });
 }
 

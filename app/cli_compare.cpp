@@ -21,7 +21,9 @@ struct CompareOptions {
 };
 
 // The paper's experimental figures (Figs. 12-13); empty where the paper gives none.
-bool in_paper(const std::string& c) { return c == "hosm" || c == "sgn" || c == "slotine" || c == "ppi"; }
+bool in_paper(const std::string& c) {
+  return c == "hosm" || c == "sgn" || c == "slotine" || c == "ppi";
+}
 
 std::string paper_theta(const std::string& c, const std::string& cond) {
   if (!in_paper(c)) return "";
@@ -49,10 +51,20 @@ int run_compare(const CompareOptions& o) {
   const bool md = o.format == "md";
   std::ostringstream out;
   // No '|' in the names: they are Markdown table cells.
-  const char* cols[] = {"controller",         "condition",      "theta_err max [rad]", "paper",
-                        "omega_err max [rad/s]", "paper",       "i*_qse max [A]",      "paper (within)",
-                        "s max [rad/s]",      "TV(i*) [A/s]",   "RMS(i* - mean) [A]",  "verdict"};
-  for (std::size_t k = 0; k < std::size(cols); ++k) out << (md ? "| " : k ? "," : "") << cols[k] << (md ? " " : "");
+  const char* cols[] = {"controller",
+                        "condition",
+                        "theta_err max [rad]",
+                        "paper",
+                        "omega_err max [rad/s]",
+                        "paper",
+                        "i*_qse max [A]",
+                        "paper (within)",
+                        "s max [rad/s]",
+                        "TV(i*) [A/s]",
+                        "RMS(i* - mean) [A]",
+                        "verdict"};
+  for (std::size_t k = 0; k < std::size(cols); ++k)
+    out << (md ? "| " : k ? "," : "") << cols[k] << (md ? " " : "");
   out << (md ? "|\n" : "\n");
   if (md) {
     for (std::size_t k = 0; k < std::size(cols); ++k) out << "|---";
@@ -69,25 +81,27 @@ int run_compare(const CompareOptions& o) {
       const auto r = model::run_scenario(*s);
       const auto& m = r.metrics;
       if (!r.verdict.empty()) ++failures;
-      const std::string cells[] = {c,
-                                   cond,
-                                   fmt(m.theta_err_max_rad),
-                                   paper_theta(c, cond),
-                                   fmt(m.omega_err_max_rad_per_s),
-                                   paper_omega(c, cond),
-                                   fmt(m.i_qse_ref_max_A),
-                                   paper_current(c, cond),
-                                   fmt(m.s_max_rad_per_s),
-                                   fmt(m.chattering_tv_A_per_s),
-                                   fmt(m.chattering_rms_A),
-                                   r.verdict.empty() ? "tracked" : (r.outcome.fault ? "diverged" : "tracking lost")};
+      const std::string cells[] = {
+          c,
+          cond,
+          fmt(m.theta_err_max_rad),
+          paper_theta(c, cond),
+          fmt(m.omega_err_max_rad_per_s),
+          paper_omega(c, cond),
+          fmt(m.i_qse_ref_max_A),
+          paper_current(c, cond),
+          fmt(m.s_max_rad_per_s),
+          fmt(m.chattering_tv_A_per_s),
+          fmt(m.chattering_rms_A),
+          r.verdict.empty() ? "tracked" : (r.outcome.fault ? "diverged" : "tracking lost")};
       for (std::size_t k = 0; k < std::size(cells); ++k)
         out << (md ? "| " : k ? "," : "") << cells[k] << (md ? " " : "");
       out << (md ? "|\n" : "\n");
     }
   }
   std::cout << out.str();
-  if (failures) std::cerr << "note: " << failures << " run(s) did not track the reference (see the verdict column)\n";
+  if (failures)
+    std::cerr << "note: " << failures << " run(s) did not track the reference (see the verdict column)\n";
   return 0;
 }
 
@@ -95,11 +109,14 @@ int run_compare(const CompareOptions& o) {
 
 void add_compare_command(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<CompareOptions>();
-  auto* cmd = app.add_subcommand("compare", "The paper's comparison: controllers x load conditions, a table of metrics");
+  auto* cmd = app.add_subcommand("compare",
+                                 "The paper's comparison: controllers x load conditions, a table of metrics");
   add_scenario_options(cmd, o->base, /*positional=*/false);
   cmd->add_option("--controllers", o->controllers, "Controllers to compare")->capture_default_str();
   cmd->add_option("--conditions", o->conditions, "Load conditions")->capture_default_str();
-  cmd->add_option("--format", o->format, "md or csv")->check(CLI::IsMember({"md", "csv"}))->capture_default_str();
+  cmd->add_option("--format", o->format, "md or csv")
+      ->check(CLI::IsMember({"md", "csv"}))
+      ->capture_default_str();
   cmd->callback([o, &runner] { runner = [o] { return run_compare(*o); }; });
 }
 

@@ -1,8 +1,8 @@
 // `smc-sim dol` (direct-on-line start) and `smc-sim steady` (locked-rotor-speed steady state).
 #include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 
@@ -25,30 +25,38 @@ struct FileCloser {
 };
 
 bool parse_method(const std::string& name, model::Method& m) {
-  if (name == "rk4") m = model::Method::rk4;
-  else if (name == "heun") m = model::Method::heun;
-  else return false;
+  if (name == "rk4")
+    m = model::Method::rk4;
+  else if (name == "heun")
+    m = model::Method::heun;
+  else
+    return false;
   return true;
 }
 
 void add_integrator_options(CLI::App* cmd, std::string& method, double& step_us) {
-  cmd->add_option("--method", method, "Integration method: rk4 or heun")->check(CLI::IsMember({"rk4", "heun"}))
+  cmd->add_option("--method", method, "Integration method: rk4 or heun")
+      ->check(CLI::IsMember({"rk4", "heun"}))
       ->capture_default_str();
   cmd->add_option("--step-us", step_us,
                   "Largest integration step [us]; RK4 is stable below ~21 us on the paper machine")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 }
 
 void add_supply_options(CLI::App* cmd, model::SupplySettings& s) {
   cmd->add_option("--line-voltage", s.line_voltage_V_rms, "Line-to-line supply voltage [V rms]")
-      ->check(CLI::Range(0.0, 2000.0))->capture_default_str();
-  cmd->add_option("--frequency", s.frequency_Hz, "Supply frequency [Hz]")->check(CLI::Range(0.1, 1000.0))
+      ->check(CLI::Range(0.0, 2000.0))
+      ->capture_default_str();
+  cmd->add_option("--frequency", s.frequency_Hz, "Supply frequency [Hz]")
+      ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
 }
 
 void add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
-  cmd->add_option("--set", sets,
-                  "Override a plant parameter, key=value (repeatable); 'smc-sim params' lists keys, units, ranges");
+  cmd->add_option(
+      "--set", sets,
+      "Override a plant parameter, key=value (repeatable); 'smc-sim params' lists keys, units, ranges");
 }
 
 std::string json_number(double v) {
@@ -74,9 +82,10 @@ int run_dol_command(DolOptions& o) {
       std::cerr << "error: cannot write '" << o.out_csv << "': " << std::strerror(errno) << "\n";
       return 1;
     }
-    std::fputs("t [s],i_ds [A],i_qs [A],i_dr [A],i_qr [A],i_dm [A],i_qm [A],i_a [A],i_b [A],i_c [A],"
-               "omega_r [rad/s],theta_r [rad],T_e [N m]\n",
-               csv.get());
+    std::fputs(
+        "t [s],i_ds [A],i_qs [A],i_dr [A],i_qr [A],i_dm [A],i_qm [A],i_a [A],i_b [A],i_c [A],"
+        "omega_r [rad/s],theta_r [rad],T_e [N m]\n",
+        csv.get());
   }
   model::DolSink sink;
   if (csv) {
@@ -128,7 +137,8 @@ int run_steady_command(const SteadyOptions& o) {
       return 3;
     }
     const auto& r = std::get<model::SteadyStateResult>(result);
-    std::cout << "{\"slip\":" << json_number(r.slip) << ",\"omega_r_rad_per_s\":" << json_number(r.omega_r_rad_per_s)
+    std::cout << "{\"slip\":" << json_number(r.slip)
+              << ",\"omega_r_rad_per_s\":" << json_number(r.omega_r_rad_per_s)
               << ",\"torque_N_m\":" << json_number(r.torque_N_m)
               << ",\"stator_current_A_rms\":" << json_number(r.stator_current_A_rms)
               << ",\"input_power_W\":" << json_number(r.input_power_W)
@@ -142,19 +152,24 @@ int run_steady_command(const SteadyOptions& o) {
 
 void add_dol_command(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<DolOptions>();
-  auto* cmd = app.add_subcommand("dol", "Direct-on-line start from a three-phase sinusoidal supply, machine at rest");
+  auto* cmd =
+      app.add_subcommand("dol", "Direct-on-line start from a three-phase sinusoidal supply, machine at rest");
   add_supply_options(cmd, o->dol.supply);
-  cmd->add_option("--duration", o->dol.duration_s, "Simulated time [s]")->check(CLI::Range(1e-6, 3600.0))
+  cmd->add_option("--duration", o->dol.duration_s, "Simulated time [s]")
+      ->check(CLI::Range(1e-6, 3600.0))
       ->capture_default_str();
-  cmd->add_option("--out", o->out_csv,
-                  "CSV file: t, six d-q currents, phase currents, speed, position, torque (header has units)");
+  cmd->add_option(
+      "--out", o->out_csv,
+      "CSV file: t, six d-q currents, phase currents, speed, position, torque (header has units)");
   cmd->add_option_function<double>(
          "--output-interval-us", [o](double us) { o->dol.output_interval_s = us * 1e-6; },
          "Interval between CSV rows [us] (default 100)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--load-torque", o->dol.load_torque_N_m, "Constant load torque [N m]")->capture_default_str();
+  cmd->add_option("--load-torque", o->dol.load_torque_N_m, "Constant load torque [N m]")
+      ->capture_default_str();
   cmd->add_option("--added-inertia", o->dol.J_added_kg_m2, "Inertia added by the load [kg m^2]")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   add_integrator_options(cmd, o->method, o->step_us);
   add_set_option(cmd, o->sets);
   cmd->callback([o, &runner] { runner = [o] { return run_dol_command(*o); }; });
@@ -162,9 +177,11 @@ void add_dol_command(CLI::App& app, Runner& runner) {
 
 void add_steady_command(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<SteadyOptions>();
-  auto* cmd = app.add_subcommand("steady", "Steady state at fixed slips (rotor speed held), one JSON line per slip");
+  auto* cmd =
+      app.add_subcommand("steady", "Steady state at fixed slips (rotor speed held), one JSON line per slip");
   add_supply_options(cmd, o->supply);
-  cmd->add_option("--slip", o->slips, "Slip(s), (speed_sync - speed)/speed_sync")->check(CLI::Range(-1.0, 2.0))
+  cmd->add_option("--slip", o->slips, "Slip(s), (speed_sync - speed)/speed_sync")
+      ->check(CLI::Range(-1.0, 2.0))
       ->capture_default_str();
   add_integrator_options(cmd, o->method, o->step_us);
   add_set_option(cmd, o->sets);

@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "model/plant_sim.h"
+#include "model/scenario_schema.h"
 
 namespace smc::app {
 
@@ -41,16 +42,27 @@ bool report_invalid_plant(const model::PlantParams& p) {
   return errors.empty();
 }
 
+void add_schema_command(CLI::App& app, Runner& runner) {
+  auto* cmd = app.add_subcommand("schema", "Print the JSON Schema of scenario documents (from the parameter tables)");
+  cmd->callback([&runner] {
+    runner = [] {
+      std::fputs(model::scenario_json_schema().c_str(), stdout);
+      return 0;
+    };
+  });
+}
+
 void add_params_command(CLI::App& app, Runner& runner) {
-  auto* cmd = app.add_subcommand("params", "List the plant parameters: key, symbol, default, allowed range, help");
+  auto* cmd =
+      app.add_subcommand("params", "List the plant parameters: key, symbol, default, allowed range, help");
   cmd->callback([&runner] {
     runner = [] {
       std::printf("%-22s %-12s %-10s %-34s %s\n", "key", "symbol", "default", "range", "help");
       for (const auto& row : model::plant_param_table()) {
         char range[96];
         control::format_range(row.spec, range, sizeof range);
-        std::printf("%-22s %-12s %-10g %-34s %s\n", row.spec.key, row.spec.symbol, row.spec.default_value, range,
-                    row.spec.help);
+        std::printf("%-22s %-12s %-10g %-34s %s\n", row.spec.key, row.spec.symbol, row.spec.default_value,
+                    range, row.spec.help);
       }
       return 0;
     };

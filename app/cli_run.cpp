@@ -57,15 +57,16 @@ int run_run(const RunOptions& o) {
   // Name what actually ran: --controller/--condition may differ from the scenario's name, and a run
   // that completed without tracking must not read as a success.
   const bool completed = report.outcome.end == model::RunOutcome::End::completed;
-  const char* status = report.outcome.fault ? "diverged"
-                       : !completed          ? "stopped"
+  const char* status = report.outcome.fault     ? "diverged"
+                       : !completed             ? "stopped"
                        : report.verdict.empty() ? "completed"
                                                 : "completed, TRACKING LOST";
   const auto condition = static_cast<model::LoadCondition>(static_cast<int>(s->load.condition));
-  std::printf("%s (%s, %s): %s, max |theta_err| %.4g rad, max |omega_err| %.4g rad/s, max |i*_qse| %.3g A, "
-              "%.3g s simulated in %.3g s\n",
-              s->name.c_str(), control::controller_name(s->controller), model::load_condition_name(condition), status,
-              m.theta_err_max_rad, m.omega_err_max_rad_per_s, m.i_qse_ref_max_A, report.simulated_s, report.wall_s);
+  std::printf(
+      "%s (%s, %s): %s, max |theta_err| %.4g rad, max |omega_err| %.4g rad/s, max |i*_qse| %.3g A, "
+      "%.3g s simulated in %.3g s\n",
+      s->name.c_str(), control::controller_name(s->controller), model::load_condition_name(condition), status,
+      m.theta_err_max_rad, m.omega_err_max_rad_per_s, m.i_qse_ref_max_A, report.simulated_s, report.wall_s);
   if (!report.verdict.empty()) {
     std::cerr << (report.outcome.fault ? "error: " : "warning: ") << report.verdict << "\n";
     return report.outcome.fault ? 3 : 4;
@@ -77,7 +78,8 @@ int run_run(const RunOptions& o) {
 
 void add_run_command(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<RunOptions>();
-  auto* cmd = app.add_subcommand("run", "Run a closed-loop scenario; writes DIR/samples.csv and DIR/run.json");
+  auto* cmd =
+      app.add_subcommand("run", "Run a closed-loop scenario; writes DIR/samples.csv and DIR/run.json");
   add_scenario_options(cmd, o->scenario);
   cmd->add_option("--out", o->out_dir, "Output directory")->required();
   cmd->callback([o, &runner] { runner = [o] { return run_run(*o); }; });

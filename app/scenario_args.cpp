@@ -13,7 +13,8 @@ void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool positional) {
   else
     cmd->add_option("--scenario", a.scenario, help)->capture_default_str();
   cmd->add_option("--controller", a.controller, "hosm, sgn, slotine, ppi, sigmoid, lpf-sgn or reaching-law");
-  cmd->add_option("--condition", a.condition, "Load condition: nominal, inertia, dcload or profile (its preset)");
+  cmd->add_option("--condition", a.condition,
+                  "Load condition: nominal, inertia, dcload or profile (its preset)");
   cmd->add_option("--set", a.sets,
                   "Override a parameter, group.key=value or a unique key (repeatable), e.g. gains.hosm_W=9, "
                   "load.T0_N_m=14.96, plant.R_c_Ohm=inf");

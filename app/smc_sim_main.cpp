@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   smc::app::add_dol_command(app, runner);
   smc::app::add_steady_command(app, runner);
   smc::app::add_params_command(app, runner);
+  smc::app::add_schema_command(app, runner);
   smc::app::add_bench_command(app, runner);
   try {
     app.parse(argc, argv);

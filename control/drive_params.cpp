@@ -9,6 +9,8 @@ namespace {
 const FieldSpec<DriveParams, real_t> kDriveTable[] = {SMC_DRIVE_PARAMS(SMC_DRIVE_ROW)};
 }
 
-std::span<const FieldSpec<DriveParams, real_t>> drive_param_table() { return kDriveTable; }
+std::span<const FieldSpec<DriveParams, real_t>> drive_param_table() {
+  return kDriveTable;
+}
 
 }  // namespace smc::control

@@ -31,11 +31,16 @@ char* format_range(const ParamSpec& spec, char* buf, std::size_t size) noexcept 
 
 const char* describe(ParamCheck check) noexcept {
   switch (check) {
-    case ParamCheck::ok: return "is valid";
-    case ParamCheck::not_a_number: return "is not a number";
-    case ParamCheck::below_min: return "is below the allowed range";
-    case ParamCheck::above_max: return "is above the allowed range";
-    case ParamCheck::not_integer: return "must be a whole number";
+    case ParamCheck::ok:
+      return "is valid";
+    case ParamCheck::not_a_number:
+      return "is not a number";
+    case ParamCheck::below_min:
+      return "is below the allowed range";
+    case ParamCheck::above_max:
+      return "is above the allowed range";
+    case ParamCheck::not_integer:
+      return "must be a whole number";
   }
   return "is invalid";
 }

@@ -21,7 +21,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario)
   pc_.params = &sc_.plant;  // the copy owned here
   ideal_current_sensors_ = sc_.sensors.adc_bits == 0.0 && sc_.sensors.current_offset_A == 0.0;
   ticks_total_ = std::lround((sc_.sim.duration_s - t_start_s_) / Tc_s_);
-  if (sc_.sim.integration == 0.0 && sc_.inverter.mode == 0.0) exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
+  if (sc_.sim.integration == 0.0 && sc_.inverter.mode == 0.0)
+    exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
   meas_delay_ = static_cast<std::size_t>(std::lround(sc_.sim.measurement_delay_ticks));
@@ -97,7 +98,8 @@ void ClosedLoop::tick(SampleSink& sink) {
     const control::PositionControllerIn in{ref_.theta_rad, ref_.omega_rad_per_s,
                                            static_cast<real_t>(enc_.theta_meas_rad),
                                            static_cast<real_t>(enc_.omega_meas_rad_per_s)};
-    pc_out_ = control::position_controller_step(sc_.controller, sc_.gains, pc_state_, in, static_cast<real_t>(T_pos));
+    pc_out_ = control::position_controller_step(sc_.controller, sc_.gains, pc_state_, in,
+                                                static_cast<real_t>(T_pos));
   }
   // 2. Current sensors and the current loop.
   control::DQ<double> i_meas{x_.i.i_ds_A, x_.i.i_qs_A};
@@ -107,15 +109,19 @@ void ClosedLoop::tick(SampleSink& sink) {
                                                   measure_current_A(sc_.sensors, abc.b),
                                                   measure_current_A(sc_.sensors, abc.c)});
   }
-  const control::VectorControlIn vin{static_cast<real_t>(i_meas.d), static_cast<real_t>(i_meas.q),
-                                     static_cast<real_t>(enc_.omega_meas_rad_per_s), drive_.i_dse_ref_A,
-                                     pc_out_.i_qse_ref_A, static_cast<real_t>(sc_.inverter.V_dc_V)};
+  const control::VectorControlIn vin{static_cast<real_t>(i_meas.d),
+                                     static_cast<real_t>(i_meas.q),
+                                     static_cast<real_t>(enc_.omega_meas_rad_per_s),
+                                     drive_.i_dse_ref_A,
+                                     pc_out_.i_qse_ref_A,
+                                     static_cast<real_t>(sc_.inverter.V_dc_V)};
   const auto vout = control::vector_control_step(gains_, drive_, vc_state_, vin, static_cast<real_t>(Tc_s_));
   // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const control::DQ<double> v_new{static_cast<double>(vout.v_ds_ref_V), static_cast<double>(vout.v_qs_ref_V)};
   const control::DQ<double> v_apply = delay_ticks_ == 0 ? v_new : v_pending_;
   v_pending_ = v_new;
-  const double T_load = load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_);
+  const double T_load =
+      load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_);
 
   // 5. The sample describes the instant t (before the plant moves on).
   if (out_phase_ == 0) {
@@ -149,7 +155,8 @@ void ClosedLoop::tick(SampleSink& sink) {
     s.psi_r_Wb = std::sqrt(psi_d * psi_d + psi_q * psi_q);
     s.theta_true_rad = x_.theta_r_rad;
     s.omega_true_rad_per_s = x_.omega_r_rad_per_s;
-    s.flags = (pc_out_.saturated ? kFlagCurrentLimited : 0u) | (vout.voltage_limited ? kFlagVoltageLimited : 0u) |
+    s.flags = (pc_out_.saturated ? kFlagCurrentLimited : 0u) |
+              (vout.voltage_limited ? kFlagVoltageLimited : 0u) |
               (inverter_saturated_ ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
     sink.on_sample(s);
   }

@@ -2,8 +2,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <vector>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
 
 namespace smc::model {
 
@@ -41,7 +41,8 @@ std::shared_ptr<ExpStepper::Table> table_for(const MachineConstants<double>& mc,
 }  // namespace
 
 ExpStepper::ExpStepper(const PlantParams& p, double h_s, double d_omega_re_rad_per_s)
-    : h_s_(h_s), d_omega_(d_omega_re_rad_per_s),
+    : h_s_(h_s),
+      d_omega_(d_omega_re_rad_per_s),
       table_(table_for(machine_constants<double>(p), h_s, d_omega_re_rad_per_s)) {}
 
 const ExpStepper::Node& ExpStepper::node(long k) const {
@@ -64,7 +65,8 @@ const ExpStepper::Node& ExpStepper::node(long k) const {
   return nodes.emplace(k, n).first->second;
 }
 
-void ExpStepper::step_electrical(MachineCurrents<double>& i, double omega_re, double v_ds_V, double v_qs_V) const {
+void ExpStepper::step_electrical(MachineCurrents<double>& i, double omega_re, double v_ds_V,
+                                 double v_qs_V) const {
   const double pos = omega_re / d_omega_;
   const double fl = std::floor(pos);
   const long k = static_cast<long>(fl);
@@ -82,7 +84,8 @@ void ExpStepper::step_electrical(MachineCurrents<double>& i, double omega_re, do
   i = {y[0], y[1], y[2], y[3], y[4], y[5]};
 }
 
-void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c, const PlantInput<double>& u) const {
+void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c,
+                      const PlantInput<double>& u) const {
   const double h = h_s_;
   const double J = c.J_total_kg_m2;
   const double Te0 = air_gap_torque_N_m(c.machine, x.i);

@@ -47,8 +47,9 @@ std::variant<DolSummary, SimFault> run_dol(const PlantParams& p, const DolSettin
   return sum;
 }
 
-std::variant<SteadyStateResult, SimFault> run_locked_steady_state(const PlantParams& p, const SupplySettings& s,
-                                                                  double slip, IntegratorSettings integrator) {
+std::variant<SteadyStateResult, SimFault> run_locked_steady_state(const PlantParams& p,
+                                                                  const SupplySettings& s, double slip,
+                                                                  IntegratorSettings integrator) {
   PlantSimulator sim(p, integrator, 0.0, /*lock_speed=*/true);
   const double w_sync = 2.0 * std::numbers::pi * s.frequency_Hz / p.pole_pairs;
   PlantState<double> x0;

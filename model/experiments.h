@@ -53,15 +53,16 @@ std::variant<DolSummary, SimFault> run_dol(const PlantParams& p, const DolSettin
 struct SteadyStateResult {
   double slip;
   double omega_r_rad_per_s;
-  double torque_N_m;           ///< mean air-gap torque
+  double torque_N_m;  ///< mean air-gap torque
   double stator_current_A_rms;
-  double input_power_W;        ///< mean (3/2)(v_ds i_ds + v_qs i_qs)
-  double core_loss_W;          ///< mean (3/2) Rc |i_s + i_r - i_m|^2
+  double input_power_W;  ///< mean (3/2)(v_ds i_ds + v_qs i_qs)
+  double core_loss_W;    ///< mean (3/2) Rc |i_s + i_r - i_m|^2
   double power_factor;
 };
 
-std::variant<SteadyStateResult, SimFault> run_locked_steady_state(const PlantParams& p, const SupplySettings& s,
-                                                                  double slip, IntegratorSettings integrator = {});
+std::variant<SteadyStateResult, SimFault> run_locked_steady_state(const PlantParams& p,
+                                                                  const SupplySettings& s, double slip,
+                                                                  IntegratorSettings integrator = {});
 
 /// Supply voltage vector at time t.
 PlantInput<double> three_phase_supply(const SupplySettings& s, double t_s);

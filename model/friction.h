@@ -31,8 +31,8 @@ FrictionTerms<T> friction_terms(const PlantParams& p, T w) {
   f.viscous_N_m = T(p.F_v_N_m_s_per_rad) * w;
   f.windage_N_m = T(p.F_w_N_m_s2_per_rad2) * w * (p.windage_literal != 0.0 ? w : std::abs(w));
   f.coulomb_N_m = T(p.F_c_N_m) * sg;
-  const T decay = p.stribeck_alt != 0.0 ? std::exp(-(w / T(p.F_st)) * (w / T(p.F_st)))
-                                        : std::exp(-T(p.F_st) * w * w);
+  const T decay =
+      p.stribeck_alt != 0.0 ? std::exp(-(w / T(p.F_st)) * (w / T(p.F_st))) : std::exp(-T(p.F_st) * w * w);
   f.stribeck_N_m = T(p.F_s_N_m) * decay * sg;
   return f;
 }

@@ -19,10 +19,12 @@ GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
   // (cos1 at t = 0 and T) told apart: for a jump, doubling the difference span does not double it.
   const double T = s.sim.duration_s;
   const double dt = 1e-4, eps = 1e-6;
-  const control::ReferenceTable view = s.reference_table ? s.reference_table->view() : control::ReferenceTable{};
+  const control::ReferenceTable view =
+      s.reference_table ? s.reference_table->view() : control::ReferenceTable{};
   const auto* table = s.reference_table ? &view : nullptr;
   const auto alpha = [&](double t) {
-    return static_cast<double>(control::reference_at(s.reference, table, static_cast<control::real_t>(t)).alpha_rad_per_s2);
+    return static_cast<double>(
+        control::reference_at(s.reference, table, static_cast<control::real_t>(t)).alpha_rad_per_s2);
   };
   double a_max = 0, jerk_max = 0, jump_max = 0, fr_max = 0;
   for (double t = 0; t <= T; t += dt) {
@@ -36,7 +38,8 @@ GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
       jerk_max = std::max(jerk_max, std::abs(d1) / (2 * eps));
     a_max = std::max(a_max, std::abs(a));
     if (p.friction_enabled != 0.0)
-      fr_max = std::max(fr_max, std::abs((p.F_v_N_m_s_per_rad + 2.0 * p.F_w_N_m_s2_per_rad2 * std::abs(w)) * a));
+      fr_max =
+          std::max(fr_max, std::abs((p.F_v_N_m_s_per_rad + 2.0 * p.F_w_N_m_s2_per_rad2 * std::abs(w)) * a));
   }
   b.phi.reference_jerk = jerk_max;
   b.phi.reference_accel_jump = jump_max;
@@ -46,7 +49,8 @@ GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
     b.phi.coulomb_reversal = (p.F_c_N_m + p.F_s_N_m) / p.delta_fric_rad_per_s * a_max / J;
   const auto cond = static_cast<LoadCondition>(static_cast<int>(s.load.condition));
   if (cond == LoadCondition::dc_load) {
-    const double ripple = std::abs(s.load.T0_N_m) * s.load.ripple_ratio * 2.0 * std::numbers::pi * s.load.ripple_Hz;
+    const double ripple =
+        std::abs(s.load.T0_N_m) * s.load.ripple_ratio * 2.0 * std::numbers::pi * s.load.ripple_Hz;
     const double ramp = s.load.ramp_duration_s > 0 ? std::abs(s.load.T0_N_m) / s.load.ramp_duration_s : 0.0;
     b.phi.load_rate = (ripple + ramp) / J;
   }

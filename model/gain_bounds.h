@@ -15,12 +15,12 @@
 namespace smc::model {
 
 struct PhiBreakdown {
-  double reference_jerk = 0;   ///< max |d alpha_ref / dt| where alpha_ref is continuous [rad/s^3]
+  double reference_jerk = 0;        ///< max |d alpha_ref / dt| where alpha_ref is continuous [rad/s^3]
   double reference_accel_jump = 0;  ///< largest jump of alpha_ref [rad/s^2]: phi is an impulse there
-  double beta_accel = 0;       ///< beta * max |alpha_ref|                  [rad/s^3]
-  double load_rate = 0;        ///< max |dT_load/dt| / J                    [rad/s^3]
-  double smooth_friction = 0;  ///< max |(Fv + 2 Fw |w|) alpha_ref| / J     [rad/s^3]
-  double coulomb_reversal = 0; ///< (Fc + Fs)/delta_fric * max|alpha_ref| / J at a reversal [rad/s^3]
+  double beta_accel = 0;            ///< beta * max |alpha_ref|                  [rad/s^3]
+  double load_rate = 0;             ///< max |dT_load/dt| / J                    [rad/s^3]
+  double smooth_friction = 0;       ///< max |(Fv + 2 Fw |w|) alpha_ref| / J     [rad/s^3]
+  double coulomb_reversal = 0;      ///< (Fc + Fs)/delta_fric * max|alpha_ref| / J at a reversal [rad/s^3]
   double without_coulomb() const { return reference_jerk + beta_accel + load_rate + smooth_friction; }
   double total() const { return without_coulomb() + coulomb_reversal; }
 };

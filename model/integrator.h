@@ -37,6 +37,8 @@ X integrate_step(Method m, const F& f, double t, const X& x, double h) {
   return m == Method::rk4 ? rk4_step(f, t, x, h) : heun_step(f, t, x, h);
 }
 
-inline double stability_bound(Method m) { return m == Method::rk4 ? kRk4StabilityBound : kHeunStabilityBound; }
+inline double stability_bound(Method m) {
+  return m == Method::rk4 ? kRk4StabilityBound : kHeunStabilityBound;
+}
 
 }  // namespace smc::model

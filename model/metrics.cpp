@@ -72,10 +72,11 @@ void MetricsSink::finish() {
 std::string tracking_verdict(const Metrics& m) {
   char buf[300];
   if (m.current_limited_fraction > 0.2 || m.theta_err_max_rad > 0.5) {
-    std::snprintf(buf, sizeof buf,
-                  "tracking lost: max |theta_err| = %.3g rad (the reference was not followed); the current command "
-                  "was at the current limit for %.0f %% of the run, max |i*_qse| = %.3g A",
-                  m.theta_err_max_rad, 100.0 * m.current_limited_fraction, m.i_qse_ref_max_A);
+    std::snprintf(
+        buf, sizeof buf,
+        "tracking lost: max |theta_err| = %.3g rad (the reference was not followed); the current command "
+        "was at the current limit for %.0f %% of the run, max |i*_qse| = %.3g A",
+        m.theta_err_max_rad, 100.0 * m.current_limited_fraction, m.i_qse_ref_max_A);
     return buf;
   }
   return {};

@@ -9,6 +9,8 @@ namespace {
 const FieldSpec<PlantParams> kPlantTable[] = {SMC_PLANT_PARAMS(SMC_TABLE_ROW)};
 }
 
-std::span<const FieldSpec<PlantParams>> plant_param_table() { return kPlantTable; }
+std::span<const FieldSpec<PlantParams>> plant_param_table() {
+  return kPlantTable;
+}
 
 }  // namespace smc::model

@@ -47,9 +47,9 @@ std::optional<SimFault> check_plant_state(const PlantState<double>& x, double t_
     f.variable = it.name;
     f.value = it.value;
     char buf[300];
-    const int n = std::snprintf(buf, sizeof buf, "simulation diverged at t = %.6g s: %s = %g (%s, bound %g %s)", t_s,
-                                it.name, it.value, std::isfinite(it.value) ? "out of bounds" : "not finite", it.bound,
-                                it.unit);
+    const int n = std::snprintf(
+        buf, sizeof buf, "simulation diverged at t = %.6g s: %s = %g (%s, bound %g %s)", t_s, it.name,
+        it.value, std::isfinite(it.value) ? "out of bounds" : "not finite", it.bound, it.unit);
     f.message.assign(buf, static_cast<std::size_t>(n > 0 ? n : 0));
     return f;
   }

@@ -17,7 +17,7 @@ struct SimFault {
   double t_s = 0.0;
   std::string variable;  ///< e.g. "i_dm_A"
   double value = 0.0;
-  std::string message;   ///< complete sentence for the user
+  std::string message;  ///< complete sentence for the user
 };
 
 struct IntegratorSettings {

@@ -38,10 +38,17 @@ std::string load_capacity_note(const Scenario& s) {
   const char* which = "i_q_limit_A";
   using control::ControllerKind;
   switch (s.controller) {
-    case ControllerKind::hosm: bound_A = std::min(bound_A, g.hosm_u_max_A), which = "hosm_u_max_A"; break;
-    case ControllerKind::sgn: bound_A = std::min(bound_A, g.sgn_k_A), which = "sgn_k_A"; break;
-    case ControllerKind::slotine: bound_A = std::min(bound_A, g.slot_k_A), which = "slot_k_A"; break;
-    default: break;
+    case ControllerKind::hosm:
+      bound_A = std::min(bound_A, g.hosm_u_max_A), which = "hosm_u_max_A";
+      break;
+    case ControllerKind::sgn:
+      bound_A = std::min(bound_A, g.sgn_k_A), which = "sgn_k_A";
+      break;
+    case ControllerKind::slotine:
+      bound_A = std::min(bound_A, g.slot_k_A), which = "slot_k_A";
+      break;
+    default:
+      break;
   }
   if (needed_A <= bound_A) return {};
   char buf[240];

@@ -18,7 +18,8 @@ struct RunReport {
 };
 
 /// Validates nothing: the scenario must be valid. `extra` (may be null) receives every sample too.
-RunReport run_scenario(const Scenario& s, SampleSink* extra = nullptr, const std::atomic<bool>* stop = nullptr);
+RunReport run_scenario(const Scenario& s, SampleSink* extra = nullptr,
+                       const std::atomic<bool>* stop = nullptr);
 
 /// When a DC load needs more torque current than the controller can command, says so (else empty).
 std::string load_capacity_note(const Scenario& s);

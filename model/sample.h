@@ -8,10 +8,10 @@
 namespace smc::model {
 
 enum SampleFlags : std::uint32_t {
-  kFlagCurrentLimited = 1u << 0,   ///< i*_qse clipped at the current limit
-  kFlagVoltageLimited = 1u << 1,   ///< current-loop voltage at the V_dc/sqrt(3) circle
-  kFlagInverterSaturated = 1u << 2,///< PWM duties clamped
-  kFlagPreRoll = 1u << 3,          ///< before t = 0 (load ramp-in, reference held at zero)
+  kFlagCurrentLimited = 1u << 0,     ///< i*_qse clipped at the current limit
+  kFlagVoltageLimited = 1u << 1,     ///< current-loop voltage at the V_dc/sqrt(3) circle
+  kFlagInverterSaturated = 1u << 2,  ///< PWM duties clamped
+  kFlagPreRoll = 1u << 3,            ///< before t = 0 (load ramp-in, reference held at zero)
 };
 
 struct Sample {
@@ -23,9 +23,9 @@ struct Sample {
   double T_e_N_m;                                     ///< air-gap torque of the plant
   double T_fric_N_m, T_visc_N_m, T_wind_N_m, T_coul_N_m, T_strib_N_m;
   double T_load_N_m;
-  double v_dse_V, v_qse_V;  ///< synchronous-frame voltage command
-  double i_ds_A, i_qs_A;    ///< plant stator currents, stationary frame
-  double psi_r_Wb;          ///< plant rotor flux magnitude |Llr i_r + Lm i_m|
+  double v_dse_V, v_qse_V;                      ///< synchronous-frame voltage command
+  double i_ds_A, i_qs_A;                        ///< plant stator currents, stationary frame
+  double psi_r_Wb;                              ///< plant rotor flux magnitude |Llr i_r + Lm i_m|
   double theta_true_rad, omega_true_rad_per_s;  ///< plant state (differs from measured with sensors)
   std::uint32_t flags;
 };

@@ -12,12 +12,15 @@ namespace {
 const FieldSpec<SimParams> kSimTable[] = {SMC_SIM_PARAMS(SMC_SIM_ROW)};
 
 template <typename S, typename V>
-void append(std::vector<std::string>& out, const char* group, std::span<const FieldSpec<S, V>> table, const S& s) {
+void append(std::vector<std::string>& out, const char* group, std::span<const FieldSpec<S, V>> table,
+            const S& s) {
   for (auto& e : validate_params(table, s)) out.push_back(std::string(group) + "." + e);
 }
 }  // namespace
 
-std::span<const FieldSpec<SimParams>> sim_param_table() { return kSimTable; }
+std::span<const FieldSpec<SimParams>> sim_param_table() {
+  return kSimTable;
+}
 
 Scenario paper_scenario(control::ControllerKind c, LoadCondition condition) {
   Scenario s;
@@ -37,12 +40,14 @@ std::vector<std::string> validate_scenario(const Scenario& s) {
   append(e, "gains", control::controller_gain_table(), s.gains);
   append(e, "reference", control::reference_param_table(), s.reference);
   append(e, "sim", sim_param_table(), s.sim);
-  if (static_cast<control::ReferenceKind>(static_cast<int>(s.reference.ref_kind)) == control::ReferenceKind::table &&
+  if (static_cast<control::ReferenceKind>(static_cast<int>(s.reference.ref_kind)) ==
+          control::ReferenceKind::table &&
       !s.reference_table)
     e.push_back("reference.ref_kind = table needs a reference table");
   // The exact stepper integrates one current-loop period; RK4 must divide it.
   const double Tc = 1.0 / static_cast<double>(s.drive.f_current_Hz);
-  if (s.inverter.mode != 0.0 && std::abs(s.inverter.f_pwm_Hz - static_cast<double>(s.drive.f_current_Hz)) > 1e-9)
+  if (s.inverter.mode != 0.0 &&
+      std::abs(s.inverter.f_pwm_Hz - static_cast<double>(s.drive.f_current_Hz)) > 1e-9)
     e.push_back("inverter.f_pwm_Hz must equal drive.f_current_Hz (one regular-sampled PWM period per tick)");
   if (s.sim.integration != 0.0 && s.sim.rk4_step_s > Tc)
     e.push_back("sim.rk4_step_s must not exceed the current-loop period");

@@ -39,8 +39,8 @@ json group_to_json(std::span<const FieldSpec<S, V>> table, const S& s) {
 
 // Reads the group's keys into s; `by_symbol` accepts the paper's symbols (version 1 documents).
 template <typename S, typename V>
-std::optional<std::string> group_from_json(const char* group, std::span<const FieldSpec<S, V>> table, const json& g,
-                                           S& s, bool by_symbol) {
+std::optional<std::string> group_from_json(const char* group, std::span<const FieldSpec<S, V>> table,
+                                           const json& g, S& s, bool by_symbol) {
   if (!g.is_object()) return std::string(group) + " must be an object";
   for (const auto& [key, value] : g.items()) {
     const FieldSpec<S, V>* row = nullptr;
@@ -61,11 +61,15 @@ std::optional<std::string> group_from_json(const char* group, std::span<const Fi
     if (value.is_string() && std::string(group) == "reference" && field == "ref_kind") {
       const auto& name = value.template get_ref<const std::string&>();
       const auto k = control::parse_reference_kind(name);
-      if (!k) return where + ": unknown reference kind '" + name + "' (cos1, smooth, step, trapezoid, sinusoid or table)";
+      if (!k)
+        return where + ": unknown reference kind '" + name +
+               "' (cos1, smooth, step, trapezoid, sinusoid or table)";
       v = static_cast<int>(*k);
     }
     const auto num = json_to_number(v);
-    if (!num) return std::string(group) + "." + key + " must be a number (got " + std::string(value.type_name()) + ")";
+    if (!num)
+      return std::string(group) + "." + key + " must be a number (got " + std::string(value.type_name()) +
+             ")";
     if (auto err = set_param(table, s, row->spec.key, *num)) return std::string(group) + "." + *err;
   }
   return std::nullopt;
@@ -116,8 +120,9 @@ std::variant<Scenario, std::string> from_doc(json doc) {
     return std::string("\"version\" must be an integer");
   const int version = doc["version"].get<int>();
   if (version > kScenarioFormatVersion)
-    return "scenario format version " + std::to_string(version) + " is newer than this program understands (" +
-           std::to_string(kScenarioFormatVersion) + "); update SMC Workbench";
+    return "scenario format version " + std::to_string(version) +
+           " is newer than this program understands (" + std::to_string(kScenarioFormatVersion) +
+           "); update SMC Workbench";
   if (version < 1) return "scenario format version " + std::to_string(version) + " is not valid";
   const bool by_symbol = version == 1;
   if (version == 1) migrate_v1(doc);
@@ -132,7 +137,8 @@ std::variant<Scenario, std::string> from_doc(json doc) {
     } else if (key == "controller") {
       control::ControllerKind k{};
       if (!value.is_string() || !control::parse_controller(value.get<std::string>().c_str(), k))
-        return std::string("controller must be one of hosm, sgn, slotine, ppi, sigmoid, lpf-sgn, reaching-law");
+        return std::string(
+            "controller must be one of hosm, sgn, slotine, ppi, sigmoid, lpf-sgn, reaching-law");
       s.controller = k;
     } else if (key == "plant") {
       err = group_from_json("plant", plant_param_table(), value, s.plant, by_symbol);
@@ -144,7 +150,8 @@ std::variant<Scenario, std::string> from_doc(json doc) {
       // The condition's preset first, then the document's explicit values over it.
       if (value.is_object() && value.contains("condition")) {
         LoadParams tmp;
-        if (auto e = group_from_json("load", load_param_table(), json{{"condition", value["condition"]}}, tmp, false))
+        if (auto e = group_from_json("load", load_param_table(), json{{"condition", value["condition"]}}, tmp,
+                                     false))
           return *e;
         s.load = load_preset(static_cast<LoadCondition>(static_cast<int>(tmp.condition)));
       }
@@ -255,7 +262,8 @@ std::variant<Scenario, std::string> load_scenario_file(const std::string& path) 
 
 std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string_view::npos || eq == 0) return "expected key=value, got '" + std::string(assignment) + "'";
+  if (eq == std::string_view::npos || eq == 0)
+    return "expected key=value, got '" + std::string(assignment) + "'";
   const std::string path(assignment.substr(0, eq));
   const std::string text(assignment.substr(eq + 1));
   if (path == "controller") {
@@ -267,8 +275,10 @@ std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view
   json value;
   char* end = nullptr;
   const double num = std::strtod(text.c_str(), &end);
-  if (!text.empty() && end && *end == '\0') value = num;
-  else value = text;  // "inf", or a name for condition / ref_kind
+  if (!text.empty() && end && *end == '\0')
+    value = num;
+  else
+    value = text;  // "inf", or a name for condition / ref_kind
 
   // Build a one-key document over the current scenario and read it back through the same path.
   json doc = json::parse(scenario_to_json(s));
@@ -285,7 +295,8 @@ std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view
         ++hits;
       }
     if (hits != 1)
-      return hits == 0 ? "unknown parameter '" + path + "'" : "'" + path + "' is ambiguous; write group." + path;
+      return hits == 0 ? "unknown parameter '" + path + "'"
+                       : "'" + path + "' is ambiguous; write group." + path;
     key = path;
   }
   if (!doc.contains(group) || !doc[group].is_object()) return "unknown group '" + group + "'";

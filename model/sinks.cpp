@@ -44,7 +44,8 @@ void CsvSink::on_sample(const Sample& s) {
 
 void CsvSink::finish() {
   if (!f_) return;
-  if (std::fflush(f_) != 0 || std::ferror(f_)) error_ = "writing '" + path_ + "' failed: " + std::strerror(errno);
+  if (std::fflush(f_) != 0 || std::ferror(f_))
+    error_ = "writing '" + path_ + "' failed: " + std::strerror(errno);
 }
 
 }  // namespace smc::model

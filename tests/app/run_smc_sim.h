@@ -13,6 +13,6 @@ inline SimResult run_smc_sim(const QStringList& args, int timeout_ms = 600000) {
   QProcess p;
   p.start(QStringLiteral(SMC_SIM_PATH), args);
   if (!p.waitForFinished(timeout_ms)) return {-1, {}, QStringLiteral("timeout")};
-  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2, QString::fromUtf8(p.readAllStandardOutput()),
-          QString::fromUtf8(p.readAllStandardError())};
+  return {p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -2,
+          QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
 }

@@ -1,6 +1,7 @@
 // The smc-sim command line as a user runs it: outputs, summary, help and error handling.
 #include <QFile>
 #include <QJsonDocument>
+#include <QJsonArray>
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
@@ -10,7 +11,9 @@
 
 namespace {
 using Result = SimResult;
-Result run(const QStringList& args) { return run_smc_sim(args); }
+Result run(const QStringList& args) {
+  return run_smc_sim(args);
+}
 }  // namespace
 
 class TestSmcSimCli : public QObject {
@@ -19,7 +22,8 @@ class TestSmcSimCli : public QObject {
   void dolWritesCsvAndSummary() {
     QTemporaryDir dir;
     const QString csv = dir.filePath("dol.csv");
-    const auto r = run({"dol", "--line-voltage", "230", "--frequency", "50", "--duration", "1", "--out", csv});
+    const auto r =
+        run({"dol", "--line-voltage", "230", "--frequency", "50", "--duration", "1", "--out", csv});
     QCOMPARE(r.code, 0);
     const auto lines = r.out.trimmed().split('\n');
     QCOMPARE(lines.size(), 1);  // one-line JSON summary
@@ -27,7 +31,8 @@ class TestSmcSimCli : public QObject {
     const auto doc = QJsonDocument::fromJson(lines[0].toUtf8(), &perr);
     QCOMPARE(perr.error, QJsonParseError::NoError);
     const auto o = doc.object();
-    for (const char* k : {"peak_torque_N_m", "peak_current_A", "time_to_95pct_sync_s", "final_speed_rad_per_s"})
+    for (const char* k :
+         {"peak_torque_N_m", "peak_current_A", "time_to_95pct_sync_s", "final_speed_rad_per_s"})
       QVERIFY2(o.contains(k), k);
     // A 3 hp machine started DOL: several times rated torque (14.96 N m) and current (9 A rms)
     // at the peak, up to speed within a second, a little below synchronous speed at no load.
@@ -41,8 +46,9 @@ class TestSmcSimCli : public QObject {
     QVERIFY(f.open(QIODevice::ReadOnly));
     const auto rows = QString::fromUtf8(f.readAll()).trimmed().split('\n');
     QCOMPARE(rows.size(), 1 + 10001);  // header + t = 0 .. 1 s every 100 us
-    QVERIFY(rows[0].startsWith("t [s],i_ds [A],i_qs [A],i_dr [A],i_qr [A],i_dm [A],i_qm [A],i_a [A],i_b [A],i_c [A],"
-                               "omega_r [rad/s],theta_r [rad],T_e [N m]"));
+    QVERIFY(rows[0].startsWith(
+        "t [s],i_ds [A],i_qs [A],i_dr [A],i_qr [A],i_dm [A],i_qm [A],i_a [A],i_b [A],i_c [A],"
+        "omega_r [rad/s],theta_r [rad],T_e [N m]"));
     const auto last = rows.back().split(',');
     QCOMPARE(last.size(), 13);
     QCOMPARE(last[0].toDouble(), 1.0);
@@ -80,6 +86,24 @@ class TestSmcSimCli : public QObject {
     QCOMPARE(r.code, 3);
     QVERIFY2(r.err.contains("diverged at t = ") && r.err.contains("stability limit"), qPrintable(r.err));
     QVERIFY(QFile::exists(dir.filePath("x.csv")));  // the samples before the fault are kept
+  }
+
+  void schemaDescribesEveryGroup() {
+    const auto r = run({"schema"});
+    QCOMPARE(r.code, 0);
+    QJsonParseError perr;
+    const auto doc = QJsonDocument::fromJson(r.out.toUtf8(), &perr);
+    QCOMPARE(perr.error, QJsonParseError::NoError);
+    const auto props = doc.object()["properties"].toObject();
+    for (const char* g : {"plant", "inverter", "sensors", "load", "drive", "gains", "reference", "sim"})
+      QVERIFY2(props[g].toObject()["additionalProperties"] == false, g);
+    const auto W = props["gains"].toObject()["properties"].toObject()["hosm_W"].toObject();
+    QCOMPARE(W["exclusiveMinimum"].toDouble(), 0.0);
+    QCOMPARE(W["default"].toDouble(), 8.0);
+    // Rc accepts a number above 0 or the string "inf".
+    const auto Rc = props["plant"].toObject()["properties"].toObject()["R_c_Ohm"].toObject();
+    QCOMPARE(Rc["anyOf"].toArray().size(), 2);
+    QCOMPARE(Rc["anyOf"].toArray()[1].toObject()["const"].toString(), QString("inf"));
   }
 
   void steadyAndParams() {

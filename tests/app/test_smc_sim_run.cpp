@@ -11,15 +11,17 @@
 #include <QTemporaryDir>
 #include <QTest>
 
-#include "run_smc_sim.h"
 #include <cmath>
 #include <numbers>
+#include "run_smc_sim.h"
 
 #include "model/metrics.h"
 
 namespace {
 using Result = SimResult;
-Result run(const QStringList& args) { return run_smc_sim(args); }
+Result run(const QStringList& args) {
+  return run_smc_sim(args);
+}
 
 QString preset(const char* file) {
   return QStringLiteral(SMC_SCENARIOS_DIR "/") + file;

@@ -20,8 +20,8 @@ class TestControlBasics : public QObject {
     QCOMPARE(check_param(open_low, 10.0001), ParamCheck::above_max);
     QCOMPARE(check_param(open_low, std::nan("")), ParamCheck::not_a_number);
     QCOMPARE(check_param(open_low, std::numeric_limits<double>::infinity()), ParamCheck::above_max);
-    const ParamSpec unbounded{"Rc", "Rc", "Ohm", 1.0, 0.0, std::numeric_limits<double>::infinity(), false, true,
-                              false, ""};
+    const ParamSpec unbounded{"Rc",  "Rc", "Ohm", 1.0, 0.0, std::numeric_limits<double>::infinity(),
+                              false, true, false, ""};
     QCOMPARE(check_param(unbounded, std::numeric_limits<double>::infinity()), ParamCheck::ok);
     QCOMPARE(check_param(unbounded, -std::numeric_limits<double>::infinity()), ParamCheck::below_min);
     const ParamSpec whole{"p", "p", "-", 2.0, 1.0, 12.0, true, true, true, ""};

@@ -48,21 +48,23 @@ class TestClosedLoop : public QObject {
     double Te_sum = 0, psi_sum = 0;
     int n = 0;
     for (int k = 0; k < 10000; ++k) {  // 1 s: many rotor time constants
-      const auto out = smc::control::vector_control_step(g, d, vs, {x.i.i_ds_A, x.i.i_qs_A, speed, 8.8, iq, 300.0}, Tc);
+      const auto out =
+          smc::control::vector_control_step(g, d, vs, {x.i.i_ds_A, x.i.i_qs_A, speed, 8.8, iq, 300.0}, Tc);
       const PlantInput<double> u{pending.d, pending.q, 0.0};
       pending = {out.v_ds_ref_V, out.v_qs_ref_V};
       stepper.step(x, pc, u);
       if (k >= 8000) {
         Te_sum += air_gap_torque_N_m(pc.machine, x.i);
-        psi_sum += std::hypot(p.L_lr_H * x.i.i_dr_A + p.L_m_H * x.i.i_dm_A, p.L_lr_H * x.i.i_qr_A + p.L_m_H * x.i.i_qm_A);
+        psi_sum += std::hypot(p.L_lr_H * x.i.i_dr_A + p.L_m_H * x.i.i_dm_A,
+                              p.L_lr_H * x.i.i_qr_A + p.L_m_H * x.i.i_qm_A);
         ++n;
       }
     }
     const double Lr = p.L_lr_H + p.L_m_H;
     const double Kt = 1.5 * p.pole_pairs * p.L_m_H * p.L_m_H / Lr * 8.8;
     const double Te = Te_sum / n, psi = psi_sum / n;
-    qInfo("w %g, i*q %g: Te %.4g vs Kt i* %.4g N m (Kt %.4g), |psi_r| %.4g vs %.4g Wb", speed, iq, Te, Kt * iq, Kt, psi,
-          p.L_m_H * 8.8);
+    qInfo("w %g, i*q %g: Te %.4g vs Kt i* %.4g N m (Kt %.4g), |psi_r| %.4g vs %.4g Wb", speed, iq, Te,
+          Kt * iq, Kt, psi, p.L_m_H * 8.8);
     QVERIFY(std::abs(Te - Kt * iq) <= 0.03 * std::abs(Kt * iq));
     QVERIFY(std::abs(psi - p.L_m_H * 8.8) <= 0.03 * p.L_m_H * 8.8);
   }
@@ -70,7 +72,8 @@ class TestClosedLoop : public QObject {
   void ppiErrorIsPeakSpeedOverKpp() {
     const auto m = run_metrics(ControllerKind::ppi, LoadCondition::nominal);
     const double expected = 2.5 * 2 * 3.141592653589793 / 1.3 / 100.0;  // omega_pk / KPP
-    QVERIFY2(std::abs(m.theta_err_max_rad - expected) < 0.1 * expected, qPrintable(QString::number(m.theta_err_max_rad)));
+    QVERIFY2(std::abs(m.theta_err_max_rad - expected) < 0.1 * expected,
+             qPrintable(QString::number(m.theta_err_max_rad)));
   }
 
   void slidingModeBeatsPpi_data() {
@@ -92,8 +95,9 @@ class TestClosedLoop : public QObject {
   void signumChattersSuperTwistingDoesNot() {
     const auto sgn = run_metrics(ControllerKind::sgn, LoadCondition::nominal);
     const auto hosm = run_metrics(ControllerKind::hosm, LoadCondition::nominal);
-    qInfo("chattering TV: sgn %.4g, hosm %.4g A/s (ratio %.0f); RMS: sgn %.3g, hosm %.3g A", sgn.chattering_tv_A_per_s,
-          hosm.chattering_tv_A_per_s, sgn.chattering_tv_A_per_s / hosm.chattering_tv_A_per_s, sgn.chattering_rms_A,
+    qInfo("chattering TV: sgn %.4g, hosm %.4g A/s (ratio %.0f); RMS: sgn %.3g, hosm %.3g A",
+          sgn.chattering_tv_A_per_s, hosm.chattering_tv_A_per_s,
+          sgn.chattering_tv_A_per_s / hosm.chattering_tv_A_per_s, sgn.chattering_rms_A,
           hosm.chattering_rms_A);
     QVERIFY(sgn.chattering_tv_A_per_s >= 100.0 * hosm.chattering_tv_A_per_s);
     // No chattering: the deviation from a 2 ms moving mean is a small fraction of the signal.

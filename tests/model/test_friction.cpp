@@ -26,8 +26,9 @@ class TestFriction : public QObject {
     // has that magnitude at standstill (its Stribeck decay removes it by 12 rad/s).
     const PlantParams p;
     const auto f = friction_terms(p, 12.0);
-    for (double v : {f.viscous_N_m, f.windage_N_m, f.coulomb_N_m}) QVERIFY(std::abs(v - 0.0085) < 0.1 * 0.0085);
-    const double w_v = p.F_c_N_m / p.F_v_N_m_s_per_rad;             // viscous = Fc here
+    for (double v : {f.viscous_N_m, f.windage_N_m, f.coulomb_N_m})
+      QVERIFY(std::abs(v - 0.0085) < 0.1 * 0.0085);
+    const double w_v = p.F_c_N_m / p.F_v_N_m_s_per_rad;               // viscous = Fc here
     const double w_w = std::sqrt(p.F_c_N_m / p.F_w_N_m_s2_per_rad2);  // windage = Fc here
     QVERIFY(w_v > 11.0 && w_v < 13.5);
     QVERIFY(w_w > 11.0 && w_w < 13.5);
@@ -56,7 +57,8 @@ class TestFriction : public QObject {
     p = PlantParams{};
     p.stribeck_alt = 1.0;  // exp(-(w/Fst)^2), Fst now a speed
     p.F_st = 2.0;
-    QVERIFY(std::abs(friction_terms(p, 2.0).stribeck_N_m - p.F_s_N_m * std::exp(-1.0) * 2.0 / (2.0 + 1e-4)) < 1e-15);
+    QVERIFY(std::abs(friction_terms(p, 2.0).stribeck_N_m - p.F_s_N_m * std::exp(-1.0) * 2.0 / (2.0 + 1e-4)) <
+            1e-15);
     p.friction_enabled = 0.0;
     QCOMPARE(friction_terms(p, 10.0).total_N_m(), 0.0);
   }

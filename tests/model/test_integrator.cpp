@@ -1,7 +1,7 @@
 // Test 5: the integrators' measured order of convergence, and the RK4 stability limit that the
 // core-loss mode imposes (spec section 1), found from the eigenvalues of the electrical Jacobian.
-#include <QTest>
 #include <Eigen/Dense>
+#include <QTest>
 #include <cmath>
 
 #include "model/experiments.h"
@@ -25,8 +25,9 @@ PlantState<double> dol_final_state(Method m, double h, double T_s) {
 double max_current_difference(const PlantState<double>& x, const PlantState<double>& y) {
   const auto& a = x.i;
   const auto& b = y.i;
-  return std::max({std::abs(a.i_ds_A - b.i_ds_A), std::abs(a.i_qs_A - b.i_qs_A), std::abs(a.i_dr_A - b.i_dr_A),
-                   std::abs(a.i_qr_A - b.i_qr_A), std::abs(a.i_dm_A - b.i_dm_A), std::abs(a.i_qm_A - b.i_qm_A)});
+  return std::max({std::abs(a.i_ds_A - b.i_ds_A), std::abs(a.i_qs_A - b.i_qs_A),
+                   std::abs(a.i_dr_A - b.i_dr_A), std::abs(a.i_qr_A - b.i_qr_A),
+                   std::abs(a.i_dm_A - b.i_dm_A), std::abs(a.i_qm_A - b.i_qm_A)});
 }
 
 // Jacobian of the (linear) electrical subsystem at a given speed, by finite differences of the model.

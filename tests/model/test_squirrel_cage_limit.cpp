@@ -25,7 +25,9 @@ struct RefState {
 RefState operator+(const RefState& a, const RefState& b) {
   return {a.i_s + b.i_s, a.psi_r + b.psi_r, a.w + b.w, a.th + b.th};
 }
-RefState operator*(double k, const RefState& a) { return {k * a.i_s, k * a.psi_r, k * a.w, k * a.th}; }
+RefState operator*(double k, const RefState& a) {
+  return {k * a.i_s, k * a.psi_r, k * a.w, k * a.th};
+}
 
 struct Reference {
   double Rs, Rr, Ls, Lr, Lm, sigma, p, J;
@@ -79,8 +81,8 @@ class TestSquirrelCageLimit : public QObject {
         for (int j = 0; j < 10; ++j) {
           const double t = (static_cast<double>(k - 1) * 10 + j) * h;
           const auto f = [&](double tt, const RefState& y) { return r.deriv(tt, y, Vpk, 50.0); };
-          const RefState k1 = f(t, x), k2 = f(t + h / 2, x + (h / 2) * k1), k3 = f(t + h / 2, x + (h / 2) * k2),
-                         k4 = f(t + h, x + h * k3);
+          const RefState k1 = f(t, x), k2 = f(t + h / 2, x + (h / 2) * k1),
+                         k3 = f(t + h / 2, x + (h / 2) * k2), k4 = f(t + h, x + h * k3);
           x = x + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
         }
       err_w = std::max(err_w, std::abs(model[k].x.omega_r_rad_per_s - x.w));
@@ -90,8 +92,8 @@ class TestSquirrelCageLimit : public QObject {
       // Same stator current, from the independent states.
       QVERIFY(std::abs(model[k].x.i.i_ds_A - x.i_s.real()) < 1e-6 * 60);
     }
-    qInfo("max rel. speed error %.3g, torque error %.3g (of %.4g rad/s, %.4g N m)", err_w / max_w, err_T / max_T,
-          max_w, max_T);
+    qInfo("max rel. speed error %.3g, torque error %.3g (of %.4g rad/s, %.4g N m)", err_w / max_w,
+          err_T / max_T, max_w, max_T);
     QVERIFY(max_w > 150.0);  // the machine did run up
     QVERIFY(err_w / max_w < 1e-6);
     QVERIFY(err_T / max_T < 1e-6);

@@ -50,7 +50,8 @@ class TestSteadyState : public QObject {
     const double I = std::abs(Is);
     const double P_in = 3.0 * V * std::real(Is);
 
-    qInfo("slip %.3f: Te %.5g vs %.5g N m, Is %.5g vs %.5g A rms", slip, r.torque_N_m, Te, r.stator_current_A_rms, I);
+    qInfo("slip %.3f: Te %.5g vs %.5g N m, Is %.5g vs %.5g A rms", slip, r.torque_N_m, Te,
+          r.stator_current_A_rms, I);
     QVERIFY(std::abs(r.torque_N_m - Te) <= 0.005 * std::abs(Te));
     QVERIFY(std::abs(r.stator_current_A_rms - I) <= 0.005 * I);
     QVERIFY(std::abs(r.input_power_W - P_in) <= 0.005 * std::abs(P_in));

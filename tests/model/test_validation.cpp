@@ -28,10 +28,13 @@ class TestValidation : public QObject {
     QTest::addColumn<double>("value");
     QTest::addColumn<QString>("expected");
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    QTest::addRow("negative inductance") << "L_ls_H" << -1e-3 << "L_ls_H (Lls) = -0.001 is below the allowed range (0, 10] H";
-    QTest::addRow("zero inertia") << "J_kg_m2" << 0.0 << "J_kg_m2 (J) = 0 is below the allowed range (0, 100] kg m^2";
+    QTest::addRow("negative inductance")
+        << "L_ls_H" << -1e-3 << "L_ls_H (Lls) = -0.001 is below the allowed range (0, 10] H";
+    QTest::addRow("zero inertia") << "J_kg_m2" << 0.0
+                                  << "J_kg_m2 (J) = 0 is below the allowed range (0, 100] kg m^2";
     QTest::addRow("NaN resistance") << "R_s_Ohm" << nan << "R_s_Ohm (Rs) = nan is not a number";
-    QTest::addRow("Rc zero") << "R_c_Ohm" << 0.0 << "R_c_Ohm (Rc) = 0 is below the allowed range (0, inf] Ohm";
+    QTest::addRow("Rc zero") << "R_c_Ohm" << 0.0
+                             << "R_c_Ohm (Rc) = 0 is below the allowed range (0, inf] Ohm";
     QTest::addRow("Rc negative") << "Rc" << -5.0 << "R_c_Ohm (Rc) = -5 is below";
     QTest::addRow("fractional pole pairs") << "p" << 2.5 << "pole_pairs (p) = 2.5 must be a whole number";
     QTest::addRow("unknown key") << "R_x" << 1.0 << "unknown parameter 'R_x'";
