@@ -1,0 +1,357 @@
+#include "hardware/protocol/messages.h"
+
+#include <bit>
+#include <cmath>
+
+namespace smc::protocol {
+
+namespace {
+
+// An enum whose valid values are 0 .. count-1: written as its byte, read back only if in range.
+template <typename E>
+void write_enum(Writer& w, E value, std::size_t count) noexcept {
+  const auto raw = static_cast<std::uint8_t>(value);
+  if (raw >= count) w.fail();
+  w.u8(raw);
+}
+
+template <typename E>
+E read_enum(Reader& r, std::size_t count) noexcept {
+  const std::uint8_t raw = r.u8();
+  if (raw >= count) {
+    r.fail();
+    return E{};
+  }
+  return static_cast<E>(raw);
+}
+
+void write_id(Writer& w, ParamId id) noexcept {
+  w.u8(static_cast<std::uint8_t>(id.table));  // any byte: an unknown table is answered, not malformed
+  w.u16(id.row);
+}
+
+ParamId read_id(Reader& r) noexcept {
+  ParamId id;
+  id.table = static_cast<ParamTable>(r.u8());
+  id.row = r.u16();
+  return id;
+}
+
+bool valid_channel(const TelemetryChannel& c) noexcept {
+  return c.name.size > 0 && std::isfinite(c.scale) && c.scale != 0.0f;
+}
+
+}  // namespace
+
+const char* message_name(std::uint8_t type) noexcept {
+  switch (static_cast<MsgType>(type)) {
+    case MsgType::hello:
+      return "HELLO";
+    case MsgType::heartbeat:
+      return "HEARTBEAT";
+    case MsgType::param_read:
+      return "PARAM_READ";
+    case MsgType::param_write:
+      return "PARAM_WRITE";
+    case MsgType::param_value:
+      return "PARAM_VALUE";
+    case MsgType::select_controller:
+      return "SELECT_CONTROLLER";
+    case MsgType::set_reference:
+      return "SET_REFERENCE";
+    case MsgType::start_run:
+      return "START_RUN";
+    case MsgType::stop:
+      return "STOP";
+    case MsgType::status:
+      return "STATUS";
+    case MsgType::telemetry_header:
+      return "TELEMETRY_HEADER";
+    case MsgType::telemetry:
+      return "TELEMETRY";
+  }
+  return "?";
+}
+
+HandshakeResult check_hello(const Hello& mine, const Hello& theirs) noexcept {
+  if (mine.protocol_version != theirs.protocol_version) return HandshakeResult::version_mismatch;
+  if (mine.schema_hash != theirs.schema_hash) return HandshakeResult::schema_mismatch;
+  if (mine.role == theirs.role) return HandshakeResult::same_role;
+  if (mine.max_payload < kMaxPayload || theirs.max_payload < kMaxPayload)
+    return HandshakeResult::payload_too_small;
+  return HandshakeResult::ok;
+}
+
+const char* describe(HandshakeResult result) noexcept {
+  switch (result) {
+    case HandshakeResult::ok:
+      return "ok";
+    case HandshakeResult::version_mismatch:
+      return "protocol versions differ";
+    case HandshakeResult::schema_mismatch:
+      return "parameter schemas differ (schema hash)";
+    case HandshakeResult::same_role:
+      return "the peer has the same role (a loopback?)";
+    case HandshakeResult::payload_too_small:
+      return "the peer accepts less than the maximum payload";
+  }
+  return "?";
+}
+
+const char* describe(TargetState state) noexcept {
+  switch (state) {
+    case TargetState::idle:
+      return "idle";
+    case TargetState::running:
+      return "running";
+    case TargetState::faulted:
+      return "faulted";
+  }
+  return "?";
+}
+
+const char* describe(FaultCode fault) noexcept {
+  switch (fault) {
+    case FaultCode::none:
+      return "no fault";
+    case FaultCode::heartbeat_timeout:
+      return "heartbeat timeout";
+    case FaultCode::overcurrent:
+      return "overcurrent";
+    case FaultCode::overspeed:
+      return "overspeed";
+    case FaultCode::non_finite_state:
+      return "non-finite state";
+    case FaultCode::invalid_parameters:
+      return "invalid parameters";
+    case FaultCode::internal:
+      return "internal error";
+  }
+  return "?";
+}
+
+const char* describe(CommandResult result) noexcept {
+  switch (result) {
+    case CommandResult::ok:
+      return "ok";
+    case CommandResult::invalid_value:
+      return "invalid value";
+    case CommandResult::busy:
+      return "not allowed in this state";
+    case CommandResult::faulted:
+      return "target faulted";
+    case CommandResult::not_ready:
+      return "no handshake yet";
+    case CommandResult::unknown_message:
+      return "unknown message";
+    case CommandResult::malformed:
+      return "malformed message";
+  }
+  return "?";
+}
+
+bool operator==(const SetReference& a, const SetReference& b) noexcept {
+  for (const auto& row : control::reference_param_table()) {
+    if (std::bit_cast<std::uint64_t>(static_cast<double>(a.params.*row.field)) !=
+        std::bit_cast<std::uint64_t>(static_cast<double>(b.params.*row.field)))
+      return false;
+  }
+  return true;
+}
+
+bool operator==(const TelemetryHeader& a, const TelemetryHeader& b) noexcept {
+  if (a.channel_count != b.channel_count || a.channel_count > kMaxChannels) return false;
+  for (std::size_t i = 0; i < a.channel_count; ++i)
+    if (!(a.channels[i] == b.channels[i])) return false;
+  return true;
+}
+
+bool operator==(const Telemetry& a, const Telemetry& b) noexcept {
+  if (a.sequence != b.sequence || a.tick != b.tick || a.decimation != b.decimation ||
+      a.channel_count != b.channel_count || a.sample_count != b.sample_count)
+    return false;
+  const std::size_t n = std::size_t{a.channel_count} * a.sample_count;
+  if (n > kMaxTelemetryValues) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::bit_cast<std::uint32_t>(a.values[i]) != std::bit_cast<std::uint32_t>(b.values[i])) return false;
+  return true;
+}
+
+// ---- HELLO: u16 version, u8 role, u32 schema hash, u32 tick_Hz, u16 max payload, str firmware id
+void write_payload(Writer& w, const Hello& m) noexcept {
+  w.u16(m.protocol_version);
+  write_enum(w, m.role, 2);
+  w.u32(m.schema_hash);
+  w.u32(m.tick_Hz);
+  w.u16(m.max_payload);
+  w.str(m.firmware_id);
+}
+void read_payload(Reader& r, Hello& m) noexcept {
+  m.protocol_version = r.u16();
+  m.role = read_enum<Role>(r, 2);
+  m.schema_hash = r.u32();
+  m.tick_Hz = r.u32();
+  m.max_payload = r.u16();
+  r.str(m.firmware_id);
+}
+
+// ---- HEARTBEAT: u32 counter
+void write_payload(Writer& w, const Heartbeat& m) noexcept {
+  w.u32(m.counter);
+}
+void read_payload(Reader& r, Heartbeat& m) noexcept {
+  m.counter = r.u32();
+}
+
+// ---- PARAM_READ: u8 table, u16 row
+void write_payload(Writer& w, const ParamRead& m) noexcept {
+  write_id(w, m.id);
+}
+void read_payload(Reader& r, ParamRead& m) noexcept {
+  m.id = read_id(r);
+}
+
+// ---- PARAM_WRITE: u8 table, u16 row, f64 value
+void write_payload(Writer& w, const ParamWrite& m) noexcept {
+  write_id(w, m.id);
+  w.f64(m.value);
+}
+void read_payload(Reader& r, ParamWrite& m) noexcept {
+  m.id = read_id(r);
+  m.value = r.f64();
+}
+
+// ---- PARAM_VALUE: u8 table, u16 row, u8 status, f64 value
+void write_payload(Writer& w, const ParamValue& m) noexcept {
+  write_id(w, m.id);
+  write_enum(w, m.status, kParamStatusCount);
+  w.f64(m.value);
+}
+void read_payload(Reader& r, ParamValue& m) noexcept {
+  m.id = read_id(r);
+  m.status = read_enum<ParamStatus>(r, kParamStatusCount);
+  m.value = r.f64();
+}
+
+// ---- SELECT_CONTROLLER: u8 kind
+void write_payload(Writer& w, const SelectController& m) noexcept {
+  write_enum(w, m.kind, control::kControllerCount);
+}
+void read_payload(Reader& r, SelectController& m) noexcept {
+  m.kind = read_enum<control::ControllerKind>(r, control::kControllerCount);
+}
+
+// ---- SET_REFERENCE: u8 count (= rows of the reference table), count x f64 in table order
+void write_payload(Writer& w, const SetReference& m) noexcept {
+  const auto table = control::reference_param_table();
+  w.u8(static_cast<std::uint8_t>(table.size()));
+  for (const auto& row : table) w.f64(static_cast<double>(m.params.*row.field));
+}
+void read_payload(Reader& r, SetReference& m) noexcept {
+  const auto table = control::reference_param_table();
+  if (r.u8() != table.size()) {
+    r.fail();
+    return;
+  }
+  for (const auto& row : table) m.params.*row.field = static_cast<control::real_t>(r.f64());
+}
+
+// ---- START_RUN: u16 decimation (>= 1), u8 samples per frame, u32 duration in ticks
+void write_payload(Writer& w, const StartRun& m) noexcept {
+  if (m.decimation == 0) w.fail();
+  w.u16(m.decimation);
+  w.u8(m.samples_per_frame);
+  w.u32(m.duration_ticks);
+}
+void read_payload(Reader& r, StartRun& m) noexcept {
+  m.decimation = r.u16();
+  if (m.decimation == 0) r.fail();
+  m.samples_per_frame = r.u8();
+  m.duration_ticks = r.u32();
+}
+
+// ---- STOP: empty
+void write_payload(Writer&, const Stop&) noexcept {}
+void read_payload(Reader&, Stop&) noexcept {}
+
+// ---- STATUS: u8 state, u8 fault, u8 answers, u8 result, u8 controller, u64 tick
+void write_payload(Writer& w, const Status& m) noexcept {
+  write_enum(w, m.state, 3);
+  write_enum(w, m.fault, kFaultCodeCount);
+  w.u8(m.answers);
+  write_enum(w, m.result, kCommandResultCount);
+  write_enum(w, m.controller, control::kControllerCount);
+  w.u64(m.tick);
+}
+void read_payload(Reader& r, Status& m) noexcept {
+  m.state = read_enum<TargetState>(r, 3);
+  m.fault = read_enum<FaultCode>(r, kFaultCodeCount);
+  m.answers = r.u8();
+  m.result = read_enum<CommandResult>(r, kCommandResultCount);
+  m.controller = read_enum<control::ControllerKind>(r, control::kControllerCount);
+  m.tick = r.u64();
+}
+
+// ---- TELEMETRY_HEADER: u8 count (1..32), per channel: str name (1..15), str unit (0..7), f32 scale
+void write_payload(Writer& w, const TelemetryHeader& m) noexcept {
+  if (m.channel_count == 0 || m.channel_count > kMaxChannels) {
+    w.fail();
+    return;
+  }
+  w.u8(m.channel_count);
+  for (std::size_t i = 0; i < m.channel_count; ++i) {
+    const TelemetryChannel& c = m.channels[i];
+    if (!valid_channel(c)) w.fail();
+    w.str(c.name);
+    w.str(c.unit);
+    w.f32(c.scale);
+  }
+}
+void read_payload(Reader& r, TelemetryHeader& m) noexcept {
+  m.channel_count = r.u8();
+  if (m.channel_count == 0 || m.channel_count > kMaxChannels) {
+    m.channel_count = 0;
+    r.fail();
+    return;
+  }
+  for (std::size_t i = 0; i < m.channel_count && r.ok(); ++i) {
+    TelemetryChannel& c = m.channels[i];
+    r.str(c.name);
+    r.str(c.unit);
+    c.scale = r.f32();
+    if (!valid_channel(c)) r.fail();
+  }
+}
+
+// ---- TELEMETRY: u32 sequence, u64 tick, u16 decimation, u8 channels, u8 samples, f32 values
+void write_payload(Writer& w, const Telemetry& m) noexcept {
+  const std::size_t n = std::size_t{m.channel_count} * m.sample_count;
+  if (m.decimation == 0 || m.channel_count == 0 || m.channel_count > kMaxChannels || m.sample_count == 0 ||
+      n > kMaxTelemetryValues) {
+    w.fail();
+    return;
+  }
+  w.u32(m.sequence);
+  w.u64(m.tick);
+  w.u16(m.decimation);
+  w.u8(m.channel_count);
+  w.u8(m.sample_count);
+  for (std::size_t i = 0; i < n; ++i) w.f32(m.values[i]);
+}
+void read_payload(Reader& r, Telemetry& m) noexcept {
+  m.sequence = r.u32();
+  m.tick = r.u64();
+  m.decimation = r.u16();
+  m.channel_count = r.u8();
+  m.sample_count = r.u8();
+  const std::size_t n = std::size_t{m.channel_count} * m.sample_count;
+  if (!r.ok() || m.decimation == 0 || m.channel_count == 0 || m.channel_count > kMaxChannels ||
+      m.sample_count == 0 || n > kMaxTelemetryValues || r.remaining() != 4 * n) {
+    m.channel_count = m.sample_count = 0;
+    r.fail();
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) m.values[i] = r.f32();
+}
+
+}  // namespace smc::protocol

@@ -1,0 +1,248 @@
+#pragma once
+// The typed messages of the link protocol (docs/protocol.md, "Messages"): fixed-size structs, each
+// with its type id (M::kType), serialised field by field in little-endian order (wire.h).
+//
+//   encode_message(m, out) -> frame size (0 if m is not a valid message or out is too small)
+//   decode_message(frame, m) -> ok | wrong_type | malformed (short, trailing bytes, bad field)
+// A message that encodes also decodes to an equal struct, and vice versa (the fuzzer checks this).
+// H->T: host to target, T->H: target to host.
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "control/controller_params.h"
+#include "control/reference.h"
+#include "hardware/protocol/frame.h"
+#include "hardware/protocol/params.h"
+#include "hardware/protocol/wire.h"
+
+namespace smc::protocol {
+
+inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::size_t kFirmwareIdMax = 31;
+inline constexpr std::size_t kMaxChannels = 32;
+inline constexpr std::size_t kChannelNameMax = 15;
+inline constexpr std::size_t kChannelUnitMax = 7;
+inline constexpr std::size_t kTelemetryFixedBytes = 16;  ///< sequence, tick, decimation, counts
+inline constexpr std::size_t kMaxTelemetryValues = (kMaxPayload - kTelemetryFixedBytes) / 4;  ///< 252
+
+/// Samples of `channels` channels that fit one TELEMETRY frame (12 channels: 21).
+constexpr std::size_t max_samples_per_frame(std::size_t channels) noexcept {
+  return channels == 0 || channels > kMaxChannels
+             ? 0
+             : std::min<std::size_t>(255, kMaxTelemetryValues / channels);
+}
+
+enum class MsgType : std::uint8_t {
+  hello = 0x01,              ///< both: handshake
+  heartbeat = 0x02,          ///< H->T, echoed T->H
+  param_read = 0x10,         ///< H->T, answered by param_value
+  param_write = 0x11,        ///< H->T, answered by param_value (read-back)
+  param_value = 0x12,        ///< T->H
+  select_controller = 0x20,  ///< H->T, answered by status
+  set_reference = 0x21,      ///< H->T, answered by status
+  start_run = 0x22,          ///< H->T, answered by status
+  stop = 0x23,               ///< H->T, answered by status
+  status = 0x30,             ///< T->H: answer to a command, or unsolicited on a state change / fault
+  telemetry_header = 0x40,   ///< T->H: the channel list
+  telemetry = 0x41,          ///< T->H: a batch of samples
+};
+
+/// "HELLO", "HEARTBEAT", ... ("?" for a byte that is no message type).
+const char* message_name(std::uint8_t type) noexcept;
+
+enum class Role : std::uint8_t { host = 0, target = 1 };
+
+struct Hello {
+  static constexpr MsgType kType = MsgType::hello;
+  std::uint16_t protocol_version = kProtocolVersion;
+  Role role = Role::host;
+  std::uint32_t schema_hash = 0;            ///< schema_hash() of the sender
+  std::uint32_t tick_Hz = 0;                ///< target: rate of its tick counter; host: 0
+  std::uint16_t max_payload = kMaxPayload;  ///< the largest payload the sender accepts
+  FixedString<kFirmwareIdMax> firmware_id;  ///< e.g. "smc-target 0.2.0"
+  friend bool operator==(const Hello&, const Hello&) = default;
+};
+
+enum class HandshakeResult : std::uint8_t {
+  ok,
+  version_mismatch,
+  schema_mismatch,
+  same_role,
+  payload_too_small
+};
+/// Whether `mine` may talk to `theirs`: same version and schema hash, opposite roles, and each side
+/// accepting kMaxPayload. Anything but ok: do not run.
+HandshakeResult check_hello(const Hello& mine, const Hello& theirs) noexcept;
+const char* describe(HandshakeResult result) noexcept;
+
+struct Heartbeat {
+  static constexpr MsgType kType = MsgType::heartbeat;
+  std::uint32_t counter = 0;  ///< chosen by the host, echoed by the target (round-trip time)
+  friend bool operator==(const Heartbeat&, const Heartbeat&) = default;
+};
+
+struct ParamRead {
+  static constexpr MsgType kType = MsgType::param_read;
+  ParamId id;
+  friend bool operator==(const ParamRead&, const ParamRead&) = default;
+};
+
+struct ParamWrite {
+  static constexpr MsgType kType = MsgType::param_write;
+  ParamId id;
+  double value = 0.0;
+  friend bool operator==(const ParamWrite&, const ParamWrite&) = default;
+};
+
+struct ParamValue {
+  static constexpr MsgType kType = MsgType::param_value;
+  ParamId id;
+  ParamStatus status = ParamStatus::ok;
+  double value = 0.0;  ///< what the target holds now (after a refused write: the unchanged value)
+  friend bool operator==(const ParamValue&, const ParamValue&) = default;
+};
+
+struct SelectController {
+  static constexpr MsgType kType = MsgType::select_controller;
+  control::ControllerKind kind = control::ControllerKind::hosm;
+  friend bool operator==(const SelectController&, const SelectController&) = default;
+};
+
+/// All reference parameters at once, in reference_param_table() order (applied together).
+struct SetReference {
+  static constexpr MsgType kType = MsgType::set_reference;
+  control::ReferenceParams params{};
+  friend bool operator==(const SetReference& a, const SetReference& b) noexcept;
+};
+
+struct StartRun {
+  static constexpr MsgType kType = MsgType::start_run;
+  std::uint16_t decimation = 1;        ///< control ticks per telemetry sample, >= 1
+  std::uint8_t samples_per_frame = 0;  ///< 0: as many as fit one frame
+  std::uint32_t duration_ticks = 0;    ///< 0: until STOP
+  friend bool operator==(const StartRun&, const StartRun&) = default;
+};
+
+struct Stop {
+  static constexpr MsgType kType = MsgType::stop;
+  friend bool operator==(const Stop&, const Stop&) = default;
+};
+
+enum class TargetState : std::uint8_t { idle = 0, running = 1, faulted = 2 };
+enum class FaultCode : std::uint8_t {
+  none = 0,
+  heartbeat_timeout = 1,  ///< no heartbeat for the watchdog time during a run: torque ramped to zero
+  overcurrent = 2,
+  overspeed = 3,
+  non_finite_state = 4,    ///< a NaN or infinity in the control or plant state
+  invalid_parameters = 5,  ///< the parameter set failed the target's own check at start
+  internal = 6,
+};
+enum class CommandResult : std::uint8_t {
+  ok = 0,
+  invalid_value = 1,    ///< a field out of range (e.g. a reference parameter)
+  busy = 2,             ///< not allowed in the current state (e.g. START_RUN while running)
+  faulted = 3,          ///< the target is faulted; STOP acknowledges the fault
+  not_ready = 4,        ///< no successful HELLO yet
+  unknown_message = 5,  ///< `answers` holds a type the target does not know
+  malformed = 6,        ///< the payload did not decode
+};
+inline constexpr std::uint8_t kFaultCodeCount = 7;
+inline constexpr std::uint8_t kCommandResultCount = 7;
+const char* describe(TargetState state) noexcept;
+const char* describe(FaultCode fault) noexcept;
+const char* describe(CommandResult result) noexcept;
+
+struct Status {
+  static constexpr MsgType kType = MsgType::status;
+  TargetState state = TargetState::idle;
+  FaultCode fault = FaultCode::none;
+  std::uint8_t answers = 0;  ///< the type byte of the command this answers; 0: unsolicited
+  CommandResult result = CommandResult::ok;
+  control::ControllerKind controller = control::ControllerKind::hosm;
+  std::uint64_t tick = 0;  ///< the target's tick counter when sent
+  friend bool operator==(const Status&, const Status&) = default;
+};
+
+struct TelemetryChannel {
+  FixedString<kChannelNameMax> name;  ///< non-empty, e.g. "theta_err"
+  FixedString<kChannelUnitMax> unit;  ///< e.g. "rad/s", "-" for none
+  float scale = 1.0f;                 ///< physical value = wire value * scale (finite, non-zero)
+  friend bool operator==(const TelemetryChannel&, const TelemetryChannel&) = default;
+};
+
+struct TelemetryHeader {
+  static constexpr MsgType kType = MsgType::telemetry_header;
+  std::uint8_t channel_count = 0;  ///< 1 .. kMaxChannels
+  std::array<TelemetryChannel, kMaxChannels> channels{};
+  friend bool operator==(const TelemetryHeader& a, const TelemetryHeader& b) noexcept;
+};
+
+struct Telemetry {
+  static constexpr MsgType kType = MsgType::telemetry;
+  std::uint32_t sequence = 0;      ///< +1 per TELEMETRY frame of a run, from 0, wrapping
+  std::uint64_t tick = 0;          ///< target tick of the first sample; sample i at tick + i * decimation
+  std::uint16_t decimation = 1;    ///< ticks between samples, >= 1
+  std::uint8_t channel_count = 0;  ///< 1 .. kMaxChannels, as in the TELEMETRY_HEADER
+  std::uint8_t sample_count = 0;   ///< >= 1, channel_count * sample_count <= kMaxTelemetryValues
+  std::array<float, kMaxTelemetryValues> values{};  ///< sample-major: values[i * channel_count + c]
+
+  float value(std::size_t sample, std::size_t channel) const noexcept {
+    return values[sample * channel_count + channel];
+  }
+  /// Compares the used values bit for bit (so NaN == NaN here).
+  friend bool operator==(const Telemetry& a, const Telemetry& b) noexcept;
+};
+
+// The payload codecs, one overload per message (messages.cpp). write_payload fails the writer for a
+// struct the protocol does not allow; read_payload fails the reader for a payload it does not allow.
+void write_payload(Writer& w, const Hello& m) noexcept;
+void write_payload(Writer& w, const Heartbeat& m) noexcept;
+void write_payload(Writer& w, const ParamRead& m) noexcept;
+void write_payload(Writer& w, const ParamWrite& m) noexcept;
+void write_payload(Writer& w, const ParamValue& m) noexcept;
+void write_payload(Writer& w, const SelectController& m) noexcept;
+void write_payload(Writer& w, const SetReference& m) noexcept;
+void write_payload(Writer& w, const StartRun& m) noexcept;
+void write_payload(Writer& w, const Stop& m) noexcept;
+void write_payload(Writer& w, const Status& m) noexcept;
+void write_payload(Writer& w, const TelemetryHeader& m) noexcept;
+void write_payload(Writer& w, const Telemetry& m) noexcept;
+void read_payload(Reader& r, Hello& m) noexcept;
+void read_payload(Reader& r, Heartbeat& m) noexcept;
+void read_payload(Reader& r, ParamRead& m) noexcept;
+void read_payload(Reader& r, ParamWrite& m) noexcept;
+void read_payload(Reader& r, ParamValue& m) noexcept;
+void read_payload(Reader& r, SelectController& m) noexcept;
+void read_payload(Reader& r, SetReference& m) noexcept;
+void read_payload(Reader& r, StartRun& m) noexcept;
+void read_payload(Reader& r, Stop& m) noexcept;
+void read_payload(Reader& r, Status& m) noexcept;
+void read_payload(Reader& r, TelemetryHeader& m) noexcept;
+void read_payload(Reader& r, Telemetry& m) noexcept;
+
+/// Writes the complete frame of `m` into `out`; returns its size, 0 if `m` is invalid or `out` is
+/// too small (kMaxFrameSize always suffices).
+template <typename M>
+std::size_t encode_message(const M& m, std::span<std::uint8_t> out) noexcept {
+  if (out.size() < kFrameOverhead) return 0;
+  Writer w(out.subspan(kHeaderSize, std::min(out.size() - kFrameOverhead, kMaxPayload)));
+  write_payload(w, m);
+  return w.ok() ? finish_frame(static_cast<std::uint8_t>(M::kType), w.size(), out) : 0;
+}
+
+enum class DecodeStatus : std::uint8_t { ok, wrong_type, malformed };
+
+/// Decodes `frame` into `m`. On anything but ok, `m` holds unspecified (but valid) values.
+template <typename M>
+DecodeStatus decode_message(const Frame& frame, M& m) noexcept {
+  if (frame.type != static_cast<std::uint8_t>(M::kType)) return DecodeStatus::wrong_type;
+  Reader r(frame.payload);
+  read_payload(r, m);
+  return r.ok() && r.remaining() == 0 ? DecodeStatus::ok : DecodeStatus::malformed;
+}
+
+}  // namespace smc::protocol

@@ -1,0 +1,29 @@
+smc_add_test(test_protocol_crc SOURCES test_protocol_crc.cpp LIBS smc_protocol)
+smc_add_test(test_protocol_frame SOURCES test_protocol_frame.cpp LIBS smc_protocol)
+smc_add_test(test_protocol_sequence SOURCES test_protocol_sequence.cpp LIBS smc_protocol)
+smc_add_test(test_protocol_messages SOURCES test_protocol_messages.cpp LIBS smc_protocol)
+smc_add_test(test_protocol_schema SOURCES test_protocol_schema.cpp LIBS smc_protocol)
+smc_add_test(test_protocol_no_alloc SOURCES test_protocol_no_alloc.cpp LIBS smc_protocol)
+
+# libFuzzer target of the frame and message decoders (clang only). The protocol sources are compiled
+# into it again with coverage instrumentation; it runs as a ctest for a bounded time under ASan/UBSan.
+option(SMC_FUZZ "Build the libFuzzer target of the protocol decoder (needs clang)" ON)
+if(SMC_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  get_target_property(protocol_sources smc_protocol SOURCES)
+  get_target_property(protocol_dir smc_protocol SOURCE_DIR)
+  list(TRANSFORM protocol_sources PREPEND "${protocol_dir}/")
+  add_executable(fuzz_decoder fuzz_decoder.cpp ${protocol_sources})
+  target_include_directories(fuzz_decoder PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(fuzz_decoder PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer -fno-exceptions -fno-rtti)
+  target_link_options(fuzz_decoder PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_decoder PRIVATE smc_control smc_warnings)
+  set(fuzz_corpus "${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus")
+  file(MAKE_DIRECTORY "${fuzz_corpus}")
+  add_test(NAME fuzz_decoder
+           COMMAND fuzz_decoder -max_total_time=20 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+                   -dict=${CMAKE_CURRENT_SOURCE_DIR}/fuzz_decoder.dict
+                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/fuzz-decoder- "${fuzz_corpus}")
+  set_tests_properties(fuzz_decoder PROPERTIES TIMEOUT 120
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()

@@ -1,0 +1,149 @@
+// libFuzzer target of the protocol decoder (docs/protocol.md, "Fuzzing"). The first input byte picks
+// a mode and a chunk size:
+//   even: the rest is a raw byte stream, fed to a FrameDecoder in chunks;
+//   odd:  the rest is [type, payload...], framed with encode_frame and embedded between garbage
+//         taken from the input, so the typed decoders see valid frames with arbitrary payloads.
+// For every frame delivered, and at the end, it checks (trapping on failure, under ASan/UBSan):
+//   - the payload is at most kMaxPayload and re-framing it gives a frame that decodes to itself;
+//   - a payload that decodes into its typed message re-encodes to exactly the same bytes;
+//   - bytes = frame bytes + bytes skipped + bytes buffered, and less than a frame stays buffered;
+//   - in odd mode the embedded frame is delivered (it is preceded by garbage that cannot hide it).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <span>
+
+#include "hardware/protocol/frame.h"
+#include "hardware/protocol/messages.h"
+#include "hardware/protocol/sequence.h"
+
+using namespace smc::protocol;
+
+namespace {
+
+void check(bool ok) {
+  if (!ok) __builtin_trap();
+}
+
+template <typename M>
+void check_typed(const Frame& f) {
+  M m{};
+  if (decode_message(f, m) != DecodeStatus::ok) return;
+  std::array<std::uint8_t, kMaxFrameSize> out;
+  const std::size_t n = encode_message(m, out);
+  check(n == f.payload.size() + kFrameOverhead);
+  check(std::memcmp(out.data() + kHeaderSize, f.payload.data(), f.payload.size()) == 0);
+  check(out[2] == f.type);
+}
+
+void check_frame(const Frame& f) {
+  check(f.payload.size() <= kMaxPayload);
+  // Re-framed, it decodes to itself.
+  std::array<std::uint8_t, kMaxFrameSize> out;
+  const std::size_t n = encode_frame(f.type, f.payload, out);
+  check(n == f.payload.size() + kFrameOverhead);
+  FrameDecoder again;
+  int frames = 0;
+  again.feed(std::span(out).first(n), [&](const Frame& g) {
+    ++frames;
+    check(g.type == f.type && g.payload.size() == f.payload.size());
+    check(std::memcmp(g.payload.data(), f.payload.data(), f.payload.size()) == 0);
+  });
+  check(frames == 1 && again.counters().bytes_skipped == 0);
+  switch (static_cast<MsgType>(f.type)) {
+    case MsgType::hello:
+      check_typed<Hello>(f);
+      break;
+    case MsgType::heartbeat:
+      check_typed<Heartbeat>(f);
+      break;
+    case MsgType::param_read:
+      check_typed<ParamRead>(f);
+      break;
+    case MsgType::param_write:
+      check_typed<ParamWrite>(f);
+      break;
+    case MsgType::param_value:
+      check_typed<ParamValue>(f);
+      break;
+    case MsgType::select_controller:
+      check_typed<SelectController>(f);
+      break;
+    case MsgType::set_reference:
+      check_typed<SetReference>(f);
+      break;
+    case MsgType::start_run:
+      check_typed<StartRun>(f);
+      break;
+    case MsgType::stop:
+      check_typed<Stop>(f);
+      break;
+    case MsgType::status:
+      check_typed<Status>(f);
+      break;
+    case MsgType::telemetry_header:
+      check_typed<TelemetryHeader>(f);
+      break;
+    case MsgType::telemetry: {
+      check_typed<Telemetry>(f);
+      Telemetry t;
+      if (decode_message(f, t) == DecodeStatus::ok) {
+        SequenceTracker s;
+        s.on_sequence(t.sequence - 1u);
+        check(s.on_sequence(t.sequence) == 0 && s.lost() == 0);
+      }
+      break;
+    }
+  }
+}
+
+// Feeds `bytes` in chunks of `chunk`, checking every frame; returns the bytes in frames.
+std::uint64_t run(FrameDecoder& d, std::span<const std::uint8_t> bytes, std::size_t chunk,
+                  std::uint64_t& frames) {
+  std::uint64_t frame_bytes = 0;
+  for (std::size_t i = 0; i < bytes.size(); i += chunk) {
+    d.feed(bytes.subspan(i, std::min(chunk, bytes.size() - i)), [&](const Frame& f) {
+      check_frame(f);
+      frame_bytes += f.payload.size() + kFrameOverhead;
+      ++frames;
+    });
+  }
+  return frame_bytes;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  const std::uint8_t mode = data[0];
+  const std::size_t chunk = 1 + (mode >> 1) * 9u;  // 1 .. 1144 bytes
+  const std::span<const std::uint8_t> rest(data + 1, size - 1);
+  FrameDecoder d;
+  std::uint64_t frames = 0;
+  std::uint64_t frame_bytes = 0;
+  if ((mode & 1) == 0) {
+    frame_bytes = run(d, rest, chunk, frames);
+  } else {
+    if (rest.empty()) return 0;
+    // [type][payload]: frame the payload (up to the maximum) and put the input's tail, with its start
+    // bytes removed so it cannot begin a candidate, in front of it as garbage.
+    const std::size_t len = std::min(rest.size() - 1, kMaxPayload);
+    std::array<std::uint8_t, kMaxFrameSize> frame;
+    const std::size_t n = encode_frame(rest[0], rest.subspan(1, len), frame);
+    check(n == len + kFrameOverhead);
+    std::array<std::uint8_t, 64> garbage{};
+    const std::span<const std::uint8_t> tail = rest.subspan(1 + len);
+    std::size_t g = 0;
+    for (const std::uint8_t b : tail.first(std::min<std::size_t>(tail.size(), garbage.size())))
+      garbage[g++] = b == kSync0 ? 0 : b;
+    frame_bytes = run(d, std::span(garbage).first(g), chunk, frames);
+    frame_bytes += run(d, std::span(frame).first(n), chunk, frames);
+    check(frames == 1);
+  }
+  const DecoderCounters& c = d.counters();
+  check(c.frames == frames);
+  check(c.bytes == frame_bytes + c.bytes_skipped + d.buffered());
+  check(d.buffered() < kMaxFrameSize);
+  return 0;
+}

@@ -1,0 +1,363 @@
+// Typed messages: encode -> frame -> decoder -> decode round trip of every message, the example
+// frames of docs/protocol.md byte for byte (expected bytes written out here, computed independently),
+// malformed payloads refused, structs the protocol does not allow refused by the encoder, and the
+// handshake check.
+#include <QTest>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "hardware/protocol/frame.h"
+#include "hardware/protocol/messages.h"
+
+using namespace smc::protocol;
+using smc::control::ControllerKind;
+
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+template <typename M>
+Bytes encode(const M& m) {
+  Bytes out(kMaxFrameSize);
+  out.resize(encode_message(m, out));
+  return out;
+}
+
+// Runs the frame through a decoder (byte by byte) and decodes the one frame it yields.
+template <typename M>
+bool round_trip(const M& m, M& back) {
+  const Bytes f = encode(m);
+  if (f.empty()) return false;
+  FrameDecoder d;
+  int frames = 0;
+  DecodeStatus status = DecodeStatus::malformed;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    d.feed(std::span(f).subspan(i, 1), [&](const Frame& fr) {
+      ++frames;
+      status = decode_message(fr, back);
+    });
+  return frames == 1 && status == DecodeStatus::ok;
+}
+
+template <typename M>
+void check_round_trip(const M& m) {
+  M back{};
+  QVERIFY(round_trip(m, back));
+  QVERIFY(back == m);
+}
+
+// The decoder's verdict on `payload` sent as a frame of type M::kType.
+template <typename M>
+DecodeStatus decode_payload(const Bytes& payload) {
+  M m{};
+  return decode_message(Frame{static_cast<std::uint8_t>(M::kType), payload}, m);
+}
+
+template <typename M>
+Bytes payload_of(const M& m) {
+  const Bytes f = encode(m);
+  return Bytes(f.begin() + kHeaderSize, f.end() - kCrcSize);
+}
+
+// The decoder accepts `payload` exactly, and refuses it one byte shorter and one byte longer.
+template <typename M>
+void check_exact_length(const M& m) {
+  Bytes p = payload_of(m);
+  QCOMPARE(decode_payload<M>(p), DecodeStatus::ok);
+  p.push_back(0);
+  QCOMPARE(decode_payload<M>(p), DecodeStatus::malformed);
+  p.pop_back();
+  if (!p.empty()) {
+    p.pop_back();
+    QCOMPARE(decode_payload<M>(p), DecodeStatus::malformed);
+  }
+}
+
+Hello example_hello() {
+  Hello h;
+  h.protocol_version = 1;
+  h.role = Role::target;
+  h.schema_hash = 0x12345678;
+  h.tick_Hz = 10000;
+  h.max_payload = 1024;
+  h.firmware_id.assign("smc-target");
+  return h;
+}
+
+TelemetryHeader example_header() {
+  TelemetryHeader h;
+  h.channel_count = 2;
+  h.channels[0].name.assign("theta_err");
+  h.channels[0].unit.assign("rad");
+  h.channels[0].scale = 1.0f;
+  h.channels[1].name.assign("i_qse_ref");
+  h.channels[1].unit.assign("A");
+  h.channels[1].scale = 0.5f;
+  return h;
+}
+
+Telemetry example_telemetry() {
+  Telemetry t;
+  t.sequence = 7;
+  t.tick = 1000;
+  t.decimation = 2;
+  t.channel_count = 2;
+  t.sample_count = 2;
+  t.values[0] = 1.0f;
+  t.values[1] = -0.5f;
+  t.values[2] = 0.25f;
+  t.values[3] = 2.0f;
+  return t;
+}
+
+}  // namespace
+
+class TestProtocolMessages : public QObject {
+  Q_OBJECT
+ private slots:
+  void roundTripEveryMessage() {
+    check_round_trip(example_hello());
+    Hello host;
+    host.role = Role::host;
+    host.schema_hash = 0xFFFFFFFF;
+    host.firmware_id.assign(std::string(kFirmwareIdMax, 'x'));  // the longest identity
+    check_round_trip(host);
+    check_round_trip(Heartbeat{0xDEADBEEF});
+    check_round_trip(ParamRead{{ParamTable::drive, 11}});
+    check_round_trip(ParamWrite{{ParamTable::controller_gains, 5}, std::numeric_limits<double>::infinity()});
+    check_round_trip(ParamWrite{{static_cast<ParamTable>(200), 65535}, -1.25e-300});  // unknown id: answered
+    check_round_trip(ParamValue{{ParamTable::reference, 3}, ParamStatus::below_min, 0.1});
+    check_round_trip(ParamValue{{ParamTable::drive, 0}, ParamStatus::busy, 8.8});
+    for (const auto kind : smc::control::kAllControllerKinds) check_round_trip(SelectController{kind});
+    SetReference ref;
+    ref.params.ref_kind = 3;
+    ref.params.trap_distance_rad = -7.5;
+    ref.params.sin_frequency_Hz = 0.1;
+    check_round_trip(ref);
+    check_round_trip(StartRun{5, 10, 20000});
+    check_round_trip(StartRun{});
+    check_round_trip(Stop{});
+    check_round_trip(Status{TargetState::running, FaultCode::none, 0x22, CommandResult::ok,
+                            ControllerKind::reaching_law, 0x0102030405060708ull});
+    check_round_trip(Status{TargetState::faulted, FaultCode::heartbeat_timeout, 0, CommandResult::faulted,
+                            ControllerKind::ppi, 1});
+    check_round_trip(example_header());
+    TelemetryHeader full;  // the largest header: 32 channels, longest names and units
+    full.channel_count = kMaxChannels;
+    for (std::size_t i = 0; i < kMaxChannels; ++i) {
+      full.channels[i].name.assign(std::string(kChannelNameMax, static_cast<char>('a' + i % 26)));
+      full.channels[i].unit.assign(std::string(kChannelUnitMax, 'u'));
+      full.channels[i].scale = 1.0f / static_cast<float>(i + 1);
+    }
+    QVERIFY(encode(full).size() <= kMaxFrameSize);
+    check_round_trip(full);
+    check_round_trip(example_telemetry());
+    Telemetry t;  // 12 channels x 21 samples: a full frame
+    t.sequence = 0xFFFFFFFF;
+    t.tick = 0xFFFFFFFFFFFFull;
+    t.decimation = 1;
+    t.channel_count = 12;
+    t.sample_count = static_cast<std::uint8_t>(max_samples_per_frame(12));
+    QCOMPARE(t.sample_count, std::uint8_t{21});
+    for (std::size_t k = 0; k < 12 * 21; ++k) t.values[k] = std::sin(static_cast<float>(k)) * 100.0f;
+    t.values[5] = std::numeric_limits<float>::quiet_NaN();  // passes unchanged, bit for bit
+    t.values[6] = -std::numeric_limits<float>::infinity();
+    QCOMPARE(encode(t).size(), kMaxFrameSize);
+    check_round_trip(t);
+    Telemetry back;
+    QVERIFY(round_trip(t, back));
+    QCOMPARE(back.value(20, 11), t.values[20 * 12 + 11]);
+  }
+
+  // docs/protocol.md, "Example frames": every byte as documented.
+  void documentedExampleFrames() {
+    QCOMPARE(encode(Heartbeat{1}),
+             (Bytes{0xA5, 0x5A, 0x02, 0x04, 0x00, 0xD7, 0x01, 0x00, 0x00, 0x00, 0xC8, 0xF7, 0x52, 0x18}));
+    QCOMPARE(encode(Stop{}), (Bytes{0xA5, 0x5A, 0x23, 0x00, 0x00, 0xAB, 0xE8, 0xC8, 0xA2, 0xC6}));
+    QCOMPARE(encode(ParamWrite{{ParamTable::controller_gains, 2}, 9.0}),
+             (Bytes{0xA5, 0x5A, 0x11, 0x0B, 0x00, 0x0B, 0x00, 0x02, 0x00, 0x00, 0x00,
+                    0x00, 0x00, 0x00, 0x00, 0x22, 0x40, 0xF5, 0x93, 0xE8, 0x50}));
+    QCOMPARE(encode(ParamValue{{ParamTable::controller_gains, 2}, ParamStatus::above_max, 8.0}),
+             (Bytes{0xA5, 0x5A, 0x12, 0x0C, 0x00, 0xDD, 0x00, 0x02, 0x00, 0x05, 0x00,
+                    0x00, 0x00, 0x00, 0x00, 0x00, 0x20, 0x40, 0x7F, 0xB3, 0x2C, 0x44}));
+    QCOMPARE(encode(example_hello()),
+             (Bytes{0xA5, 0x5A, 0x01, 0x18, 0x00, 0xC1, 0x01, 0x00, 0x01, 0x78, 0x56, 0x34,
+                    0x12, 0x10, 0x27, 0x00, 0x00, 0x00, 0x04, 0x0A, 0x73, 0x6D, 0x63, 0x2D,
+                    0x74, 0x61, 0x72, 0x67, 0x65, 0x74, 0x31, 0x96, 0x96, 0x42}));
+    QCOMPARE(encode(Status{TargetState::faulted, FaultCode::heartbeat_timeout, 0, CommandResult::ok,
+                           ControllerKind::hosm, 123456}),
+             (Bytes{0xA5, 0x5A, 0x30, 0x0D, 0x00, 0x5D, 0x02, 0x01, 0x00, 0x00, 0x00, 0x40,
+                    0xE2, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x9A, 0x6E, 0xCE, 0x24}));
+    QCOMPARE(
+        encode(example_header()),
+        (Bytes{0xA5, 0x5A, 0x40, 0x23, 0x00, 0x42, 0x02, 0x09, 0x74, 0x68, 0x65, 0x74, 0x61, 0x5F, 0x65,
+               0x72, 0x72, 0x03, 0x72, 0x61, 0x64, 0x00, 0x00, 0x80, 0x3F, 0x09, 0x69, 0x5F, 0x71, 0x73,
+               0x65, 0x5F, 0x72, 0x65, 0x66, 0x01, 0x41, 0x00, 0x00, 0x00, 0x3F, 0x92, 0x1C, 0xB0, 0xE6}));
+    QCOMPARE(encode(example_telemetry()),
+             (Bytes{0xA5, 0x5A, 0x41, 0x20, 0x00, 0x16, 0x07, 0x00, 0x00, 0x00, 0xE8, 0x03, 0x00, 0x00,
+                    0x00, 0x00, 0x00, 0x00, 0x02, 0x00, 0x02, 0x02, 0x00, 0x00, 0x80, 0x3F, 0x00, 0x00,
+                    0x00, 0xBF, 0x00, 0x00, 0x80, 0x3E, 0x00, 0x00, 0x00, 0x40, 0x97, 0x0A, 0xB2, 0xBD}));
+  }
+
+  void documentedFramesDecode() {
+    // The same bytes, received: decoded into the documented fields.
+    const Bytes hello{0xA5, 0x5A, 0x01, 0x18, 0x00, 0xC1, 0x01, 0x00, 0x01, 0x78, 0x56, 0x34,
+                      0x12, 0x10, 0x27, 0x00, 0x00, 0x00, 0x04, 0x0A, 0x73, 0x6D, 0x63, 0x2D,
+                      0x74, 0x61, 0x72, 0x67, 0x65, 0x74, 0x31, 0x96, 0x96, 0x42};
+    FrameDecoder d;
+    Hello h;
+    DecodeStatus st = DecodeStatus::malformed;
+    d.feed(hello, [&](const Frame& f) { st = decode_message(f, h); });
+    QCOMPARE(st, DecodeStatus::ok);
+    QCOMPARE(h.schema_hash, 0x12345678u);
+    QCOMPARE(h.tick_Hz, 10000u);
+    QCOMPARE(h.role, Role::target);
+    QCOMPARE(QString::fromLatin1(h.firmware_id.c_str()), QString("smc-target"));
+    const Bytes tele{0xA5, 0x5A, 0x41, 0x20, 0x00, 0x16, 0x07, 0x00, 0x00, 0x00, 0xE8, 0x03, 0x00, 0x00,
+                     0x00, 0x00, 0x00, 0x00, 0x02, 0x00, 0x02, 0x02, 0x00, 0x00, 0x80, 0x3F, 0x00, 0x00,
+                     0x00, 0xBF, 0x00, 0x00, 0x80, 0x3E, 0x00, 0x00, 0x00, 0x40, 0x97, 0x0A, 0xB2, 0xBD};
+    Telemetry t;
+    d.feed(tele, [&](const Frame& f) { st = decode_message(f, t); });
+    QCOMPARE(st, DecodeStatus::ok);
+    QCOMPARE(t.sequence, 7u);
+    QCOMPARE(t.tick, std::uint64_t{1000});
+    QCOMPARE(t.value(1, 0), 0.25f);
+    QCOMPARE(t.value(0, 1), -0.5f);
+    QCOMPARE(t.value(1, 1), 2.0f);
+  }
+
+  void exactPayloadLengths() {
+    check_exact_length(example_hello());
+    check_exact_length(Heartbeat{3});
+    check_exact_length(ParamRead{{ParamTable::drive, 1}});
+    check_exact_length(ParamWrite{{ParamTable::drive, 1}, 2.0});
+    check_exact_length(ParamValue{{ParamTable::drive, 1}, ParamStatus::ok, 2.0});
+    check_exact_length(SelectController{ControllerKind::sgn});
+    check_exact_length(SetReference{});
+    check_exact_length(StartRun{});
+    check_exact_length(Stop{});
+    check_exact_length(Status{});
+    check_exact_length(example_header());
+    check_exact_length(example_telemetry());
+  }
+
+  void malformedPayloadsAreRefused() {
+    QCOMPARE(decode_payload<SelectController>({7}), DecodeStatus::malformed);  // kControllerCount = 7
+    QCOMPARE(decode_payload<SelectController>({6}), DecodeStatus::ok);
+    QCOMPARE(decode_payload<StartRun>({0, 0, 0, 0, 0, 0, 0}), DecodeStatus::malformed);  // decimation 0
+    Bytes status = payload_of(Status{});
+    status[0] = 3;  // state
+    QCOMPARE(decode_payload<Status>(status), DecodeStatus::malformed);
+    status = payload_of(Status{});
+    status[1] = kFaultCodeCount;
+    QCOMPARE(decode_payload<Status>(status), DecodeStatus::malformed);
+    Bytes pv = payload_of(ParamValue{});
+    pv[3] = kParamStatusCount;
+    QCOMPARE(decode_payload<ParamValue>(pv), DecodeStatus::malformed);
+    Bytes hello = payload_of(example_hello());
+    hello[2] = 2;  // role
+    QCOMPARE(decode_payload<Hello>(hello), DecodeStatus::malformed);
+    hello = payload_of(example_hello());
+    hello[13] = 32;  // firmware id length above 31
+    QCOMPARE(decode_payload<Hello>(hello), DecodeStatus::malformed);
+    hello = payload_of(example_hello());
+    hello[14] = 0;  // a NUL inside the identity
+    QCOMPARE(decode_payload<Hello>(hello), DecodeStatus::malformed);
+    Bytes ref = payload_of(SetReference{});
+    ref[0] = static_cast<std::uint8_t>(ref[0] - 1);  // a different table size
+    QCOMPARE(decode_payload<SetReference>(ref), DecodeStatus::malformed);
+    Bytes hdr = payload_of(example_header());
+    hdr[0] = 0;
+    QCOMPARE(decode_payload<TelemetryHeader>(hdr), DecodeStatus::malformed);
+    hdr = payload_of(example_header());
+    hdr[1] = 0;  // empty channel name
+    QCOMPARE(decode_payload<TelemetryHeader>(hdr), DecodeStatus::malformed);
+    hdr = payload_of(example_header());
+    hdr[18] = 0x7F;  // scale of channel 0 becomes 0x7F800000... = +inf
+    hdr[17] = 0x80;
+    hdr[16] = 0x00;
+    hdr[15] = 0x00;
+    QCOMPARE(decode_payload<TelemetryHeader>(hdr), DecodeStatus::malformed);
+    Bytes tele = payload_of(example_telemetry());
+    tele[15] = 3;  // 3 samples announced, 2 sent
+    QCOMPARE(decode_payload<Telemetry>(tele), DecodeStatus::malformed);
+    tele = payload_of(example_telemetry());
+    tele[14] = 0;  // no channels
+    QCOMPARE(decode_payload<Telemetry>(tele), DecodeStatus::malformed);
+    tele = payload_of(example_telemetry());
+    tele[12] = 0;  // decimation 0
+    tele[13] = 0;
+    QCOMPARE(decode_payload<Telemetry>(tele), DecodeStatus::malformed);
+    // The frame of another type is not decoded as this one.
+    Heartbeat hb;
+    QCOMPARE(decode_message(Frame{0x23, {}}, hb), DecodeStatus::wrong_type);
+  }
+
+  void invalidStructsAreNotEncoded() {
+    QVERIFY(encode(SelectController{static_cast<ControllerKind>(7)}).empty());
+    QVERIFY(encode(StartRun{0, 0, 0}).empty());
+    QVERIFY(encode(ParamValue{{}, static_cast<ParamStatus>(kParamStatusCount), 0.0}).empty());
+    Status s;
+    s.result = static_cast<CommandResult>(kCommandResultCount);
+    QVERIFY(encode(s).empty());
+    Hello h;
+    h.role = static_cast<Role>(5);
+    QVERIFY(encode(h).empty());
+    TelemetryHeader th;
+    QVERIFY(encode(th).empty());  // no channels
+    th = example_header();
+    th.channels[1].scale = 0.0f;
+    QVERIFY(encode(th).empty());
+    th = example_header();
+    th.channel_count = kMaxChannels + 1;
+    QVERIFY(encode(th).empty());
+    Telemetry t = example_telemetry();
+    t.sample_count = 0;
+    QVERIFY(encode(t).empty());
+    t = example_telemetry();
+    t.channel_count = 12;
+    t.sample_count = 22;  // 264 values > 252
+    QVERIFY(encode(t).empty());
+    t = example_telemetry();
+    Bytes small(20);
+    QCOMPARE(encode_message(t, small), std::size_t{0});  // out too small
+  }
+
+  void fixedStrings() {
+    FixedString<7> s;
+    QVERIFY(s.assign("rad/s"));
+    QCOMPARE(s.size, std::uint8_t{5});
+    QVERIFY(!s.assign("12345678"));  // too long: unchanged
+    QCOMPARE(QString::fromLatin1(s.c_str()), QString("rad/s"));
+    QVERIFY(!s.assign(std::string_view("a\0b", 3)));
+    FixedString<7> t;
+    QVERIFY(t.assign("rad/s/x"));
+    QVERIFY(t.assign("rad/s"));  // shorter text after a longer one: == still compares the text
+    QVERIFY(s == t);
+  }
+
+  void handshake() {
+    const Hello target = example_hello();
+    Hello host;
+    host.schema_hash = target.schema_hash;
+    QCOMPARE(check_hello(host, target), HandshakeResult::ok);
+    QCOMPARE(check_hello(target, host), HandshakeResult::ok);
+    Hello other = host;
+    other.schema_hash ^= 1;
+    QCOMPARE(check_hello(other, target), HandshakeResult::schema_mismatch);
+    other = host;
+    other.protocol_version = 2;
+    QCOMPARE(check_hello(other, target), HandshakeResult::version_mismatch);
+    QCOMPARE(check_hello(target, target), HandshakeResult::same_role);
+    other = host;
+    other.max_payload = 512;
+    QCOMPARE(check_hello(other, target), HandshakeResult::payload_too_small);
+    QCOMPARE(QString(message_name(0x41)), QString("TELEMETRY"));
+    QCOMPARE(QString(message_name(0x00)), QString("?"));
+  }
+};
+
+QTEST_APPLESS_MAIN(TestProtocolMessages)
+#include "test_protocol_messages.moc"
