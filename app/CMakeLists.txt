@@ -21,3 +21,7 @@ target_compile_definitions(smc-workbench PRIVATE SMC_VERSION="${PROJECT_VERSION}
 install(TARGETS smc-workbench RUNTIME DESTINATION bin)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/smc-workbench.desktop DESTINATION share/applications)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/smc-workbench.svg DESTINATION share/icons/hicolor/scalable/apps)
+
+# smc-workbench-bench: figures for the GUI (docs/gui-benchmark.md); prints, never fails; not in ctest.
+add_executable(smc-workbench-bench workbench_bench.cpp)
+target_link_libraries(smc-workbench-bench PRIVATE smc_ui Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control smc_warnings)

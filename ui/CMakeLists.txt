@@ -13,9 +13,12 @@ add_library(smc_ui STATIC
   plot_panels.cpp
   exporter.cpp
   session_io.cpp
+  presets.cpp
   main_window.cpp
   main_window_runs.cpp
 )
 target_include_directories(smc_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(smc_ui
   PRIVATE Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings)
+# Development: the Presets menu finds the source tree's scenarios when not installed (ui/presets.h).
+target_compile_definitions(smc_ui PRIVATE SMC_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")

@@ -21,6 +21,7 @@
 #include "ui/cursors.h"
 #include "ui/metrics_table.h"
 #include "ui/plot_panels.h"
+#include "ui/presets.h"
 #include "ui/scenario_panel.h"
 
 namespace smc::ui {
@@ -219,6 +220,13 @@ void MainWindow::build_menus() {
   });
   file->addAction(session_data_);
   file->addSeparator();
+  file->addAction(tr("Import reference CSV..."), this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Import reference table"), {},
+                                                   tr("Reference table (*.csv *.txt);;All files (*)"));
+    if (!p.isEmpty())
+      if (QString e = import_reference_csv(p); !e.isEmpty()) error(tr("Import reference CSV"), e);
+  });
+  file->addSeparator();
   auto exp = [this](const QString& title, const QString& filter, auto fn) {
     return [this, title, filter, fn] {
       const int id = selected_run();
@@ -241,6 +249,11 @@ void MainWindow::build_menus() {
   });
   file->addSeparator();
   file->addAction(tr("Quit"), QKeySequence::Quit, this, &QWidget::close);
+  presets_menu_ = menuBar()->addMenu(tr("&Presets"));
+  presets_menu_->setObjectName("presetsMenu");
+  presets_menu_->setToolTipsVisible(true);
+  connect(presets_menu_, &QMenu::aboutToShow, this, &MainWindow::rebuild_presets_menu);
+  rebuild_presets_menu();
   auto* run = menuBar()->addMenu(tr("&Run"));
   run->addActions({run_, stop_, pause_, run_all_, auto_rerun_, clear_});
   auto* view = menuBar()->addMenu(tr("&View"));
@@ -281,6 +294,28 @@ void MainWindow::rebuild_recent_menu() {
       if (QString e = open_session(p); !e.isEmpty()) error(tr("Open session"), e);
     });
   recent_menu_->setEnabled(!recent_.isEmpty());
+}
+
+void MainWindow::rebuild_presets_menu() {
+  presets_menu_->clear();
+  const auto presets = list_presets();
+  for (const auto& p : presets) {
+    QAction* a = presets_menu_->addAction(p.name);
+    a->setObjectName("preset:" + p.name);
+    a->setData(p.path);
+    a->setToolTip(p.description.isEmpty() ? p.path : p.description);
+    a->setStatusTip(p.description);
+    const QString path = p.path, name = p.name;
+    connect(a, &QAction::triggered, this, [this, path, name] {
+      if (QString e = load_scenario_file(path); !e.isEmpty()) return error(tr("Preset %1").arg(name), e);
+      statusBar()->showMessage(tr("Preset %1 loaded").arg(name), 5000);
+    });
+  }
+  if (presets.empty()) {
+    QAction* none = presets_menu_->addAction(tr("(no scenario files found)"));
+    none->setEnabled(false);
+    none->setToolTip(preset_search_dirs().join('\n'));
+  }
 }
 
 void MainWindow::error(const QString& title, const QString& message) {

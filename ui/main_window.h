@@ -41,6 +41,8 @@ class MainWindow : public QMainWindow {
   QAction* runAllAction() const { return run_all_; }
   QAction* autoRerunAction() const { return auto_rerun_; }
   QAction* visibleRangeAction() const { return visible_range_; }
+  QMenu* presetsMenu() const { return presets_menu_; }
+  void rebuild_presets_menu();  ///< lists resources/scenarios (ui/presets.h); one action per file
   bool running() const { return worker_.running(); }
   void set_pacing(Pacing p);
   Pacing pacing() const;
@@ -52,6 +54,9 @@ class MainWindow : public QMainWindow {
   void clear_runs();  ///< removes every run except pinned baselines
 
   QString load_scenario_file(const QString& path);  ///< empty on success
+  /// A reference table (CSV, model::parse_reference_table_csv) into the scenario, reference kind
+  /// `table` selected. Empty on success, else the reason (with the line).
+  QString import_reference_csv(const QString& path);
   /// The run an export applies to: the selected one, else the most recent.
   int selected_run() const;
   QString export_csv(int id, const QString& path);
@@ -102,6 +107,7 @@ class MainWindow : public QMainWindow {
   QAction* session_data_;
   QComboBox* pacing_;
   QMenu* recent_menu_ = nullptr;
+  QMenu* presets_menu_ = nullptr;
   QStringList recent_;
   QLabel *st_state_, *st_sim_, *st_wall_, *st_rtf_;
   QTimer status_timer_;

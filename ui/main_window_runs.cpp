@@ -1,5 +1,6 @@
 // MainWindow: running, live tuning, exports and sessions.
 #include <QDir>
+#include <QFile>
 #include <QItemSelectionModel>
 #include <QTableView>
 
@@ -62,6 +63,7 @@ void MainWindow::start_next() {
   Pending p = std::move(queue_.front());
   queue_.pop_front();
   if (p.live) {  // a live run replaces the previous live run; baselines stay
+    plots_->hold_replots();  // until its first samples (on_samples) or its end (on_finished)
     std::vector<int> old;
     for (const auto& r : runs_.runs())
       if (r->live && !r->baseline) old.push_back(r->id);
@@ -94,12 +96,14 @@ void MainWindow::on_samples(const std::vector<model::Sample>& batch) {
   if (!r) return;  // deleted while running: the worker is being stopped
   r->samples.insert(r->samples.end(), batch.begin(), batch.end());
   plots_->append(current_, batch);
+  plots_->release_replots();
   plots_->follow(std::min(0.0, t_begin_), r->scenario.sim.duration_s);
 }
 
 void MainWindow::on_finished(const RunResult& result) {
   const int id = current_;
   status_timer_.stop();
+  plots_->release_replots();
   if (Run* r = runs_.find(id)) {
     r->metrics = result.metrics;
     r->end = result.outcome.end;
@@ -118,7 +122,15 @@ void MainWindow::on_finished(const RunResult& result) {
 
 void MainWindow::on_scenario_changed() {
   update_actions();
-  if (auto_rerun_->isChecked() && panel_->valid()) debounce_.start();  // restarts: debounced
+  if (!auto_rerun_->isChecked() || !panel_->valid()) return;
+  // Leading edge: when nothing runs, the edit is simulated at once (a paper run takes a few ms, so
+  // waiting out the debounce would be most of the latency). Edits arriving while a run is in
+  // flight are coalesced by the debounce timer (restarted by each): the last one wins.
+  if (!worker_.running() && queue_.empty() && !debounce_.isActive()) {
+    on_debounce();
+    return;
+  }
+  debounce_.start();
 }
 
 void MainWindow::on_debounce() {
@@ -129,6 +141,11 @@ void MainWindow::on_debounce() {
     worker_.stop();
     return;
   }
+  for (auto& p : queue_)
+    if (p.live) {  // a live run already waits behind another run: it takes the latest scenario
+      p.scenario = panel_->scenario();
+      return;
+    }
   start(panel_->scenario(), true);
 }
 
@@ -136,6 +153,17 @@ QString MainWindow::load_scenario_file(const QString& path) {
   auto r = model::load_scenario_file(path.toStdString());
   if (auto* e = std::get_if<std::string>(&r)) return QString::fromStdString(*e);
   panel_->setScenario(std::get<model::Scenario>(r));
+  if (!panel_->valid()) return panel_->errors().join('\n');
+  return {};
+}
+
+QString MainWindow::import_reference_csv(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return tr("cannot open '%1': %2").arg(path, f.errorString());
+  const QByteArray text = f.readAll();
+  auto t = model::parse_reference_table_csv(std::string_view(text.constData(), static_cast<std::size_t>(text.size())));
+  if (auto* e = std::get_if<std::string>(&t)) return QStringLiteral("%1: %2").arg(path, QString::fromStdString(*e));
+  panel_->setReferenceTable(std::get<model::OwnedReferenceTable>(std::move(t)));
   if (!panel_->valid()) return panel_->errors().join('\n');
   return {};
 }
@@ -176,7 +204,7 @@ QString MainWindow::export_all(const QString& dir) {
     if (QString e = ui::export_csv(*r, base + ".csv", export_range()); !e.isEmpty()) return e;
     if (QString e = ui::export_mat(*r, base + ".mat", export_range()); !e.isEmpty()) return e;
   }
-  plots_->main_figure()->replot();
+  plots_->refresh_all();
   for (const char* ext : {"png", "pdf", "svg"})
     if (QString e = ui::export_plot(plots_->main_figure(), d.filePath(QStringLiteral("plots.%1").arg(ext)), 1200, 900);
         !e.isEmpty())
@@ -240,8 +268,7 @@ QString MainWindow::open_session(const QString& path) {
 }
 
 QImage MainWindow::screenshot() {
-  for (auto* f : plots_->time_figures()) f->replot();
-  plots_->phase_figure()->replot();
+  plots_->refresh_all();
   return grab().toImage();
 }
 

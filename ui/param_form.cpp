@@ -3,13 +3,16 @@
 #include <QGridLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QSlider>
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "model/param_table.h"
 
 namespace smc::ui {
 
-ParamForm::ParamForm(std::vector<ParamRow> rows, QWidget* parent) : QWidget(parent) {
+ParamForm::ParamForm(std::vector<ParamRow> rows, QWidget* parent, bool sliders) : QWidget(parent) {
   auto* grid = new QGridLayout(this);
   grid->setContentsMargins(0, 0, 0, 0);
   grid->setVerticalSpacing(2);
@@ -28,15 +31,83 @@ ParamForm::ParamForm(std::vector<ParamRow> rows, QWidget* parent) : QWidget(pare
     grid->addWidget(it.symbol, r, 0);
     grid->addWidget(it.edit, r, 1);
     grid->addWidget(it.unit, r, 2);
+    if (sliders && !row.spec->integer) {
+      it.slider = new QSlider(Qt::Horizontal, this);
+      it.slider->setObjectName(QString::fromUtf8(row.spec->key) + "_slider");
+      it.slider->setRange(0, kSliderSteps);
+      it.slider->setPageStep(kSliderSteps / 20);
+      it.slider->setMinimumWidth(70);
+      it.slider->setToolTip(tr("Drag to change %1 (logarithmic, two decades around the value; the span re-centres "
+                               "when you let go)").arg(QString::fromUtf8(row.spec->key)));
+      grid->addWidget(it.slider, r, 3);
+    }
     ++r;
     items_.push_back(it);
   }
   grid->setColumnStretch(1, 1);
-  for (std::size_t k = 0; k < items_.size(); ++k)
+  grid->setColumnStretch(3, 1);
+  for (std::size_t k = 0; k < items_.size(); ++k) {
     connect(items_[k].edit, &QLineEdit::textChanged, this, [this, k] {
       refresh_style(items_[k]);
+      // Typed (not dragged): the slider follows, its span re-centred on the new value.
+      if (!from_slider_) sync_slider(items_[k], true);
       emit edited();
     });
+    if (auto* sl = items_[k].slider) {
+      connect(sl, &QSlider::valueChanged, this, [this, k](int pos) { on_slider(k, pos); });
+      connect(sl, &QSlider::sliderReleased, this, [this, k] { sync_slider(items_[k], true); });
+    }
+  }
+}
+
+ParamForm::Span ParamForm::slider_span(const control::ParamSpec& spec, double v) {
+  // The closest values inside the range (exclusive ends nudged in by a relative 1e-9).
+  const double lo_ok = spec.min_inclusive ? spec.min_value : spec.min_value + 1e-9 * std::max(1.0, std::abs(spec.min_value));
+  const double hi_ok = spec.max_inclusive ? spec.max_value : spec.max_value - 1e-9 * std::max(1.0, std::abs(spec.max_value));
+  if (std::isfinite(v) && v > 0 && std::isfinite(lo_ok) && lo_ok >= 0) {
+    const double lo = std::max(v / 10.0, lo_ok > 0 ? lo_ok : v / 10.0);
+    const double hi = std::min(v * 10.0, hi_ok);
+    if (hi > lo && lo > 0) return {lo, hi, true};
+  }
+  const double c = std::isfinite(v) ? v : 0.0;
+  const double half = std::max(1.0, std::abs(c));
+  double lo = std::isfinite(lo_ok) ? std::max(lo_ok, c - half) : c - half;
+  double hi = std::isfinite(hi_ok) ? std::min(hi_ok, c + half) : c + half;
+  if (!(hi > lo)) hi = lo + 1.0;
+  return {lo, hi, false};
+}
+
+double ParamForm::slider_value(const Span& s, int pos) {
+  const double u = std::clamp(static_cast<double>(pos) / kSliderSteps, 0.0, 1.0);
+  double v = s.log ? s.lo * std::pow(s.hi / s.lo, u) : s.lo + u * (s.hi - s.lo);
+  v = QString::number(v, 'g', 4).toDouble();  // 4 significant digits: values one would type
+  return std::clamp(v, s.lo, s.hi);
+}
+
+int ParamForm::slider_position(const Span& s, double v) {
+  if (!std::isfinite(v)) return 0;
+  const double u = s.log ? (v > 0 ? std::log(v / s.lo) / std::log(s.hi / s.lo) : 0.0) : (v - s.lo) / (s.hi - s.lo);
+  return static_cast<int>(std::lround(std::clamp(u, 0.0, 1.0) * kSliderSteps));
+}
+
+void ParamForm::sync_slider(Item& it, bool recentre) {
+  if (!it.slider) return;
+  const double v = parse_value(it.edit->text());
+  const bool ok = control::check_param(*it.row.spec, v) == control::ParamCheck::ok && std::isfinite(v);
+  it.slider->setEnabled(ok);
+  if (!ok) return;
+  if (recentre) it.span = slider_span(*it.row.spec, v);
+  const QSignalBlocker block(it.slider);
+  it.slider->setValue(slider_position(it.span, v));
+}
+
+void ParamForm::on_slider(std::size_t k, int pos) {
+  Item& it = items_[k];
+  const double v = slider_value(it.span, pos);
+  if (parse_value(it.edit->text()) == v) return;
+  from_slider_ = true;  // the text change must not move the slider or re-centre its span
+  it.edit->setText(format_value(v));  // -> textChanged: validated, applied, edited()
+  from_slider_ = false;
 }
 
 void ParamForm::load(const model::Scenario& s) {
@@ -44,6 +115,7 @@ void ParamForm::load(const model::Scenario& s) {
     const QSignalBlocker block(it.edit);
     it.edit->setText(format_value(it.row.get(s)));
     refresh_style(it);
+    sync_slider(it, true);
   }
 }
 
@@ -58,6 +130,7 @@ void ParamForm::filter(const std::function<bool(const char*)>& shown) {
     it.symbol->setVisible(it.shown);
     it.edit->setVisible(it.shown);
     it.unit->setVisible(it.shown);
+    if (it.slider) it.slider->setVisible(it.shown);
   }
 }
 
@@ -72,6 +145,12 @@ QStringList ParamForm::errors() const {
 QLineEdit* ParamForm::field(const char* key) const {
   for (const auto& it : items_)
     if (std::strcmp(it.row.spec->key, key) == 0) return it.edit;
+  return nullptr;
+}
+
+QSlider* ParamForm::slider(const char* key) const {
+  for (const auto& it : items_)
+    if (std::strcmp(it.row.spec->key, key) == 0) return it.slider;
   return nullptr;
 }
 

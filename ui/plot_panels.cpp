@@ -50,14 +50,45 @@ PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
   addTab(phase_, tr("Phase portrait"));
   addTab(fric, tr("Friction"));
   addTab(cur, tr("Currents and flux"));
-  // One time axis: moving it in any figure moves all of them.
+  // One time axis: moving it in any figure moves all of them (the hidden ones are drawn when shown).
   for (auto* f : figures_)
     connect(f, &StackedPlot::xRangeChanged, this, [this, f](const QCPRange& r) {
       for (auto* o : figures_)
         if (o != f && o->x_range() != r) o->set_x_range(r);
-      for (auto* o : figures_)
-        if (o != f) o->replot(QCustomPlot::rpQueuedReplot);
+      replot_queued();
     });
+  connect(this, &QTabWidget::currentChanged, this, &PlotPanels::on_tab_shown);
+}
+
+std::vector<QCustomPlot*> PlotPanels::all_plots() const {
+  std::vector<QCustomPlot*> out(figures_.begin(), figures_.end());
+  out.push_back(phase_);
+  return out;
+}
+
+void PlotPanels::on_tab_shown() {
+  QCustomPlot* p = current_plot();
+  auto it = stale_.find(p);
+  if (!p || it == stale_.end()) return;
+  const bool rescale = it->second && !frozen_;
+  stale_.erase(it);
+  if (rescale) {
+    if (auto* sp = qobject_cast<StackedPlot*>(p)) sp->autoscale_y();
+    else p->rescaleAxes(true);
+  }
+  p->replot(QCustomPlot::rpQueuedReplot);
+}
+
+void PlotPanels::refresh_all() {
+  for (auto* p : all_plots()) {
+    auto it = stale_.find(p);
+    if (it != stale_.end() && it->second && !frozen_) {
+      if (auto* sp = qobject_cast<StackedPlot*>(p)) sp->autoscale_y();
+      else p->rescaleAxes(true);
+    }
+    p->replot();
+  }
+  stale_.clear();
 }
 
 void PlotPanels::add_run(int id, const QString& name, const QColor& colour) {
@@ -134,7 +165,15 @@ void PlotPanels::set_cursors(double t_a, double t_b) {
 void PlotPanels::follow(double t_lo, double t_hi) {
   t_lo_ = t_lo;
   t_hi_ = t_hi;
-  if (!frozen_) autoscale();
+  if (!frozen_) {
+    // x for all (cheap); y only for the figure on screen: the others when their tab is shown.
+    if (t_hi_ > t_lo_) main_->set_x_range(QCPRange(t_lo_, t_hi_));
+    QCustomPlot* shown = current_plot();
+    for (auto* p : all_plots())
+      if (p != shown) stale_[p] = true;
+    if (auto* sp = qobject_cast<StackedPlot*>(shown)) sp->autoscale_y();
+    else if (shown) shown->rescaleAxes(true);
+  }
   replot_queued();
 }
 
@@ -142,11 +181,26 @@ void PlotPanels::autoscale() {
   if (t_hi_ > t_lo_) main_->set_x_range(QCPRange(t_lo_, t_hi_));  // the others follow
   for (auto* f : figures_) f->autoscale_y();
   phase_->rescaleAxes(true);
+  for (auto& [p, rescale] : stale_) rescale = false;
+}
+
+void PlotPanels::release_replots() {
+  if (!held_) return;
+  held_ = false;
+  if (held_pending_) replot_queued();
+  held_pending_ = false;
 }
 
 void PlotPanels::replot_queued() {
-  for (auto* f : figures_) f->replot(QCustomPlot::rpQueuedReplot);
-  phase_->replot(QCustomPlot::rpQueuedReplot);
+  if (held_) {
+    held_pending_ = true;
+    return;
+  }
+  QCustomPlot* shown = current_plot();
+  for (auto* p : all_plots()) {
+    if (p == shown) p->replot(QCustomPlot::rpQueuedReplot);
+    else stale_.try_emplace(p, false);  // keeps a pending autoscale
+  }
 }
 
 QCustomPlot* PlotPanels::current_plot() const { return qobject_cast<QCustomPlot*>(currentWidget()); }

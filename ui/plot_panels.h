@@ -6,8 +6,10 @@
 //   "Phase portrait"     - (s, ds/dt), as in the paper's Fig. 2
 //   "Friction"           - the friction torque terms (Fig. 10)
 //   "Currents and flux"  - stator currents i_ds, i_qs (stationary frame) and rotor flux |psi_r|
-// Runs are overlaid; replots are queued (one per frame); "freeze" keeps the view still while data
-// keeps arriving.
+// Runs are overlaid; replots are queued (one per frame) and only the figure on screen (the current
+// tab) is drawn: a hidden figure is marked stale and autoscaled / replotted when its tab is shown
+// (each figure redraws every run: drawing all five cost five times the frame). "freeze" keeps the
+// view still while data keeps arriving.
 #include <QTabWidget>
 #include <map>
 
@@ -33,8 +35,16 @@ class PlotPanels : public QTabWidget {
   bool frozen() const { return frozen_; }
   /// Follows the data unless frozen: x over [t_lo, t_hi], y autoscaled. Then one queued replot.
   void follow(double t_lo, double t_hi);
-  void autoscale();
-  void replot_queued();
+  void autoscale();  ///< every figure, now
+  void replot_queued();  ///< the current tab's figure; the others when shown
+  /// Holds replots (they are remembered, not drawn) until release_replots(): a live re-run keeps
+  /// the previous live run's picture until its own samples arrive, instead of drawing the figure
+  /// once more without it in the middle of the edit -> replot path.
+  void hold_replots() { held_ = true; }
+  void release_replots();
+  /// Brings every figure up to date now (autoscale unless frozen, immediate replot): before
+  /// exports and screenshots of figures that may be hidden.
+  void refresh_all();
 
   StackedPlot* main_figure() const { return main_; }
   std::vector<StackedPlot*> time_figures() const { return figures_; }
@@ -54,7 +64,12 @@ class PlotPanels : public QTabWidget {
     bool has_prev;
   };
   std::map<int, PhaseRun> phase_runs_;
+  void on_tab_shown();
+  std::vector<QCustomPlot*> all_plots() const;
+  std::map<QCustomPlot*, bool> stale_;  ///< hidden figure -> needs a replot (true: and a y autoscale)
   bool frozen_ = false;
+  bool held_ = false;
+  bool held_pending_ = false;
   double t_lo_ = 0, t_hi_ = 1;
 };
 

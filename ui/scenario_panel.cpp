@@ -34,7 +34,7 @@ ScenarioPanel::ScenarioPanel(QWidget* parent) : QWidget(parent), scenario_(model
   for (auto k : control::kAllControllerKinds)
     controller_->addItem(QString::fromUtf8(control::controller_name(k)), static_cast<int>(k));
   ctl->layout()->addWidget(controller_);
-  gains_ = new ParamForm(rows_of(control::controller_gain_table(), &model::Scenario::gains), ctl);
+  gains_ = new ParamForm(rows_of(control::controller_gain_table(), &model::Scenario::gains), ctl, true);
   gains_->setObjectName("gainEditor");
   ctl->layout()->addWidget(gains_);
   condition_ = new QLabel(ctl);
@@ -61,7 +61,7 @@ ScenarioPanel::ScenarioPanel(QWidget* parent) : QWidget(parent), scenario_(model
   auto* ref = group(tr("Reference"), this);
   reference_ = new QComboBox(ref);
   reference_->setObjectName("referenceKind");
-  for (int k = 0; k < static_cast<int>(control::kReferenceKindCount) - 1; ++k)  // no table: it needs a file
+  for (int k = 0; k < static_cast<int>(control::kReferenceKindCount) - 1; ++k)  // table: only with a table
     reference_->addItem(QString::fromUtf8(control::reference_kind_name(static_cast<control::ReferenceKind>(k))), k);
   ref->layout()->addWidget(reference_);
   reference_form_ = new ParamForm(rows_of(control::reference_param_table(), &model::Scenario::reference), ref);
@@ -109,9 +109,40 @@ void ScenarioPanel::setScenario(const model::Scenario& s) {
   controller_->setCurrentIndex(controller_->findData(static_cast<int>(s.controller)));
   load_->setCurrentIndex(std::max(0, load_->findData(static_cast<int>(s.load.condition))));
   friction_->setChecked(s.plant.friction_enabled != 0.0);
+  refresh_reference_items();
   reference_->setCurrentIndex(std::max(0, reference_->findData(static_cast<int>(s.reference.ref_kind))));
   for (auto* f : {gains_, dc_amplitude_, reference_form_, rates_}) f->load(s);
   loading_ = false;
+  on_edited();
+}
+
+void ScenarioPanel::refresh_reference_items() {
+  const int table = static_cast<int>(control::ReferenceKind::table);
+  const int at = reference_->findData(table);
+  const QSignalBlocker block(reference_);
+  if (scenario_.reference_table && at < 0) {
+    reference_->addItem(QString::fromUtf8(control::reference_kind_name(control::ReferenceKind::table)), table);
+    const auto& t = *scenario_.reference_table;
+    reference_->setItemData(reference_->count() - 1,
+                            tr("The scenario's reference table: %1 nodes over [%2, %3] s").arg(t.t.size())
+                                .arg(t.t.front()).arg(t.t.back()),
+                            Qt::ToolTipRole);
+  } else if (!scenario_.reference_table && at >= 0) {
+    if (reference_->currentIndex() == at) reference_->setCurrentIndex(0);
+    reference_->removeItem(at);
+  }
+}
+
+void ScenarioPanel::setReferenceTable(model::OwnedReferenceTable table) {
+  scenario_.reference_table = std::move(table);
+  // The item is re-added so its tooltip describes the new table.
+  const int at = reference_->findData(static_cast<int>(control::ReferenceKind::table));
+  if (at >= 0) {
+    const QSignalBlocker block(reference_);
+    reference_->removeItem(at);
+  }
+  refresh_reference_items();
+  reference_->setCurrentIndex(reference_->findData(static_cast<int>(control::ReferenceKind::table)));
   on_edited();
 }
 

@@ -31,6 +31,11 @@ class ScenarioPanel : public QWidget {
   QLabel* messageLabel() const { return message_; }
   QLabel* gainConditionLabel() const { return condition_; }
   void resetToPaper();
+  /// Puts a reference table into the scenario and selects the reference kind `table` (offered by
+  /// the reference combo only while the scenario has a table).
+  void setReferenceTable(model::OwnedReferenceTable table);
+  QComboBox* referenceCombo() const { return reference_; }
+  QComboBox* loadCombo() const { return load_; }
 
  signals:
   void changed();
@@ -39,6 +44,7 @@ class ScenarioPanel : public QWidget {
   void on_edited();
   void refresh_filters();
   void refresh_condition();
+  void refresh_reference_items();  ///< "table" listed exactly when the scenario has a table
 
   model::Scenario scenario_;
   QStringList errors_;

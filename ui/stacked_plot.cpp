@@ -80,7 +80,12 @@ void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
   for (std::size_t k = 0; k < panels_.size(); ++k)
     for (const auto& t : panels_[k].traces) {
       auto* g = addGraph(rects_[k]->axis(QCPAxis::atBottom), rects_[k]->axis(QCPAxis::atLeft));
-      g->setPen(QPen(colour, 1.2, t.style));
+      // Width 1: Qt's raster engine then strokes with its cosmetic line stroker. A wider pen (it was
+      // 1.2) goes through QStroker + polygon fill, ~50 ms per 10 000-point graph (a 2.5 s frame with
+      // 8 runs; docs/gui-benchmark.md).
+      QPen pen(colour, 1.0, t.style);
+      pen.setCosmetic(true);
+      g->setPen(pen);
       g->setName(panels_[k].traces.size() > 1 ? name + ": " + t.label : name);
       g->setAdaptiveSampling(true);
       g->addToLegend(legends_[k]);

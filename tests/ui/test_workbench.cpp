@@ -6,12 +6,16 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
+#include <QDir>
 #include <QLineEdit>
+#include <QMenu>
 #include <QSet>
+#include <QSlider>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
+#include <cmath>
 #include <cstdlib>
 #include <matio.h>
 
@@ -23,6 +27,7 @@
 #include "ui/metrics_table.h"
 #include "ui/param_form.h"
 #include "ui/plot_panels.h"
+#include "ui/presets.h"
 #include "ui/scenario_panel.h"
 
 using smc::ui::MainWindow;
@@ -46,6 +51,11 @@ int run_and_wait(MainWindow& w) {
 }
 
 const smc::ui::Run& last_run(MainWindow& w) { return *w.runs()->runs().back(); }
+
+bool write_text(const QString& path, const QByteArray& text) {
+  QFile f(path);
+  return f.open(QIODevice::WriteOnly) && f.write(text) == text.size();
+}
 
 }  // namespace
 
@@ -295,6 +305,171 @@ class TestWorkbench : public QObject {
     QCOMPARE(w.runs()->runs().size(), std::size_t{2});  // the baseline and the latest live run
     QCOMPARE(w.runs()->runs().front()->id, baseline);
     QVERIFY(w.runs()->runs().back()->live);
+  }
+
+  void sliderDragChangesFieldAndScenario() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_into(w, "duration_s", "0.2");
+    auto* editor = w.scenarioPanel()->gainEditor();
+    QSlider* slider = editor->slider("hosm_W");
+    QLineEdit* field = editor->field("hosm_W");
+    QVERIFY(slider && field);
+    QVERIFY(slider->isVisible());
+    QVERIFY(!editor->slider("hosm_form"));  // integer switches have no slider
+    QCOMPARE(field->text(), QString("8"));
+    QCOMPARE(slider->value(), smc::ui::ParamForm::kSliderSteps / 2);  // log span 0.8 .. 80 around 8
+
+    // A drag (press, moves, release) with auto re-run on: the field and the scenario follow every
+    // move, the edits are re-simulated (coalesced) and the last value's live run is the one kept.
+    w.autoRerunAction()->setChecked(true);
+    slider->setSliderDown(true);
+    for (int pos : {560, 620, 680, 750}) {
+      slider->setSliderPosition(pos);
+      const double W = 0.8 * std::pow(100.0, pos / double(smc::ui::ParamForm::kSliderSteps));
+      QVERIFY2(std::abs(field->text().toDouble() - W) <= 1e-3 * W, qPrintable(field->text()));
+      QCOMPARE(w.scenarioPanel()->scenario().gains.hosm_W, field->text().toDouble());
+    }
+    slider->setSliderDown(false);
+    QCOMPARE(field->text(), QString("25.3"));  // 0.8 * 100^0.75 = 25.298, four digits
+    QCOMPARE(w.scenarioPanel()->scenario().gains.hosm_W, 25.3);
+    QCOMPARE(slider->value(), smc::ui::ParamForm::kSliderSteps / 2);  // re-centred on release
+    QTRY_VERIFY_WITH_TIMEOUT(!w.running() && !w.runs()->runs().empty() && w.runs()->runs().back()->complete &&
+                                 w.runs()->runs().back()->scenario.gains.hosm_W == 25.3,
+                             20000);
+    QCOMPARE(w.runs()->runs().size(), std::size_t{1});  // live runs replaced each other
+    QVERIFY(w.runs()->runs().back()->live);
+
+    // The keyboard moves it too (Page Up: 1/20 of the span up).
+    QTest::keyClick(slider, Qt::Key_PageUp);
+    const double W = w.scenarioPanel()->scenario().gains.hosm_W;
+    QVERIFY2(W > 25.3 && W < 40.0, qPrintable(QString::number(W)));
+    QCOMPARE(field->text().toDouble(), W);
+
+    // Typing moves the slider (span re-centred on the typed value).
+    type_into(w, "hosm_W", "2.53");
+    QCOMPARE(slider->value(), smc::ui::ParamForm::kSliderSteps / 2);
+    // Invalid text: the slider is disabled until the field is valid again.
+    type_into(w, "hosm_W", "-1");
+    QVERIFY(!slider->isEnabled());
+    type_into(w, "hosm_W", "8");
+    QVERIFY(slider->isEnabled());
+    w.autoRerunAction()->setChecked(false);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.running(), 20000);
+  }
+
+  void presetSetsLoadCondition() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    const QString dir = smc::ui::presets_dir();
+    QVERIFY2(!dir.isEmpty(), qPrintable(smc::ui::preset_search_dirs().join(", ")));
+    const QStringList files = QDir(dir).entryList({"*.json"}, QDir::Files, QDir::Name);
+    QMenu* menu = w.presetsMenu();
+    QStringList names;
+    for (auto* a : menu->actions()) names << a->text();
+    QStringList want;
+    for (const QString& f : files) want << f.chopped(5);
+    QCOMPARE(names, want);
+    QVERIFY(names.contains("paper-dcload") && names.contains("paper-inertia"));
+
+    auto pick = [&](const QString& name) {
+      for (auto* a : menu->actions())
+        if (a->text() == name) {
+          a->trigger();
+          return true;
+        }
+      return false;
+    };
+    using smc::model::LoadCondition;
+    auto* panel = w.scenarioPanel();
+    QVERIFY(pick("paper-dcload"));
+    QCOMPARE(panel->scenario().load.condition, static_cast<double>(LoadCondition::dc_load));
+    QCOMPARE(panel->loadCombo()->currentData().toInt(), static_cast<int>(LoadCondition::dc_load));
+    QCOMPARE(panel->scenario().load.T0_N_m, smc::model::load_preset(LoadCondition::dc_load).T0_N_m);
+    QVERIFY(w.runAction()->isEnabled());
+    QVERIFY(pick("paper-inertia"));
+    QCOMPARE(panel->scenario().load.condition, static_cast<double>(LoadCondition::high_inertia));
+    QCOMPARE(panel->loadCombo()->currentData().toInt(), static_cast<int>(LoadCondition::high_inertia));
+    QVERIFY(pick("paper"));
+    QCOMPARE(panel->scenario().load.condition, static_cast<double>(LoadCondition::nominal));
+    QVERIFY(w.last_error().isEmpty());
+  }
+
+  void referenceComboOffersTable() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    auto* panel = w.scenarioPanel();
+    QComboBox* combo = panel->referenceCombo();
+    QCOMPARE(combo->findText("table"), -1);  // no table: not offered
+    QTemporaryDir dir;
+    const QString csv = dir.filePath("ref.csv");
+    QVERIFY(write_text(csv, "# t [s], theta [rad]\nt,theta\n0,0\n0.25,0.5\n0.5,1\n1,1\n"));
+    QCOMPARE(w.import_reference_csv(csv), QString());
+    QVERIFY(combo->findText("table") >= 0);
+    QCOMPARE(combo->currentText(), QString("table"));
+    auto s = panel->scenario();
+    QCOMPARE(s.reference.ref_kind, static_cast<double>(smc::control::ReferenceKind::table));
+    QVERIFY(s.reference_table.has_value());
+    QCOMPARE(s.reference_table->t.size(), std::size_t{4});
+    QCOMPARE(s.reference_table->theta[2], 1.0);
+    QVERIFY(w.runAction()->isEnabled());
+
+    // The run follows the table: theta_ref at a node is the node's theta.
+    type_into(w, "duration_s", "0.6");
+    const int id = run_and_wait(w);
+    QVERIFY(id > 0);
+    const auto& run = *w.runs()->find(id);
+    QCOMPARE(run.samples[smc::ui::sample_index_at(run.samples, 0.5)].t_s, 0.5);
+    QVERIFY(std::abs(run.samples[smc::ui::sample_index_at(run.samples, 0.5)].theta_ref_rad - 1.0) < 1e-12);
+
+    // A broken table is refused with its line; the scenario keeps the previous one.
+    const QString bad = dir.filePath("bad.csv");
+    QVERIFY(write_text(bad, "0,0\n0.5,1\n0.5,2\n"));
+    const QString e = w.import_reference_csv(bad);
+    QVERIFY2(e.contains("line 3"), qPrintable(e));
+    QCOMPARE(panel->scenario().reference_table->t.size(), std::size_t{4});
+
+    // Another kind keeps the table on offer; the paper values have none: no longer offered.
+    combo->setCurrentIndex(combo->findText("step"));
+    QCOMPARE(panel->scenario().reference.ref_kind, static_cast<double>(smc::control::ReferenceKind::step));
+    QVERIFY(combo->findText("table") >= 0);
+    panel->resetToPaper();
+    QCOMPARE(combo->findText("table"), -1);
+
+    // A scenario file with a table: offered and selected.
+    auto with_table = smc::model::paper_scenario();
+    with_table.reference_table = s.reference_table;
+    with_table.reference.ref_kind = static_cast<double>(smc::control::ReferenceKind::table);
+    const QString file = dir.filePath("table.json");
+    QVERIFY(write_text(file, QByteArray::fromStdString(smc::model::scenario_to_json(with_table))));
+    QCOMPARE(w.load_scenario_file(file), QString());
+    QCOMPARE(combo->currentText(), QString("table"));
+    QCOMPARE(panel->scenario().reference.ref_kind, static_cast<double>(smc::control::ReferenceKind::table));
+    QVERIFY(w.runAction()->isEnabled());
+  }
+
+  void hiddenFigureCatchesUpWhenShown() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_into(w, "duration_s", "0.5");
+    const int id = run_and_wait(w);
+    QVERIFY(id > 0);
+    // Only the figure on screen is drawn while data arrives; the References tab autoscales when shown.
+    w.plots()->setCurrentIndex(1);
+    auto* refs = w.plots()->time_figures()[1];
+    double hi = -1e300, lo = 1e300;
+    for (const auto& smp : w.runs()->find(id)->samples) {
+      hi = std::max(hi, smp.theta_rad);
+      lo = std::min(lo, smp.theta_rad);
+    }
+    const QCPRange y = refs->panel(0)->axis(QCPAxis::atLeft)->range();
+    QVERIFY2(y.lower <= lo && y.upper >= hi && y.size() < 3.0 * (hi - lo + 1e-3),
+             qPrintable(QString("%1 .. %2 for data %3 .. %4").arg(y.lower).arg(y.upper).arg(lo).arg(hi)));
+    QCOMPARE(refs->x_range(), w.plots()->main_figure()->x_range());
   }
 
   void screenshotIsNotBlank() {
