@@ -18,6 +18,10 @@ set(SMC_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address,undefin
 add_library(smc_warnings INTERFACE)
 target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion $<$<BOOL:${SMC_WERROR}>:-Werror>)
+# Code that runs on a target (control/, hardware/protocol/): no exceptions, no RTTI, even on the host.
+add_library(smc_target_code INTERFACE)
+target_compile_options(smc_target_code INTERFACE -fno-exceptions -fno-rtti)
+
 # Math functions never report through errno in this project; without it sqrt is one instruction
 # and calls to libm can be inlined. (No -ffast-math: NaN and infinity checks must keep working.)
 add_compile_options(-fno-math-errno)

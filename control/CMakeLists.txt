@@ -9,5 +9,4 @@ add_library(smc_control STATIC
   vector_control.cpp
 )
 target_include_directories(smc_control PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_options(smc_control PRIVATE -fno-exceptions -fno-rtti)
-target_link_libraries(smc_control PRIVATE smc_warnings)
+target_link_libraries(smc_control PRIVATE smc_target_code smc_warnings)

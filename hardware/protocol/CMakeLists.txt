@@ -9,5 +9,4 @@ add_library(smc_protocol STATIC
   sequence.cpp
 )
 target_include_directories(smc_protocol PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_options(smc_protocol PRIVATE -fno-exceptions -fno-rtti)
-target_link_libraries(smc_protocol PUBLIC smc_control PRIVATE smc_warnings)
+target_link_libraries(smc_protocol PRIVATE smc_control smc_target_code smc_warnings)
