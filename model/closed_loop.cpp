@@ -100,6 +100,7 @@ void ClosedLoop::tick(SampleSink& sink) {
                                            static_cast<real_t>(enc_.omega_meas_rad_per_s)};
     pc_out_ = control::position_controller_step(sc_.controller, sc_.gains, pc_state_, in,
                                                 static_cast<real_t>(T_pos));
+    if (command_scale_ != 1.0) pc_out_.i_qse_ref_A *= static_cast<real_t>(command_scale_);
   }
   // 2. Current sensors and the current loop.
   control::DQ<double> i_meas{x_.i.i_ds_A, x_.i.i_qs_A};

@@ -43,6 +43,16 @@ class ClosedLoop {
   /// Advances up to n position-controller ticks; returns false when the run is over.
   bool advance(long n, SampleSink& sink);
 
+  /// New controller gains from the next position tick on (a target applying a write between ticks).
+  /// The gains must be valid (control::controller_gain_table()); the controller state is kept.
+  void set_gains(const control::ControllerGains& gains) { sc_.gains = gains; }
+  /// Multiplies the controller's i*_qse from the next position tick on (1: normal, 0: no torque);
+  /// a target's watchdog ramps it down. Clamped to [0, 1].
+  void set_command_scale(double k) { command_scale_ = k < 0.0 ? 0.0 : (k > 1.0 ? 1.0 : k); }
+  double command_scale() const { return command_scale_; }
+  /// Position-controller ticks done so far.
+  long position_ticks() const { return tick_ / n_pos_; }
+
   double time_s() const { return t_start_s_ + static_cast<double>(tick_) * Tc_s_; }
   const PlantState<double>& plant_state() const { return x_; }
   const RunOutcome& outcome() const { return outcome_; }
@@ -84,6 +94,7 @@ class ClosedLoop {
   std::size_t meas_pos_ = 0;
   RunOutcome outcome_;
   bool done_ = false;
+  double command_scale_ = 1.0;
 };
 
 }  // namespace smc::model
