@@ -1,5 +1,10 @@
 # hardware: the link to a target (issue 5). protocol/ is the Qt-free, allocation-free library shared
-# with the targets; the host side (transports, connection state machine) will build on it here.
+# with the targets; target/ is a target's side of the conversation (Qt-free too); the host side
+# (transports, connection state machine, recording) is this folder's own library.
 add_subdirectory(protocol)
-add_library(smc_hardware INTERFACE)
-target_link_libraries(smc_hardware INTERFACE smc_protocol)
+add_subdirectory(target)
+include(host.cmake OPTIONAL RESULT_VARIABLE smc_host_cmake)
+if(NOT smc_host_cmake)
+  add_library(smc_hardware INTERFACE)
+  target_link_libraries(smc_hardware INTERFACE smc_protocol)
+endif()

@@ -5,6 +5,10 @@ smc_add_test(test_protocol_messages SOURCES test_protocol_messages.cpp LIBS smc_
 smc_add_test(test_protocol_schema SOURCES test_protocol_schema.cpp LIBS smc_protocol)
 smc_add_test(test_protocol_no_alloc SOURCES test_protocol_no_alloc.cpp LIBS smc_protocol)
 
+# The target side (hardware/target, smc-target) and the host side (hardware/, over pty and TCP).
+include(target_tests.cmake OPTIONAL)
+include(link_tests.cmake OPTIONAL)
+
 # libFuzzer target of the frame and message decoders (clang only). The protocol sources are compiled
 # into it again with coverage instrumentation; it runs as a ctest for a bounded time under ASan/UBSan.
 option(SMC_FUZZ "Build the libFuzzer target of the protocol decoder (needs clang)" ON)
