@@ -1,0 +1,333 @@
+#include "hardware/target_link.h"
+
+#include <array>
+#include <cmath>
+
+#include "hardware/protocol/params.h"
+#include "hardware/protocol/schema.h"
+#include "hardware/target_link_internal.h"
+#include "hardware/transport.h"
+
+namespace smc::hardware {
+
+using namespace smc::protocol;
+
+const char* describe(LinkState s) {
+  switch (s) {
+    case LinkState::disconnected:
+      return "disconnected";
+    case LinkState::connecting:
+      return "connecting";
+    case LinkState::handshaking:
+      return "handshaking";
+    case LinkState::ready:
+      return "ready";
+    case LinkState::running:
+      return "running";
+    case LinkState::faulted:
+      return "faulted";
+  }
+  return "?";
+}
+
+namespace {
+
+void register_types() {
+  static const bool once = [] {
+    qRegisterMetaType<LinkEndpoint>();
+    qRegisterMetaType<LinkOptions>();
+    qRegisterMetaType<LinkState>();
+    qRegisterMetaType<LinkCounters>();
+    qRegisterMetaType<TargetInfo>();
+    qRegisterMetaType<TelemetryBlock>();
+    qRegisterMetaType<UploadResult>();
+    qRegisterMetaType<RunRequest>();
+    qRegisterMetaType<RunSummary>();
+    qRegisterMetaType<Status>();
+    return true;
+  }();
+  (void)once;
+}
+
+}  // namespace
+
+TargetLink::TargetLink(QObject* parent)
+    : QObject(parent), tick_timer_(this), reconnect_timer_(this), rx_header_(std::make_unique<RxBuffers>()) {
+  register_types();
+  clock_.start();
+  tick_timer_.setInterval(10);
+  tick_timer_.setTimerType(Qt::PreciseTimer);
+  connect(&tick_timer_, &QTimer::timeout, this, &TargetLink::on_tick);
+  reconnect_timer_.setSingleShot(true);
+  connect(&reconnect_timer_, &QTimer::timeout, this, [this] {
+    if (want_connected_ && state_ == LinkState::disconnected) connect_to(endpoint_, options_);
+  });
+}
+
+TargetLink::~TargetLink() {
+  recorder_.close();
+  if (transport_) transport_->close();
+}
+
+template <typename M>
+QByteArray TargetLink::frame_of(const M& m) const {
+  std::array<std::uint8_t, kMaxFrameSize> buf{};
+  const std::size_t n = encode_message(m, buf);
+  return QByteArray(reinterpret_cast<const char*>(buf.data()), static_cast<qsizetype>(n));
+}
+
+void TargetLink::set_state(LinkState s, const QString& reason) {
+  if (s == state_ && reason.isEmpty()) return;
+  state_ = s;
+  state_since_ms_ = now_ms();
+  emit state_changed(s, reason);
+}
+
+void TargetLink::connect_to(const LinkEndpoint& endpoint, const LinkOptions& options) {
+  if (transport_) {
+    transport_->close();
+    transport_.reset();
+  }
+  endpoint_ = endpoint;
+  options_ = options;
+  want_connected_ = true;
+  reconnect_timer_.stop();
+  transport_ = make_transport(endpoint);
+  connect(transport_.get(), &Transport::opened, this, &TargetLink::on_opened);
+  connect(transport_.get(), &Transport::received, this, &TargetLink::on_bytes);
+  connect(transport_.get(), &Transport::failed, this, [this](const QString& why) { go_down(why); });
+  set_state(LinkState::connecting, endpoint.to_string());
+  tick_timer_.start();
+  transport_->open();
+}
+
+void TargetLink::disconnect_from() {
+  want_connected_ = false;
+  reconnect_timer_.stop();
+  if (state_ == LinkState::running)
+    send_frame(frame_of(Stop{}));  // best effort: the watchdog is the backstop
+  if (state_ != LinkState::disconnected) go_down(QStringLiteral("disconnected by the user"));
+}
+
+void TargetLink::go_down(const QString& reason) {
+  if (transport_) transport_->close();
+  decoder_.reset();
+  if (run_active_) finish_run(QStringLiteral("link lost: %1").arg(reason));
+  if (op_ != Op::none) fail_op(QStringLiteral("link lost: %1").arg(reason));
+  outstanding_.reset();
+  hb_in_flight_.clear();
+  got_hello_ = got_header_ = false;
+  set_state(LinkState::disconnected, reason);
+  if (want_connected_ && options_.auto_reconnect) schedule_reconnect();
+}
+
+void TargetLink::schedule_reconnect() {
+  reconnect_timer_.start(backoff_ms_);
+  backoff_ms_ = std::min(backoff_ms_ * 2, 2000);
+}
+
+void TargetLink::on_opened() {
+  decoder_.reset();
+  got_hello_ = got_header_ = false;
+  last_rx_ms_ = now_ms();
+  set_state(LinkState::handshaking, transport_->describe());
+  Hello h;
+  h.role = Role::host;
+  h.schema_hash = options_.schema_hash_override ? options_.schema_hash_override : schema_hash();
+  h.firmware_id.assign("smc-workbench");
+  Request r;
+  r.frame = frame_of(h);
+  r.type = static_cast<std::uint8_t>(MsgType::hello);
+  send_request(r);
+}
+
+void TargetLink::send_frame(const QByteArray& frame) {
+  if (!transport_ || frame.isEmpty() || !transport_->write(frame)) return;
+  counters_.bytes_tx += static_cast<std::uint64_t>(frame.size());
+  inspector_.record(ByteInspector::Direction::tx, frame, now_ms());
+}
+
+void TargetLink::send_request(Request r) {
+  r.attempts = 1;
+  outstanding_ = r;
+  outstanding_since_ms_ = now_ms();
+  send_frame(r.frame);
+}
+
+void TargetLink::request_done() {
+  outstanding_.reset();
+}
+
+void TargetLink::on_bytes(const QByteArray& bytes) {
+  const qint64 now = now_ms();
+  last_rx_ms_ = now;
+  inspector_.record(ByteInspector::Direction::rx, bytes, now);
+  counters_.bytes_rx += static_cast<std::uint64_t>(bytes.size());
+  decoder_.feed(std::span(reinterpret_cast<const std::uint8_t*>(bytes.constData()),
+                          static_cast<std::size_t>(bytes.size())),
+                [this](const Frame& f) { on_frame(f); });
+  const auto& dc = decoder_.counters();
+  counters_.frames = dc.frames;
+  counters_.crc_errors = dc.crc_errors;
+  counters_.length_errors = dc.length_errors;
+  counters_.resyncs = dc.resyncs;
+}
+
+void TargetLink::on_frame(const Frame& frame) {
+  if (!transport_ || state_ == LinkState::disconnected || state_ == LinkState::connecting) return;
+  const auto bad = [this] { ++counters_.undecodable; };
+  switch (static_cast<MsgType>(frame.type)) {
+    case MsgType::hello: {
+      Hello h;
+      if (decode_message(frame, h) == DecodeStatus::ok)
+        on_hello(h);
+      else
+        bad();
+      return;
+    }
+    case MsgType::heartbeat: {
+      Heartbeat hb;
+      if (decode_message(frame, hb) != DecodeStatus::ok) return bad();
+      for (qsizetype i = 0; i < hb_in_flight_.size(); ++i)
+        if (hb_in_flight_[i].first == hb.counter) {
+          counters_.rtt_ms = static_cast<double>(now_ms() - hb_in_flight_[i].second);
+          counters_.rtt_max_ms = std::max(counters_.rtt_max_ms, counters_.rtt_ms);
+          hb_in_flight_.remove(0, i + 1);
+          break;
+        }
+      return;
+    }
+    case MsgType::param_value: {
+      ParamValue pv;
+      if (decode_message(frame, pv) == DecodeStatus::ok)
+        on_param_value(pv);
+      else
+        bad();
+      return;
+    }
+    case MsgType::status: {
+      Status st;
+      if (decode_message(frame, st) == DecodeStatus::ok)
+        on_status(st);
+      else
+        bad();
+      return;
+    }
+    case MsgType::telemetry_header: {
+      TelemetryHeader* th = &rx_header_->header;
+      if (decode_message(frame, *th) != DecodeStatus::ok) return bad();
+      channels_.clear();
+      scales_.clear();
+      for (std::size_t c = 0; c < th->channel_count; ++c) {
+        const auto& ch = th->channels[c];
+        channels_.push_back(
+            {QString::fromUtf8(ch.name.c_str()), QString::fromUtf8(ch.unit.c_str()), ch.scale});
+        scales_.push_back(ch.scale);
+      }
+      got_header_ = true;
+      maybe_finish_handshake();
+      return;
+    }
+    case MsgType::telemetry: {
+      Telemetry& t = rx_header_->telemetry;
+      if (decode_message(frame, t) == DecodeStatus::ok)
+        on_telemetry(t);
+      else
+        bad();
+      return;
+    }
+    default:
+      bad();
+  }
+}
+
+void TargetLink::on_hello(const Hello& theirs) {
+  if (state_ != LinkState::handshaking) return;
+  Hello mine;
+  mine.role = Role::host;
+  mine.schema_hash = options_.schema_hash_override ? options_.schema_hash_override : schema_hash();
+  const HandshakeResult hr = check_hello(mine, theirs);
+  if (hr != HandshakeResult::ok) {
+    want_connected_ = false;  // retrying cannot help: the two builds disagree
+    go_down(QStringLiteral("target refused: %1 (host schema %2, target schema %3, target firmware \"%4\")")
+                .arg(QString::fromUtf8(describe(hr)))
+                .arg(mine.schema_hash, 8, 16, QLatin1Char('0'))
+                .arg(theirs.schema_hash, 8, 16, QLatin1Char('0'))
+                .arg(QString::fromUtf8(theirs.firmware_id.c_str())));
+    return;
+  }
+  info_ = TargetInfo{QString::fromUtf8(theirs.firmware_id.c_str()), theirs.tick_Hz, theirs.schema_hash,
+                     theirs.protocol_version};
+  got_hello_ = true;
+  maybe_finish_handshake();
+}
+
+void TargetLink::maybe_finish_handshake() {
+  if (state_ != LinkState::handshaking || !got_hello_ || !got_header_) return;
+  request_done();
+  backoff_ms_ = 100;
+  hb_in_flight_.clear();
+  last_hb_sent_ms_ = -1;
+  set_state(LinkState::ready, QStringLiteral("%1, %2 Hz").arg(info_.firmware_id).arg(info_.tick_Hz));
+  emit handshake_done(info_, channels_);
+}
+
+void TargetLink::on_tick() {
+  const qint64 now = now_ms();
+  recorder_.flush_if_due(now);
+  switch (state_) {
+    case LinkState::disconnected:
+      break;
+    case LinkState::connecting:
+      if (now - state_since_ms_ > options_.connect_timeout_ms)
+        go_down(QStringLiteral("no connection to %1 within %2 ms")
+                    .arg(endpoint_.to_string())
+                    .arg(options_.connect_timeout_ms));
+      break;
+    case LinkState::handshaking:
+      if (now - state_since_ms_ > options_.handshake_timeout_ms) {
+        go_down(QStringLiteral("no answer to HELLO within %1 ms (is a target on %2?)")
+                    .arg(options_.handshake_timeout_ms)
+                    .arg(endpoint_.to_string()));
+        return;
+      }
+      break;
+    case LinkState::ready:
+    case LinkState::running:
+    case LinkState::faulted:
+      if (now - last_rx_ms_ > options_.silence_timeout_ms) {
+        go_down(QStringLiteral("no data from the target for %1 ms").arg(now - last_rx_ms_));
+        return;
+      }
+      if (heartbeats_enabled_ && (last_hb_sent_ms_ < 0 || now - last_hb_sent_ms_ >= options_.heartbeat_ms)) {
+        last_hb_sent_ms_ = now;
+        ++hb_counter_;
+        hb_in_flight_.push_back({hb_counter_, now});
+        if (hb_in_flight_.size() > 32) hb_in_flight_.remove(0);
+        send_frame(frame_of(Heartbeat{hb_counter_}));
+      }
+      break;
+  }
+  if (outstanding_ && now - outstanding_since_ms_ > options_.request_timeout_ms &&
+      state_ != LinkState::disconnected) {
+    // HELLO is repeated until the handshake timeout; other requests a bounded number of times.
+    const bool hello = outstanding_->type == static_cast<std::uint8_t>(MsgType::hello);
+    if (hello || outstanding_->attempts <= options_.request_retries) {
+      ++outstanding_->attempts;
+      ++counters_.retransmits;
+      outstanding_since_ms_ = now;
+      send_frame(outstanding_->frame);
+    } else {
+      const QString what = QString::fromUtf8(message_name(outstanding_->type));
+      const int attempts = outstanding_->attempts;
+      outstanding_.reset();
+      fail_op(QStringLiteral("no answer to %1 after %2 attempts").arg(what).arg(attempts));
+    }
+  }
+  if (now - last_counters_ms_ >= 200) {
+    last_counters_ms_ = now;
+    emit counters_changed(counters_);
+  }
+}
+
+}  // namespace smc::hardware

@@ -1,0 +1,259 @@
+#pragma once
+// The host's side of the link: one connection to one target, as a state machine driven by the
+// transport's signals and QTimers (no nested event loops, nothing blocks). Create it in the thread
+// it is to run in (LinkThread does this off the UI thread) and call its slots from there, or
+// queued (QMetaObject::invokeMethod) from elsewhere; its signals are then delivered queued.
+//
+//   disconnected --connect_to--> connecting --opened--> handshaking --HELLO + header ok--> ready
+//   ready --start_run: SELECT_CONTROLLER, SET_REFERENCE, START_RUN--> running --STATUS idle--> ready
+//   running/ready --STATUS faulted--> faulted --acknowledge (STOP)--> ready
+//   any --port error, silence > silence_timeout_ms, handshake refused/timed out--> disconnected
+//        (then, with auto_reconnect, connecting again after a backoff of 100 ms doubling to 2 s)
+//
+// Liveness: a HEARTBEAT every heartbeat_ms in ready/running/faulted; the echo gives the round-trip
+// time; no byte for silence_timeout_ms means the target is gone. Requests (parameter reads/writes,
+// commands) go one at a time; an unanswered request is sent again after request_timeout_ms, up to
+// request_retries times (all requests are idempotent; a START_RUN whose answer was lost shows up
+// as telemetry or as "busy, running"), then the operation fails.
+//
+// Parameter upload (apply_params): optional local validation against the same tables (nothing
+// sent if a value is out of range), then every current value is read, every new value written and
+// its read-back compared; on a refusal or mismatch the values already written are restored, so
+// nothing is half-applied, and upload_finished() names the parameter and the target's code.
+#include <QElapsedTimer>
+#include <QObject>
+#include <QString>
+#include <QTimer>
+#include <QVector>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "control/controller_params.h"
+#include "control/reference.h"
+#include "hardware/byte_inspector.h"
+#include "hardware/link_endpoint.h"
+#include "hardware/protocol/frame.h"
+#include "hardware/protocol/messages.h"
+#include "hardware/protocol/sequence.h"
+#include "hardware/telemetry_recorder.h"
+
+namespace smc::hardware {
+
+class Transport;
+
+enum class LinkState { disconnected, connecting, handshaking, ready, running, faulted };
+const char* describe(LinkState s);
+
+struct LinkOptions {
+  int heartbeat_ms = 20;
+  int silence_timeout_ms = 70;
+  int handshake_timeout_ms = 3000;  ///< HELLO is repeated every request_timeout_ms meanwhile
+  int connect_timeout_ms = 3000;
+  int request_timeout_ms = 150;
+  int request_retries = 6;
+  bool auto_reconnect = false;
+  std::uint32_t schema_hash_override = 0;  ///< tests: send this hash instead of ours (0: ours)
+};
+
+/// What the user sees in the counters panel (one snapshot, emitted a few times a second).
+struct LinkCounters {
+  std::uint64_t bytes_rx = 0, bytes_tx = 0;
+  std::uint64_t frames = 0;         ///< valid frames received
+  std::uint64_t crc_errors = 0;     ///< candidates whose CRC-32C failed
+  std::uint64_t length_errors = 0;  ///< headers rejected (check byte or length)
+  std::uint64_t resyncs = 0;
+  std::uint64_t undecodable = 0;       ///< valid frames whose payload did not decode (or unknown type)
+  std::uint64_t telemetry_frames = 0;  ///< TELEMETRY frames accepted
+  std::uint64_t samples = 0;           ///< samples in them
+  std::uint64_t lost_frames = 0;       ///< from sequence gaps (never interpolated)
+  std::uint64_t sequence_gaps = 0;     ///< gap events
+  std::uint64_t out_of_order = 0;
+  std::uint64_t retransmits = 0;  ///< requests sent again after a timeout
+  double rtt_ms = -1.0;           ///< last heartbeat round trip (-1: none yet)
+  double rtt_max_ms = -1.0;
+};
+
+struct TargetInfo {
+  QString firmware_id;
+  std::uint32_t tick_Hz = 0;
+  std::uint32_t schema_hash = 0;
+  std::uint16_t protocol_version = 0;
+};
+
+struct ChannelInfo {
+  QString name;
+  QString unit;
+  float scale = 1.0f;
+};
+
+/// One TELEMETRY frame, scaled: sample i at tick first_tick + i * decimation.
+struct TelemetryBlock {
+  std::uint32_t sequence = 0;
+  std::uint64_t first_tick = 0;
+  std::uint32_t decimation = 1;
+  int channel_count = 0;
+  int sample_count = 0;
+  QVector<double> values;  ///< sample-major, physical units (wire value * scale)
+  double value(int sample, int channel) const { return values[sample * channel_count + channel]; }
+};
+
+struct ParamAssignment {
+  protocol::ParamId id;
+  double value = 0.0;
+};
+
+struct UploadResult {
+  bool ok = false;
+  QString message;  ///< ok: "12 parameters written and read back"; else what failed and why
+  int written = 0;  ///< values confirmed by read-back
+  bool rolled_back = false;
+  std::optional<protocol::ParamStatus> refused;  ///< the target's code, if it refused one
+};
+
+struct RunRequest {
+  control::ControllerKind controller = control::ControllerKind::hosm;
+  control::ReferenceParams reference{};
+  std::uint16_t decimation = 1;
+  std::uint8_t samples_per_frame = 0;
+  std::uint32_t duration_ticks = 0;  ///< 0: until the target ends it (end of its scenario) or stop
+  QString recording_path;            ///< empty: no recording
+};
+
+struct RunSummary {
+  QString end;  ///< "completed", "stopped", "fault: heartbeat timeout", "link lost: ..."
+  std::uint64_t samples = 0;
+  std::uint64_t lost_frames = 0;
+  QString recording_path;
+  QString recording_error;
+};
+
+class TargetLink : public QObject {
+  Q_OBJECT
+ public:
+  explicit TargetLink(QObject* parent = nullptr);
+  ~TargetLink() override;
+
+  LinkState state() const { return state_; }
+  const LinkCounters& counters() const { return counters_; }
+  const TargetInfo& target() const { return info_; }
+  const QVector<ChannelInfo>& channels() const { return channels_; }
+  QString inspector_dump() const { return inspector_.hex_dump(); }
+  /// Milliseconds on the link's monotonic clock (the timestamps of the inspector and heartbeats).
+  qint64 now_ms() const { return clock_.elapsed(); }
+  qint64 last_heartbeat_sent_ms() const { return last_hb_sent_ms_; }
+  bool upload_in_progress() const { return upload_ != nullptr; }
+
+ public slots:
+  void connect_to(const smc::hardware::LinkEndpoint& endpoint, const smc::hardware::LinkOptions& options);
+  void disconnect_from();
+  void apply_params(const QVector<smc::hardware::ParamAssignment>& values, bool validate_locally = true);
+  void read_params(const QVector<smc::protocol::ParamId>& ids);
+  void start_run(const smc::hardware::RunRequest& request);
+  /// Stops a run; in faulted state acknowledges the fault.
+  void stop_run();
+  /// Tests: stop sending heartbeats (the target's watchdog must then act).
+  void set_heartbeats_enabled(bool enabled) { heartbeats_enabled_ = enabled; }
+  void request_inspector_dump() { emit inspector_dump_ready(inspector_.hex_dump()); }
+
+ signals:
+  void state_changed(smc::hardware::LinkState state, const QString& reason);
+  void handshake_done(const smc::hardware::TargetInfo& info,
+                      const QVector<smc::hardware::ChannelInfo>& channels);
+  void telemetry_received(const smc::hardware::TelemetryBlock& block);
+  void counters_changed(const smc::hardware::LinkCounters& counters);
+  void upload_finished(const smc::hardware::UploadResult& result);
+  void params_read(const QVector<smc::hardware::ParamAssignment>& values, const QString& error);
+  void run_started(std::uint64_t tick);
+  void run_finished(const smc::hardware::RunSummary& summary);
+  void status_received(const smc::protocol::Status& status);
+  void command_failed(const QString& message);
+  void inspector_dump_ready(const QString& text);
+
+ private:
+  struct Upload;
+  struct RxBuffers;
+  struct Request {
+    QByteArray frame;
+    std::uint8_t type = 0;   ///< message type sent
+    protocol::ParamId id{};  ///< for parameter requests
+    int attempts = 0;
+  };
+  enum class Op { none, upload, read, run_start, stop };
+
+  void set_state(LinkState s, const QString& reason = {});
+  void go_down(const QString& reason);
+  void on_opened();
+  void on_bytes(const QByteArray& bytes);
+  void on_frame(const protocol::Frame& frame);
+  void on_hello(const protocol::Hello& hello);
+  void maybe_finish_handshake();
+  void on_status(const protocol::Status& st);
+  void on_param_value(const protocol::ParamValue& pv);
+  void on_telemetry(const protocol::Telemetry& t);
+  void on_tick();
+  void send_frame(const QByteArray& frame);
+  template <typename M>
+  QByteArray frame_of(const M& m) const;
+  void send_request(Request r);
+  void request_done();
+  void fail_op(const QString& why);
+  void upload_next();
+  void read_next();
+  void run_start_next(const protocol::Status* answer);
+  void begin_running(std::uint64_t tick);
+  void finish_run(const QString& end);
+  void schedule_reconnect();
+
+  std::unique_ptr<Transport> transport_;
+  LinkEndpoint endpoint_;
+  LinkOptions options_;
+  LinkState state_ = LinkState::disconnected;
+  protocol::FrameDecoder decoder_;
+  protocol::SequenceTracker sequence_;
+  ByteInspector inspector_;
+  LinkCounters counters_;
+  TargetInfo info_;
+  QVector<ChannelInfo> channels_;
+  QVector<float> scales_;
+  bool got_hello_ = false, got_header_ = false;
+
+  QElapsedTimer clock_;
+  QTimer tick_timer_;       ///< 10 ms: heartbeats, silence, request timeouts, counters, recorder flush
+  QTimer reconnect_timer_;  ///< single shot, backoff
+  std::unique_ptr<RxBuffers> rx_header_;
+  int backoff_ms_ = 100;
+  bool want_connected_ = false;
+  qint64 last_rx_ms_ = 0;
+  qint64 state_since_ms_ = 0;
+  qint64 last_hb_sent_ms_ = -1;
+  qint64 last_counters_ms_ = 0;
+  std::uint32_t hb_counter_ = 0;
+  bool heartbeats_enabled_ = true;
+  QVector<QPair<std::uint32_t, qint64>> hb_in_flight_;
+
+  std::optional<Request> outstanding_;
+  qint64 outstanding_since_ms_ = 0;
+  Op op_ = Op::none;
+  std::unique_ptr<Upload> upload_;
+  QVector<protocol::ParamId> read_ids_;
+  QVector<ParamAssignment> read_values_;
+  RunRequest run_req_;
+  int run_step_ = 0;
+  TelemetryRecorder recorder_;
+  RunSummary run_;
+  bool run_active_ = false;
+};
+
+}  // namespace smc::hardware
+
+Q_DECLARE_METATYPE(smc::hardware::LinkEndpoint)
+Q_DECLARE_METATYPE(smc::hardware::LinkOptions)
+Q_DECLARE_METATYPE(smc::hardware::LinkState)
+Q_DECLARE_METATYPE(smc::hardware::LinkCounters)
+Q_DECLARE_METATYPE(smc::hardware::TargetInfo)
+Q_DECLARE_METATYPE(smc::hardware::TelemetryBlock)
+Q_DECLARE_METATYPE(smc::hardware::UploadResult)
+Q_DECLARE_METATYPE(smc::hardware::RunRequest)
+Q_DECLARE_METATYPE(smc::hardware::RunSummary)
+Q_DECLARE_METATYPE(smc::protocol::Status)

@@ -1,0 +1,71 @@
+#pragma once
+// Recording of a hardware run, written as the telemetry arrives so that a crash of the host or a
+// disconnect loses at most the last second: every block is written at once (stdio buffer) and the
+// file is flushed to the kernel and fdatasync'ed whenever a second has passed since the last flush
+// (flush_if_due() is also called from the link's timer, so an idle link flushes too).
+//
+// Format (CSV, like the simulator's samples.csv):
+//   # smc-workbench hardware recording, firmware "smc-target 0.2.0", tick_Hz 5000
+//   tick,t [s],theta_ref [rad],theta [rad],...       <- one column per telemetry channel
+//   12345,0.0000000,0.1,...                          <- t = (tick - first tick of the run) / tick_Hz
+// read_recording() parses such a file; a last line cut short by a crash is ignored (and reported).
+#include <QString>
+#include <QStringList>
+#include <cstdint>
+#include <cstdio>
+#include <vector>
+
+namespace smc::hardware {
+
+struct RecordedChannel {
+  QString name;
+  QString unit;
+};
+
+class TelemetryRecorder {
+ public:
+  TelemetryRecorder() = default;
+  ~TelemetryRecorder() { close(); }
+  TelemetryRecorder(const TelemetryRecorder&) = delete;
+  TelemetryRecorder& operator=(const TelemetryRecorder&) = delete;
+
+  /// Creates (truncates) the file and writes the header; false with error() set on failure.
+  bool open(const QString& path, const std::vector<RecordedChannel>& channels, std::uint32_t tick_Hz,
+            const QString& firmware_id);
+  /// Appends samples: sample i at tick first_tick + i * decimation, values sample-major.
+  void append(std::uint64_t first_tick, std::uint32_t decimation, std::size_t channel_count,
+              std::size_t sample_count, const float* values, const float* scales);
+  /// Flushes if a second has passed since the last flush (now_ms: a monotonic clock).
+  void flush_if_due(qint64 now_ms);
+  void flush();
+  void close();
+  bool is_open() const { return f_ != nullptr; }
+  const QString& path() const { return path_; }
+  const QString& error() const { return error_; }
+  std::uint64_t rows() const { return rows_; }
+
+ private:
+  std::FILE* f_ = nullptr;
+  QString path_;
+  QString error_;
+  std::uint32_t tick_Hz_ = 1;
+  bool have_t0_ = false;
+  std::uint64_t t0_tick_ = 0;
+  std::uint64_t rows_ = 0;
+  qint64 last_flush_ms_ = -1;
+};
+
+struct Recording {
+  QString firmware_id;
+  std::uint32_t tick_Hz = 0;
+  std::vector<RecordedChannel> channels;
+  std::vector<std::uint64_t> ticks;
+  std::vector<double> t_s;
+  std::vector<std::vector<double>> columns;  ///< columns[c][row]
+  bool truncated_last_line = false;          ///< a partial last line (crash mid-write) was skipped
+};
+
+/// Parses a recording; on failure returns false with `error` naming the line and the problem.
+bool read_recording(const QString& path, Recording& out, QString& error);
+
+}  // namespace smc::hardware
