@@ -69,13 +69,6 @@ TargetLink::~TargetLink() {
   if (transport_) transport_->close();
 }
 
-template <typename M>
-QByteArray TargetLink::frame_of(const M& m) const {
-  std::array<std::uint8_t, kMaxFrameSize> buf{};
-  const std::size_t n = encode_message(m, buf);
-  return QByteArray(reinterpret_cast<const char*>(buf.data()), static_cast<qsizetype>(n));
-}
-
 void TargetLink::set_state(LinkState s, const QString& reason) {
   if (s == state_ && reason.isEmpty()) return;
   state_ = s;

@@ -128,6 +128,10 @@ struct RunSummary {
   QString recording_error;
 };
 
+/// Every row of the chosen tables of `set` as assignments (e.g. all controller gains of a scenario).
+QVector<ParamAssignment> param_assignments(const protocol::ParamSet& set, bool gains, bool drive,
+                                           bool reference);
+
 class TargetLink : public QObject {
   Q_OBJECT
  public:

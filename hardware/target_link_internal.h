@@ -1,5 +1,7 @@
 #pragma once
 // TargetLink's private parts shared by its two source files.
+#include <array>
+
 #include "hardware/target_link.h"
 
 namespace smc::hardware {
@@ -19,5 +21,12 @@ struct TargetLink::Upload {
   UploadResult result;
   QString rollback_problems;
 };
+
+template <typename M>
+QByteArray TargetLink::frame_of(const M& m) const {
+  std::array<std::uint8_t, protocol::kMaxFrameSize> buf{};
+  const std::size_t n = protocol::encode_message(m, buf);
+  return QByteArray(reinterpret_cast<const char*>(buf.data()), static_cast<qsizetype>(n));
+}
 
 }  // namespace smc::hardware

@@ -58,7 +58,7 @@ void TelemetryRecorder::append(std::uint64_t first_tick, std::uint32_t decimatio
 
 void TelemetryRecorder::flush_if_due(qint64 now_ms) {
   if (!f_) return;
-  if (last_flush_ms_ < 0 || now_ms - last_flush_ms_ >= 1000) {
+  if (last_flush_ms_ < 0 || now_ms - last_flush_ms_ >= 900) {
     flush();
     last_flush_ms_ = now_ms;
   }

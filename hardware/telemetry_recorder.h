@@ -2,7 +2,8 @@
 // Recording of a hardware run, written as the telemetry arrives so that a crash of the host or a
 // disconnect loses at most the last second: every block is written at once (stdio buffer) and the
 // file is flushed to the kernel and fdatasync'ed whenever a second has passed since the last flush
-// (flush_if_due() is also called from the link's timer, so an idle link flushes too).
+// (at 900 ms, checked every 10 ms; flush_if_due() is also called from the link's timer, so an idle link
+// flushes too).
 //
 // Format (CSV, like the simulator's samples.csv):
 //   # smc-workbench hardware recording, firmware "smc-target 0.2.0", tick_Hz 5000

@@ -17,7 +17,7 @@ class SerialTransport final : public Transport {
       if (err == QSerialPort::ReadError || err == QSerialPort::ResourceError ||
           err == QSerialPort::WriteError || err == QSerialPort::PermissionError ||
           err == QSerialPort::DeviceNotFoundError)
-        fail(port_.errorString());
+        if (!opening_) fail(port_.errorString());  // open() reports its own failure, with the port name
     });
   }
   void open() override {
@@ -30,7 +30,9 @@ class SerialTransport final : public Transport {
     port_.setFlowControl(endpoint_.flow == FlowControl::hardware   ? QSerialPort::HardwareControl
                          : endpoint_.flow == FlowControl::software ? QSerialPort::SoftwareControl
                                                                    : QSerialPort::NoFlowControl);
+    opening_ = true;
     const bool ok = port_.open(QIODevice::ReadWrite);
+    opening_ = false;
     const QString why = ok ? QString() : port_.errorString();
     QTimer::singleShot(0, this, [this, ok, why] {
       if (ok) {
@@ -60,6 +62,7 @@ class SerialTransport final : public Transport {
   LinkEndpoint endpoint_;
   QSerialPort port_;
   bool failed_ = false;
+  bool opening_ = false;
 };
 
 class TcpTransport final : public Transport {

@@ -51,6 +51,8 @@ const char* describe(ParamStatus status) noexcept {
       return "is not a whole number";
     case ParamStatus::busy:
       return "cannot be changed now";
+    case ParamStatus::read_only:
+      return "is fixed by the target";
   }
   return "?";
 }

@@ -38,9 +38,10 @@ enum class ParamStatus : std::uint8_t {
   below_min = 4,
   above_max = 5,
   not_integer = 6,
-  busy = 7,  ///< the target does not accept this write now (e.g. a drive parameter during a run)
+  busy = 7,       ///< the target does not accept this write now (e.g. a drive parameter during a run)
+  read_only = 8,  ///< fixed by the target (e.g. the loop rates that define its tick rate)
 };
-inline constexpr std::uint8_t kParamStatusCount = 8;
+inline constexpr std::uint8_t kParamStatusCount = 9;
 
 /// "ok", "unknown table", ..., "?" for a value outside the enum.
 const char* describe(ParamStatus status) noexcept;

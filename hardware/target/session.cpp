@@ -1,0 +1,348 @@
+#include "hardware/target/session.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "control/reference.h"
+#include "hardware/protocol/schema.h"
+
+namespace smc::target {
+
+using protocol::CommandResult;
+using protocol::DecodeStatus;
+using protocol::FaultCode;
+using protocol::MsgType;
+using protocol::ParamStatus;
+using protocol::ParamTable;
+using protocol::TargetState;
+
+namespace {
+
+constexpr std::uint8_t type_byte(MsgType t) noexcept {
+  return static_cast<std::uint8_t>(t);
+}
+
+// Message types the host may send; the T->H types are as unknown to a target as any other byte.
+constexpr bool is_host_command(std::uint8_t type) noexcept {
+  switch (static_cast<MsgType>(type)) {
+    case MsgType::hello:
+    case MsgType::heartbeat:
+    case MsgType::param_read:
+    case MsgType::param_write:
+    case MsgType::select_controller:
+    case MsgType::set_reference:
+    case MsgType::start_run:
+    case MsgType::stop:
+      return true;
+    case MsgType::param_value:
+    case MsgType::status:
+    case MsgType::telemetry_header:
+    case MsgType::telemetry:
+      return false;
+  }
+  return false;
+}
+
+// The firmware id, cut to what fits the field (assign() refuses a longer text whole).
+protocol::FixedString<protocol::kFirmwareIdMax> firmware_string(const char* id) noexcept {
+  protocol::FixedString<protocol::kFirmwareIdMax> s;
+  if (id == nullptr) return s;
+  const std::size_t n = std::min(std::strlen(id), protocol::kFirmwareIdMax);
+  s.assign(std::string_view(id, n));
+  return s;
+}
+
+}  // namespace
+
+TargetSession::TargetSession(const TargetConfig& config, TargetBackend& backend, ByteSink& sink,
+                             const protocol::ParamSet& initial, control::ControllerKind initial_kind) noexcept
+    : config_(config), backend_(backend), sink_(sink), params_(initial), kind_(initial_kind) {
+  hello_.role = protocol::Role::target;
+  hello_.schema_hash = protocol::schema_hash();
+  hello_.tick_Hz = config_.tick_Hz;
+  hello_.max_payload = static_cast<std::uint16_t>(protocol::kMaxPayload);
+  hello_.firmware_id = firmware_string(config_.firmware_id);
+}
+
+template <typename M>
+bool TargetSession::send(const M& m, bool droppable) noexcept {
+  const std::size_t n = protocol::encode_message(m, out_);
+  if (n == 0) return false;  // cannot happen for the messages built here; nothing half-sent
+  const bool taken = sink_.write(std::span<const std::uint8_t>(out_.data(), n), droppable);
+  if (taken) ++counters_.frames_sent;
+  return taken;
+}
+
+void TargetSession::send_status(std::uint8_t answers, CommandResult result) noexcept {
+  protocol::Status s;
+  s.state = state_;
+  s.fault = fault_;
+  s.answers = answers;
+  s.result = result;
+  s.controller = kind_;
+  s.tick = tick_;
+  send(s);
+}
+
+void TargetSession::on_bytes(std::span<const std::uint8_t> bytes, std::uint64_t now_us) noexcept {
+  decoder_.feed(bytes, [&](const protocol::Frame& frame) { handle(frame, now_us); });
+}
+
+void TargetSession::handle(const protocol::Frame& frame, std::uint64_t now_us) noexcept {
+  ++counters_.frames_received;
+  if (!is_host_command(frame.type)) {
+    ++counters_.unknown;
+    send_status(frame.type, CommandResult::unknown_message);
+    return;
+  }
+  // Decode first, whatever the state: a frame that does not decode is malformed in every state.
+  const auto type = static_cast<MsgType>(frame.type);
+  const auto malformed = [&] {
+    ++counters_.malformed;
+    send_status(frame.type, CommandResult::malformed);
+  };
+  const auto gate = [&](bool allowed_when_faulted) {
+    if (!handshaken_) {
+      send_status(frame.type, CommandResult::not_ready);
+      return false;
+    }
+    if (state_ == TargetState::faulted && !allowed_when_faulted) {
+      send_status(frame.type, CommandResult::faulted);
+      return false;
+    }
+    return true;
+  };
+  switch (type) {
+    case MsgType::hello: {
+      protocol::Hello m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      on_hello(m);
+      return;
+    }
+    case MsgType::heartbeat: {
+      protocol::Heartbeat m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      // Every heartbeat feeds the watchdog (also before a handshake: liveness is about the link).
+      last_heartbeat_us_ = std::max(last_heartbeat_us_, now_us);
+      send(m);
+      return;
+    }
+    case MsgType::param_read: {
+      protocol::ParamRead m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (gate(true)) on_param_read(m);
+      return;
+    }
+    case MsgType::param_write: {
+      protocol::ParamWrite m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (gate(false)) on_param_write(m);
+      return;
+    }
+    case MsgType::select_controller: {
+      protocol::SelectController m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (gate(false)) send_status(frame.type, on_select(m));
+      return;
+    }
+    case MsgType::set_reference: {
+      protocol::SetReference m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (gate(false)) send_status(frame.type, on_set_reference(m));
+      return;
+    }
+    case MsgType::start_run: {
+      protocol::StartRun m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (!gate(false)) return;
+      const CommandResult r = on_start(m, now_us);
+      send_status(frame.type, r);
+      return;
+    }
+    case MsgType::stop: {
+      protocol::Stop m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (!gate(true)) return;
+      on_stop();
+      send_status(frame.type, CommandResult::ok);
+      return;
+    }
+    default:
+      return;  // not reached: is_host_command() filtered the other types
+  }
+}
+
+void TargetSession::on_hello(const protocol::Hello& theirs) noexcept {
+  // Always answered, so a mismatched host learns why; only a matching HELLO unlocks commands.
+  handshaken_ = protocol::check_hello(hello_, theirs) == protocol::HandshakeResult::ok;
+  send(hello_);
+  send(backend_.channels());
+}
+
+void TargetSession::on_param_read(const protocol::ParamRead& m) noexcept {
+  protocol::ParamValue v;
+  v.id = m.id;
+  v.status = protocol::read_param(params_, m.id, v.value);
+  send(v);
+}
+
+void TargetSession::on_param_write(const protocol::ParamWrite& m) noexcept {
+  protocol::ParamValue v;
+  v.id = m.id;
+  v.value = 0.0;  // an unknown id holds nothing
+  const ParamStatus known = protocol::read_param(params_, m.id, v.value);
+  if (known != ParamStatus::ok) {
+    v.status = known;
+    send(v);
+    return;
+  }
+  // Drive and reference parameters shape the run in progress (rates, flux, the reference's
+  // timing): only between runs. Gains may change at any tick boundary.
+  if (state_ == TargetState::running && m.id.table != ParamTable::controller_gains) {
+    v.status = ParamStatus::busy;
+    send(v);
+    return;
+  }
+  protocol::ParamSet candidate = params_;
+  v.status = protocol::write_param(candidate, m.id, m.value);
+  if (v.status == ParamStatus::ok) v.status = backend_.check_write(m.id, m.value);
+  if (v.status == ParamStatus::ok) {
+    params_ = candidate;
+    if (state_ == TargetState::running) gains_staged_ = true;
+  }
+  protocol::read_param(params_, m.id, v.value);  // the value held now (rounded to real_t)
+  send(v);
+}
+
+CommandResult TargetSession::on_select(const protocol::SelectController& m) noexcept {
+  if (state_ == TargetState::running) return CommandResult::busy;
+  if (static_cast<std::size_t>(m.kind) >= control::kControllerCount) return CommandResult::invalid_value;
+  kind_ = m.kind;
+  return CommandResult::ok;
+}
+
+CommandResult TargetSession::on_set_reference(const protocol::SetReference& m) noexcept {
+  if (state_ == TargetState::running) return CommandResult::busy;
+  const auto table = control::reference_param_table();
+  for (const auto& row : table)  // all rows or none
+    if (control::check_param(row.spec, static_cast<double>(m.params.*(row.field))) != control::ParamCheck::ok)
+      return CommandResult::invalid_value;
+  params_.reference = m.params;
+  return CommandResult::ok;
+}
+
+CommandResult TargetSession::on_start(const protocol::StartRun& m, std::uint64_t now_us) noexcept {
+  if (state_ == TargetState::running) return CommandResult::busy;
+  if (m.decimation < 1) return CommandResult::invalid_value;  // the decoder refuses it already
+  const std::size_t channels = backend_.channels().channel_count;
+  const std::size_t max_samples = protocol::max_samples_per_frame(channels);
+  if (max_samples == 0) return CommandResult::invalid_value;  // a backend without a valid channel list
+  const CommandResult r = backend_.begin_run(params_, kind_);
+  if (r != CommandResult::ok) return r;
+  backend_.set_command_scale(control::real_t(1));
+  state_ = TargetState::running;
+  fault_ = FaultCode::none;
+  decimation_ = m.decimation;
+  samples_per_frame_ = static_cast<std::uint32_t>(
+      m.samples_per_frame == 0 ? max_samples : std::min<std::size_t>(m.samples_per_frame, max_samples));
+  duration_ticks_ = m.duration_ticks;
+  run_ticks_ = 0;
+  last_heartbeat_us_ = now_us;
+  ramping_ = false;
+  ramp_done_ = 0;
+  gains_staged_ = false;  // begin_run took the current gains
+  sequence_ = 0;
+  batch_.channel_count = static_cast<std::uint8_t>(channels);
+  batch_.decimation = m.decimation;
+  batch_.sample_count = 0;
+  ++counters_.runs;
+  return CommandResult::ok;
+}
+
+void TargetSession::on_stop() noexcept {
+  if (state_ == TargetState::running) {
+    end_run(FaultCode::none);
+  } else if (state_ == TargetState::faulted) {
+    state_ = TargetState::idle;  // the fault is acknowledged
+    fault_ = FaultCode::none;
+  }
+}
+
+void TargetSession::flush_batch() noexcept {
+  if (batch_.sample_count == 0) return;
+  batch_.sequence = sequence_++;  // consumed even when the sink drops the frame: the host sees a gap
+  counters_.samples += batch_.sample_count;
+  if (send(batch_, true))
+    ++counters_.telemetry_sent;
+  else
+    ++counters_.telemetry_dropped;
+  batch_.sample_count = 0;
+}
+
+void TargetSession::end_run(FaultCode fault) noexcept {
+  flush_batch();
+  backend_.end_run();
+  ramping_ = false;
+  gains_staged_ = false;
+  state_ = fault == FaultCode::none ? TargetState::idle : TargetState::faulted;
+  fault_ = fault;
+  send_status(0, CommandResult::ok);  // unsolicited: the run is over
+}
+
+void TargetSession::on_tick(std::uint64_t now_us) noexcept {
+  const std::uint64_t this_tick = tick_++;
+  if (state_ != TargetState::running) return;
+
+  if (gains_staged_) {  // the tick boundary: the gains written since the last tick take effect now
+    backend_.set_gains(params_.gains);
+    gains_staged_ = false;
+  }
+  if (!ramping_ && now_us > last_heartbeat_us_ && now_us - last_heartbeat_us_ > config_.watchdog_us) {
+    ramping_ = true;  // a late heartbeat does not cancel it: the host lost the link for too long
+    ramp_done_ = 0;
+    ++counters_.watchdog_trips;
+  }
+  if (ramping_) {
+    if (ramp_done_ >= config_.ramp_ticks) {  // ramp_ticks 0: no ramp, stop at once
+      end_run(FaultCode::heartbeat_timeout);
+      return;
+    }
+    ++ramp_done_;
+    const auto k = static_cast<control::real_t>(config_.ramp_ticks - ramp_done_) /
+                   static_cast<control::real_t>(config_.ramp_ticks);
+    backend_.set_command_scale(k);
+  }
+
+  const std::size_t channels = batch_.channel_count;
+  FaultCode fault = FaultCode::none;
+  const bool more = backend_.tick(std::span<float>(values_.data(), channels), fault);
+  if (run_ticks_ % decimation_ == 0) {
+    if (batch_.sample_count == 0) batch_.tick = this_tick;
+    std::copy_n(values_.begin(), channels, batch_.values.begin() + batch_.sample_count * channels);
+    if (++batch_.sample_count == samples_per_frame_) flush_batch();
+  }
+  ++run_ticks_;
+
+  if (!more) {
+    end_run(fault);
+  } else if (ramping_ && ramp_done_ >= config_.ramp_ticks) {
+    end_run(FaultCode::heartbeat_timeout);  // the ramp reached zero torque on this tick
+  } else if (duration_ticks_ > 0 && run_ticks_ >= duration_ticks_) {
+    end_run(FaultCode::none);
+  }
+}
+
+void TargetSession::on_link_lost() noexcept {
+  if (state_ == TargetState::running) {
+    backend_.end_run();
+    state_ = TargetState::idle;
+    fault_ = FaultCode::none;
+    ramping_ = false;
+    gains_staged_ = false;
+    batch_.sample_count = 0;
+  }
+  handshaken_ = false;
+  decoder_.reset();
+}
+
+}  // namespace smc::target

@@ -1,0 +1,156 @@
+#pragma once
+// A target's side of the link protocol (docs/protocol.md, "Target behaviour"): the session logic
+// every target runs, whatever drives its motor. Target code: no Qt, no heap, no exceptions, no RTTI,
+// no clock reads (the caller passes the time in).
+//
+// Inputs:  received bytes (on_bytes, any chunking) and one on_tick() per control tick, at tick_Hz,
+//          idle or not (the tick counter is the target's clock); both with a monotonic time in µs
+//          that only the heartbeat watchdog uses.
+// Outputs: complete frames handed to a ByteSink (answers, unsolicited STATUS, TELEMETRY), and calls
+//          into a TargetBackend (the drive: a plant simulation on smc-target, the inverter on an MCU).
+// Behaviour: handshake (HELLO) gating, parameter reads and validated writes (gains staged during a
+//          run and applied at the next tick boundary), controller and reference selection, runs with
+//          decimated, batched telemetry, STOP, the heartbeat watchdog with its torque ramp, faults.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "control/controller_params.h"
+#include "control/scalar.h"
+#include "hardware/protocol/frame.h"
+#include "hardware/protocol/messages.h"
+#include "hardware/protocol/params.h"
+
+namespace smc::target {
+
+/// Where the session's outgoing frames go. Each write() is exactly one complete frame.
+class ByteSink {
+ public:
+  /// `droppable` is true for TELEMETRY only: a sink whose queue is full may drop such a frame (whole,
+  /// never in part) and return false; every other frame must be taken (return true).
+  virtual bool write(std::span<const std::uint8_t> frame, bool droppable) = 0;
+
+ protected:
+  ~ByteSink() = default;  // never deleted through this interface (no heap on a target)
+};
+
+/// The drive the session controls. The session calls begin_run, then tick/set_gains/
+/// set_command_scale between ticks, then end_run exactly once per successful begin_run.
+class TargetBackend {
+ public:
+  /// The telemetry channel list (sent after HELLO); the same for the backend's lifetime.
+  virtual const protocol::TelemetryHeader& channels() const = 0;
+  /// Extra target rules for a write that passed the table's range check (ok, read_only, busy, ...).
+  virtual protocol::ParamStatus check_write(protocol::ParamId id, double value) const = 0;
+  /// Validates the parameters and starts a run at command scale 1: ok, or invalid_value (not started).
+  virtual protocol::CommandResult begin_run(const protocol::ParamSet& params, control::ControllerKind kind) = 0;
+  /// One control tick: writes this tick's channel values (channels().channel_count of them). Returns
+  /// false when this tick was the run's last: fault none = completed, else the fault. The values of
+  /// that last tick are still a sample of the run.
+  virtual bool tick(std::span<float> channel_values, protocol::FaultCode& fault) = 0;
+  /// New gains from the next tick on (already validated).
+  virtual void set_gains(const control::ControllerGains& gains) = 0;
+  /// Multiplies i*_qse from the next tick on; 1 normal, 0 no torque (the watchdog ramp).
+  virtual void set_command_scale(control::real_t k) = 0;
+  /// Stops the run (idempotent for the backend; the session calls it once per run).
+  virtual void end_run() = 0;
+
+ protected:
+  ~TargetBackend() = default;
+};
+
+struct TargetConfig {
+  const char* firmware_id = "smc-target";  ///< up to kFirmwareIdMax bytes (longer: cut)
+  std::uint32_t tick_Hz = 5000;            ///< rate of on_tick() (position-controller ticks)
+  std::uint64_t watchdog_us = 200000;      ///< a run expects a HEARTBEAT at least this often
+  std::uint32_t ramp_ticks = 50;           ///< watchdog torque ramp 1 -> 0 (about 10 ms of ticks)
+};
+
+/// Counters of the session (the decoder's are in decoder_counters()).
+struct SessionCounters {
+  std::uint64_t frames_received = 0;     ///< valid frames decoded from the link
+  std::uint64_t frames_sent = 0;         ///< frames taken by the sink (all types)
+  std::uint64_t telemetry_sent = 0;      ///< TELEMETRY frames taken by the sink
+  std::uint64_t telemetry_dropped = 0;   ///< TELEMETRY frames the sink dropped (sequence consumed)
+  std::uint64_t samples = 0;             ///< samples put into TELEMETRY frames (sent or dropped)
+  std::uint64_t malformed = 0;           ///< frames answered STATUS malformed
+  std::uint64_t unknown = 0;             ///< frames answered STATUS unknown_message
+  std::uint64_t runs = 0;                ///< runs started
+  std::uint64_t watchdog_trips = 0;      ///< runs ramped down for lack of heartbeats
+};
+
+class TargetSession {
+ public:
+  TargetSession(const TargetConfig& config, TargetBackend& backend, ByteSink& sink,
+                const protocol::ParamSet& initial, control::ControllerKind initial_kind) noexcept;
+  TargetSession(const TargetSession&) = delete;
+  TargetSession& operator=(const TargetSession&) = delete;
+
+  /// Decodes `bytes` and handles every complete frame (answers go to the sink at once).
+  void on_bytes(std::span<const std::uint8_t> bytes, std::uint64_t now_us) noexcept;
+  /// One control tick (always at tick_Hz). During a run: staged gains, watchdog, backend tick,
+  /// sampling, batching, and the end of the run.
+  void on_tick(std::uint64_t now_us) noexcept;
+  /// The link is gone (TCP client disconnected): a run ends without frames (backend.end_run, state
+  /// idle; a fault stays until acknowledged), the handshake is forgotten, partial input dropped.
+  void on_link_lost() noexcept;
+
+  protocol::TargetState state() const noexcept { return state_; }
+  protocol::FaultCode fault() const noexcept { return fault_; }
+  std::uint64_t tick() const noexcept { return tick_; }  ///< control ticks since construction
+  const protocol::ParamSet& params() const noexcept { return params_; }
+  control::ControllerKind controller() const noexcept { return kind_; }
+  bool handshaken() const noexcept { return handshaken_; }
+  bool ramping() const noexcept { return ramping_; }  ///< the watchdog ramp is in progress
+  std::uint32_t decimation() const noexcept { return decimation_; }
+  std::uint32_t samples_per_frame() const noexcept { return samples_per_frame_; }
+  std::uint64_t run_ticks() const noexcept { return run_ticks_; }  ///< ticks of the current/last run
+  const protocol::DecoderCounters& decoder_counters() const noexcept { return decoder_.counters(); }
+  const SessionCounters& counters() const noexcept { return counters_; }
+  const TargetConfig& config() const noexcept { return config_; }
+
+ private:
+  void handle(const protocol::Frame& frame, std::uint64_t now_us) noexcept;
+  void on_hello(const protocol::Hello& theirs) noexcept;
+  void on_param_read(const protocol::ParamRead& m) noexcept;
+  void on_param_write(const protocol::ParamWrite& m) noexcept;
+  protocol::CommandResult on_select(const protocol::SelectController& m) noexcept;
+  protocol::CommandResult on_set_reference(const protocol::SetReference& m) noexcept;
+  protocol::CommandResult on_start(const protocol::StartRun& m, std::uint64_t now_us) noexcept;
+  void on_stop() noexcept;
+  void end_run(protocol::FaultCode fault) noexcept;
+  void flush_batch() noexcept;
+  void send_status(std::uint8_t answers, protocol::CommandResult result) noexcept;
+  template <typename M>
+  bool send(const M& m, bool droppable = false) noexcept;
+
+  TargetConfig config_;
+  TargetBackend& backend_;
+  ByteSink& sink_;
+  protocol::FrameDecoder decoder_;
+  protocol::Hello hello_{};  ///< this target's HELLO
+  protocol::ParamSet params_;
+  control::ControllerKind kind_;
+  protocol::TargetState state_ = protocol::TargetState::idle;
+  protocol::FaultCode fault_ = protocol::FaultCode::none;
+  bool handshaken_ = false;
+  std::uint64_t tick_ = 0;
+
+  // The run.
+  bool gains_staged_ = false;  ///< a gain write waits for the next tick boundary
+  std::uint32_t decimation_ = 1;
+  std::uint32_t samples_per_frame_ = 1;
+  std::uint32_t duration_ticks_ = 0;
+  std::uint64_t run_ticks_ = 0;
+  std::uint64_t last_heartbeat_us_ = 0;
+  bool ramping_ = false;
+  std::uint32_t ramp_done_ = 0;  ///< ramp ticks done
+  std::uint32_t sequence_ = 0;
+  std::array<float, protocol::kMaxChannels> values_{};
+  protocol::Telemetry batch_{};
+  SessionCounters counters_;
+  std::array<std::uint8_t, protocol::kMaxFrameSize> out_{};
+};
+
+}  // namespace smc::target

@@ -1,0 +1,15 @@
+# The host side of the link: units without a target, and the driver against smc-target over a
+# socat pty pair and over TCP (one source, built twice).
+set(SMC_LINK_LIBS smc_hardware smc_model smc_protocol smc_control Qt6::Network Qt6::SerialPort)
+smc_add_test(test_link_units SOURCES test_link_units.cpp LIBS ${SMC_LINK_LIBS})
+if(TARGET smc-target)
+  foreach(kind pty tcp)
+    smc_add_test(test_link_${kind} SOURCES test_link.cpp LIBS ${SMC_LINK_LIBS})
+    target_compile_definitions(test_link_${kind} PRIVATE SMC_TARGET_EXE="$<TARGET_FILE:smc-target>"
+                               SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
+    add_dependencies(test_link_${kind} smc-target)
+  endforeach()
+  target_compile_definitions(test_link_tcp PRIVATE SMC_LINK_TCP=1)
+  # Real-time runs against a process: keep them off each other's CPU.
+  set_tests_properties(test_link_pty test_link_tcp PROPERTIES RUN_SERIAL TRUE)
+endif()
