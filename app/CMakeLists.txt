@@ -25,3 +25,21 @@ install(FILES ${PROJECT_SOURCE_DIR}/resources/smc-workbench.svg DESTINATION shar
 # smc-workbench-bench: figures for the GUI (docs/gui-benchmark.md); prints, never fails; not in ctest.
 add_executable(smc-workbench-bench workbench_bench.cpp)
 target_link_libraries(smc-workbench-bench PRIVATE smc_ui Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control smc_warnings)
+
+# smc-target: the virtual target (issue 5): the link protocol on a serial device or TCP, control/ against
+# the simulated plant in real time. POSIX I/O, no Qt.
+add_executable(smc-target target_main.cpp target_backend.cpp target_io.cpp scenario_args.cpp)
+target_link_libraries(smc-target PRIVATE smc_target_core smc_protocol smc_model smc_control CLI11::CLI11 smc_warnings)
+target_compile_definitions(smc-target PRIVATE SMC_VERSION="${PROJECT_VERSION}")
+install(TARGETS smc-target RUNTIME DESTINATION bin)
+
+# smc-link-bench: telemetry throughput host <- smc-target (README "Performance"); prints, never fails.
+add_executable(smc-link-bench link_bench.cpp)
+target_link_libraries(smc-link-bench PRIVATE smc_hardware smc_model smc_control Qt6::Core Qt6::Network Qt6::SerialPort smc_warnings)
+add_dependencies(smc-link-bench smc-target)
+
+# smc-link: the hardware link on the command line (ports, info, get, set, run with recording).
+add_executable(smc-link link_main.cpp scenario_args.cpp)
+target_link_libraries(smc-link PRIVATE smc_hardware smc_model smc_protocol smc_control Qt6::Core Qt6::Network Qt6::SerialPort
+                      CLI11::CLI11 smc_warnings)
+install(TARGETS smc-link RUNTIME DESTINATION bin)

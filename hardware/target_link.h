@@ -47,7 +47,7 @@ const char* describe(LinkState s);
 
 struct LinkOptions {
   int heartbeat_ms = 20;
-  int silence_timeout_ms = 70;
+  int silence_timeout_ms = 60;  ///< > 2 heartbeat periods + a reply: a killed target shows within 100 ms
   int handshake_timeout_ms = 3000;  ///< HELLO is repeated every request_timeout_ms meanwhile
   int connect_timeout_ms = 3000;
   int request_timeout_ms = 150;

@@ -4,7 +4,7 @@
 SMC_PACKAGES=(
   cmake ninja-build g++ pkg-config
   qt6-base-dev qt6-serialport-dev libqcustomplot-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
-  libmatio-dev qt6-svg-dev
+  libmatio-dev qt6-svg-dev socat
   clang-14 libclang-rt-14-dev
 )
 

@@ -44,7 +44,8 @@ class TargetBackend {
   /// Extra target rules for a write that passed the table's range check (ok, read_only, busy, ...).
   virtual protocol::ParamStatus check_write(protocol::ParamId id, double value) const = 0;
   /// Validates the parameters and starts a run at command scale 1: ok, or invalid_value (not started).
-  virtual protocol::CommandResult begin_run(const protocol::ParamSet& params, control::ControllerKind kind) = 0;
+  virtual protocol::CommandResult begin_run(const protocol::ParamSet& params,
+                                            control::ControllerKind kind) = 0;
   /// One control tick: writes this tick's channel values (channels().channel_count of them). Returns
   /// false when this tick was the run's last: fault none = completed, else the fault. The values of
   /// that last tick are still a sample of the run.
@@ -69,15 +70,15 @@ struct TargetConfig {
 
 /// Counters of the session (the decoder's are in decoder_counters()).
 struct SessionCounters {
-  std::uint64_t frames_received = 0;     ///< valid frames decoded from the link
-  std::uint64_t frames_sent = 0;         ///< frames taken by the sink (all types)
-  std::uint64_t telemetry_sent = 0;      ///< TELEMETRY frames taken by the sink
-  std::uint64_t telemetry_dropped = 0;   ///< TELEMETRY frames the sink dropped (sequence consumed)
-  std::uint64_t samples = 0;             ///< samples put into TELEMETRY frames (sent or dropped)
-  std::uint64_t malformed = 0;           ///< frames answered STATUS malformed
-  std::uint64_t unknown = 0;             ///< frames answered STATUS unknown_message
-  std::uint64_t runs = 0;                ///< runs started
-  std::uint64_t watchdog_trips = 0;      ///< runs ramped down for lack of heartbeats
+  std::uint64_t frames_received = 0;    ///< valid frames decoded from the link
+  std::uint64_t frames_sent = 0;        ///< frames taken by the sink (all types)
+  std::uint64_t telemetry_sent = 0;     ///< TELEMETRY frames taken by the sink
+  std::uint64_t telemetry_dropped = 0;  ///< TELEMETRY frames the sink dropped (sequence consumed)
+  std::uint64_t samples = 0;            ///< samples put into TELEMETRY frames (sent or dropped)
+  std::uint64_t malformed = 0;          ///< frames answered STATUS malformed
+  std::uint64_t unknown = 0;            ///< frames answered STATUS unknown_message
+  std::uint64_t runs = 0;               ///< runs started
+  std::uint64_t watchdog_trips = 0;     ///< runs ramped down for lack of heartbeats
 };
 
 class TargetSession {

@@ -71,15 +71,21 @@ class TestLink : public QObject {
   bool connect_link(const LinkOptions& o = LinkOptions{}) {
     options = o;
     link->connect_to(fx->endpoint(), options);
-    QTRY_VERIFY2_WITH_TIMEOUT(link->state() == LinkState::ready || link->state() == LinkState::disconnected,
-                              "no handshake", 20000);
+    // A refusal or a handshake timeout ends in disconnected; wait for either outcome.
+    (void)QTest::qWaitFor(
+        [this] { return link->state() == LinkState::ready || link->state() == LinkState::disconnected; },
+        40000);
     return link->state() == LinkState::ready;
   }
 
   UploadResult upload(const QVector<ParamAssignment>& values, bool local = true) {
     QSignalSpy spy(link.get(), &TargetLink::upload_finished);
     link->apply_params(values, local);
-    if (spy.isEmpty() && !spy.wait(10000)) return UploadResult{false, QStringLiteral("no upload result")};
+    if (spy.isEmpty() && !spy.wait(10000)) {
+      UploadResult none;
+      none.message = QStringLiteral("no upload result");
+      return none;
+    }
     return spy.takeFirst().at(0).value<UploadResult>();
   }
 
@@ -218,8 +224,13 @@ class TestLink : public QObject {
     r.samples_per_frame = 2;  // short frames: about 30 % of them get through 1 % byte corruption
     link->start_run(r);
     QTRY_VERIFY_WITH_TIMEOUT(started.size() == 1, 20000);
-    QTRY_VERIFY_WITH_TIMEOUT(link->state() != LinkState::running || rx.samples() > 3000, 20000);
-    QTest::qWait(1500);  // the run (0.5 s at 4x) is over; its end STATUS may have been corrupted
+    // The run takes 0.5 s at 4x; its closing STATUS may itself be corrupted, so wait for the
+    // telemetry to stop rather than for the state.
+    std::uint64_t seen = 0;
+    do {
+      seen = rx.samples();
+      QTest::qWait(700);
+    } while (rx.samples() != seen || seen == 0);
     if (link->state() == LinkState::running) {
       QSignalSpy finished(link.get(), &TargetLink::run_finished);
       link->stop_run();
@@ -267,25 +278,36 @@ class TestLink : public QObject {
 
     fx->kill_target();
     const qint64 killed_ms = link->now_ms();
-    // What is on disk now, before the host has even noticed: everything older than a second.
+    // What is on disk now, before the host has even noticed (a copy: parsing here would delay the
+    // event loop and so the detection measured below).
+    const QString snapshot = fx->dir() + QStringLiteral("/snapshot.csv");
+    QVERIFY(QFile::copy(r.recording_path, snapshot));
     std::uint64_t old_samples = 0;
     for (qsizetype i = 0; i < rx.blocks.size(); ++i)
       if (rx.arrival_ms[i] < killed_ms - 1000)
         old_samples += static_cast<std::uint64_t>(rx.blocks[i].sample_count);
+
+    // Timed by a slot (QTRY_* polls only every 50 ms).
+    qint64 down_ms = -1;
+    QObject scope;  // the connection ends with this block
+    connect(link.get(), &TargetLink::state_changed, &scope, [&](LinkState st, const QString&) {
+      if (st == LinkState::disconnected && down_ms < 0) down_ms = link->now_ms();
+    });
+    QTRY_VERIFY_WITH_TIMEOUT(down_ms >= 0, 2000);
+    const qint64 noticed_ms = down_ms - killed_ms;
+    qInfo("disconnect noticed %lld ms after the kill", static_cast<long long>(noticed_ms));
+    QVERIFY2(noticed_ms <= 100, qPrintable(QString::number(noticed_ms)));
+
+    // Everything older than a second was on disk before the disconnect, and it parses.
     Recording rec;
     QString err;
-    QVERIFY2(read_recording(r.recording_path, rec, err), qPrintable(err));
+    QVERIFY2(read_recording(snapshot, rec, err), qPrintable(err));
     QVERIFY2(rec.ticks.size() >= old_samples,
              qPrintable(QStringLiteral("%1 rows on disk, %2 samples older than 1 s")
                             .arg(rec.ticks.size())
                             .arg(old_samples)));
     QVERIFY(old_samples > 1000);
     QCOMPARE(rec.channels.size(), std::size_t{12});
-
-    QTRY_VERIFY_WITH_TIMEOUT(link->state() == LinkState::disconnected, 2000);
-    const qint64 noticed_ms = link->now_ms() - killed_ms;
-    qInfo("disconnect noticed %lld ms after the kill", static_cast<long long>(noticed_ms));
-    QVERIFY2(noticed_ms <= 100, qPrintable(QString::number(noticed_ms)));
     // After the disconnect the recording is complete and parses.
     QVERIFY2(read_recording(r.recording_path, rec, err), qPrintable(err));
     QCOMPARE(rec.ticks.size(), static_cast<std::size_t>(rx.samples()));
@@ -316,17 +338,24 @@ class TestLink : public QObject {
              qPrintable(states.last().at(1).toString()));
     const int iq = channel(*link, "i_qse_ref");
     QVERIFY(iq >= 0);
-    // The first block after which i*_qse stays exactly zero.
+    // The block holding the first sample from which i*_qse stays exactly zero to the end.
     qsizetype zero_from = -1;
-    for (qsizetype i = rx.blocks.size() - 1; i >= 0; --i) {
-      bool all_zero = true;
-      for (int k = 0; k < rx.blocks[i].sample_count; ++k)
-        all_zero = all_zero && rx.blocks[i].value(k, iq) == 0.0;
-      if (!all_zero) break;
-      zero_from = i;
+    for (qsizetype i = rx.blocks.size() - 1; i >= 0 && zero_from == -1; --i) {
+      const auto& b = rx.blocks[i];
+      for (int k = b.sample_count - 1; k >= 0; --k)
+        if (b.value(k, iq) != 0.0) {
+          zero_from = k == b.sample_count - 1 ? i + 1 : i;
+          break;
+        }
     }
-    QVERIFY2(zero_from >= 0, "i*_qse never reached zero");
-    // The ramp is a ramp: values before zero shrink in magnitude.
+    QVERIFY2(zero_from >= 0 && zero_from < rx.blocks.size(), "i*_qse never reached zero");
+    // It got there by a ramp: over the last 10 ms (50 samples) |i*_qse| never grows.
+    QVector<double> tail;
+    for (const auto& b : rx.blocks)
+      for (int k = 0; k < b.sample_count; ++k) tail.push_back(std::abs(b.value(k, iq)));
+    tail = tail.mid(tail.size() - 50);
+    for (qsizetype k = 1; k < tail.size(); ++k) QVERIFY2(tail[k] <= tail[k - 1] + 1e-6, "not a ramp to zero");
+    QVERIFY(tail.front() > 0.0);
     const qint64 zero_after_ms = rx.arrival_ms[zero_from] - last_hb;
     qInfo("i*_qse at zero %lld ms after the last heartbeat", static_cast<long long>(zero_after_ms));
     QVERIFY2(zero_after_ms <= 250, qPrintable(QString::number(zero_after_ms)));

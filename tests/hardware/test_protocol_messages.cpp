@@ -130,6 +130,7 @@ class TestProtocolMessages : public QObject {
     check_round_trip(ParamWrite{{static_cast<ParamTable>(200), 65535}, -1.25e-300});  // unknown id: answered
     check_round_trip(ParamValue{{ParamTable::reference, 3}, ParamStatus::below_min, 0.1});
     check_round_trip(ParamValue{{ParamTable::drive, 0}, ParamStatus::busy, 8.8});
+    check_round_trip(ParamValue{{ParamTable::drive, 2}, ParamStatus::read_only, 10000.0});
     for (const auto kind : smc::control::kAllControllerKinds) check_round_trip(SelectController{kind});
     SetReference ref;
     ref.params.ref_kind = 3;
@@ -256,6 +257,14 @@ class TestProtocolMessages : public QObject {
     Bytes pv = payload_of(ParamValue{});
     pv[3] = kParamStatusCount;
     QCOMPARE(decode_payload<ParamValue>(pv), DecodeStatus::malformed);
+    pv[3] = 8;  // read_only, the last code
+    QCOMPARE(kParamStatusCount, std::uint8_t{9});
+    QCOMPARE(decode_payload<ParamValue>(pv), DecodeStatus::ok);
+    ParamValue read_only{};
+    QCOMPARE(decode_message(Frame{static_cast<std::uint8_t>(ParamValue::kType), pv}, read_only),
+             DecodeStatus::ok);
+    QCOMPARE(read_only.status, ParamStatus::read_only);
+    QCOMPARE(QByteArray(describe(ParamStatus::read_only)), QByteArray("is fixed by the target"));
     Bytes hello = payload_of(example_hello());
     hello[2] = 2;  // role
     QCOMPARE(decode_payload<Hello>(hello), DecodeStatus::malformed);

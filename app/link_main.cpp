@@ -1,0 +1,229 @@
+// smc-link: the hardware link from the command line, for batch work against a target.
+//
+//   smc-link ports                               serial ports the system knows
+//   smc-link info ENDPOINT                       handshake; firmware, tick rate, schema, channels
+//   smc-link get ENDPOINT KEY...                 read parameters
+//   smc-link set ENDPOINT KEY=VALUE...           write with read-back (all or nothing)
+//   smc-link run ENDPOINT [SCENARIO] [--controller ..] [--set ..] --out DIR
+//                                                upload the scenario's gains, run, record DIR/recording.csv
+// ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Exit codes: 0 done, 1 link/target failure, 2 usage.
+#include <CLI/CLI.hpp>
+#include <QCoreApplication>
+#include <QDir>
+#include <QTimer>
+#include <cstdio>
+#include <functional>
+
+#include "app/scenario_args.h"
+#include "hardware/protocol/params.h"
+#include "hardware/target_link.h"
+#include "hardware/transport.h"
+
+using namespace smc;
+using namespace smc::hardware;
+
+namespace {
+
+struct Args {
+  std::string endpoint;
+  std::vector<std::string> items;  // keys or key=value
+  app::ScenarioArgs scenario;
+  std::string out;
+  int decimation = 1;
+  bool drive = false;
+  int connect_timeout_s = 10;
+};
+
+// Runs `body` once the link is ready; every path ends the event loop with an exit code.
+int with_link(const Args& a, std::function<void(TargetLink&, std::function<void(int)>)> body) {
+  LinkEndpoint ep;
+  QString err;
+  if (!parse_endpoint(QString::fromStdString(a.endpoint), ep, err)) {
+    std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
+    return 2;
+  }
+  TargetLink link;
+  int code = 1;
+  bool started = false;
+  const auto done = [&](int c) {
+    code = c;
+    QTimer::singleShot(0, [] { QCoreApplication::exit(0); });
+  };
+  QObject::connect(&link, &TargetLink::state_changed, [&](LinkState s, const QString& why) {
+    if (s == LinkState::ready && !started) {
+      started = true;
+      std::fprintf(stderr, "smc-link: connected to %s (%s)\n", qPrintable(ep.to_string()), qPrintable(why));
+      body(link, done);
+    } else if (s == LinkState::disconnected) {
+      std::fprintf(stderr, "smc-link: disconnected: %s\n", qPrintable(why));
+      done(1);
+    }
+  });
+  LinkOptions o;
+  o.handshake_timeout_ms = a.connect_timeout_s * 1000;
+  o.connect_timeout_ms = a.connect_timeout_s * 1000;
+  link.connect_to(ep, o);
+  QCoreApplication::exec();
+  QObject::disconnect(&link, nullptr, nullptr, nullptr);
+  link.disconnect_from();
+  return code;
+}
+
+bool lookup(const std::string& key, protocol::ParamId& id) {
+  if (protocol::find_param(key.c_str(), id)) return true;
+  std::fprintf(stderr, "smc-link: no parameter '%s' (smc-sim params lists them)\n", key.c_str());
+  return false;
+}
+
+int cmd_info(const Args& a) {
+  return with_link(a, [](TargetLink& l, auto done) {
+    const auto& t = l.target();
+    std::printf("firmware  %s\nprotocol  %u\ntick rate %u Hz\nschema    %08x\nchannels  %lld\n",
+                qPrintable(t.firmware_id), t.protocol_version, t.tick_Hz, t.schema_hash,
+                static_cast<long long>(l.channels().size()));
+    for (const auto& c : l.channels())
+      std::printf("  %-15s [%s] x %g\n", qPrintable(c.name), qPrintable(c.unit),
+                  static_cast<double>(c.scale));
+    done(0);
+  });
+}
+
+int cmd_get(const Args& a) {
+  QVector<protocol::ParamId> ids;
+  for (const auto& k : a.items) {
+    protocol::ParamId id;
+    if (!lookup(k, id)) return 2;
+    ids.push_back(id);
+  }
+  return with_link(a, [ids](TargetLink& l, auto done) {
+    QObject::connect(&l, &TargetLink::params_read,
+                     [done](const QVector<ParamAssignment>& v, const QString& err) {
+                       for (const auto& p : v)
+                         std::printf("%s = %.17g\n", protocol::param_spec(p.id)->key, p.value);
+                       if (!err.isEmpty()) std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
+                       done(err.isEmpty() ? 0 : 1);
+                     });
+    l.read_params(ids);
+  });
+}
+
+void report_upload(const UploadResult& r) {
+  std::fprintf(stderr, "smc-link: %s\n", qPrintable(r.message));
+}
+
+int cmd_set(const Args& a) {
+  QVector<ParamAssignment> values;
+  for (const auto& item : a.items) {
+    const auto eq = item.find('=');
+    protocol::ParamId id;
+    if (eq == std::string::npos || !lookup(item.substr(0, eq), id)) {
+      if (eq == std::string::npos) std::fprintf(stderr, "smc-link: '%s' is not KEY=VALUE\n", item.c_str());
+      return 2;
+    }
+    bool ok = false;
+    const double v = QString::fromStdString(item.substr(eq + 1)).toDouble(&ok);
+    if (!ok) {
+      std::fprintf(stderr, "smc-link: '%s' is not a number\n", item.substr(eq + 1).c_str());
+      return 2;
+    }
+    values.push_back({id, v});
+  }
+  return with_link(a, [values](TargetLink& l, auto done) {
+    QObject::connect(&l, &TargetLink::upload_finished, [done](const UploadResult& r) {
+      report_upload(r);
+      done(r.ok ? 0 : 1);
+    });
+    l.apply_params(values);
+  });
+}
+
+int cmd_run(const Args& a) {
+  const auto s = app::resolve_scenario(a.scenario);
+  if (!s) return 2;
+  if (a.decimation < 1 || a.decimation > 65535) {
+    std::fprintf(stderr, "smc-link: --decimation must be in 1..65535\n");
+    return 2;
+  }
+  if (!QDir().mkpath(QString::fromStdString(a.out))) {
+    std::fprintf(stderr, "smc-link: cannot create %s\n", a.out.c_str());
+    return 1;
+  }
+  protocol::ParamSet set;
+  set.gains = s->gains;
+  set.drive = s->drive;
+  const auto values = param_assignments(set, true, a.drive, false);
+  RunRequest req;
+  req.controller = s->controller;
+  req.reference = s->reference;
+  req.decimation = static_cast<std::uint16_t>(a.decimation);
+  req.recording_path = QString::fromStdString(a.out) + QStringLiteral("/recording.csv");
+  return with_link(a, [values, req](TargetLink& l, auto done) {
+    QObject::connect(&l, &TargetLink::upload_finished, [&l, req, done](const UploadResult& r) {
+      report_upload(r);
+      if (!r.ok) return done(1);
+      l.start_run(req);
+    });
+    QObject::connect(&l, &TargetLink::command_failed, [done](const QString& why) {
+      std::fprintf(stderr, "smc-link: %s\n", qPrintable(why));
+      done(1);
+    });
+    QObject::connect(&l, &TargetLink::run_started, [](std::uint64_t tick) {
+      std::fprintf(stderr, "smc-link: run started at target tick %llu\n",
+                   static_cast<unsigned long long>(tick));
+    });
+    QObject::connect(&l, &TargetLink::run_finished, [&l, done](const RunSummary& r) {
+      const auto& c = l.counters();
+      std::printf(
+          "end %s\nsamples %llu\nlost frames %llu (gaps %llu)\nCRC errors %llu, header errors %llu, resyncs "
+          "%llu\n"
+          "round trip %.1f ms (max %.1f)\nrecording %s\n",
+          qPrintable(r.end), static_cast<unsigned long long>(r.samples),
+          static_cast<unsigned long long>(r.lost_frames), static_cast<unsigned long long>(c.sequence_gaps),
+          static_cast<unsigned long long>(c.crc_errors), static_cast<unsigned long long>(c.length_errors),
+          static_cast<unsigned long long>(c.resyncs), c.rtt_ms, c.rtt_max_ms, qPrintable(r.recording_path));
+      if (!r.recording_error.isEmpty()) std::fprintf(stderr, "smc-link: %s\n", qPrintable(r.recording_error));
+      done(r.end == QStringLiteral("completed") && r.recording_error.isEmpty() ? 0 : 1);
+    });
+    l.apply_params(values);
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  QCoreApplication qapp(argc, argv);
+  CLI::App cli{"smc-link - the hardware link of SMC Workbench from the command line"};
+  cli.require_subcommand(1);
+  Args a;
+  auto* ports = cli.add_subcommand("ports", "List the serial ports the system knows");
+  auto* info = cli.add_subcommand("info", "Connect and print the target's identity and telemetry channels");
+  auto* get = cli.add_subcommand("get", "Read parameters by key");
+  auto* set = cli.add_subcommand("set", "Write parameters (KEY=VALUE), each read back; all or nothing");
+  auto* run =
+      cli.add_subcommand("run", "Upload a scenario's gains, run it on the target, record the telemetry");
+  for (auto* c : {info, get, set, run}) {
+    c->add_option("endpoint", a.endpoint, "/dev/ttyACM0[@baud][+rtscts] or host:port")->required();
+    c->add_option("--connect-timeout", a.connect_timeout_s,
+                  "Seconds to wait for the connection and handshake")
+        ->check(CLI::Range(1, 600));
+  }
+  get->add_option("keys", a.items, "Parameter keys (smc-sim params lists them)")->required();
+  set->add_option("assignments", a.items, "KEY=VALUE ...")->required();
+  app::add_scenario_options(run, a.scenario);
+  run->add_option("--out", a.out, "Folder for recording.csv")->required();
+  run->add_option("--decimation", a.decimation, "Control ticks per telemetry sample");
+  run->add_flag("--drive", a.drive, "Also upload the drive parameters (only while idle)");
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e);
+  }
+  if (*ports) {
+    for (const auto& p : available_serial_ports()) std::printf("%s\n", qPrintable(p));
+    return 0;
+  }
+  if (*info) return cmd_info(a);
+  if (*get) return cmd_get(a);
+  if (*set) return cmd_set(a);
+  return cmd_run(a);
+}

@@ -1,0 +1,123 @@
+#include "app/target_backend.h"
+
+#include <cmath>
+#include <cstring>
+#include <iostream>
+
+namespace smc::app {
+
+namespace {
+
+const model::SampleColumn* column(const char* name) {
+  for (const auto& c : model::kSampleColumns)
+    if (std::strcmp(c.name, name) == 0) return &c;
+  return nullptr;
+}
+
+protocol::ParamId drive_id(const char* key) {
+  protocol::ParamId id{};
+  protocol::find_param(key, id);
+  return id;
+}
+
+// The same value as the table would store (real_t), so a read-back of the fixed value compares equal.
+bool same_real(double a, control::real_t b) {
+  return static_cast<control::real_t>(a) == b;
+}
+
+}  // namespace
+
+protocol::TelemetryHeader telemetry_channels() {
+  protocol::TelemetryHeader h;
+  h.channel_count = static_cast<std::uint8_t>(kTargetChannelCount);
+  for (std::size_t c = 0; c < kTargetChannelCount; ++c) {
+    const auto* col = column(kTargetChannels[c]);
+    h.channels[c].name.assign(col->name);
+    h.channels[c].unit.assign(col->unit);
+    h.channels[c].scale = 1.0f;
+  }
+  return h;
+}
+
+void sample_to_channels(const model::Sample& s, std::span<float> out) {
+  // Resolved once: the column table is the single definition of names and fields.
+  static const auto fields = [] {
+    std::array<double model::Sample::*, kTargetChannelCount> f{};
+    for (std::size_t c = 0; c < kTargetChannelCount; ++c) f[c] = column(kTargetChannels[c])->field;
+    return f;
+  }();
+  const std::size_t n = std::min(out.size(), kTargetChannelCount);
+  for (std::size_t c = 0; c < n; ++c) out[c] = static_cast<float>(s.*fields[c]);
+}
+
+SimBackend::SimBackend(model::Scenario base)
+    : base_(std::move(base)),
+      header_(telemetry_channels()),
+      f_current_id_(drive_id("f_current_Hz")),
+      divider_id_(drive_id("position_divider")) {
+  base_.sim.output_divider = 1.0;
+}
+
+double SimBackend::tick_Hz() const {
+  return static_cast<double>(base_.drive.f_current_Hz) / static_cast<double>(base_.drive.position_divider);
+}
+
+protocol::ParamSet SimBackend::initial_params() const {
+  return protocol::ParamSet{base_.gains, base_.drive, base_.reference};
+}
+
+protocol::ParamStatus SimBackend::check_write(protocol::ParamId id, double value) const {
+  // The tick rate announced in HELLO is f_current_Hz / position_divider: fixed for the process.
+  if (id == f_current_id_ && !same_real(value, base_.drive.f_current_Hz))
+    return protocol::ParamStatus::read_only;
+  if (id == divider_id_ && !same_real(value, base_.drive.position_divider))
+    return protocol::ParamStatus::read_only;
+  return protocol::ParamStatus::ok;
+}
+
+protocol::CommandResult SimBackend::begin_run(const protocol::ParamSet& params,
+                                              control::ControllerKind kind) {
+  model::Scenario s = base_;
+  s.gains = params.gains;
+  s.drive = params.drive;
+  s.reference = params.reference;
+  s.controller = kind;
+  last_errors_ = model::validate_scenario(s);
+  if (!last_errors_.empty()) {
+    for (const auto& e : last_errors_) std::cerr << "smc-target: run refused: " << e << "\n";
+    return protocol::CommandResult::invalid_value;
+  }
+  loop_ = std::make_unique<model::ClosedLoop>(s);
+  sink_ = LastSample{};
+  return protocol::CommandResult::ok;
+}
+
+bool SimBackend::tick(std::span<float> channel_values, protocol::FaultCode& fault) {
+  fault = protocol::FaultCode::none;
+  if (!loop_) {
+    fault = protocol::FaultCode::internal;
+    return false;
+  }
+  const bool more = loop_->advance(1, sink_);
+  sample_to_channels(sink_.last, channel_values);
+  if (!more && loop_->outcome().end == model::RunOutcome::End::diverged) {
+    fault = protocol::FaultCode::non_finite_state;
+    if (loop_->outcome().fault)
+      std::cerr << "smc-target: run diverged: " << loop_->outcome().fault->message << "\n";
+  }
+  return more;
+}
+
+void SimBackend::set_gains(const control::ControllerGains& gains) {
+  if (loop_) loop_->set_gains(gains);
+}
+
+void SimBackend::set_command_scale(control::real_t k) {
+  if (loop_) loop_->set_command_scale(static_cast<double>(k));
+}
+
+void SimBackend::end_run() {
+  loop_.reset();
+}
+
+}  // namespace smc::app

@@ -1,0 +1,134 @@
+// smc-target: the virtual target. It speaks the link protocol (docs/protocol.md) on a serial device
+// or a TCP port and runs control/ against the model/ plant, paced in real time (or faster).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "app/scenario_args.h"
+#include "app/target_backend.h"
+#include "app/target_io.h"
+#include "hardware/target/session.h"
+
+namespace {
+
+// "T_MS:D_MS" -> (T, D); false on anything else.
+bool parse_stall(const std::string& text, long& at_ms, long& for_ms) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) return false;
+  try {
+    std::size_t used = 0;
+    at_ms = std::stol(text.substr(0, colon), &used);
+    if (used != colon) return false;
+    const std::string rest = text.substr(colon + 1);
+    for_ms = std::stol(rest, &used);
+    if (used != rest.size()) return false;
+  } catch (const std::exception&) {
+    return false;
+  }
+  return at_ms >= 0 && for_ms >= 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace smc;
+  const std::string version = std::string("smc-target ") + SMC_VERSION;
+  CLI::App app{
+      "smc-target - the virtual target of SMC Workbench: the link protocol on a serial device or TCP,\n"
+      "control/ against the simulated plant in real time (docs/protocol.md, \"The virtual target\")."};
+  app.set_version_flag("--version", version);
+  app.footer(
+      "Exit codes: 0 stopped by SIGINT/SIGTERM; 1 I/O error (cannot open or listen, serial device gone);\n"
+      "2 bad options or scenario; 3 the link was closed by --close-after-ms.\n"
+      "Ready line on stderr: \"smc-target: ready on PATH\" or \"smc-target: listening on ADDR:PORT\".");
+
+  app::LinkOptions link;
+  app::ScenarioArgs scenario_args;
+  std::string firmware_id = version;
+  std::string stall;
+  long watchdog_ms = 200;
+  auto* serial =
+      app.add_option("--serial", link.serial_path, "Serial device (or pty) to speak on, e.g. /dev/pts/5");
+  auto* tcp = app.add_option("--tcp", link.tcp_port, "TCP port to listen on (0: any free port, printed)")
+                  ->check(CLI::Range(0, 65535));
+  serial->excludes(tcp);
+  tcp->excludes(serial);
+  app.add_option("--bind", link.bind_address, "Address to listen on with --tcp")->capture_default_str();
+  app::add_scenario_options(&app, scenario_args, false);
+  app.add_option("--speed", link.speed, "Simulated seconds per wall second (e.g. 4)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 1000.0));
+  app.add_option("--firmware-id", firmware_id, "Identity sent in HELLO (at most 31 bytes)")
+      ->capture_default_str();
+  app.add_option("--watchdog-ms", watchdog_ms, "Heartbeat watchdog during a run")
+      ->capture_default_str()
+      ->check(CLI::Range(1L, 3600000L));
+  app.add_option("--baud", link.baud,
+                 "Pace the outgoing bytes to N/10 bytes/s (0: unpaced; a pty ignores baud)")
+      ->capture_default_str();
+  app.add_option("--drop-bytes", link.drop_pct, "Fault injection: drop this percentage of outgoing bytes")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--corrupt-bytes", link.corrupt_pct,
+                 "Fault injection: corrupt this percentage of outgoing bytes")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--seed", link.seed, "Seed of the fault injection")->capture_default_str();
+  app.add_option("--stall-ms-at", stall,
+                 "T_MS:D_MS - in every run, T_MS after its start freeze (no reading, writing or ticking) for "
+                 "D_MS; the stalled ticks are not caught up");
+  app.add_option("--close-after-ms", link.close_after_ms,
+                 "Close the link this long after a run starts and exit with code 3 (a crash or unplug)")
+      ->check(CLI::Range(0L, 86400000L));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : app::kExitBadInput;
+  }
+  if (link.serial_path.empty() && link.tcp_port < 0) {
+    std::cerr << "error: give --serial PATH or --tcp PORT\n";
+    return app::kExitBadInput;
+  }
+  if (!stall.empty() && !parse_stall(stall, link.stall_at_ms, link.stall_for_ms)) {
+    std::cerr << "error: --stall-ms-at takes T_MS:D_MS (whole milliseconds), got '" << stall << "'\n";
+    return app::kExitBadInput;
+  }
+  if (firmware_id.size() > protocol::kFirmwareIdMax) {
+    std::cerr << "error: --firmware-id is longer than " << protocol::kFirmwareIdMax << " bytes\n";
+    return app::kExitBadInput;
+  }
+
+  auto scenario = app::resolve_scenario(scenario_args);
+  if (!scenario) return app::kExitBadInput;
+  if (scenario->sim.output_divider != 1.0)
+    std::cerr << "smc-target: note: sim.output_divider set to 1 (the host chooses the decimation)\n";
+  if (const auto errors = model::validate_scenario(*scenario); !errors.empty()) {
+    for (const auto& e : errors) std::cerr << "error: " << e << "\n";
+    return app::kExitBadInput;
+  }
+  app::SimBackend backend(*scenario);
+  const double tick_Hz = backend.tick_Hz();
+  if (std::abs(tick_Hz - std::round(tick_Hz)) > 1e-9 || tick_Hz < 1.0) {
+    std::cerr << "error: the tick rate f_current_Hz / position_divider = " << tick_Hz
+              << " Hz is not a whole number of hertz\n";
+    return app::kExitBadInput;
+  }
+
+  target::TargetConfig config;
+  config.firmware_id = firmware_id.c_str();
+  config.tick_Hz = static_cast<std::uint32_t>(std::lround(tick_Hz));
+  config.watchdog_us = static_cast<std::uint64_t>(watchdog_ms) * 1000u;
+  config.ramp_ticks = std::max<std::uint32_t>(1, config.tick_Hz / 100);  // 10 ms of ticks
+  app::OutputQueue queue(link.queue_bytes, link.drop_pct, link.corrupt_pct, link.seed);
+  target::TargetSession session(config, backend, queue, backend.initial_params(), scenario->controller);
+  std::cerr << version << ": scenario " << scenario->name << ", " << config.tick_Hz << " ticks/s, speed "
+            << link.speed << ", watchdog " << watchdog_ms << " ms" << std::endl;
+  const int code = app::run_target_link(link, session, queue, tick_Hz);
+  const auto& c = session.counters();
+  std::cerr << "smc-target: " << c.runs << " runs, " << c.telemetry_sent << " telemetry frames sent, "
+            << c.telemetry_dropped << " dropped (queue full), " << session.decoder_counters().crc_errors
+            << " CRC errors in, " << queue.bytes_dropped() << " bytes dropped and " << queue.bytes_corrupted()
+            << " corrupted on purpose" << std::endl;
+  return code;
+}

@@ -1,0 +1,97 @@
+// The smc-link command line against smc-target over TCP: info, get, set (read-back and refusal),
+// run with recording.
+#include <QProcess>
+#include <QTest>
+
+#include "hardware/telemetry_recorder.h"
+#include "link_fixture.h"
+
+using namespace smc;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  QString out, err;
+};
+
+Result smc_link(const QStringList& args) {
+  QProcess p;
+  p.start(QStringLiteral(SMC_LINK_EXE), args);
+  Result r;
+  if (!p.waitForFinished(60000)) {
+    p.kill();
+    r.err = QStringLiteral("timed out");
+    return r;
+  }
+  r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+  r.out = QString::fromUtf8(p.readAllStandardOutput());
+  r.err = QString::fromUtf8(p.readAllStandardError());
+  return r;
+}
+
+}  // namespace
+
+class TestSmcLink : public QObject {
+  Q_OBJECT
+  test::LinkFixture fx{true};
+  QString ep;
+
+ private slots:
+  void initTestCase() {
+    QCOMPARE(fx.start({QStringLiteral("--speed"), QStringLiteral("8")}), QString());
+    ep = fx.endpoint().to_string();
+  }
+
+  void info_lists_the_channels() {
+    const auto r = smc_link({QStringLiteral("info"), ep});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains(QStringLiteral("tick rate 5000 Hz")), qPrintable(r.out));
+    QVERIFY(r.out.contains(QStringLiteral("channels  12")));
+    QVERIFY(r.out.contains(QStringLiteral("theta_err")));
+  }
+
+  void set_reads_back_and_refuses() {
+    auto r = smc_link(
+        {QStringLiteral("set"), ep, QStringLiteral("hosm_W=7.5"), QStringLiteral("hosm_lambda=0.2")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.err.contains(QStringLiteral("2 parameters written and read back")), qPrintable(r.err));
+    r = smc_link({QStringLiteral("get"), ep, QStringLiteral("hosm_W"), QStringLiteral("hosm_lambda")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains(QStringLiteral("hosm_W = 7.5")), qPrintable(r.out));
+    QVERIFY(r.out.contains(QStringLiteral("hosm_lambda = 0.2")));
+    r = smc_link({QStringLiteral("set"), ep, QStringLiteral("hosm_W=1e9")});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains(QStringLiteral("hosm_W")) && r.err.contains(QStringLiteral("nothing sent")),
+             qPrintable(r.err));
+    r = smc_link({QStringLiteral("get"), ep, QStringLiteral("no_such_key")});
+    QCOMPARE(r.code, 2);
+    QVERIFY(r.err.contains(QStringLiteral("no_such_key")));
+  }
+
+  void run_records_the_paper_run() {
+    const QString out = fx.dir() + QStringLiteral("/run");
+    const auto r = smc_link(
+        {QStringLiteral("run"), ep, QStringLiteral(SMC_PAPER_SCENARIO), QStringLiteral("--out"), out});
+    QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+    QVERIFY2(r.out.contains(QStringLiteral("end completed")), qPrintable(r.out));
+    QVERIFY(r.out.contains(QStringLiteral("lost frames 0")));
+    hardware::Recording rec;
+    QString err;
+    QVERIFY2(hardware::read_recording(out + QStringLiteral("/recording.csv"), rec, err), qPrintable(err));
+    QCOMPARE(rec.ticks.size(), std::size_t{10000});
+    QCOMPARE(rec.t_s.back(), 9999.0 / 5000.0);
+  }
+
+  void unreachable_target_fails_cleanly() {
+    const auto r = smc_link({QStringLiteral("info"), QStringLiteral("127.0.0.1:1"),
+                             QStringLiteral("--connect-timeout"), QStringLiteral("2")});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains(QStringLiteral("disconnected")), qPrintable(r.err));
+    const auto bad = smc_link({QStringLiteral("info"), QStringLiteral("host:99999")});
+    QCOMPARE(bad.code, 2);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestSmcLink)
+#include "test_smc_link.moc"
