@@ -6,6 +6,7 @@
 #include <QRegularExpression>
 #include <QTextStream>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 
 namespace smc::hardware {
@@ -39,17 +40,26 @@ void TelemetryRecorder::append(std::uint64_t first_tick, std::uint32_t decimatio
     have_t0_ = true;
     t0_tick_ = first_tick;
   }
-  char line[64];
+  // std::to_chars writes the shortest text that reads back to the same float (or double, for a
+  // scaled channel): exact, and several times faster than printf's %.9g at 20 kS/s x 12 channels.
+  char line[32 + 32 * 64];
   for (std::size_t i = 0; i < sample_count; ++i) {
     const std::uint64_t tick = first_tick + i * decimation;
     const double t = static_cast<double>(tick - t0_tick_) / static_cast<double>(tick_Hz_);
-    std::fprintf(f_, "%llu,%.7f", static_cast<unsigned long long>(tick), t);
-    for (std::size_t c = 0; c < channel_count; ++c) {
-      const double v = static_cast<double>(values[i * channel_count + c]) * static_cast<double>(scales[c]);
-      std::snprintf(line, sizeof line, ",%.9g", v);  // float32 values round-trip at 9 digits
-      std::fputs(line, f_);
+    char* p = line;
+    char* const end = line + sizeof line;
+    p = std::to_chars(p, end, tick).ptr;
+    *p++ = ',';
+    p = std::to_chars(p, end, t, std::chars_format::fixed, 7).ptr;
+    for (std::size_t c = 0; c < channel_count && c < 64; ++c) {
+      *p++ = ',';
+      const float v = values[i * channel_count + c];
+      p = scales[c] == 1.0f
+              ? std::to_chars(p, end, v).ptr
+              : std::to_chars(p, end, static_cast<double>(v) * static_cast<double>(scales[c])).ptr;
     }
-    std::fputc('\n', f_);
+    *p++ = '\n';
+    std::fwrite(line, 1, static_cast<std::size_t>(p - line), f_);
   }
   rows_ += sample_count;
   if (std::ferror(f_) && error_.isEmpty())

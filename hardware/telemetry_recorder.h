@@ -9,6 +9,7 @@
 //   # smc-workbench hardware recording, firmware "smc-target 0.2.0", tick_Hz 5000
 //   tick,t [s],theta_ref [rad],theta [rad],...       <- one column per telemetry channel
 //   12345,0.0000000,0.1,...                          <- t = (tick - first tick of the run) / tick_Hz
+// Values: the shortest decimal text that reads back to the same float32 (scale 1) or double.
 // read_recording() parses such a file; a last line cut short by a crash is ignored (and reported).
 #include <QString>
 #include <QStringList>
