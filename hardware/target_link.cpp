@@ -183,7 +183,7 @@ void TargetLink::on_frame(const Frame& frame) {
       if (decode_message(frame, hb) != DecodeStatus::ok) return bad();
       for (qsizetype i = 0; i < hb_in_flight_.size(); ++i)
         if (hb_in_flight_[i].first == hb.counter) {
-          counters_.rtt_ms = static_cast<double>(now_ms() - hb_in_flight_[i].second);
+          counters_.rtt_ms = 1e-6 * static_cast<double>(clock_.nsecsElapsed() - hb_in_flight_[i].second);
           counters_.rtt_max_ms = std::max(counters_.rtt_max_ms, counters_.rtt_ms);
           hb_in_flight_.remove(0, i + 1);
           break;
@@ -295,7 +295,7 @@ void TargetLink::on_tick() {
       if (heartbeats_enabled_ && (last_hb_sent_ms_ < 0 || now - last_hb_sent_ms_ >= options_.heartbeat_ms)) {
         last_hb_sent_ms_ = now;
         ++hb_counter_;
-        hb_in_flight_.push_back({hb_counter_, now});
+        hb_in_flight_.push_back({hb_counter_, clock_.nsecsElapsed()});
         if (hb_in_flight_.size() > 32) hb_in_flight_.remove(0);
         send_frame(frame_of(Heartbeat{hb_counter_}));
       }

@@ -47,7 +47,7 @@ const char* describe(LinkState s);
 
 struct LinkOptions {
   int heartbeat_ms = 20;
-  int silence_timeout_ms = 60;  ///< > 2 heartbeat periods + a reply: a killed target shows within 100 ms
+  int silence_timeout_ms = 60;      ///< > 2 heartbeat periods + a reply: a killed target shows within 100 ms
   int handshake_timeout_ms = 3000;  ///< HELLO is repeated every request_timeout_ms meanwhile
   int connect_timeout_ms = 3000;
   int request_timeout_ms = 150;
@@ -234,7 +234,7 @@ class TargetLink : public QObject {
   qint64 last_counters_ms_ = 0;
   std::uint32_t hb_counter_ = 0;
   bool heartbeats_enabled_ = true;
-  QVector<QPair<std::uint32_t, qint64>> hb_in_flight_;
+  QVector<QPair<std::uint32_t, qint64>> hb_in_flight_;  ///< counter, send time [ns]
 
   std::optional<Request> outstanding_;
   qint64 outstanding_since_ms_ = 0;

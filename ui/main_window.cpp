@@ -13,6 +13,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableView>
@@ -23,6 +24,7 @@
 #include "ui/plot_panels.h"
 #include "ui/presets.h"
 #include "ui/scenario_panel.h"
+#include "ui/target_panel.h"
 
 namespace smc::ui {
 
@@ -35,6 +37,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   setCentralWidget(plots_);
   build_actions();
   build_docks();
+  build_target();
   build_menus();
 
   st_state_ = new QLabel(tr("idle"), this);
@@ -200,6 +203,43 @@ void MainWindow::build_docks() {
   addDockWidget(Qt::RightDockWidgetArea, cd);
 }
 
+void MainWindow::build_target() {
+  auto* td = new QDockWidget(tr("Target"), this);
+  td->setObjectName("targetDock");
+  target_ = new TargetPanel(panel_, runs_, use_settings_, td);
+  auto* scroll = new QScrollArea(td);
+  scroll->setWidget(target_);
+  scroll->setWidgetResizable(true);
+  // As wide as the panel needs: the counters and messages are unreadable behind a horizontal scroll.
+  scroll->setMinimumWidth(target_->sizeHint().width() + scroll->verticalScrollBar()->sizeHint().width() +
+                          2 * scroll->frameWidth());
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  td->setWidget(scroll);
+  addDockWidget(Qt::RightDockWidgetArea, td);
+  tabifyDockWidget(findChild<QDockWidget*>("cursorsDock"), td);
+  target_action_ = td->toggleViewAction();
+  target_action_->setObjectName("targetAction");
+  target_action_->setToolTip(tr("The Target panel: connect to a target, upload gains, run on hardware"));
+  if (auto* tb = findChild<QToolBar*>("runToolbar")) {
+    tb->addSeparator();
+    tb->addAction(target_action_);
+  }
+  connect(target_, &TargetPanel::message, statusBar(), &QStatusBar::showMessage);
+  connect(target_, &TargetPanel::hardwareRunStarted, this, [this](int id) {
+    if (const Run* r = runs_.find(id)) {
+      plots_->set_phi(r->scenario.gains.slot_phi_rad_per_s);
+      plots_->follow(std::min(0.0, model::start_time_s(r->scenario)), r->scenario.sim.duration_s);
+    }
+  });
+  connect(target_, &TargetPanel::hardwareSamples, this,
+          [this](int id, const std::vector<model::Sample>& batch) {
+            const Run* r = runs_.find(id);
+            if (!r) return;
+            plots_->append(id, batch);
+            plots_->follow(std::min(0.0, model::start_time_s(r->scenario)), r->scenario.sim.duration_s);
+          });
+}
+
 void MainWindow::build_menus() {
   auto* file = menuBar()->addMenu(tr("&File"));
   file->addAction(tr("Open scenario..."), this, [this] {
@@ -256,6 +296,15 @@ void MainWindow::build_menus() {
   rebuild_presets_menu();
   auto* run = menuBar()->addMenu(tr("&Run"));
   run->addActions({run_, stop_, pause_, run_all_, auto_rerun_, clear_});
+  auto* target = menuBar()->addMenu(tr("&Target"));
+  target->setObjectName("targetMenu");
+  target->addAction(target_action_);
+  target->addSeparator();
+  target->addAction(tr("Connect"), target_, &TargetPanel::connect_target);
+  target->addAction(tr("Disconnect"), target_, &TargetPanel::disconnect_target);
+  target->addAction(tr("Apply gains to target"), target_, &TargetPanel::apply_gains);
+  target->addAction(tr("Start hardware run"), target_, &TargetPanel::start_hardware_run);
+  target->addAction(tr("Stop hardware run"), target_, &TargetPanel::stop_hardware_run);
   auto* view = menuBar()->addMenu(tr("&View"));
   view->addActions({freeze_, autoscale_});
   view->addAction(tr("Copy metrics"), this, [this] { metrics_->copy(); });

@@ -3,6 +3,8 @@
 // cursor readout; the toolbar (Run F5, Stop Esc / Shift+F5, Pause/Resume F6, Run all Ctrl+F5,
 // pacing, Clear, auto re-run, freeze, autoscale); exports and sessions; the status bar.
 // Runs are simulated by SimWorker (a worker thread); this window only appends what arrives.
+// The Target dock (TargetPanel) adds hardware runs to the same run list; their samples reach the
+// plots through build_target(), as the simulated ones do through on_samples().
 #include <QMainWindow>
 #include <deque>
 
@@ -22,6 +24,7 @@ class ScenarioPanel;
 class PlotPanels;
 class MetricsTable;
 class CursorPanel;
+class TargetPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -34,6 +37,8 @@ class MainWindow : public QMainWindow {
   PlotPanels* plots() const { return plots_; }
   MetricsTable* metricsTable() const { return metrics_; }
   CursorPanel* cursorPanel() const { return cursors_; }
+  TargetPanel* targetPanel() const { return target_; }
+  QAction* targetAction() const { return target_action_; }  ///< shows / hides the Target dock
   RunListModel* runs() { return &runs_; }
   QAction* runAction() const { return run_; }
   QAction* stopAction() const { return stop_; }
@@ -81,6 +86,7 @@ class MainWindow : public QMainWindow {
   void build_actions();
   void build_docks();
   void build_menus();
+  void build_target();  ///< the Target dock, its menu and its wiring to the run list and plots
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
   void start_next();
   void on_samples(const std::vector<model::Sample>& batch);
@@ -102,6 +108,8 @@ class MainWindow : public QMainWindow {
   QTableView* run_view_ = nullptr;
   MetricsTable* metrics_ = nullptr;
   CursorPanel* cursors_ = nullptr;
+  TargetPanel* target_ = nullptr;
+  QAction* target_action_ = nullptr;
   SimWorker worker_;
   QAction *run_, *stop_, *pause_, *run_all_, *clear_, *auto_rerun_, *freeze_, *autoscale_, *visible_range_;
   QAction* session_data_;

@@ -24,6 +24,8 @@ struct Run {
   bool visible = true;
   bool baseline = false;
   bool live = false;  ///< made by auto re-run; replaced by the next edit
+  bool hardware = false;  ///< telemetry of a target (TargetPanel), not a simulation
+  QString end_reason;     ///< hardware: how it ended if not completed ("fault: ...", "link lost: ...")
 };
 
 /// "nominal", "high inertia", "DC load 3.74 N m", "profile".

@@ -42,7 +42,8 @@ QVariant RunListModel::data(const QModelIndex& index, int role) const {
       break;
     case kState:
       if (role == Qt::DisplayRole) {
-        if (!r.complete) return tr("running");
+        if (!r.complete) return r.hardware ? tr("running on target") : tr("running");
+        if (!r.end_reason.isEmpty()) return r.end_reason;
         if (r.end == model::RunOutcome::End::stopped) return tr("stopped");
         if (r.end == model::RunOutcome::End::diverged) return tr("diverged");
         return r.live ? tr("live") : tr("done");

@@ -1,0 +1,153 @@
+#pragma once
+// The Target dock: the workbench's side of the hardware link (hardware/target_link.h).
+//
+//   endpoint (serial port or host:port, parse_endpoint's error shown as typed), baud, Connect /
+//   Disconnect, auto-reconnect, the link timeout; the link state with its reason; the target's identity; the
+//   link counters (refreshed from counters_changed); the raw byte inspector (every 500 ms while shown);
+//   "Apply gains to target" (the scenario's controller gains, optionally the drive parameters,
+//   written with read-back; the driver rolls back on a refusal); Start / Stop a hardware run
+//   (the scenario's controller and reference, a decimation, a per-run CSV recording).
+//
+// A hardware run becomes a ui::Run in the shared RunListModel (hardware = true) whose samples are the
+// telemetry mapped to model::Sample fields (ui/telemetry_samples.h); batches are handed on every
+// 30 ms through hardwareSamples() so that the window feeds the same plots as a simulated run. At the
+// end the metrics are computed as for a simulated run; a run ended by a fault or a lost link is
+// kept, its reason in Run::end_reason.
+//
+// The TargetLink runs in a LinkThread: every request is queued to it, every answer arrives as a
+// queued signal. Nothing here waits for the link (the only blocking call is LinkThread's
+// destructor, which closes the port on exit).
+#include <QTimer>
+#include <QWidget>
+#include <memory>
+#include <vector>
+
+#include "hardware/target_link.h"
+#include "model/scenario.h"
+#include "ui/telemetry_samples.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QPlainTextEdit;
+class QPushButton;
+class QSpinBox;
+
+namespace smc::hardware {
+class LinkThread;
+}
+
+namespace smc::ui {
+
+class RunListModel;
+class ScenarioPanel;
+
+class TargetPanel : public QWidget {
+  Q_OBJECT
+ public:
+  /// use_settings: remember the recent endpoints and the baud rate in QSettings.
+  TargetPanel(ScenarioPanel* scenario, RunListModel& runs, bool use_settings, QWidget* parent = nullptr);
+  ~TargetPanel() override;
+
+  /// Parses the endpoint field and starts connecting; false (and the reason shown) if it does not parse.
+  bool connect_target();
+  void disconnect_target();
+  /// Uploads the scenario's controller gains (and its drive parameters if that box is checked).
+  void apply_gains();
+  /// Uploads any assignments (tests, scripts); the result arrives as uploadFinished().
+  void apply_params(const QVector<hardware::ParamAssignment>& values, bool validate_locally = true);
+  /// Starts a hardware run of the scenario's controller and reference; false (reason shown) if the
+  /// link is not ready or the scenario cannot be sent.
+  bool start_hardware_run();
+  void stop_hardware_run();  ///< stops the run; in faulted state acknowledges the fault
+  void refresh_inspector();  ///< asks the link for its hex dump (inspector_dump_ready)
+
+  hardware::LinkState state() const { return state_; }
+  QString state_reason() const { return reason_; }
+  const hardware::LinkCounters& counters() const { return counters_; }
+  const hardware::TargetInfo& target_info() const { return info_; }
+  const hardware::UploadResult& last_upload() const { return last_upload_; }
+  int hardware_run() const { return run_id_; }  ///< id of the run in progress, -1 if none
+  QString recordings_dir() const;
+
+  QComboBox* endpointCombo() const { return endpoint_; }
+  QComboBox* baudCombo() const { return baud_; }
+  QCheckBox* autoReconnectBox() const { return auto_reconnect_; }
+  QCheckBox* driveParamsBox() const { return with_drive_; }
+  QCheckBox* recordBox() const { return record_; }
+  QSpinBox* decimationSpin() const { return decimation_; }
+  QSpinBox* linkTimeoutSpin() const { return silence_; }
+  QPushButton* connectButton() const { return connect_; }
+  QPushButton* disconnectButton() const { return disconnect_; }
+  QPushButton* applyButton() const { return apply_; }
+  QPushButton* startButton() const { return start_; }
+  QPushButton* stopButton() const { return stop_; }
+  QLabel* endpointErrorLabel() const { return endpoint_error_; }
+  QLabel* stateLabel() const { return state_label_; }
+  QLabel* identityLabel() const { return identity_; }
+  QLabel* uploadLabel() const { return upload_label_; }
+  QLabel* runLabel() const { return run_label_; }
+  QLabel* recordingLabel() const { return recording_label_; }
+  QLabel* counterLabel(const QString& key) const;  ///< "bytes_rx", "crc_errors", "rtt", ...
+  QPlainTextEdit* inspector() const { return inspector_; }
+
+ signals:
+  void message(const QString& text, int timeout_ms);  ///< for the status bar
+  void stateChanged(smc::hardware::LinkState state, const QString& reason);
+  void uploadFinished(const smc::hardware::UploadResult& result);
+  void hardwareRunStarted(int id);
+  /// Samples appended to run `id` (already in its record): for the plots.
+  void hardwareSamples(int id, const std::vector<smc::model::Sample>& batch);
+  void hardwareRunFinished(int id);
+
+ private:
+  void build_ui();
+  void on_state(hardware::LinkState s, const QString& reason);
+  void on_handshake(const hardware::TargetInfo& info, const QVector<hardware::ChannelInfo>& channels);
+  void on_counters(const hardware::LinkCounters& c);
+  void on_upload(const hardware::UploadResult& r);
+  void on_run_started(std::uint64_t tick);
+  void on_telemetry(const hardware::TelemetryBlock& block);
+  void on_run_finished(const hardware::RunSummary& summary);
+  void on_command_failed(const QString& why);
+  void on_endpoint_edited(const QString& text);
+  void flush_samples();
+  void update_buttons();
+  void remember_endpoint(const QString& text);
+  void show_run_message(const QString& text, bool ok);
+
+  ScenarioPanel* scenario_;
+  RunListModel& runs_;
+  bool use_settings_;
+  std::unique_ptr<hardware::LinkThread> link_;
+
+  hardware::LinkState state_ = hardware::LinkState::disconnected;
+  QString reason_;
+  hardware::LinkCounters counters_;
+  hardware::TargetInfo info_;
+  ChannelMapping mapping_;
+  hardware::UploadResult last_upload_;
+  bool upload_busy_ = false;
+  bool start_pending_ = false;
+  QString connected_text_;  ///< the endpoint text of the current connection (for the recent list)
+
+  // The hardware run in progress.
+  model::Scenario run_scenario_;  ///< as it was when the run was started
+  QString run_recording_;
+  int run_id_ = -1;
+  std::uint64_t run_tick0_ = 0;
+  double run_t0_s_ = 0.0;
+  std::vector<model::Sample> pending_;
+  QTimer flush_timer_;
+  QTimer inspector_timer_;
+
+  QComboBox *endpoint_, *baud_;
+  QCheckBox *auto_reconnect_, *with_drive_, *record_;
+  QSpinBox *decimation_, *silence_;
+  QPushButton *connect_, *disconnect_, *apply_, *start_, *stop_, *refresh_;
+  QLabel *endpoint_error_, *state_label_, *identity_, *upload_label_, *run_label_, *recording_label_;
+  std::vector<std::pair<QString, QLabel*>> counter_labels_;
+  QPlainTextEdit* inspector_;
+};
+
+}  // namespace smc::ui
