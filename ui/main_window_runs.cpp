@@ -21,8 +21,8 @@ bool MainWindow::start_run() {
 
 bool MainWindow::run_all_controllers() {
   if (!panel_->valid()) return false;
-  for (auto k : {control::ControllerKind::hosm, control::ControllerKind::sgn, control::ControllerKind::slotine,
-                 control::ControllerKind::ppi}) {
+  for (auto k : {control::ControllerKind::hosm, control::ControllerKind::sgn,
+                 control::ControllerKind::slotine, control::ControllerKind::ppi}) {
     model::Scenario s = panel_->scenario();
     s.controller = k;
     s.name = std::string("paper-") + control::controller_name(k);
@@ -62,7 +62,7 @@ void MainWindow::start_next() {
   }
   Pending p = std::move(queue_.front());
   queue_.pop_front();
-  if (p.live) {  // a live run replaces the previous live run; baselines stay
+  if (p.live) {              // a live run replaces the previous live run; baselines stay
     plots_->hold_replots();  // until its first samples (on_samples) or its end (on_finished)
     std::vector<int> old;
     for (const auto& r : runs_.runs())
@@ -77,8 +77,10 @@ void MainWindow::start_next() {
   run.baseline = p.baseline;
   run.visible = p.visible;
   const double duration = p.scenario.sim.duration_s;
-  run.samples.reserve(static_cast<std::size_t>(duration * p.scenario.drive.f_current_Hz /
-                                               (p.scenario.drive.position_divider * p.scenario.sim.output_divider)) + 16);
+  run.samples.reserve(
+      static_cast<std::size_t>(duration * p.scenario.drive.f_current_Hz /
+                               (p.scenario.drive.position_divider * p.scenario.sim.output_divider)) +
+      16);
   current_ = runs_.add(std::move(run));
   t_begin_ = model::start_time_s(p.scenario);
   plots_->set_phi(p.scenario.gains.slot_phi_rad_per_s);
@@ -161,15 +163,18 @@ QString MainWindow::import_reference_csv(const QString& path) {
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly)) return tr("cannot open '%1': %2").arg(path, f.errorString());
   const QByteArray text = f.readAll();
-  auto t = model::parse_reference_table_csv(std::string_view(text.constData(), static_cast<std::size_t>(text.size())));
-  if (auto* e = std::get_if<std::string>(&t)) return QStringLiteral("%1: %2").arg(path, QString::fromStdString(*e));
+  auto t = model::parse_reference_table_csv(
+      std::string_view(text.constData(), static_cast<std::size_t>(text.size())));
+  if (auto* e = std::get_if<std::string>(&t))
+    return QStringLiteral("%1: %2").arg(path, QString::fromStdString(*e));
   panel_->setReferenceTable(std::get<model::OwnedReferenceTable>(std::move(t)));
   if (!panel_->valid()) return panel_->errors().join('\n');
   return {};
 }
 
 int MainWindow::selected_run() const {
-  const auto rows = run_view_->selectionModel() ? run_view_->selectionModel()->selectedRows() : QModelIndexList{};
+  const auto rows =
+      run_view_->selectionModel() ? run_view_->selectionModel()->selectedRows() : QModelIndexList{};
   if (!rows.isEmpty()) return runs_.id_at(rows.front().row());
   return runs_.runs().empty() ? -1 : runs_.runs().back()->id;
 }
@@ -200,13 +205,17 @@ QString MainWindow::export_all(const QString& dir) {
   const QDir d(dir);
   for (const auto& r : runs_.runs()) {
     if (!r->complete) continue;
-    const QString base = d.filePath(QStringLiteral("run%1-%2").arg(r->id).arg(QString::fromUtf8(control::controller_name(r->scenario.controller))));
+    const QString base =
+        d.filePath(QStringLiteral("run%1-%2")
+                       .arg(r->id)
+                       .arg(QString::fromUtf8(control::controller_name(r->scenario.controller))));
     if (QString e = ui::export_csv(*r, base + ".csv", export_range()); !e.isEmpty()) return e;
     if (QString e = ui::export_mat(*r, base + ".mat", export_range()); !e.isEmpty()) return e;
   }
   plots_->refresh_all();
   for (const char* ext : {"png", "pdf", "svg"})
-    if (QString e = ui::export_plot(plots_->main_figure(), d.filePath(QStringLiteral("plots.%1").arg(ext)), 1200, 900);
+    if (QString e = ui::export_plot(plots_->main_figure(), d.filePath(QStringLiteral("plots.%1").arg(ext)),
+                                    1200, 900);
         !e.isEmpty())
       return e;
   metrics_->clearSelection();
@@ -218,7 +227,8 @@ Session MainWindow::session() const {
   s.scenario = panel_->scenario();
   for (const auto& r : runs_.runs()) {
     if (!r->complete) continue;
-    s.runs.push_back({r->name, r->colour, r->visible, r->baseline, r->scenario, true, r->samples});
+    s.runs.push_back({r->name, r->colour, r->visible, r->baseline, r->scenario, true, r->samples, r->hardware,
+                      r->end_reason});
   }
   const auto x = plots_->main_figure()->x_range();
   s.view = {x.lower, x.upper, plots_->currentIndex(), cursors_->t_a(), cursors_->t_b(), plots_->frozen()};
@@ -247,10 +257,12 @@ QString MainWindow::open_session(const QString& path) {
       r.samples = std::move(sr.samples);
       r.metrics = metrics_of(r.scenario, r.samples);
       r.baseline = sr.baseline;
+      r.hardware = sr.hardware;
+      r.end_reason = sr.end_reason;
       r.complete = true;
       const int id = runs_.add(std::move(r));
       runs_.set_visible(id, sr.visible);
-    } else {
+    } else if (!sr.hardware) {  // a hardware run without its data cannot be regenerated: dropped
       queue_.push_back({sr.scenario, false, sr.name, sr.colour, sr.baseline, sr.visible});  // re-simulated
     }
   }

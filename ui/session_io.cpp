@@ -54,9 +54,11 @@ std::variant<std::vector<model::Sample>, QString> data_from(const QJsonObject& o
   };
   for (const auto& c : model::kSampleColumns) {
     const auto field = c.field;
-    if (QString e = column(c.name, [field](model::Sample& s, double v) { s.*field = v; }); !e.isEmpty()) return e;
+    if (QString e = column(c.name, [field](model::Sample& s, double v) { s.*field = v; }); !e.isEmpty())
+      return e;
   }
-  if (QString e = column("flags", [](model::Sample& s, double v) { s.flags = static_cast<std::uint32_t>(v); });
+  if (QString e =
+          column("flags", [](model::Sample& s, double v) { s.flags = static_cast<std::uint32_t>(v); });
       !e.isEmpty())
     return e;
   return samples;
@@ -77,7 +79,9 @@ QByteArray session_to_json(const Session& s, bool with_data) {
     o.insert("visible", r.visible);
     o.insert("baseline", r.baseline);
     o.insert("scenario", scenario_object(r.scenario));
-    if (with_data && r.has_data) o.insert("data", data_object(r.samples));
+    if (r.hardware) o.insert("hardware", true);
+    if (!r.end_reason.isEmpty()) o.insert("end", r.end_reason);
+    if ((with_data || r.hardware) && r.has_data) o.insert("data", data_object(r.samples));
     runs.append(o);
   }
   doc.insert("runs", runs);
@@ -104,8 +108,9 @@ std::variant<Session, QString> session_from_json(const QByteArray& bytes) {
         .arg(doc.value("format").toString(), kFormat);
   const int version = doc.value("version").toInt(-1);
   if (version > kSessionFormatVersion)
-    return QStringLiteral("the session was written by a newer version of the workbench (file version %1, this "
-                          "version reads up to %2)")
+    return QStringLiteral(
+               "the session was written by a newer version of the workbench (file version %1, this "
+               "version reads up to %2)")
         .arg(version)
         .arg(kSessionFormatVersion);
   if (version < 1) return QStringLiteral("not a session file: bad version");
@@ -122,6 +127,8 @@ std::variant<Session, QString> session_from_json(const QByteArray& bytes) {
     r.colour = QColor(o.value("colour").toString());
     r.visible = o.value("visible").toBool(true);
     r.baseline = o.value("baseline").toBool(false);
+    r.hardware = o.value("hardware").toBool(false);
+    r.end_reason = o.value("end").toString();
     auto rs = scenario_from(o.value("scenario"), where);
     if (auto* e = std::get_if<QString>(&rs)) return *e;
     r.scenario = std::get<model::Scenario>(std::move(rs));

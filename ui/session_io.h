@@ -31,6 +31,8 @@ struct SessionRun {
   model::Scenario scenario;
   bool has_data = false;
   std::vector<model::Sample> samples;
+  bool hardware = false;  ///< recorded on a target: saved with its data always (it cannot be re-simulated)
+  QString end_reason;     ///< e.g. "link lost: ..." for a hardware run that did not complete
 };
 
 struct ViewState {
