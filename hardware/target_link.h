@@ -203,6 +203,7 @@ class TargetLink : public QObject {
   void request_done();
   void fail_op(const QString& why);
   void upload_next();
+  void finish_upload();  ///< emits upload_->result and ends the upload
   void read_next();
   void run_start_next(const protocol::Status* answer);
   void begin_running(std::uint64_t tick);

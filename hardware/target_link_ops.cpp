@@ -97,6 +97,13 @@ void TargetLink::apply_params(const QVector<ParamAssignment>& values, bool valid
   upload_next();
 }
 
+void TargetLink::finish_upload() {
+  const UploadResult res = upload_->result;
+  op_ = Op::none;
+  upload_.reset();
+  emit upload_finished(res);
+}
+
 void TargetLink::upload_next() {
   Upload& u = *upload_;
   const int n = static_cast<int>(u.items.size());
@@ -114,10 +121,7 @@ void TargetLink::upload_next() {
       u.result.ok = true;
       u.result.written = u.written;
       u.result.message = QStringLiteral("%1 parameters written and read back").arg(u.written);
-      const UploadResult res = u.result;
-      op_ = Op::none;
-      upload_.reset();
-      emit upload_finished(res);
+      finish_upload();
       return;
     }
     req.id = u.items[u.index].id;
@@ -130,10 +134,7 @@ void TargetLink::upload_next() {
                               ? QStringLiteral("; the %1 values already written were restored").arg(u.written)
                               : QStringLiteral("; restoring failed: %1").arg(u.rollback_problems);
       u.result.written = 0;
-      const UploadResult res = u.result;
-      op_ = Op::none;
-      upload_.reset();
-      emit upload_finished(res);
+      finish_upload();
       return;
     }
     req.id = u.items[u.index].id;
@@ -170,10 +171,7 @@ void TargetLink::on_param_value(const ParamValue& pv) {
         u.result.message = QStringLiteral("cannot read %1 from the target: %2 (nothing written)")
                                .arg(key_of(pv.id), QString::fromUtf8(describe(pv.status)));
         u.result.refused = pv.status;
-        const UploadResult res = u.result;
-        op_ = Op::none;
-        upload_.reset();
-        emit upload_finished(res);
+        finish_upload();
         return;
       }
       u.originals[u.index++] = pv.value;

@@ -68,6 +68,15 @@ class TestLink : public QObject {
   Received rx;
   LinkOptions options;
 
+  /// A new link whose telemetry blocks are collected in rx with their arrival times.
+  void make_link() {
+    link = std::make_unique<TargetLink>();
+    connect(link.get(), &TargetLink::telemetry_received, this, [this](const TelemetryBlock& b) {
+      rx.blocks.push_back(b);
+      rx.arrival_ms.push_back(link->now_ms());
+    });
+  }
+
   bool connect_link(const LinkOptions& o = LinkOptions{}) {
     options = o;
     link->connect_to(fx->endpoint(), options);
@@ -154,11 +163,7 @@ class TestLink : public QObject {
 
   void paper_run_matches_in_process_simulation() {
     QCOMPARE(fx->start({QStringLiteral("--speed"), QStringLiteral("4")}), QString());
-    link = std::make_unique<TargetLink>();
-    connect(link.get(), &TargetLink::telemetry_received, this, [this](const TelemetryBlock& b) {
-      rx.blocks.push_back(b);
-      rx.arrival_ms.push_back(link->now_ms());
-    });
+    make_link();
     QVERIFY(connect_link());
     QCOMPARE(link->target().schema_hash, protocol::schema_hash());
     QCOMPARE(link->channels().size(), 12);
@@ -210,9 +215,7 @@ class TestLink : public QObject {
     QCOMPARE(fx->start({QStringLiteral("--speed"), QStringLiteral("4"), QStringLiteral("--corrupt-bytes"),
                         QStringLiteral("1"), QStringLiteral("--seed"), QStringLiteral("7")}),
              QString());
-    link = std::make_unique<TargetLink>();
-    connect(link.get(), &TargetLink::telemetry_received, this,
-            [this](const TelemetryBlock& b) { rx.blocks.push_back(b); });
+    make_link();
     LinkOptions o;
     o.handshake_timeout_ms = 30000;  // HELLO and the channel header must get through uncorrupted once
     o.request_retries = 40;
@@ -261,11 +264,7 @@ class TestLink : public QObject {
 
   void target_killed_mid_run_then_reconnect() {
     QCOMPARE(fx->start(), QString());
-    link = std::make_unique<TargetLink>();
-    connect(link.get(), &TargetLink::telemetry_received, this, [this](const TelemetryBlock& b) {
-      rx.blocks.push_back(b);
-      rx.arrival_ms.push_back(link->now_ms());
-    });
+    make_link();
     LinkOptions o;
     o.auto_reconnect = true;
     QVERIFY(connect_link(o));
@@ -320,11 +319,7 @@ class TestLink : public QObject {
 
   void heartbeats_stopped_trip_the_watchdog() {
     QCOMPARE(fx->start(), QString());
-    link = std::make_unique<TargetLink>();
-    connect(link.get(), &TargetLink::telemetry_received, this, [this](const TelemetryBlock& b) {
-      rx.blocks.push_back(b);
-      rx.arrival_ms.push_back(link->now_ms());
-    });
+    make_link();
     LinkOptions o;
     o.silence_timeout_ms = 1000;  // after the fault the target is quiet: keep the link up to see it
     QVERIFY(connect_link(o));
