@@ -10,3 +10,9 @@ add_library(smc_control STATIC
 )
 target_include_directories(smc_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(smc_control PRIVATE smc_target_code smc_warnings)
+# GCC's SLP vectoriser pairs the d and q halves of the current loop into vector lanes and then
+# recomputes some of them; off for this file it runs ~5 % fewer instructions per paper run
+# (callgrind), with the same results (the operations are the same, only their packing changes).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(vector_control.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
+endif()

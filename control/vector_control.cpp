@@ -9,14 +9,16 @@ namespace smc::control {
 namespace {
 constexpr real_t kTwoPi = real_t(6.283185307179586);
 constexpr real_t kPi = real_t(3.141592653589793);
-// cos and sin of a small angle by their series, exact to rounding for |a| < 0.05 rad; else libm.
+// cos and sin of a small angle by their Taylor series to a^6 and a^7 (Horner form) for |a| < 0.05
+// rad, else libm. The first omitted terms, a^8/8! and a^9/9!, are below 1e-15 and 6e-18 there, and
+// below rounding for |a| < 0.025 (the half step of |w_e| < 500 rad/s at 10 kHz).
 void cos_sin(real_t a, real_t& ca, real_t& sa) noexcept {
   if (std::abs(a) < real_t(0.05)) {
-    constexpr real_t k2 = real_t(1) / 2, k12 = real_t(1) / 12, k30 = real_t(1) / 30;
-    constexpr real_t k6 = real_t(1) / 6, k20 = real_t(1) / 20, k42 = real_t(1) / 42;
+    constexpr real_t c2 = real_t(-1) / 2, c4 = real_t(1) / 24, c6 = real_t(-1) / 720;
+    constexpr real_t s3 = real_t(-1) / 6, s5 = real_t(1) / 120, s7 = real_t(-1) / 5040;
     const real_t a2 = a * a;
-    ca = real_t(1) - a2 * k2 * (real_t(1) - a2 * k12 * (real_t(1) - a2 * k30));
-    sa = a * (real_t(1) - a2 * k6 * (real_t(1) - a2 * k20 * (real_t(1) - a2 * k42)));
+    ca = real_t(1) + a2 * (c2 + a2 * (c4 + a2 * c6));
+    sa = a + a * a2 * (s3 + a2 * (s5 + a2 * s7));
   } else {
     ca = std::cos(a);
     sa = std::sin(a);
@@ -42,7 +44,7 @@ CurrentLoopGains derive_current_loop(const DriveParams& p) noexcept {
 
 VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
                                      const VectorControlIn& in, real_t dt_s) noexcept {
-  VectorControlOut out{};
+  VectorControlOut out;  // every field is set below
   const real_t i_d_ref = in.i_dse_ref_A;
   const real_t omega_sl = i_d_ref > real_t(0) ? g.slip_gain_per_s * in.i_qse_ref_A / i_d_ref : real_t(0);
   const real_t omega_e = g.pole_pairs * in.omega_r_rad_per_s + omega_sl;
@@ -79,19 +81,25 @@ VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParam
     s.int_q_V = int_q;
   }
 
-  // Output angle theta_e + a: rotate (c, sn) by the small advance a instead of a second sincos;
-  // the series is exact to rounding for |a| < 0.05 rad (|w_e| < 330 rad/s at 10 kHz).
-  const real_t a = p.delay_compensation != real_t(0) ? real_t(1.5) * omega_e * dt_s : real_t(0);
-  real_t ca, sa;
-  if (std::abs(a) < real_t(0.05)) {
-    const real_t a2 = a * a;
-    constexpr real_t k2 = real_t(1) / 2, k12 = real_t(1) / 12, k30 = real_t(1) / 30;
-    constexpr real_t k6 = real_t(1) / 6, k20 = real_t(1) / 20, k42 = real_t(1) / 42;
-    ca = real_t(1) - a2 * k2 * (real_t(1) - a2 * k12 * (real_t(1) - a2 * k30));
-    sa = a * (real_t(1) - a2 * k6 * (real_t(1) - a2 * k20 * (real_t(1) - a2 * k42)));
+  // The frame turns by d_th = w_e dt this tick; the output angle is theta_e + a, a = 1.5 d_th (delay
+  // compensation). Both rotations come from cos/sin of d_th/2 by one series (|d_th/2| < 0.05 rad:
+  // |w_e| < 1000 rad/s at 10 kHz): d_th = 2 (d_th/2), a = d_th + d_th/2.
+  const real_t d_th = omega_e * dt_s;
+  real_t cd, sd, ca, sa;
+  cos_sin(real_t(0.5) * d_th, ca, sa);  // ca, sa: of d_th/2 for now
+  if (std::abs(d_th) < real_t(0.1)) {
+    cd = real_t(1) - real_t(2) * sa * sa;
+    sd = real_t(2) * sa * ca;
   } else {
-    ca = std::cos(a);
-    sa = std::sin(a);
+    cos_sin(d_th, cd, sd);
+  }
+  if (p.delay_compensation != real_t(0)) {
+    const real_t ch = ca, sh = sa;
+    ca = cd * ch - sd * sh;
+    sa = sd * ch + cd * sh;
+  } else {
+    ca = real_t(1);
+    sa = real_t(0);
   }
   const DQ<real_t> vs = inverse_park(DQ<real_t>{v_d, v_q}, c * ca - sn * sa, sn * ca + c * sa);
 
@@ -104,13 +112,10 @@ VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParam
   out.theta_e_rad = s.theta_e_rad;
   out.omega_e_rad_per_s = omega_e;
 
-  const real_t d_th = omega_e * dt_s;
   real_t th = s.theta_e_rad + d_th;
   if (th > kPi) th -= kTwoPi;
   if (th < -kPi) th += kTwoPi;
   s.theta_e_rad = th;
-  real_t cd, sd;
-  cos_sin(d_th, cd, sd);
   s.cos_theta_e = c * cd - sn * sd;
   s.sin_theta_e = sn * cd + c * sd;
   if (++s.ticks_since_resync >= kResyncTicks) s.ticks_since_resync = 0;

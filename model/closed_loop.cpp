@@ -1,8 +1,10 @@
 #include "model/closed_loop.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/transforms.h"
+#include "model/metrics.h"
 
 namespace smc::model {
 
@@ -19,6 +21,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario)
       n_out_(n_pos_ * std::lround(sc_.sim.output_divider)),
       t_start_s_(start_time_s(sc_)) {
   pc_.params = &sc_.plant;  // the copy owned here
+  fric_ = friction_coefficients<double>(sc_.plant);
+  T_pos_s_ = Tc_s_ * static_cast<double>(n_pos_);
   ideal_current_sensors_ = sc_.sensors.adc_bits == 0.0 && sc_.sensors.current_offset_A == 0.0;
   ticks_total_ = std::lround((sc_.sim.duration_s - t_start_s_) / Tc_s_);
   if (sc_.sim.integration == 0.0 && sc_.inverter.mode == 0.0)
@@ -43,7 +47,7 @@ void ClosedLoop::initialise() {
   for (auto& e : meas_fifo_) e = EncoderSample{x_.theta_r_rad, x_.omega_r_rad_per_s};
 }
 
-void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m) {
+void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
   const double V_dc = sc_.inverter.V_dc_V;
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
   if (sc_.inverter.mode == 0.0) {
@@ -52,7 +56,7 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
     u.v_ds_V = avg.v_V.d;
     u.v_qs_V = avg.v_V.q;
     if (exp_) {
-      exp_->step(x_, pc_, u);
+      exp_->step(x_, pc_, u, T_fric_N_m);
       return;
     }
     const auto f = [&](double, const PlantState<double>& y) { return plant_derivative(pc_, y, u); };
@@ -79,12 +83,30 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
   }
 }
 
-void ClosedLoop::tick(SampleSink& sink) {
+// flatten: the helpers of this file (friction, the exact step, the sample) are inlined here, so no
+// call in the middle of the tick spills its live values (3 % fewer instructions per run).
+[[gnu::flatten]] void ClosedLoop::tick(SampleSink& sink) {
   const double t = time_s();
+  // The state at t: every step below but 4 reads it. With the one-tick computation delay the
+  // plant's input is known at the start of the tick, so the plant moves on first: its dependency
+  // chain (state -> next state, tick after tick) then overlaps with the controllers and the sample,
+  // which do not feed it this tick. The results are those of the order 1, 2, 3, 5, 4.
+  const PlantState<double> x0 = x_;
+  const bool sample_now = out_phase_ == 0;
+  const bool inverter_saturated = inverter_saturated_;  // of the command applied since t
+  // Friction at t, once: the sample reports it and the exact stepper integrates with it.
+  const FrictionTerms<double> fr = (sample_now && !metrics_only_) || exp_
+                                       ? friction_terms(fric_, x0.omega_r_rad_per_s)
+                                       : FrictionTerms<double>{};
+  const double T_load =
+      load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_);
+  // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
+  const bool delayed = delay_ticks_ != 0;
+  if (delayed) advance_plant(v_pending_, T_load, fr.total_N_m());  // 4.
+
   // 1. Position/speed controller at its own rate.
   if (pos_phase_ == 0) {
-    const double T_pos = Tc_s_ * static_cast<double>(n_pos_);
-    const EncoderSample now = encoder_.sample(x_.theta_r_rad, x_.omega_r_rad_per_s, T_pos);
+    const EncoderSample now = encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
     // Measurement delay: a short FIFO of encoder samples (a delay of 0 uses the sample at once).
     if (meas_delay_ == 0) {
       enc_ = now;
@@ -99,11 +121,11 @@ void ClosedLoop::tick(SampleSink& sink) {
                                            static_cast<real_t>(enc_.theta_meas_rad),
                                            static_cast<real_t>(enc_.omega_meas_rad_per_s)};
     pc_out_ = control::position_controller_step(sc_.controller, sc_.gains, pc_state_, in,
-                                                static_cast<real_t>(T_pos));
+                                                static_cast<real_t>(T_pos_s_));
     if (command_scale_ != 1.0) pc_out_.i_qse_ref_A *= static_cast<real_t>(command_scale_);
   }
   // 2. Current sensors and the current loop.
-  control::DQ<double> i_meas{x_.i.i_ds_A, x_.i.i_qs_A};
+  control::DQ<double> i_meas{x0.i.i_ds_A, x0.i.i_qs_A};
   if (!ideal_current_sensors_) {
     const auto abc = control::inverse_clarke(i_meas);
     i_meas = control::clarke(control::ABC<double>{measure_current_A(sc_.sensors, abc.a),
@@ -117,61 +139,77 @@ void ClosedLoop::tick(SampleSink& sink) {
                                      pc_out_.i_qse_ref_A,
                                      static_cast<real_t>(sc_.inverter.V_dc_V)};
   const auto vout = control::vector_control_step(gains_, drive_, vc_state_, vin, static_cast<real_t>(Tc_s_));
-  // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const control::DQ<double> v_new{static_cast<double>(vout.v_ds_ref_V), static_cast<double>(vout.v_qs_ref_V)};
-  const control::DQ<double> v_apply = delay_ticks_ == 0 ? v_new : v_pending_;
+  if (!delayed) advance_plant(v_new, T_load, fr.total_N_m());  // 4. without the delay
   v_pending_ = v_new;
-  const double T_load =
-      load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_);
 
-  // 5. The sample describes the instant t (before the plant moves on).
-  if (out_phase_ == 0) {
-    Sample s{};
-    s.t_s = t;
-    s.theta_ref_rad = ref_.theta_rad;
-    s.omega_ref_rad_per_s = ref_.omega_rad_per_s;
-    s.theta_rad = enc_.theta_meas_rad;
-    s.omega_rad_per_s = enc_.omega_meas_rad_per_s;
-    s.theta_err_rad = s.theta_rad - s.theta_ref_rad;
-    s.omega_err_rad_per_s = s.omega_rad_per_s - s.omega_ref_rad_per_s;
-    s.i_qse_ref_A = pc_out_.i_qse_ref_A;
-    s.i_qse_A = vout.i_qse_A;
-    s.i_dse_ref_A = drive_.i_dse_ref_A;
-    s.i_dse_A = vout.i_dse_A;
-    s.s_rad_per_s = pc_out_.s_rad_per_s;
-    s.T_e_N_m = air_gap_torque_N_m(pc_.machine, x_.i);
-    const auto fr = friction_terms(sc_.plant, x_.omega_r_rad_per_s);
-    s.T_fric_N_m = fr.total_N_m();
-    s.T_visc_N_m = fr.viscous_N_m;
-    s.T_wind_N_m = fr.windage_N_m;
-    s.T_coul_N_m = fr.coulomb_N_m;
-    s.T_strib_N_m = fr.stribeck_N_m;
-    s.T_load_N_m = load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t);
-    s.v_dse_V = vout.v_dse_V;
-    s.v_qse_V = vout.v_qse_V;
-    s.i_ds_A = x_.i.i_ds_A;
-    s.i_qs_A = x_.i.i_qs_A;
-    const double psi_d = sc_.plant.L_lr_H * x_.i.i_dr_A + sc_.plant.L_m_H * x_.i.i_dm_A;
-    const double psi_q = sc_.plant.L_lr_H * x_.i.i_qr_A + sc_.plant.L_m_H * x_.i.i_qm_A;
-    s.psi_r_Wb = std::sqrt(psi_d * psi_d + psi_q * psi_q);
-    s.theta_true_rad = x_.theta_r_rad;
-    s.omega_true_rad_per_s = x_.omega_r_rad_per_s;
-    s.flags = (pc_out_.saturated ? kFlagCurrentLimited : 0u) |
-              (vout.voltage_limited ? kFlagVoltageLimited : 0u) |
-              (inverter_saturated_ ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
-    sink.on_sample(s);
+  // 5. The sample describes the instant t (before the plant moved on).
+  if (sample_now) {
+    if (metrics_only_)
+      metrics_only_->add(t, enc_.theta_meas_rad - ref_.theta_rad,
+                         enc_.omega_meas_rad_per_s - ref_.omega_rad_per_s, pc_out_.i_qse_ref_A,
+                         pc_out_.s_rad_per_s, sample_flags(vout, inverter_saturated, t));
+    else
+      emit_sample(sink, t, x0, vout, fr, inverter_saturated);
   }
-  // 4. Plant over one current-loop period.
-  advance_plant(v_apply, T_load);
   ++tick_;
   // Phase counters instead of tick_ % n: an integer division per tick is measurable here.
   if (++pos_phase_ == n_pos_) pos_phase_ = 0;
   if (++out_phase_ == n_out_) out_phase_ = 0;
 }
 
+void ClosedLoop::emit_sample(SampleSink& sink, double t, const PlantState<double>& x,
+                             const control::VectorControlOut& vout, const FrictionTerms<double>& fr,
+                             bool inverter_saturated) {
+  const double theta = enc_.theta_meas_rad;
+  const double omega = enc_.omega_meas_rad_per_s;
+  const double psi_d = sc_.plant.L_lr_H * x.i.i_dr_A + sc_.plant.L_m_H * x.i.i_dm_A;
+  const double psi_q = sc_.plant.L_lr_H * x.i.i_qr_A + sc_.plant.L_m_H * x.i.i_qm_A;
+  // Every field is given (no zero fill first: a sample is built 5000 times a simulated second).
+  const Sample s{
+      .t_s = t,
+      .theta_ref_rad = ref_.theta_rad,
+      .theta_rad = theta,
+      .omega_ref_rad_per_s = ref_.omega_rad_per_s,
+      .omega_rad_per_s = omega,
+      .theta_err_rad = theta - ref_.theta_rad,
+      .omega_err_rad_per_s = omega - ref_.omega_rad_per_s,
+      .i_qse_ref_A = pc_out_.i_qse_ref_A,
+      .i_qse_A = vout.i_qse_A,
+      .i_dse_ref_A = drive_.i_dse_ref_A,
+      .i_dse_A = vout.i_dse_A,
+      .s_rad_per_s = pc_out_.s_rad_per_s,
+      .T_e_N_m = air_gap_torque_N_m(pc_.machine, x.i),
+      .T_fric_N_m = fr.total_N_m(),
+      .T_visc_N_m = fr.viscous_N_m,
+      .T_wind_N_m = fr.windage_N_m,
+      .T_coul_N_m = fr.coulomb_N_m,
+      .T_strib_N_m = fr.stribeck_N_m,
+      .T_load_N_m = load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t),
+      .v_dse_V = vout.v_dse_V,
+      .v_qse_V = vout.v_qse_V,
+      .i_ds_A = x.i.i_ds_A,
+      .i_qs_A = x.i.i_qs_A,
+      .psi_r_Wb = std::sqrt(psi_d * psi_d + psi_q * psi_q),
+      .theta_true_rad = x.theta_r_rad,
+      .omega_true_rad_per_s = x.omega_r_rad_per_s,
+      .flags = sample_flags(vout, inverter_saturated, t),
+  };
+  sink.on_sample(s);
+}
+
+std::uint32_t ClosedLoop::sample_flags(const control::VectorControlOut& vout, bool inverter_saturated,
+                                       double t) const {
+  return (pc_out_.saturated ? kFlagCurrentLimited : 0u) | (vout.voltage_limited ? kFlagVoltageLimited : 0u) |
+         (inverter_saturated ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
+}
+
 bool ClosedLoop::advance(long n, SampleSink& sink) {
   if (done_) return false;
-  for (long k = 0; k < n * n_pos_ && tick_ < ticks_total_; ++k) {
+  // A plain MetricsSink reads five fields of each sample; it gets them without the rest being built.
+  metrics_only_ = sink.metrics_only();
+  const long end = tick_ + std::min(n * n_pos_, ticks_total_ - tick_);
+  while (tick_ < end) {
     tick(sink);
     // Checked before every position tick (samples are built only there): nothing non-finite reaches
     // a sink, and a divergence is caught within one position period.
@@ -190,11 +228,16 @@ bool ClosedLoop::advance(long n, SampleSink& sink) {
 }
 
 RunOutcome ClosedLoop::run(SampleSink& sink, const std::atomic<bool>* stop) {
-  while (advance(1, sink)) {
-    if (stop && stop->load(std::memory_order_relaxed)) {
-      outcome_.end = RunOutcome::End::stopped;
-      done_ = true;
-      break;
+  if (!stop) {
+    while (advance(1024, sink)) {
+    }
+  } else {
+    while (advance(1, sink)) {
+      if (stop->load(std::memory_order_relaxed)) {
+        outcome_.end = RunOutcome::End::stopped;
+        done_ = true;
+        break;
+      }
     }
   }
   sink.finish();

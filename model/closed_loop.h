@@ -6,7 +6,8 @@
 //   2. current sensors -> indirect field orientation + PI current loops -> v* (stationary frame)
 //   3. inverter: the command of the previous tick (one-sample computation delay) -> applied voltage
 //   4. plant integration over Tc (exact discretisation, or RK4 / PWM segments)
-//   5. one Sample per output tick, describing the instant the tick started
+//   5. one Sample per output tick, describing the instant the tick started (a plain MetricsSink as
+//      the sink gets only the fields it reads: MetricsSink::add)
 //
 // Inputs: a valid Scenario. Outputs: samples to a SampleSink; a RunOutcome with the time and cause
 // if the run stopped early (divergence, stop request).
@@ -24,6 +25,8 @@
 #include "model/scenario.h"
 
 namespace smc::model {
+
+class MetricsSink;
 
 struct RunOutcome {
   enum class End { completed, stopped, diverged } end = End::completed;
@@ -60,7 +63,12 @@ class ClosedLoop {
 
  private:
   void tick(SampleSink& sink);
-  void advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m);
+  /// T_fric_N_m: friction at the current speed (used by the exact stepper).
+  void advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m);
+  void emit_sample(SampleSink& sink, double t, const PlantState<double>& x,
+                   const control::VectorControlOut& vout, const FrictionTerms<double>& fr,
+                   bool inverter_saturated);
+  std::uint32_t sample_flags(const control::VectorControlOut& vout, bool inverter_saturated, double t) const;
   void initialise();
 
   Scenario sc_;
@@ -69,7 +77,9 @@ class ClosedLoop {
   PlantConstants<double> pc_;
   std::unique_ptr<ExpStepper> exp_;
   Encoder encoder_;
+  FrictionCoefficients<double> fric_{};
   double Tc_s_;
+  double T_pos_s_ = 0.0;  ///< position-controller period, Tc * N_pos
   long n_pos_;
   long n_out_;
   long ticks_total_;
@@ -95,6 +105,7 @@ class ClosedLoop {
   RunOutcome outcome_;
   bool done_ = false;
   double command_scale_ = 1.0;
+  MetricsSink* metrics_only_ = nullptr;  ///< the sink of this advance() when it is a plain MetricsSink
 };
 
 }  // namespace smc::model

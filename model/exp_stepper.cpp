@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
@@ -34,7 +35,7 @@ std::shared_ptr<ExpStepper::Table> table_for(const MachineConstants<double>& mc,
   for (const auto& t : recent)
     if (t->h_s == h && t->d_omega == dw && same_machine(t->mc, mc)) return t;
   if (recent.size() >= 4) recent.erase(recent.begin());
-  recent.push_back(std::make_shared<ExpStepper::Table>(ExpStepper::Table{mc, h, dw, {}}));
+  recent.push_back(std::make_shared<ExpStepper::Table>(ExpStepper::Table{mc, h, dw, {}, {}}));
   return recent.back();
 }
 
@@ -59,47 +60,88 @@ const ExpStepper::Node& ExpStepper::node(long k) const {
   M.block<6, 1>(0, 7) = to_vec(machine_derivative(mc_, MachineCurrents<double>{}, 0.0, 1.0, w));
   // exp([[A, B], [0, 0]] h) = [[Phi, Gamma], [0, I]]
   const Eigen::Matrix<double, 8, 8> E = (M * h_s_).exp();
+  // Each 2x2 block is [[a, -b], [b, a]] (a + jb) to rounding; the mean of both copies is kept.
   Node n;
-  for (int c = 0; c < 8; ++c)
-    for (int r = 0; r < 6; ++r) n.m[c * 6 + r] = E(r, c);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) {
+      n.z[2 * (4 * r + c)] = 0.5 * (E(2 * r, 2 * c) + E(2 * r + 1, 2 * c + 1));
+      n.z[2 * (4 * r + c) + 1] = 0.5 * (E(2 * r + 1, 2 * c) - E(2 * r, 2 * c + 1));
+    }
   return nodes.emplace(k, n).first->second;
 }
+
+const ExpStepper::Cell& ExpStepper::cell(long k) const {
+  auto& cells = table_->cells;
+  const auto it = cells.find(k);
+  if (it != cells.end()) return it->second;
+  const Node& a = node(k);
+  const Node& b = node(k + 1);
+  Cell c;
+  for (int j = 0; j < 24; ++j) {
+    c.z[j] = a.z[j];
+    c.dz[j] = b.z[j] - a.z[j];
+  }
+  return cells.emplace(k, c).first->second;
+}
+
+namespace {
+// floor(x) by truncation, for |x| < 1e15: std::floor is a libm call or a long sequence without SSE4.1.
+long floor_long(double x) {
+  const long k = static_cast<long>(x);
+  return static_cast<double>(k) > x ? k - 1 : k;
+}
+}  // namespace
 
 void ExpStepper::step_electrical(MachineCurrents<double>& i, double omega_re, double v_ds_V,
                                  double v_qs_V) const {
   const double pos = omega_re / d_omega_;
-  const double fl = std::floor(pos);
-  const long k = static_cast<long>(fl);
-  const double f = pos - fl;
-  if (cached_a_ == nullptr || k != cached_k_) {
-    cached_a_ = &node(k);
-    cached_b_ = &node(k + 1);
+  advance_currents(i, pos, pos, v_ds_V, v_qs_V);
+}
+
+void ExpStepper::advance_currents(MachineCurrents<double>& i, double pos, double pos_guess, double v_ds_V,
+                                  double v_qs_V) const {
+  if (!(std::abs(pos) < 1e15 && std::abs(pos_guess) < 1e15)) {  // a diverged speed: the currents fail
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    i = {nan, nan, nan, nan, nan, nan};
+    return;
+  }
+  // The cell is floor(pos). It is taken from the guess, known earlier, and kept when pos lies in it:
+  // 0 <= pos - k < 1 in floating point implies k = floor(pos), and f is then the same number.
+  long k = floor_long(pos_guess);
+  double f = pos - static_cast<double>(k);
+  if (!(f >= 0.0 && f < 1.0)) {
+    k = floor_long(pos);
+    f = pos - static_cast<double>(k);
+  }
+  if (cached_ == nullptr || k != cached_k_) {
+    cached_ = &cell(k);
     cached_k_ = k;
   }
-  Eigen::Matrix<double, 8, 1> x;
-  x << i.i_ds_A, i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, v_ds_V, v_qs_V;
-  using Mat = Eigen::Map<const Eigen::Matrix<double, 6, 8>, Eigen::Aligned16>;
-  const Vec6 ya = Mat(cached_a_->m) * x;
-  const Vec6 y = ya + f * (Mat(cached_b_->m) * x - ya);
+  // y_r = sum_c (z + f dz)_rc x_c on complex numbers, with p = (a, b) = z + f dz:
+  //   (a + jb)(u + jv) = (a u - b v) + j (b u + a v) = [p u] + swap([p v]) * (-1, 1),
+  // so each row sums p u and p v over its columns (packets of two, pairwise to keep the dependency
+  // chain short) and combines them once.
+  using P2 = Eigen::Array2d;
+  using Map2 = Eigen::Map<const P2, Eigen::Aligned16>;
+  const double xs[8] = {i.i_ds_A, i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, v_ds_V, v_qs_V};
+  const P2 fp = P2::Constant(f);
+  double y[6];
+  for (int r = 0; r < 3; ++r) {
+    const double* z = cached_->z + 8 * r;
+    const double* dz = cached_->dz + 8 * r;
+    P2 p[4];
+    for (int c = 0; c < 4; ++c) p[c] = Map2(z + 2 * c) + fp * Map2(dz + 2 * c);
+    const P2 su = (p[0] * xs[0] + p[1] * xs[2]) + (p[2] * xs[4] + p[3] * xs[6]);
+    const P2 sv = (p[0] * xs[1] + p[1] * xs[3]) + (p[2] * xs[5] + p[3] * xs[7]);
+    y[2 * r] = su[0] - sv[1];
+    y[2 * r + 1] = su[1] + sv[0];
+  }
   i = {y[0], y[1], y[2], y[3], y[4], y[5]};
 }
 
 void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c,
                       const PlantInput<double>& u) const {
-  const double h = h_s_;
-  const double J = c.J_total_kg_m2;
-  const double Te0 = air_gap_torque_N_m(c.machine, x.i);
-  const double w0 = x.omega_r_rad_per_s;
-  // Friction once per step, at the step's start: it changes little over 100 us (its stiffest part,
-  // the smooth Coulomb sign near zero speed, has a time constant of J*delta/(Fc+Fs) ~ 0.7 ms).
-  const double Tf = c.lock_speed ? 0.0 : friction_terms(*c.params, w0).total_N_m();
-  const double w_mid = c.lock_speed ? w0 : w0 + 0.5 * h * (Te0 - Tf - u.T_load_N_m) / J;
-  step_electrical(x.i, c.machine.pole_pairs * w_mid, u.v_ds_V, u.v_qs_V);
-  if (!c.lock_speed) {
-    const double Te1 = air_gap_torque_N_m(c.machine, x.i);
-    x.omega_r_rad_per_s = w0 + h * (0.5 * (Te0 + Te1) - Tf - u.T_load_N_m) / J;
-  }
-  x.theta_r_rad += 0.5 * h * (w0 + x.omega_r_rad_per_s);
+  step(x, c, u, c.lock_speed ? 0.0 : friction_terms(*c.params, x.omega_r_rad_per_s).total_N_m());
 }
 
 }  // namespace smc::model

@@ -9,6 +9,11 @@
 // is exact for any stiffness. Phi and Gamma are computed (Pade matrix exponential) on a grid of
 // electrical speeds, lazily, and interpolated linearly; the interpolation error is second order in
 // the grid spacing and negligible at the default 0.25 rad/s (measured in tests/model).
+// The stationary-frame equations are rotation invariant (the speed enters as j*omega_re on complex
+// d + jq vectors), so [Phi | Gamma] is a complex 3x4 matrix: each 2x2 block is [[a, -b], [b, a]].
+// Each grid cell keeps those 12 complex entries at its lower node and their increment to the upper
+// node; a step interpolates the 24 distinct numbers and does one complex product, instead of two
+// real 6x8 products (48 numbers each) and an interpolation of their results.
 // Tables are kept per thread for the last few machines, so repeated runs of one machine (sweeps,
 // live tuning) reuse them; a run on a new machine computes the nodes it visits (~3 us each).
 // Mechanics: the speed at the step's mid-point (predicted) freezes omega_re; the speed is then
@@ -28,33 +33,78 @@ class ExpStepper {
 
   /// One step of h with the voltage held and a load torque: the mechanics use friction of `params`.
   void step(PlantState<double>& x, const PlantConstants<double>& c, const PlantInput<double>& u) const;
+  /// The same step with the friction torque at the step's start given by the caller, who has it at
+  /// hand: T_fric_N_m = friction_terms(*c.params, x.omega_r_rad_per_s).total_N_m() (unused with
+  /// lock_speed).
+  void step(PlantState<double>& x, const PlantConstants<double>& c, const PlantInput<double>& u,
+            double T_fric_N_m) const;
 
   /// The electrical part alone at a given electrical speed (for tests).
   void step_electrical(MachineCurrents<double>& i, double omega_re, double v_ds_V, double v_qs_V) const;
 
   double step_s() const { return h_s_; }
+  /// Grid nodes whose matrix exponential has been computed (in this thread's table for the machine).
   std::size_t nodes_computed() const { return table_->nodes.size(); }
 
-  // Column-major [Phi | Gamma]: 8 columns of 6 (state order ds, qs, dr, qr, dm, qm), so that
-  // y = sum_c col_c * x_c vectorises over the rows.
+  /// [Phi | Gamma] of one node as complex entries: element (r, c) of the 3x4 complex matrix (rows
+  /// and columns s, r, m, then the voltage column) is (re, im) at index 2 * (4 r + c).
   struct Node {
-    alignas(16) double m[48];
+    alignas(16) double z[24];
+  };
+  /// One grid cell [k, k + 1]: the entries at node k and their increment to node k + 1.
+  struct Cell {
+    alignas(16) double z[24];
+    alignas(16) double dz[24];
   };
   struct Table {
     MachineConstants<double> mc;
     double h_s, d_omega;
     std::unordered_map<long, Node> nodes;  // references stay valid across inserts
+    std::unordered_map<long, Cell> cells;
   };
 
  private:
   const Node& node(long k) const;
+  const Cell& cell(long k) const;
+  /// The electrical step at grid position pos = omega_re / d_omega. pos_guess, any number near pos
+  /// that is known sooner, is tried for the cell first (the result does not depend on it).
+  void advance_currents(MachineCurrents<double>& i, double pos, double pos_guess, double v_ds_V,
+                        double v_qs_V) const;
 
   double h_s_;
   double d_omega_;
   std::shared_ptr<Table> table_;
-  mutable long cached_k_ = 0;  // the cell used last: its two nodes without a map look-up
-  mutable const Node* cached_a_ = nullptr;
-  mutable const Node* cached_b_ = nullptr;
+  mutable long cached_k_ = 0;  // the cell used last, without a map look-up
+  mutable const Cell* cached_ = nullptr;
 };
+
+// Inline: the closed loop calls it every tick.
+inline void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c,
+                             const PlantInput<double>& u, double T_fric_N_m) const {
+  const double h = h_s_;
+  const double Te0 = air_gap_torque_N_m(c.machine, x.i);
+  const double w0 = x.omega_r_rad_per_s;
+  // Friction once per step, at the step's start: it changes little over 100 us (its stiffest part,
+  // the smooth Coulomb sign near zero speed, has a time constant of J*delta/(Fc+Fs) ~ 0.7 ms).
+  const double Tf = T_fric_N_m;
+  // Each step depends on the last one through the state, so its latency counts: the constant factors
+  // are formed off that chain, no division is left on it, and the sums are ordered so that the
+  // friction (an exp of the new speed) and the new torque enter last.
+  //   grid position of omega_re(mid) = p w_mid / d_omega,   w_mid = w0 + (h/2J)(Te0 - Tf - T_load)
+  const double h_J = h / c.J_total_kg_m2;
+  const double k_pos = c.machine.pole_pairs / d_omega_;
+  const double k_acc = 0.5 * h_J * k_pos;
+  const double pos_free = k_pos * w0 + k_acc * (Te0 - u.T_load_N_m);  // without the friction
+  const double pos = c.lock_speed ? k_pos * w0 : pos_free - k_acc * Tf;
+  // The friction moves the position by a fraction of a grid step: its cell is tried first.
+  advance_currents(x.i, pos, c.lock_speed ? pos : pos_free, u.v_ds_V, u.v_qs_V);
+  if (!c.lock_speed) {
+    const double Te1 = air_gap_torque_N_m(c.machine, x.i);
+    // w1 = w0 + (h/J)((Te0 + Te1)/2 - Tf - T_load)
+    const double w_known = w0 + h_J * (0.5 * Te0 - Tf - u.T_load_N_m);
+    x.omega_r_rad_per_s = w_known + (0.5 * h_J) * Te1;
+  }
+  x.theta_r_rad += 0.5 * h * (w0 + x.omega_r_rad_per_s);
+}
 
 }  // namespace smc::model

@@ -40,14 +40,23 @@ struct MetricField {
 };
 extern const MetricField kMetricFields[11];
 
-class MetricsSink : public SampleSink {
+class MetricsSink final : public SampleSink {
  public:
   explicit MetricsSink(double boundary_rad_per_s = 0.8, double moving_mean_window_s = 2e-3);
-  void on_sample(const Sample& s) override;
+  void on_sample(const Sample& s) override {
+    add(s.t_s, s.theta_err_rad, s.omega_err_rad_per_s, s.i_qse_ref_A, s.s_rad_per_s, s.flags);
+  }
+  /// on_sample() given only the fields the metrics read: a source that knows its sink is a plain
+  /// MetricsSink (nothing else receives the samples) need not build the rest of each sample.
+  void add(double t_s, double theta_err_rad, double omega_err_rad_per_s, double i_qse_ref_A,
+           double s_rad_per_s, std::uint32_t flags);
   void finish() override;
+  MetricsSink* metrics_only() override { return this; }
   const Metrics& metrics() const { return m_; }
 
  private:
+  [[gnu::noinline]] void start_ring(double dt);  // once per run: off the per-sample path
+
   double boundary_;
   double window_s_;
   Metrics m_;
@@ -57,6 +66,7 @@ class MetricsSink : public SampleSink {
   bool have_prev_ = false;
   std::vector<double> ring_;  // recent i*_qse for the moving mean
   std::size_t ring_pos_ = 0;
+  long ring_n_ = 0;  // ring_.size(), 0 until the sample interval is known
   double ring_sum_ = 0;
 };
 

@@ -39,11 +39,12 @@ inline constexpr double kSpeedBound_rad_per_s = 1e4;
 
 /// Fast test of the same bounds (NaN compares false, so it fails the test too).
 inline bool plant_state_plausible(const PlantState<double>& x) {
+  // Each comparison on its own: a NaN fails it (std::max would skip a NaN after the first value).
   const auto& i = x.i;
-  const double m = std::max({std::abs(i.i_ds_A), std::abs(i.i_qs_A), std::abs(i.i_dr_A), std::abs(i.i_qr_A),
-                             std::abs(i.i_dm_A), std::abs(i.i_qm_A)});
-  return m <= kCurrentBound_A && std::abs(x.omega_r_rad_per_s) <= kSpeedBound_rad_per_s &&
-         std::abs(x.theta_r_rad) <= 1e12;
+  const double B = kCurrentBound_A;
+  return std::abs(i.i_ds_A) <= B && std::abs(i.i_qs_A) <= B && std::abs(i.i_dr_A) <= B &&
+         std::abs(i.i_qr_A) <= B && std::abs(i.i_dm_A) <= B && std::abs(i.i_qm_A) <= B &&
+         std::abs(x.omega_r_rad_per_s) <= kSpeedBound_rad_per_s && std::abs(x.theta_r_rad) <= 1e12;
 }
 
 /// A fault when any state is non-finite or beyond the bounds above, naming the variable.

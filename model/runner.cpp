@@ -13,12 +13,11 @@ namespace smc::model {
 RunReport run_scenario(const Scenario& s, SampleSink* extra, const std::atomic<bool>* stop) {
   RunReport r;
   MetricsSink metrics(static_cast<double>(s.gains.slot_phi_rad_per_s));
-  std::vector<SampleSink*> sinks{&metrics};
-  if (extra) sinks.push_back(extra);
-  FanOutSink fan(sinks);
+  FanOutSink fan(extra ? std::vector<SampleSink*>{&metrics, extra} : std::vector<SampleSink*>{});
+  SampleSink& sink = extra ? static_cast<SampleSink&>(fan) : metrics;  // no fan-out for one sink
   const auto t0 = std::chrono::steady_clock::now();
   ClosedLoop loop(s);
-  r.outcome = loop.run(fan, stop);
+  r.outcome = loop.run(sink, stop);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.metrics = metrics.metrics();
   r.simulated_s = r.outcome.t_end_s - start_time_s(s);
