@@ -128,7 +128,8 @@ class Bench : public QObject {
     if (!f.open(QIODevice::WriteOnly)) return QStringLiteral("cannot write %1").arg(scen);
     f.write(QByteArray::fromStdString(model::scenario_to_json(s)));
     f.close();
-    QStringList args{QStringLiteral("--scenario"), scen, QStringLiteral("--speed"), QString::number(speed)};
+    QStringList args{QStringLiteral("--scenario"), scen, QStringLiteral("--speed"), QString::number(speed),
+                     QStringLiteral("--exit-with-parent")};
     if (tcp_) {
       args << QStringLiteral("--tcp") << QStringLiteral("0");
     } else {

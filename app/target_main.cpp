@@ -1,7 +1,13 @@
 // smc-target: the virtual target. It speaks the link protocol (docs/protocol.md) on a serial device
 // or a TCP port and runs control/ against the model/ plant, paced in real time (or faster).
 #include <CLI/CLI.hpp>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+#include <unistd.h>
+
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -80,11 +86,25 @@ int main(int argc, char** argv) {
   app.add_option("--close-after-ms", link.close_after_ms,
                  "Close the link this long after a run starts and exit with code 3 (a crash or unplug)")
       ->check(CLI::Range(0L, 86400000L));
+  bool exit_with_parent = false;
+  app.add_flag("--exit-with-parent", exit_with_parent,
+               "Stop (as on SIGTERM) when the process that started this one dies, so a crashed test or "
+               "script leaves no target behind (Linux)");
+  const pid_t parent = getppid();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : app::kExitBadInput;
+  }
+  if (exit_with_parent) {
+#ifdef __linux__
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) return 0;  // the parent died before the request took effect
+#else
+    std::cerr << "smc-target: note: --exit-with-parent works on Linux only\n";
+    (void)parent;
+#endif
   }
   if (link.serial_path.empty() && link.tcp_port < 0) {
     std::cerr << "error: give --serial PATH or --tcp PORT\n";

@@ -78,7 +78,9 @@ class LinkFixture {
       args << QStringLiteral("--tcp") << QString::number(port_);  // 0 the first time: the target picks
     else
       args << QStringLiteral("--serial") << dir_.filePath(QStringLiteral("target"));
-    args << QStringLiteral("--scenario") << QStringLiteral(SMC_PAPER_SCENARIO) << extra;
+    // --exit-with-parent: a crashed test must not leave a target ticking behind it.
+    args << QStringLiteral("--scenario") << QStringLiteral(SMC_PAPER_SCENARIO)
+         << QStringLiteral("--exit-with-parent") << extra;
     target_->start(QStringLiteral(SMC_TARGET_EXE), args);
     if (!target_->waitForStarted(5000)) return QStringLiteral("smc-target did not start");
     target_->setReadChannel(QProcess::StandardError);

@@ -4,11 +4,13 @@
 // damage and every frame it delivers decodes and is right; a run without heartbeats faults; a stall
 // freezes the target without losing frames; --close-after-ms exits with code 3; and a run over a
 // socat pty pair (skipped when socat is not installed).
+#include <signal.h>
 #include <QFile>
 #include <QProcess>
 #include <QRegularExpression>
 #include <QStandardPaths>
 #include <QTest>
+#include <QThread>
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -190,7 +192,8 @@ struct TargetProcess {
   QProcess proc;
   QString err;
   QString start(const QStringList& args) {
-    proc.start(QStringLiteral(SMC_TARGET_PATH), args);
+    // A crashed test must not leave a target ticking behind it.
+    proc.start(QStringLiteral(SMC_TARGET_PATH), QStringList(args) << QStringLiteral("--exit-with-parent"));
     if (!proc.waitForStarted(5000)) return {};
     static const QRegularExpression ready(R"(smc-target: (?:listening|ready) on (\S+))");
     const auto t0 = Clock::now();
@@ -562,6 +565,42 @@ class TestSmcTarget : public QObject {
     QVERIFY(p.proc.waitForFinished(5000));
     QCOMPARE(p.proc.exitStatus(), QProcess::NormalExit);
     QCOMPARE(p.proc.exitCode(), 3);
+  }
+
+  // Running (a zombie waiting for its new parent to reap it counts as gone).
+  static bool alive(qint64 pid) {
+    QFile f(QStringLiteral("/proc/%1/stat").arg(pid));
+    if (!f.open(QIODevice::ReadOnly)) return false;
+    const QByteArray st = f.readAll();
+    const qsizetype close = st.lastIndexOf(')');
+    return close > 0 && close + 2 < st.size() && st[close + 2] != 'Z' && st[close + 2] != 'X';
+  }
+
+  void exitsWithItsParent() {
+    // A shell starts the target in the background, prints its pid and exits: the target must go too.
+    QProcess sh;
+    sh.start(QStringLiteral("/bin/sh"),
+             {QStringLiteral("-c"),
+              QStringLiteral("\"$0\" --tcp 0 --exit-with-parent 2>/dev/null & echo $!; sleep 0.5"),
+              QStringLiteral(SMC_TARGET_PATH)});
+    QVERIFY(sh.waitForFinished(5000));
+    const qint64 pid = QString::fromUtf8(sh.readAllStandardOutput()).trimmed().toLongLong();
+    QVERIFY(pid > 0);
+    const auto t0 = Clock::now();
+    while (alive(pid) && ms_since(t0) < 3000) QThread::msleep(10);
+    QVERIFY2(!alive(pid), "smc-target outlived its parent");
+
+    // Without the flag it stays (so the test above can fail): started the same way, then stopped.
+    QProcess sh2;
+    sh2.start(QStringLiteral("/bin/sh"),
+              {QStringLiteral("-c"), QStringLiteral("\"$0\" --tcp 0 2>/dev/null & echo $!; sleep 0.5"),
+               QStringLiteral(SMC_TARGET_PATH)});
+    QVERIFY(sh2.waitForFinished(5000));
+    const qint64 pid2 = QString::fromUtf8(sh2.readAllStandardOutput()).trimmed().toLongLong();
+    QVERIFY(pid2 > 0);
+    QThread::msleep(300);
+    QVERIFY(alive(pid2));
+    ::kill(static_cast<pid_t>(pid2), SIGTERM);
   }
 
   void serialRunOverPty() {
