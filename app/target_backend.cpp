@@ -1,5 +1,7 @@
 #include "app/target_backend.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -75,8 +77,8 @@ protocol::ParamStatus SimBackend::check_write(protocol::ParamId id, double value
   return protocol::ParamStatus::ok;
 }
 
-protocol::CommandResult SimBackend::begin_run(const protocol::ParamSet& params,
-                                              control::ControllerKind kind) {
+protocol::CommandResult SimBackend::begin_run(const protocol::ParamSet& params, control::ControllerKind kind,
+                                              const target::RunSetup& supervision) {
   model::Scenario s = base_;
   s.gains = params.gains;
   s.drive = params.drive;
@@ -87,7 +89,17 @@ protocol::CommandResult SimBackend::begin_run(const protocol::ParamSet& params,
     for (const auto& e : last_errors_) std::cerr << "smc-target: run refused: " << e << "\n";
     return protocol::CommandResult::invalid_value;
   }
-  loop_ = std::make_unique<model::ClosedLoop>(s);
+  if (supervision.mode == protocol::RunMode::pil) {
+    pil_scenario_ = s;
+    pil_table_ =
+        pil_scenario_.reference_table ? pil_scenario_.reference_table->view() : control::ReferenceTable{};
+    pil_ = std::make_unique<control::Drive>();
+    pil_->configure(model::drive_config(pil_scenario_, pil_scenario_.reference_table ? &pil_table_ : nullptr,
+                                        supervision.watchdog_ticks, supervision.ramp_ticks));
+    pil_ready_ = false;
+    return protocol::CommandResult::ok;
+  }
+  loop_ = std::make_unique<model::ClosedLoop>(s, supervision.watchdog_ticks, supervision.ramp_ticks);
   sink_ = LastSample{};
   return protocol::CommandResult::ok;
 }
@@ -98,26 +110,81 @@ bool SimBackend::tick(std::span<float> channel_values, protocol::FaultCode& faul
     fault = protocol::FaultCode::internal;
     return false;
   }
+  const auto t0 = std::chrono::steady_clock::now();
   const bool more = loop_->advance(1, sink_);
+  const auto ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count();
+  ns_last_ = static_cast<std::uint32_t>(std::min<long long>(ns, 0xFFFFFFFF));
+  ns_max_ = std::max(ns_max_, ns_last_);
+  ns_mean_ +=
+      (static_cast<double>(ns_last_) - ns_mean_) / (ticks_ < 1024 ? static_cast<double>(ticks_ + 1) : 1024.0);
+  ++ticks_;
   sample_to_channels(sink_.last, channel_values);
   if (!more && loop_->outcome().end == model::RunOutcome::End::diverged) {
     fault = protocol::FaultCode::non_finite_state;
     if (loop_->outcome().fault)
       std::cerr << "smc-target: run diverged: " << loop_->outcome().fault->message << "\n";
   }
+  if (!more && loop_->outcome().end == model::RunOutcome::End::tripped)
+    fault = protocol::FaultCode::heartbeat_timeout;
   return more;
 }
 
-void SimBackend::set_gains(const control::ControllerGains& gains) {
-  if (loop_) loop_->set_gains(gains);
+bool SimBackend::post_gains(const control::ControllerGains& gains) {
+  if (pil_) return pil_->post_gains(gains);
+  return loop_ && loop_->drive().post_gains(gains);
 }
 
-void SimBackend::set_command_scale(control::real_t k) {
-  if (loop_) loop_->set_command_scale(static_cast<double>(k));
+void SimBackend::feed_watchdog() {
+  if (pil_) pil_->feed_watchdog();
+  if (loop_) loop_->drive().feed_watchdog();
+}
+
+bool SimBackend::pil_submit(const protocol::PilSensors& in) {
+  if (!pil_ || pil_ready_) return false;
+  const bool position_tick = pil_->position_tick_due();
+  pil_->tick(control::DriveSensors{in.i_ds_A, in.i_qs_A, in.theta_rad, in.omega_rad_per_s, in.v_dc_V});
+  const auto v = pil_->command();
+  const auto& pc = pil_->position_out();
+  const auto& vc = pil_->current_loop();
+  pil_out_.step = in.step;
+  pil_out_.v_ds_V = static_cast<float>(v.d);
+  pil_out_.v_qs_V = static_cast<float>(v.q);
+  pil_out_.i_qse_ref_A = static_cast<float>(pc.i_qse_ref_A);
+  pil_out_.s_rad_per_s = static_cast<float>(pc.s_rad_per_s);
+  pil_out_.i_qse_A = static_cast<float>(vc.i_qse_A);
+  pil_out_.i_dse_A = static_cast<float>(vc.i_dse_A);
+  pil_out_.flags = static_cast<std::uint8_t>((pc.saturated ? protocol::kPilCurrentLimited : 0) |
+                                             (vc.voltage_limited ? protocol::kPilVoltageLimited : 0) |
+                                             (position_tick ? protocol::kPilPositionTick : 0) |
+                                             (pil_->tripped() ? protocol::kPilTripped : 0));
+  pil_ready_ = true;
+  return true;
+}
+
+bool SimBackend::pil_poll(protocol::PilCommand& command, protocol::FaultCode& fault) {
+  if (!pil_ready_) return false;
+  pil_ready_ = false;
+  command = pil_out_;
+  fault = (pil_out_.flags & protocol::kPilTripped) != 0 ? protocol::FaultCode::heartbeat_timeout
+                                                        : protocol::FaultCode::none;
+  return true;
+}
+
+void SimBackend::stats(protocol::TargetStats& s) const {
+  // smc-target measures wall time per position tick (ns); it has no stack figure or interrupt.
+  s.clock_Hz = 1000000000u;
+  s.control_Hz = static_cast<std::uint32_t>(std::lround(tick_Hz()));
+  s.control_ticks = ticks_;
+  s.cycles_last = ns_last_;
+  s.cycles_max = ns_max_;
+  s.cycles_mean = static_cast<std::uint32_t>(std::lround(ns_mean_));
 }
 
 void SimBackend::end_run() {
   loop_.reset();
+  pil_.reset();
+  pil_ready_ = false;
 }
 
 }  // namespace smc::app

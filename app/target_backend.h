@@ -5,8 +5,10 @@
 // Inputs: a base scenario (plant, inverter, sensors, load, sim settings), and per run the host's
 //         ParamSet (gains, drive, reference) and controller kind, which replace the scenario's.
 // Outputs: per tick the 12 telemetry channels of telemetry_channels() (model::Sample fields, float).
-// Behaviour: one position-controller tick of the simulation per tick(); the run ends when the
-//         scenario's duration is simulated (completed) or the state diverges (non_finite_state).
+// Behaviour: one position-controller tick of the simulation per tick() (a PIL run: one drive tick,
+//         control::Drive alone, per PIL_SENSORS, answered at once); the run ends when the
+//         scenario's duration is simulated (completed), the state diverges (non_finite_state) or
+//         the drive's watchdog trips (heartbeat_timeout).
 //         The current-loop rate and the position divider are fixed by the base scenario (they define
 //         the tick rate): writes that change them are refused with read_only.
 #include <memory>
@@ -42,14 +44,18 @@ class SimBackend final : public target::TargetBackend {
   protocol::ParamSet initial_params() const;
   /// Problems found by the last refused begin_run (empty after a successful one).
   const std::vector<std::string>& last_errors() const { return last_errors_; }
-  bool running() const { return loop_ != nullptr; }
+  bool running() const { return loop_ != nullptr || pil_ != nullptr; }
 
   const protocol::TelemetryHeader& channels() const override { return header_; }
   protocol::ParamStatus check_write(protocol::ParamId id, double value) const override;
-  protocol::CommandResult begin_run(const protocol::ParamSet& params, control::ControllerKind kind) override;
+  protocol::CommandResult begin_run(const protocol::ParamSet& params, control::ControllerKind kind,
+                                    const target::RunSetup& supervision) override;
   bool tick(std::span<float> channel_values, protocol::FaultCode& fault) override;
-  void set_gains(const control::ControllerGains& gains) override;
-  void set_command_scale(control::real_t k) override;
+  bool post_gains(const control::ControllerGains& gains) override;
+  void feed_watchdog() override;
+  bool pil_submit(const protocol::PilSensors& sensors) override;
+  bool pil_poll(protocol::PilCommand& command, protocol::FaultCode& fault) override;
+  void stats(protocol::TargetStats& stats) const override;
   void end_run() override;
 
  private:
@@ -69,6 +75,16 @@ class SimBackend final : public target::TargetBackend {
   protocol::ParamId divider_id_{};
   std::unique_ptr<model::ClosedLoop> loop_;
   LastSample sink_;
+  // A PIL run: the drive alone, on the host's readings (the scenario holds the reference table).
+  model::Scenario pil_scenario_;
+  control::ReferenceTable pil_table_{};
+  std::unique_ptr<control::Drive> pil_;
+  protocol::PilCommand pil_out_{};
+  bool pil_ready_ = false;
+  // The execution profile: wall time per tick in ns.
+  std::uint64_t ticks_ = 0;
+  std::uint32_t ns_last_ = 0, ns_max_ = 0;
+  double ns_mean_ = 0.0;
   std::vector<std::string> last_errors_;
 };
 

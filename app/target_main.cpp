@@ -138,7 +138,11 @@ int main(int argc, char** argv) {
   target::TargetConfig config;
   config.firmware_id = firmware_id.c_str();
   config.tick_Hz = static_cast<std::uint32_t>(std::lround(tick_Hz));
-  config.watchdog_us = static_cast<std::uint64_t>(watchdog_ms) * 1000u;
+  // The drive's watchdog counts its own ticks; the host heartbeats in wall time. At --speed S a wall
+  // millisecond is S simulated ones, so the watchdog's simulated time scales with S to keep its
+  // wall-clock patience (and a stall, which stops the ticks, never trips it).
+  config.watchdog_us = static_cast<std::uint64_t>(
+      std::llround(static_cast<double>(watchdog_ms) * 1000.0 * (link.speed > 0.0 ? link.speed : 1.0)));
   config.ramp_ticks = std::max<std::uint32_t>(1, config.tick_Hz / 100);  // 10 ms of ticks
   app::OutputQueue queue(link.queue_bytes, link.drop_pct, link.corrupt_pct, link.seed);
   target::TargetSession session(config, backend, queue, backend.initial_params(), scenario->controller);

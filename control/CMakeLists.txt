@@ -5,6 +5,7 @@ add_library(smc_control STATIC
   param_spec.cpp
   position_controller.cpp
   reference.cpp
+  drive.cpp
   drive_params.cpp
   vector_control.cpp
 )

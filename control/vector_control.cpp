@@ -42,9 +42,9 @@ CurrentLoopGains derive_current_loop(const DriveParams& p) noexcept {
   return g;
 }
 
-VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
-                                     const VectorControlIn& in, real_t dt_s) noexcept {
-  VectorControlOut out;  // every field is set below
+void vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
+                         const VectorControlIn& in, real_t dt_s, VectorControlOut& out) noexcept {
+  // Every field of out is set below; in is read before the first write (they never alias anyway).
   const real_t i_d_ref = in.i_dse_ref_A;
   const real_t omega_sl = i_d_ref > real_t(0) ? g.slip_gain_per_s * in.i_qse_ref_A / i_d_ref : real_t(0);
   const real_t omega_e = g.pole_pairs * in.omega_r_rad_per_s + omega_sl;
@@ -119,7 +119,6 @@ VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParam
   s.cos_theta_e = c * cd - sn * sd;
   s.sin_theta_e = sn * cd + c * sd;
   if (++s.ticks_since_resync >= kResyncTicks) s.ticks_since_resync = 0;
-  return out;
 }
 
 }  // namespace smc::control

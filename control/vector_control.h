@@ -55,7 +55,15 @@ struct VectorControlOut {
   bool voltage_limited;
 };
 
-VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
-                                     const VectorControlIn& in, real_t dt_s) noexcept;
+/// One tick, written into `out` (a caller that keeps the result in its own state avoids a copy).
+void vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
+                         const VectorControlIn& in, real_t dt_s, VectorControlOut& out) noexcept;
+
+inline VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
+                                            const VectorControlIn& in, real_t dt_s) noexcept {
+  VectorControlOut out;
+  vector_control_step(g, p, s, in, dt_s, out);
+  return out;
+}
 
 }  // namespace smc::control

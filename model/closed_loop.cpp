@@ -10,17 +10,33 @@ namespace smc::model {
 
 using control::real_t;
 
-ClosedLoop::ClosedLoop(const Scenario& scenario)
+control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTable* table,
+                                  std::uint32_t watchdog_ticks, std::uint32_t ramp_ticks) {
+  control::DriveConfig dc;
+  dc.drive = effective_drive(s);
+  dc.kind = s.controller;
+  dc.gains = s.gains;
+  dc.reference = s.reference;
+  dc.table = table;
+  dc.t_start_s = static_cast<real_t>(start_time_s(s));
+  dc.computation_delay_ticks = static_cast<std::uint32_t>(std::lround(s.sim.computation_delay_ticks));
+  dc.measurement_delay_ticks = static_cast<std::uint32_t>(std::lround(s.sim.measurement_delay_ticks));
+  dc.prefluxed = s.sim.initially_fluxed != 0.0;
+  dc.watchdog_ticks = watchdog_ticks;
+  dc.ramp_ticks = ramp_ticks;
+  return dc;
+}
+
+ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, std::uint32_t ramp_ticks)
     : sc_(scenario),
-      drive_(effective_drive(sc_)),
-      gains_(control::derive_current_loop(drive_)),
       pc_(plant_constants<double>(sc_.plant, sc_.load.J_added_kg_m2)),
       encoder_(sc_.sensors),
-      Tc_s_(1.0 / static_cast<double>(drive_.f_current_Hz)),
-      n_pos_(std::lround(static_cast<double>(drive_.position_divider))),
-      n_out_(n_pos_ * std::lround(sc_.sim.output_divider)),
       t_start_s_(start_time_s(sc_)) {
   pc_.params = &sc_.plant;  // the copy owned here
+  const control::DriveParams drive = effective_drive(sc_);
+  Tc_s_ = 1.0 / static_cast<double>(drive.f_current_Hz);
+  n_pos_ = std::lround(static_cast<double>(drive.position_divider));
+  n_out_ = n_pos_ * std::lround(sc_.sim.output_divider);
   fric_ = friction_coefficients<double>(sc_.plant);
   T_pos_s_ = Tc_s_ * static_cast<double>(n_pos_);
   ideal_current_sensors_ = sc_.sensors.adc_bits == 0.0 && sc_.sensors.current_offset_A == 0.0;
@@ -29,22 +45,16 @@ ClosedLoop::ClosedLoop(const Scenario& scenario)
     exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
-  meas_delay_ = static_cast<std::size_t>(std::lround(sc_.sim.measurement_delay_ticks));
-  initialise();
-}
 
-void ClosedLoop::initialise() {
-  if (sc_.sim.initially_fluxed != 0.0) {
+  const control::DriveConfig dc =
+      drive_config(sc_, sc_.reference_table ? &table_view_ : nullptr, watchdog_ticks, ramp_ticks);
+  drive_.configure(dc);
+  if (dc.prefluxed) {
     // At rest with the rotor flux built up along theta_e = 0: i_s = i*_dse, i_r = 0, i_m = i_s is an
-    // exact steady state of eq. 1 at zero speed; the d-axis integrator holds its resistive drop.
-    x_.i.i_ds_A = static_cast<double>(drive_.i_dse_ref_A);
+    // exact steady state of eq. 1 at zero speed (the drive holds the matching resistive drop).
+    x_.i.i_ds_A = static_cast<double>(drive.i_dse_ref_A);
     settle_magnetising(x_);
-    vc_state_.int_d_V = drive_.est_R_s_Ohm * drive_.i_dse_ref_A;
-    v_pending_ = {static_cast<double>(vc_state_.int_d_V), 0.0};
   }
-  control::reset(pc_state_);
-  // The delayed measurements start as the shaft at rest.
-  for (auto& e : meas_fifo_) e = EncoderSample{x_.theta_r_rad, x_.omega_r_rad_per_s};
 }
 
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
@@ -83,13 +93,13 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
   }
 }
 
-// flatten: the helpers of this file (friction, the exact step, the sample) are inlined here, so no
-// call in the middle of the tick spills its live values (3 % fewer instructions per run).
+// flatten: the helpers of this file and the drive's tick (friction, the exact step, the sample) are
+// inlined here, so no call in the middle of the tick spills its live values (3 % fewer instructions).
 [[gnu::flatten]] void ClosedLoop::tick(SampleSink& sink) {
   const double t = time_s();
   // The state at t: every step below but 4 reads it. With the one-tick computation delay the
   // plant's input is known at the start of the tick, so the plant moves on first: its dependency
-  // chain (state -> next state, tick after tick) then overlaps with the controllers and the sample,
+  // chain (state -> next state, tick after tick) then overlaps with the drive and the sample,
   // which do not feed it this tick. The results are those of the order 1, 2, 3, 5, 4.
   const PlantState<double> x0 = x_;
   const bool sample_now = out_phase_ == 0;
@@ -102,29 +112,10 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
       load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_);
   // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const bool delayed = delay_ticks_ != 0;
-  if (delayed) advance_plant(v_pending_, T_load, fr.total_N_m());  // 4.
+  if (delayed) advance_plant(command_V(), T_load, fr.total_N_m());  // 4.
 
-  // 1. Position/speed controller at its own rate.
-  if (pos_phase_ == 0) {
-    const EncoderSample now = encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
-    // Measurement delay: a short FIFO of encoder samples (a delay of 0 uses the sample at once).
-    if (meas_delay_ == 0) {
-      enc_ = now;
-    } else {
-      enc_ = meas_fifo_[meas_pos_];
-      meas_fifo_[meas_pos_] = now;
-      meas_pos_ = (meas_pos_ + 1) % meas_delay_;
-    }
-    const auto* table = sc_.reference_table ? &table_view_ : nullptr;
-    ref_ = control::reference_at(sc_.reference, table, static_cast<real_t>(t));
-    const control::PositionControllerIn in{ref_.theta_rad, ref_.omega_rad_per_s,
-                                           static_cast<real_t>(enc_.theta_meas_rad),
-                                           static_cast<real_t>(enc_.omega_meas_rad_per_s)};
-    pc_out_ = control::position_controller_step(sc_.controller, sc_.gains, pc_state_, in,
-                                                static_cast<real_t>(T_pos_s_));
-    if (command_scale_ != 1.0) pc_out_.i_qse_ref_A *= static_cast<real_t>(command_scale_);
-  }
-  // 2. Current sensors and the current loop.
+  // 1. Sensors: the encoder on the drive's position ticks, the current sensors every tick.
+  if (drive_.position_tick_due()) enc_ = encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
   control::DQ<double> i_meas{x0.i.i_ds_A, x0.i.i_qs_A};
   if (!ideal_current_sensors_) {
     const auto abc = control::inverse_clarke(i_meas);
@@ -132,53 +123,51 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
                                                   measure_current_A(sc_.sensors, abc.b),
                                                   measure_current_A(sc_.sensors, abc.c)});
   }
-  const control::VectorControlIn vin{static_cast<real_t>(i_meas.d),
-                                     static_cast<real_t>(i_meas.q),
-                                     static_cast<real_t>(enc_.omega_meas_rad_per_s),
-                                     drive_.i_dse_ref_A,
-                                     pc_out_.i_qse_ref_A,
-                                     static_cast<real_t>(sc_.inverter.V_dc_V)};
-  const auto vout = control::vector_control_step(gains_, drive_, vc_state_, vin, static_cast<real_t>(Tc_s_));
-  const control::DQ<double> v_new{static_cast<double>(vout.v_ds_ref_V), static_cast<double>(vout.v_qs_ref_V)};
-  if (!delayed) advance_plant(v_new, T_load, fr.total_N_m());  // 4. without the delay
-  v_pending_ = v_new;
+  // 2. The drive.
+  drive_.tick(control::DriveSensors{
+      static_cast<real_t>(i_meas.d), static_cast<real_t>(i_meas.q), static_cast<real_t>(enc_.theta_meas_rad),
+      static_cast<real_t>(enc_.omega_meas_rad_per_s), static_cast<real_t>(sc_.inverter.V_dc_V)});
+  if (!delayed) advance_plant(command_V(), T_load, fr.total_N_m());  // 4. without the delay
 
   // 5. The sample describes the instant t (before the plant moved on).
   if (sample_now) {
+    const auto& pc = drive_.position_out();
+    const auto& ref = drive_.reference();
     if (metrics_only_)
-      metrics_only_->add(t, enc_.theta_meas_rad - ref_.theta_rad,
-                         enc_.omega_meas_rad_per_s - ref_.omega_rad_per_s, pc_out_.i_qse_ref_A,
-                         pc_out_.s_rad_per_s, sample_flags(vout, inverter_saturated, t));
+      metrics_only_->add(t, drive_.theta_meas_rad() - ref.theta_rad,
+                         drive_.omega_meas_rad_per_s() - ref.omega_rad_per_s, pc.i_qse_ref_A, pc.s_rad_per_s,
+                         sample_flags(inverter_saturated, t));
     else
-      emit_sample(sink, t, x0, vout, fr, inverter_saturated);
+      emit_sample(sink, t, x0, fr, inverter_saturated);
   }
   ++tick_;
-  // Phase counters instead of tick_ % n: an integer division per tick is measurable here.
-  if (++pos_phase_ == n_pos_) pos_phase_ = 0;
+  // A phase counter instead of tick_ % n: an integer division per tick is measurable here.
   if (++out_phase_ == n_out_) out_phase_ = 0;
 }
 
 void ClosedLoop::emit_sample(SampleSink& sink, double t, const PlantState<double>& x,
-                             const control::VectorControlOut& vout, const FrictionTerms<double>& fr,
-                             bool inverter_saturated) {
-  const double theta = enc_.theta_meas_rad;
-  const double omega = enc_.omega_meas_rad_per_s;
+                             const FrictionTerms<double>& fr, bool inverter_saturated) {
+  const auto& vout = drive_.current_loop();
+  const auto& pc = drive_.position_out();
+  const auto& ref = drive_.reference();
+  const double theta = drive_.theta_meas_rad();
+  const double omega = drive_.omega_meas_rad_per_s();
   const double psi_d = sc_.plant.L_lr_H * x.i.i_dr_A + sc_.plant.L_m_H * x.i.i_dm_A;
   const double psi_q = sc_.plant.L_lr_H * x.i.i_qr_A + sc_.plant.L_m_H * x.i.i_qm_A;
   // Every field is given (no zero fill first: a sample is built 5000 times a simulated second).
   const Sample s{
       .t_s = t,
-      .theta_ref_rad = ref_.theta_rad,
+      .theta_ref_rad = ref.theta_rad,
       .theta_rad = theta,
-      .omega_ref_rad_per_s = ref_.omega_rad_per_s,
+      .omega_ref_rad_per_s = ref.omega_rad_per_s,
       .omega_rad_per_s = omega,
-      .theta_err_rad = theta - ref_.theta_rad,
-      .omega_err_rad_per_s = omega - ref_.omega_rad_per_s,
-      .i_qse_ref_A = pc_out_.i_qse_ref_A,
+      .theta_err_rad = theta - ref.theta_rad,
+      .omega_err_rad_per_s = omega - ref.omega_rad_per_s,
+      .i_qse_ref_A = pc.i_qse_ref_A,
       .i_qse_A = vout.i_qse_A,
-      .i_dse_ref_A = drive_.i_dse_ref_A,
+      .i_dse_ref_A = drive_.i_dse_ref_A(),
       .i_dse_A = vout.i_dse_A,
-      .s_rad_per_s = pc_out_.s_rad_per_s,
+      .s_rad_per_s = pc.s_rad_per_s,
       .T_e_N_m = air_gap_torque_N_m(pc_.machine, x.i),
       .T_fric_N_m = fr.total_N_m(),
       .T_visc_N_m = fr.viscous_N_m,
@@ -193,14 +182,14 @@ void ClosedLoop::emit_sample(SampleSink& sink, double t, const PlantState<double
       .psi_r_Wb = std::sqrt(psi_d * psi_d + psi_q * psi_q),
       .theta_true_rad = x.theta_r_rad,
       .omega_true_rad_per_s = x.omega_r_rad_per_s,
-      .flags = sample_flags(vout, inverter_saturated, t),
+      .flags = sample_flags(inverter_saturated, t),
   };
   sink.on_sample(s);
 }
 
-std::uint32_t ClosedLoop::sample_flags(const control::VectorControlOut& vout, bool inverter_saturated,
-                                       double t) const {
-  return (pc_out_.saturated ? kFlagCurrentLimited : 0u) | (vout.voltage_limited ? kFlagVoltageLimited : 0u) |
+std::uint32_t ClosedLoop::sample_flags(bool inverter_saturated, double t) const {
+  return (drive_.position_out().saturated ? kFlagCurrentLimited : 0u) |
+         (drive_.current_loop().voltage_limited ? kFlagVoltageLimited : 0u) |
          (inverter_saturated ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
 }
 
@@ -213,13 +202,18 @@ bool ClosedLoop::advance(long n, SampleSink& sink) {
     tick(sink);
     // Checked before every position tick (samples are built only there): nothing non-finite reaches
     // a sink, and a divergence is caught within one position period.
-    if (pos_phase_ == 0 && !plant_state_plausible(x_))
+    if (drive_.position_tick_due() && !plant_state_plausible(x_))
       if (auto fault = check_plant_state(x_, time_s())) {
         outcome_.end = RunOutcome::End::diverged;
         outcome_.fault = fault;
         done_ = true;
         break;
       }
+    if (drive_.tripped() && drive_.position_tick_due()) {  // the zero-torque tick was the last
+      outcome_.end = RunOutcome::End::tripped;
+      done_ = true;
+      break;
+    }
   }
   outcome_.t_end_s = time_s();
   outcome_.position_ticks = tick_ / n_pos_;

@@ -1,9 +1,10 @@
 #pragma once
-// The closed-loop simulation: the plant of model/ wired to the drive code of control/.
-// The whole tick schedule is written down in ClosedLoop::tick(), once per current-loop period Tc:
+// The closed-loop simulation: control::Drive (everything that runs on the drive: tick schedule,
+// position controller, vector control, delays, watchdog) + the plant of model/ + its sensors and
+// inverter. ClosedLoop::tick(), once per current-loop period Tc:
 //
-//   1. every N_pos ticks: sensors (encoder) -> reference -> position/speed controller -> i*_qse
-//   2. current sensors -> indirect field orientation + PI current loops -> v* (stationary frame)
+//   1. sensors: encoder on the drive's position ticks, current sensors every tick -> DriveSensors
+//   2. control::Drive::tick: position controller every N_pos ticks, current loops -> v* (stationary)
 //   3. inverter: the command of the previous tick (one-sample computation delay) -> applied voltage
 //   4. plant integration over Tc (exact discretisation, or RK4 / PWM segments)
 //   5. one Sample per output tick, describing the instant the tick started (a plain MetricsSink as
@@ -17,8 +18,7 @@
 #include <optional>
 #include <string>
 
-#include "control/position_controller.h"
-#include "control/vector_control.h"
+#include "control/drive.h"
 #include "model/exp_stepper.h"
 #include "model/plant_sim.h"
 #include "model/sample.h"
@@ -29,16 +29,23 @@ namespace smc::model {
 class MetricsSink;
 
 struct RunOutcome {
-  enum class End { completed, stopped, diverged } end = End::completed;
+  enum class End { completed, stopped, diverged, tripped } end = End::completed;
   double t_end_s = 0.0;
   std::optional<SimFault> fault;
   long position_ticks = 0;
 };
 
+/// The drive's configuration for a scenario (estimates resolved, delays, the reference table view
+/// `table`, which must outlive the run; null unless the reference kind is table).
+control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTable* table,
+                                  std::uint32_t watchdog_ticks = 0, std::uint32_t ramp_ticks = 50);
+
 class ClosedLoop {
  public:
   /// The scenario must be valid (validate_scenario() empty).
-  explicit ClosedLoop(const Scenario& scenario);
+  /// `watchdog_ticks`/`ramp_ticks`: the drive's watchdog (position ticks; 0: off), for a target.
+  explicit ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks = 0,
+                      std::uint32_t ramp_ticks = 50);
 
   /// Runs to the end of the scenario, or until *stop becomes true (checked every position tick).
   RunOutcome run(SampleSink& sink, const std::atomic<bool>* stop = nullptr);
@@ -46,13 +53,10 @@ class ClosedLoop {
   /// Advances up to n position-controller ticks; returns false when the run is over.
   bool advance(long n, SampleSink& sink);
 
-  /// New controller gains from the next position tick on (a target applying a write between ticks).
-  /// The gains must be valid (control::controller_gain_table()); the controller state is kept.
-  void set_gains(const control::ControllerGains& gains) { sc_.gains = gains; }
-  /// Multiplies the controller's i*_qse from the next position tick on (1: normal, 0: no torque);
-  /// a target's watchdog ramps it down. Clamped to [0, 1].
-  void set_command_scale(double k) { command_scale_ = k < 0.0 ? 0.0 : (k > 1.0 ? 1.0 : k); }
-  double command_scale() const { return command_scale_; }
+  /// The drive: a target posts gains and feeds its watchdog through it (Drive::post_gains,
+  /// Drive::feed_watchdog); a tripped watchdog ends the run (RunOutcome::End::tripped).
+  control::Drive& drive() { return drive_; }
+  const control::Drive& drive() const { return drive_; }
   /// Position-controller ticks done so far.
   long position_ticks() const { return tick_ / n_pos_; }
 
@@ -63,17 +67,18 @@ class ClosedLoop {
 
  private:
   void tick(SampleSink& sink);
+  /// The drive's command in the plant's precision.
+  control::DQ<double> command_V() const {
+    return {static_cast<double>(drive_.command().d), static_cast<double>(drive_.command().q)};
+  }
   /// T_fric_N_m: friction at the current speed (used by the exact stepper).
   void advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m);
-  void emit_sample(SampleSink& sink, double t, const PlantState<double>& x,
-                   const control::VectorControlOut& vout, const FrictionTerms<double>& fr,
+  void emit_sample(SampleSink& sink, double t, const PlantState<double>& x, const FrictionTerms<double>& fr,
                    bool inverter_saturated);
-  std::uint32_t sample_flags(const control::VectorControlOut& vout, bool inverter_saturated, double t) const;
-  void initialise();
+  std::uint32_t sample_flags(bool inverter_saturated, double t) const;
 
   Scenario sc_;
-  control::DriveParams drive_;
-  control::CurrentLoopGains gains_{};
+  control::Drive drive_;
   PlantConstants<double> pc_;
   std::unique_ptr<ExpStepper> exp_;
   Encoder encoder_;
@@ -86,25 +91,15 @@ class ClosedLoop {
   double t_start_s_;
 
   long tick_ = 0;
-  long pos_phase_ = 0;  ///< tick_ modulo n_pos_
   long out_phase_ = 0;  ///< tick_ modulo n_out_
   PlantState<double> x_{};
-  control::PositionControllerState pc_state_{};
-  control::VectorControlState vc_state_{};
-  control::PositionControllerOut pc_out_{};
-  EncoderSample enc_{};
-  control::ReferenceSample ref_{};
+  EncoderSample enc_{};  ///< the encoder's last sample (taken on the drive's position ticks)
   control::ReferenceTable table_view_{};
-  control::DQ<double> v_pending_{0.0, 0.0};  ///< computed last tick, applied this tick
   bool inverter_saturated_ = false;
   bool ideal_current_sensors_ = true;
   long delay_ticks_ = 1;
-  std::size_t meas_delay_ = 0;
-  std::array<EncoderSample, 16> meas_fifo_{};
-  std::size_t meas_pos_ = 0;
   RunOutcome outcome_;
   bool done_ = false;
-  double command_scale_ = 1.0;
   MetricsSink* metrics_only_ = nullptr;  ///< the sink of this advance() when it is a plain MetricsSink
 };
 

@@ -68,6 +68,7 @@ std::string run_report_json(const Scenario& s, const RunReport& r, const char* p
   doc["metrics"] = m;
   const char* end = r.outcome.end == RunOutcome::End::completed ? "completed"
                     : r.outcome.end == RunOutcome::End::stopped ? "stopped"
+                    : r.outcome.end == RunOutcome::End::tripped ? "tripped"
                                                                 : "diverged";
   doc["outcome"] = {{"end", end}, {"t_end_s", r.outcome.t_end_s}, {"samples", r.metrics.samples}};
   if (r.outcome.fault) doc["outcome"]["fault"] = r.outcome.fault->message;

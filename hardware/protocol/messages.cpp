@@ -63,8 +63,16 @@ const char* message_name(std::uint8_t type) noexcept {
       return "START_RUN";
     case MsgType::stop:
       return "STOP";
+    case MsgType::pil_sensors:
+      return "PIL_SENSORS";
+    case MsgType::get_stats:
+      return "GET_STATS";
     case MsgType::status:
       return "STATUS";
+    case MsgType::stats:
+      return "STATS";
+    case MsgType::pil_command:
+      return "PIL_COMMAND";
     case MsgType::telemetry_header:
       return "TELEMETRY_HEADER";
     case MsgType::telemetry:
@@ -256,18 +264,96 @@ void read_payload(Reader& r, SetReference& m) noexcept {
   for (const auto& row : table) m.params.*row.field = static_cast<control::real_t>(r.f64());
 }
 
-// ---- START_RUN: u16 decimation (>= 1), u8 samples per frame, u32 duration in ticks
+// ---- START_RUN: u16 decimation (>= 1), u8 samples per frame, u32 duration in ticks, u8 mode
 void write_payload(Writer& w, const StartRun& m) noexcept {
   if (m.decimation == 0) w.fail();
   w.u16(m.decimation);
   w.u8(m.samples_per_frame);
   w.u32(m.duration_ticks);
+  write_enum(w, m.mode, kRunModeCount);
 }
 void read_payload(Reader& r, StartRun& m) noexcept {
   m.decimation = r.u16();
   if (m.decimation == 0) r.fail();
   m.samples_per_frame = r.u8();
   m.duration_ticks = r.u32();
+  m.mode = read_enum<RunMode>(r, kRunModeCount);
+}
+
+// ---- PIL_SENSORS: u32 step, f32 i_ds, i_qs, theta, omega, v_dc (any value: a failed sensor's NaN
+// is the drive's to handle)
+void write_payload(Writer& w, const PilSensors& m) noexcept {
+  w.u32(m.step);
+  w.f32(m.i_ds_A);
+  w.f32(m.i_qs_A);
+  w.f32(m.theta_rad);
+  w.f32(m.omega_rad_per_s);
+  w.f32(m.v_dc_V);
+}
+void read_payload(Reader& r, PilSensors& m) noexcept {
+  m.step = r.u32();
+  m.i_ds_A = r.f32();
+  m.i_qs_A = r.f32();
+  m.theta_rad = r.f32();
+  m.omega_rad_per_s = r.f32();
+  m.v_dc_V = r.f32();
+}
+
+// ---- PIL_COMMAND: u32 step, f32 v_ds, v_qs, i*_qse, s, i_qse, i_dse, u8 flags (PilFlags only)
+void write_payload(Writer& w, const PilCommand& m) noexcept {
+  if ((m.flags & ~kPilFlagsMask) != 0) w.fail();
+  w.u32(m.step);
+  w.f32(m.v_ds_V);
+  w.f32(m.v_qs_V);
+  w.f32(m.i_qse_ref_A);
+  w.f32(m.s_rad_per_s);
+  w.f32(m.i_qse_A);
+  w.f32(m.i_dse_A);
+  w.u8(m.flags);
+}
+void read_payload(Reader& r, PilCommand& m) noexcept {
+  m.step = r.u32();
+  m.v_ds_V = r.f32();
+  m.v_qs_V = r.f32();
+  m.i_qse_ref_A = r.f32();
+  m.s_rad_per_s = r.f32();
+  m.i_qse_A = r.f32();
+  m.i_dse_A = r.f32();
+  m.flags = r.u8();
+  if ((m.flags & ~kPilFlagsMask) != 0) r.fail();
+}
+
+// ---- GET_STATS: empty
+void write_payload(Writer&, const GetStats&) noexcept {}
+void read_payload(Reader&, GetStats&) noexcept {}
+
+// ---- STATS: u32 clock_Hz, u32 control_Hz, u64 control_ticks, then u32 overruns, cycles_last,
+// cycles_max, cycles_mean, jitter_max_cycles, stack_used_bytes, stack_size_bytes, telemetry_dropped
+void write_payload(Writer& w, const TargetStats& m) noexcept {
+  w.u32(m.clock_Hz);
+  w.u32(m.control_Hz);
+  w.u64(m.control_ticks);
+  w.u32(m.overruns);
+  w.u32(m.cycles_last);
+  w.u32(m.cycles_max);
+  w.u32(m.cycles_mean);
+  w.u32(m.jitter_max_cycles);
+  w.u32(m.stack_used_bytes);
+  w.u32(m.stack_size_bytes);
+  w.u32(m.telemetry_dropped);
+}
+void read_payload(Reader& r, TargetStats& m) noexcept {
+  m.clock_Hz = r.u32();
+  m.control_Hz = r.u32();
+  m.control_ticks = r.u64();
+  m.overruns = r.u32();
+  m.cycles_last = r.u32();
+  m.cycles_max = r.u32();
+  m.cycles_mean = r.u32();
+  m.jitter_max_cycles = r.u32();
+  m.stack_used_bytes = r.u32();
+  m.stack_size_bytes = r.u32();
+  m.telemetry_dropped = r.u32();
 }
 
 // ---- STOP: empty

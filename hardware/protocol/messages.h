@@ -20,7 +20,9 @@
 
 namespace smc::protocol {
 
-inline constexpr std::uint16_t kProtocolVersion = 1;
+/// 2: START_RUN carries a run mode; PIL_SENSORS / PIL_COMMAND (processor-in-the-loop) and
+/// GET_STATS / STATS (the target's execution profile) are new.
+inline constexpr std::uint16_t kProtocolVersion = 2;
 inline constexpr std::size_t kFirmwareIdMax = 31;
 inline constexpr std::size_t kMaxChannels = 32;
 inline constexpr std::size_t kChannelNameMax = 15;
@@ -45,9 +47,13 @@ enum class MsgType : std::uint8_t {
   set_reference = 0x21,      ///< H->T, answered by status
   start_run = 0x22,          ///< H->T, answered by status
   stop = 0x23,               ///< H->T, answered by status
-  status = 0x30,             ///< T->H: answer to a command, or unsolicited on a state change / fault
-  telemetry_header = 0x40,   ///< T->H: the channel list
-  telemetry = 0x41,          ///< T->H: a batch of samples
+  pil_sensors = 0x24,  ///< H->T during a PIL run: one drive tick's sensor readings, answered by pil_command
+  get_stats = 0x25,    ///< H->T, answered by stats
+  status = 0x30,       ///< T->H: answer to a command, or unsolicited on a state change / fault
+  stats = 0x31,        ///< T->H: the target's execution profile
+  telemetry_header = 0x40,  ///< T->H: the channel list
+  telemetry = 0x41,         ///< T->H: a batch of samples
+  pil_command = 0x42,       ///< T->H: the drive's command for one PIL step
 };
 
 /// "HELLO", "HEARTBEAT", ... ("?" for a byte that is no message type).
@@ -118,12 +124,74 @@ struct SetReference {
   friend bool operator==(const SetReference& a, const SetReference& b) noexcept;
 };
 
+/// How a run gets its sensor readings: from the target's own plant (smc-target's simulation, the
+/// firmware's on-target plant, or a real machine), or from the host, one PIL_SENSORS per drive tick.
+enum class RunMode : std::uint8_t { own_plant = 0, pil = 1 };
+inline constexpr std::uint8_t kRunModeCount = 2;
+
 struct StartRun {
   static constexpr MsgType kType = MsgType::start_run;
   std::uint16_t decimation = 1;        ///< control ticks per telemetry sample, >= 1
   std::uint8_t samples_per_frame = 0;  ///< 0: as many as fit one frame
-  std::uint32_t duration_ticks = 0;    ///< 0: until STOP
+  std::uint32_t duration_ticks = 0;    ///< 0: until STOP (own_plant only; a PIL run ends by STOP)
+  RunMode mode = RunMode::own_plant;
   friend bool operator==(const StartRun&, const StartRun&) = default;
+};
+
+/// Processor-in-the-loop, host -> target: the readings for one drive tick (a current-loop period),
+/// from the host's plant. `step` counts the run's PIL steps from 0 and is echoed.
+struct PilSensors {
+  static constexpr MsgType kType = MsgType::pil_sensors;
+  std::uint32_t step = 0;
+  float i_ds_A = 0, i_qs_A = 0;  ///< stator currents, stationary frame
+  float theta_rad = 0;           ///< measured mechanical angle
+  float omega_rad_per_s = 0;     ///< measured mechanical speed
+  float v_dc_V = 0;
+  friend bool operator==(const PilSensors&, const PilSensors&) = default;
+};
+
+enum PilFlags : std::uint8_t {
+  kPilCurrentLimited = 1u << 0,  ///< i*_qse at the current limit
+  kPilVoltageLimited = 1u << 1,  ///< the current loop at the voltage circle
+  kPilPositionTick = 1u << 2,    ///< the position controller ran in this step
+  kPilTripped = 1u << 3,         ///< the drive's watchdog tripped: the command is zero, the run ends
+};
+inline constexpr std::uint8_t kPilFlagsMask = 0x0F;
+
+/// Processor-in-the-loop, target -> host: the drive's result for one step.
+struct PilCommand {
+  static constexpr MsgType kType = MsgType::pil_command;
+  std::uint32_t step = 0;          ///< the PIL_SENSORS step this answers
+  float v_ds_V = 0, v_qs_V = 0;    ///< voltage command, stationary frame
+  float i_qse_ref_A = 0;           ///< the position controller's command
+  float s_rad_per_s = 0;           ///< its sliding variable
+  float i_qse_A = 0, i_dse_A = 0;  ///< measured currents in the drive's synchronous frame
+  std::uint8_t flags = 0;          ///< PilFlags
+  friend bool operator==(const PilCommand&, const PilCommand&) = default;
+};
+
+struct GetStats {
+  static constexpr MsgType kType = MsgType::get_stats;
+  friend bool operator==(const GetStats&, const GetStats&) = default;
+};
+
+/// The target's execution profile, as drives report it: control-interrupt cost, load, jitter,
+/// overruns and stack. Cycle counts are of the target's cycle counter at clock_Hz (under QEMU's
+/// -icount: instructions, not cycles). A field a target cannot measure is 0.
+struct TargetStats {
+  static constexpr MsgType kType = MsgType::stats;
+  std::uint32_t clock_Hz = 0;           ///< rate of the cycle counter
+  std::uint32_t control_Hz = 0;         ///< rate of the control interrupt (the drive's tick)
+  std::uint64_t control_ticks = 0;      ///< control interrupts since start
+  std::uint32_t overruns = 0;           ///< interrupts that did not finish before the next was due
+  std::uint32_t cycles_last = 0;        ///< cost of the last control interrupt
+  std::uint32_t cycles_max = 0;         ///< largest cost since start (or the last GET_STATS reset)
+  std::uint32_t cycles_mean = 0;        ///< mean cost over the last 1024 interrupts
+  std::uint32_t jitter_max_cycles = 0;  ///< largest lateness of an interrupt's start
+  std::uint32_t stack_used_bytes = 0;   ///< high-water mark of the stack
+  std::uint32_t stack_size_bytes = 0;
+  std::uint32_t telemetry_dropped = 0;  ///< TELEMETRY frames the link's queue dropped
+  friend bool operator==(const TargetStats&, const TargetStats&) = default;
 };
 
 struct Stop {
@@ -211,6 +279,10 @@ void write_payload(Writer& w, const Stop& m) noexcept;
 void write_payload(Writer& w, const Status& m) noexcept;
 void write_payload(Writer& w, const TelemetryHeader& m) noexcept;
 void write_payload(Writer& w, const Telemetry& m) noexcept;
+void write_payload(Writer& w, const PilSensors& m) noexcept;
+void write_payload(Writer& w, const PilCommand& m) noexcept;
+void write_payload(Writer& w, const GetStats& m) noexcept;
+void write_payload(Writer& w, const TargetStats& m) noexcept;
 void read_payload(Reader& r, Hello& m) noexcept;
 void read_payload(Reader& r, Heartbeat& m) noexcept;
 void read_payload(Reader& r, ParamRead& m) noexcept;
@@ -223,6 +295,10 @@ void read_payload(Reader& r, Stop& m) noexcept;
 void read_payload(Reader& r, Status& m) noexcept;
 void read_payload(Reader& r, TelemetryHeader& m) noexcept;
 void read_payload(Reader& r, Telemetry& m) noexcept;
+void read_payload(Reader& r, PilSensors& m) noexcept;
+void read_payload(Reader& r, PilCommand& m) noexcept;
+void read_payload(Reader& r, GetStats& m) noexcept;
+void read_payload(Reader& r, TargetStats& m) noexcept;
 
 /// Writes the complete frame of `m` into `out`; returns its size, 0 if `m` is invalid or `out` is
 /// too small (kMaxFrameSize always suffices).

@@ -33,11 +33,15 @@ constexpr bool is_host_command(std::uint8_t type) noexcept {
     case MsgType::set_reference:
     case MsgType::start_run:
     case MsgType::stop:
+    case MsgType::pil_sensors:
+    case MsgType::get_stats:
       return true;
     case MsgType::param_value:
     case MsgType::status:
+    case MsgType::stats:
     case MsgType::telemetry_header:
     case MsgType::telemetry:
+    case MsgType::pil_command:
       return false;
   }
   return false;
@@ -84,11 +88,11 @@ void TargetSession::send_status(std::uint8_t answers, CommandResult result) noex
   send(s);
 }
 
-void TargetSession::on_bytes(std::span<const std::uint8_t> bytes, std::uint64_t now_us) noexcept {
-  decoder_.feed(bytes, [&](const protocol::Frame& frame) { handle(frame, now_us); });
+void TargetSession::on_bytes(std::span<const std::uint8_t> bytes, std::uint64_t /*now_us*/) noexcept {
+  decoder_.feed(bytes, [&](const protocol::Frame& frame) { handle(frame); });
 }
 
-void TargetSession::handle(const protocol::Frame& frame, std::uint64_t now_us) noexcept {
+void TargetSession::handle(const protocol::Frame& frame) noexcept {
   ++counters_.frames_received;
   if (!is_host_command(frame.type)) {
     ++counters_.unknown;
@@ -122,8 +126,9 @@ void TargetSession::handle(const protocol::Frame& frame, std::uint64_t now_us) n
     case MsgType::heartbeat: {
       protocol::Heartbeat m;
       if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      // Every heartbeat feeds the watchdog (also before a handshake: liveness is about the link).
-      last_heartbeat_us_ = std::max(last_heartbeat_us_, now_us);
+      // Every heartbeat feeds the drive's watchdog (also before a handshake: liveness is about the
+      // link). Between runs there is nothing to feed: a run starts with a fed watchdog.
+      if (state_ == TargetState::running) backend_.feed_watchdog();
       send(m);
       return;
     }
@@ -155,7 +160,7 @@ void TargetSession::handle(const protocol::Frame& frame, std::uint64_t now_us) n
       protocol::StartRun m;
       if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
       if (!gate(false)) return;
-      const CommandResult r = on_start(m, now_us);
+      const CommandResult r = on_start(m);
       send_status(frame.type, r);
       return;
     }
@@ -165,6 +170,27 @@ void TargetSession::handle(const protocol::Frame& frame, std::uint64_t now_us) n
       if (!gate(true)) return;
       on_stop();
       send_status(frame.type, CommandResult::ok);
+      return;
+    }
+    case MsgType::pil_sensors: {
+      protocol::PilSensors m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (!gate(false)) return;
+      if (state_ != TargetState::running || mode_ != protocol::RunMode::pil) {
+        send_status(frame.type, CommandResult::busy);  // not in a PIL run
+        return;
+      }
+      on_pil_sensors(m);
+      return;
+    }
+    case MsgType::get_stats: {
+      protocol::GetStats m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (!gate(true)) return;
+      protocol::TargetStats st;
+      backend_.stats(st);
+      st.telemetry_dropped = static_cast<std::uint32_t>(counters_.telemetry_dropped);
+      send(st);
       return;
     }
     default:
@@ -231,25 +257,28 @@ CommandResult TargetSession::on_set_reference(const protocol::SetReference& m) n
   return CommandResult::ok;
 }
 
-CommandResult TargetSession::on_start(const protocol::StartRun& m, std::uint64_t now_us) noexcept {
+CommandResult TargetSession::on_start(const protocol::StartRun& m) noexcept {
   if (state_ == TargetState::running) return CommandResult::busy;
   if (m.decimation < 1) return CommandResult::invalid_value;  // the decoder refuses it already
   const std::size_t channels = backend_.channels().channel_count;
   const std::size_t max_samples = protocol::max_samples_per_frame(channels);
   if (max_samples == 0) return CommandResult::invalid_value;  // a backend without a valid channel list
-  const CommandResult r = backend_.begin_run(params_, kind_);
+  // The watchdog in the drive's ticks (the session's tick rate), rounded up.
+  RunSetup sup;
+  const std::uint64_t wd = (config_.watchdog_us * config_.tick_Hz + 999999u) / 1000000u;
+  sup.watchdog_ticks = static_cast<std::uint32_t>(std::min<std::uint64_t>(wd, 0xFFFFFFFFu));
+  sup.ramp_ticks = config_.ramp_ticks;
+  sup.mode = m.mode;
+  const CommandResult r = backend_.begin_run(params_, kind_, sup);
   if (r != CommandResult::ok) return r;
-  backend_.set_command_scale(control::real_t(1));
   state_ = TargetState::running;
   fault_ = FaultCode::none;
+  mode_ = m.mode;
   decimation_ = m.decimation;
   samples_per_frame_ = static_cast<std::uint32_t>(
       m.samples_per_frame == 0 ? max_samples : std::min<std::size_t>(m.samples_per_frame, max_samples));
   duration_ticks_ = m.duration_ticks;
   run_ticks_ = 0;
-  last_heartbeat_us_ = now_us;
-  ramping_ = false;
-  ramp_done_ = 0;
   gains_staged_ = false;  // begin_run took the current gains
   sequence_ = 0;
   batch_.channel_count = static_cast<std::uint8_t>(channels);
@@ -282,36 +311,25 @@ void TargetSession::flush_batch() noexcept {
 void TargetSession::end_run(FaultCode fault) noexcept {
   flush_batch();
   backend_.end_run();
-  ramping_ = false;
   gains_staged_ = false;
+  if (fault == FaultCode::heartbeat_timeout) ++counters_.watchdog_trips;
   state_ = fault == FaultCode::none ? TargetState::idle : TargetState::faulted;
   fault_ = fault;
   send_status(0, CommandResult::ok);  // unsolicited: the run is over
 }
 
-void TargetSession::on_tick(std::uint64_t now_us) noexcept {
+void TargetSession::on_tick(std::uint64_t /*now_us*/) noexcept {
   const std::uint64_t this_tick = tick_++;
   if (state_ != TargetState::running) return;
+  if (mode_ == protocol::RunMode::pil) {  // the host's PIL_SENSORS tick the drive, not the clock
+    if (gains_staged_ && backend_.post_gains(params_.gains)) gains_staged_ = false;
+    poll_pil();
+    return;
+  }
 
-  if (gains_staged_) {  // the tick boundary: the gains written since the last tick take effect now
-    backend_.set_gains(params_.gains);
-    gains_staged_ = false;
-  }
-  if (!ramping_ && now_us > last_heartbeat_us_ && now_us - last_heartbeat_us_ > config_.watchdog_us) {
-    ramping_ = true;  // a late heartbeat does not cancel it: the host lost the link for too long
-    ramp_done_ = 0;
-    ++counters_.watchdog_trips;
-  }
-  if (ramping_) {
-    if (ramp_done_ >= config_.ramp_ticks) {  // ramp_ticks 0: no ramp, stop at once
-      end_run(FaultCode::heartbeat_timeout);
-      return;
-    }
-    ++ramp_done_;
-    const auto k = static_cast<control::real_t>(config_.ramp_ticks - ramp_done_) /
-                   static_cast<control::real_t>(config_.ramp_ticks);
-    backend_.set_command_scale(k);
-  }
+  // The drive takes posted gains at its next tick boundary, all at once; a post the drive has not
+  // taken yet is retried on the next tick with the newest values.
+  if (gains_staged_ && backend_.post_gains(params_.gains)) gains_staged_ = false;
 
   const std::size_t channels = batch_.channel_count;
   FaultCode fault = FaultCode::none;
@@ -325,10 +343,27 @@ void TargetSession::on_tick(std::uint64_t now_us) noexcept {
 
   if (!more) {
     end_run(fault);
-  } else if (ramping_ && ramp_done_ >= config_.ramp_ticks) {
-    end_run(FaultCode::heartbeat_timeout);  // the ramp reached zero torque on this tick
   } else if (duration_ticks_ > 0 && run_ticks_ >= duration_ticks_) {
     end_run(FaultCode::none);
+  }
+}
+
+void TargetSession::on_pil_sensors(const protocol::PilSensors& m) noexcept {
+  backend_.feed_watchdog();  // a lock-step host is alive as long as it steps
+  if (gains_staged_ && backend_.post_gains(params_.gains)) gains_staged_ = false;
+  if (!backend_.pil_submit(m)) {
+    send_status(static_cast<std::uint8_t>(MsgType::pil_sensors), CommandResult::busy);
+    return;
+  }
+  poll_pil();  // a backend that computes at once answers now
+}
+
+void TargetSession::poll_pil() noexcept {
+  protocol::PilCommand c;
+  FaultCode fault = FaultCode::none;
+  while (state_ == TargetState::running && backend_.pil_poll(c, fault)) {
+    if (send(c)) ++counters_.pil_steps;
+    if (fault != FaultCode::none) end_run(fault);
   }
 }
 
@@ -337,7 +372,6 @@ void TargetSession::on_link_lost() noexcept {
     backend_.end_run();
     state_ = TargetState::idle;
     fault_ = FaultCode::none;
-    ramping_ = false;
     gains_staged_ = false;
     batch_.sample_count = 0;
   }

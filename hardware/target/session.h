@@ -5,12 +5,15 @@
 //
 // Inputs:  received bytes (on_bytes, any chunking) and one on_tick() per control tick, at tick_Hz,
 //          idle or not (the tick counter is the target's clock); both with a monotonic time in µs
-//          that only the heartbeat watchdog uses.
+//          (unused today: the watchdog counts the drive's ticks; kept for link timeouts).
 // Outputs: complete frames handed to a ByteSink (answers, unsolicited STATUS, TELEMETRY), and calls
-//          into a TargetBackend (the drive: a plant simulation on smc-target, the inverter on an MCU).
-// Behaviour: handshake (HELLO) gating, parameter reads and validated writes (gains staged during a
-//          run and applied at the next tick boundary), controller and reference selection, runs with
-//          decimated, batched telemetry, STOP, the heartbeat watchdog with its torque ramp, faults.
+//          into a TargetBackend (the drive, control::Drive: with a plant simulation on smc-target,
+//          with the on-target plant or the host's plant (PIL) in the firmware).
+// Behaviour: handshake (HELLO) gating, parameter reads and validated writes (gains posted to the
+//          drive during a run; the drive applies them at its next tick boundary), controller and
+//          reference selection, runs with decimated, batched telemetry, STOP, faults. The heartbeat
+//          watchdog and its torque ramp are the drive's (control::DriveSupervisor): the session
+//          feeds it on every HEARTBEAT and ends the run when the drive reports heartbeat_timeout.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -35,25 +38,40 @@ class ByteSink {
   ~ByteSink() = default;  // never deleted through this interface (no heap on a target)
 };
 
-/// The drive the session controls. The session calls begin_run, then tick/set_gains/
-/// set_command_scale between ticks, then end_run exactly once per successful begin_run.
+/// How a run starts: its mode, and the watchdog in the drive's position ticks (the session's ticks).
+struct RunSetup {
+  protocol::RunMode mode = protocol::RunMode::own_plant;
+  std::uint32_t watchdog_ticks = 0;  ///< ticks without a HEARTBEAT before the ramp; 0: none
+  std::uint32_t ramp_ticks = 50;     ///< ticks of the torque ramp 1 -> 0
+};
+
+/// The drive the session controls. The session calls begin_run, then tick/post_gains/feed_watchdog
+/// between ticks, then end_run exactly once per successful begin_run.
 class TargetBackend {
  public:
   /// The telemetry channel list (sent after HELLO); the same for the backend's lifetime.
   virtual const protocol::TelemetryHeader& channels() const = 0;
   /// Extra target rules for a write that passed the table's range check (ok, read_only, busy, ...).
   virtual protocol::ParamStatus check_write(protocol::ParamId id, double value) const = 0;
-  /// Validates the parameters and starts a run at command scale 1: ok, or invalid_value (not started).
-  virtual protocol::CommandResult begin_run(const protocol::ParamSet& params,
-                                            control::ControllerKind kind) = 0;
+  /// Validates the parameters and starts a run with a fed watchdog: ok, or invalid_value (not started).
+  virtual protocol::CommandResult begin_run(const protocol::ParamSet& params, control::ControllerKind kind,
+                                            const RunSetup& supervision) = 0;
   /// One control tick: writes this tick's channel values (channels().channel_count of them). Returns
-  /// false when this tick was the run's last: fault none = completed, else the fault. The values of
-  /// that last tick are still a sample of the run.
+  /// false when this tick was the run's last: fault none = completed, else the fault (a tripped
+  /// watchdog: heartbeat_timeout). The values of that last tick are still a sample of the run.
   virtual bool tick(std::span<float> channel_values, protocol::FaultCode& fault) = 0;
-  /// New gains from the next tick on (already validated).
-  virtual void set_gains(const control::ControllerGains& gains) = 0;
-  /// Multiplies i*_qse from the next tick on; 1 normal, 0 no torque (the watchdog ramp).
-  virtual void set_command_scale(control::real_t k) = 0;
+  /// New gains for the drive's next tick boundary (already validated). false: the previous set has not
+  /// been taken yet; the session posts again on its next tick.
+  virtual bool post_gains(const control::ControllerGains& gains) = 0;
+  /// A HEARTBEAT (or, in a PIL run, a PIL_SENSORS) arrived during the run.
+  virtual void feed_watchdog() = 0;
+  /// PIL run: one drive tick on the host's readings. false: not accepted (the previous step is still
+  /// being computed). The result comes from pil_poll, at once or from a later control interrupt.
+  virtual bool pil_submit(const protocol::PilSensors& sensors) = 0;
+  /// PIL run: the result of a submitted step, once. `fault` other than none: the run is over.
+  virtual bool pil_poll(protocol::PilCommand& command, protocol::FaultCode& fault) = 0;
+  /// The execution profile (the session adds its own telemetry_dropped).
+  virtual void stats(protocol::TargetStats& stats) const = 0;
   /// Stops the run (idempotent for the backend; the session calls it once per run).
   virtual void end_run() = 0;
 
@@ -64,7 +82,7 @@ class TargetBackend {
 struct TargetConfig {
   const char* firmware_id = "smc-target";  ///< up to kFirmwareIdMax bytes (longer: cut)
   std::uint32_t tick_Hz = 5000;            ///< rate of on_tick() (position-controller ticks)
-  std::uint64_t watchdog_us = 200000;      ///< a run expects a HEARTBEAT at least this often
+  std::uint64_t watchdog_us = 200000;      ///< a run expects a HEARTBEAT at least this often (0: none)
   std::uint32_t ramp_ticks = 50;           ///< watchdog torque ramp 1 -> 0 (about 10 ms of ticks)
 };
 
@@ -78,7 +96,8 @@ struct SessionCounters {
   std::uint64_t malformed = 0;          ///< frames answered STATUS malformed
   std::uint64_t unknown = 0;            ///< frames answered STATUS unknown_message
   std::uint64_t runs = 0;               ///< runs started
-  std::uint64_t watchdog_trips = 0;     ///< runs ramped down for lack of heartbeats
+  std::uint64_t watchdog_trips = 0;     ///< runs ended by the drive's watchdog (heartbeat_timeout)
+  std::uint64_t pil_steps = 0;          ///< PIL_COMMAND frames sent
 };
 
 class TargetSession {
@@ -90,8 +109,8 @@ class TargetSession {
 
   /// Decodes `bytes` and handles every complete frame (answers go to the sink at once).
   void on_bytes(std::span<const std::uint8_t> bytes, std::uint64_t now_us) noexcept;
-  /// One control tick (always at tick_Hz). During a run: staged gains, watchdog, backend tick,
-  /// sampling, batching, and the end of the run.
+  /// One control tick (always at tick_Hz). During a run: staged gains posted, backend tick,
+  /// sampling, batching, and the end of the run; in a PIL run, the drive's answers are sent.
   void on_tick(std::uint64_t now_us) noexcept;
   /// The link is gone (TCP client disconnected): a run ends without frames (backend.end_run, state
   /// idle; a fault stays until acknowledged), the handshake is forgotten, partial input dropped.
@@ -103,8 +122,8 @@ class TargetSession {
   const protocol::ParamSet& params() const noexcept { return params_; }
   control::ControllerKind controller() const noexcept { return kind_; }
   bool handshaken() const noexcept { return handshaken_; }
-  bool ramping() const noexcept { return ramping_; }  ///< the watchdog ramp is in progress
   std::uint32_t decimation() const noexcept { return decimation_; }
+  protocol::RunMode mode() const noexcept { return mode_; }
   std::uint32_t samples_per_frame() const noexcept { return samples_per_frame_; }
   std::uint64_t run_ticks() const noexcept { return run_ticks_; }  ///< ticks of the current/last run
   const protocol::DecoderCounters& decoder_counters() const noexcept { return decoder_.counters(); }
@@ -112,14 +131,16 @@ class TargetSession {
   const TargetConfig& config() const noexcept { return config_; }
 
  private:
-  void handle(const protocol::Frame& frame, std::uint64_t now_us) noexcept;
+  void handle(const protocol::Frame& frame) noexcept;
   void on_hello(const protocol::Hello& theirs) noexcept;
   void on_param_read(const protocol::ParamRead& m) noexcept;
   void on_param_write(const protocol::ParamWrite& m) noexcept;
   protocol::CommandResult on_select(const protocol::SelectController& m) noexcept;
   protocol::CommandResult on_set_reference(const protocol::SetReference& m) noexcept;
-  protocol::CommandResult on_start(const protocol::StartRun& m, std::uint64_t now_us) noexcept;
+  protocol::CommandResult on_start(const protocol::StartRun& m) noexcept;
   void on_stop() noexcept;
+  void on_pil_sensors(const protocol::PilSensors& m) noexcept;
+  void poll_pil() noexcept;
   void end_run(protocol::FaultCode fault) noexcept;
   void flush_batch() noexcept;
   void send_status(std::uint8_t answers, protocol::CommandResult result) noexcept;
@@ -139,14 +160,12 @@ class TargetSession {
   std::uint64_t tick_ = 0;
 
   // The run.
-  bool gains_staged_ = false;  ///< a gain write waits for the next tick boundary
+  bool gains_staged_ = false;  ///< a gain write waits to be posted to the drive
+  protocol::RunMode mode_ = protocol::RunMode::own_plant;
   std::uint32_t decimation_ = 1;
   std::uint32_t samples_per_frame_ = 1;
   std::uint32_t duration_ticks_ = 0;
   std::uint64_t run_ticks_ = 0;
-  std::uint64_t last_heartbeat_us_ = 0;
-  bool ramping_ = false;
-  std::uint32_t ramp_done_ = 0;  ///< ramp ticks done
   std::uint32_t sequence_ = 0;
   std::array<float, protocol::kMaxChannels> values_{};
   protocol::Telemetry batch_{};

@@ -85,6 +85,18 @@ void check_frame(const Frame& f) {
     case MsgType::telemetry_header:
       check_typed<TelemetryHeader>(f);
       break;
+    case MsgType::pil_sensors:
+      check_typed<PilSensors>(f);
+      break;
+    case MsgType::pil_command:
+      check_typed<PilCommand>(f);
+      break;
+    case MsgType::get_stats:
+      check_typed<GetStats>(f);
+      break;
+    case MsgType::stats:
+      check_typed<TargetStats>(f);
+      break;
     case MsgType::telemetry: {
       check_typed<Telemetry>(f);
       Telemetry t;

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <deque>
 #include <limits>
 #include <vector>
 
+#include "control/drive.h"
 #include "hardware/protocol/frame.h"
 #include "hardware/protocol/messages.h"
 #include "hardware/protocol/schema.h"
@@ -32,6 +34,7 @@ ParamId id_of(const char* key) {
 }
 
 // Channels: 0 the backend's tick index within the run, 1 the command scale, 2 the hosm_W it runs with.
+// Its supervision (gain mailbox, watchdog, ramp) is the drive's own, control::DriveSupervisor.
 class FakeBackend final : public TargetBackend {
  public:
   FakeBackend() {
@@ -46,42 +49,73 @@ class FakeBackend final : public TargetBackend {
   ParamStatus check_write(ParamId id, double value) const override {
     return id == id_of("f_current_Hz") && value != 10000.0 ? ParamStatus::read_only : ParamStatus::ok;
   }
-  CommandResult begin_run(const ParamSet& params, ControllerKind kind) override {
+  CommandResult begin_run(const ParamSet& params, ControllerKind kind,
+                          const smc::target::RunSetup& sup) override {
     ++begins;
     if (refuse) return CommandResult::invalid_value;
     gains = params.gains;
     run_kind = kind;
     n = 0;
     scale = 1.0f;
+    supervisor.configure(sup.watchdog_ticks, sup.ramp_ticks);
     running = true;
     return CommandResult::ok;
   }
   bool tick(std::span<float> v, FaultCode& fault) override {
     ++ticks;
+    const smc::control::ControllerGains before = gains;
+    scale = supervisor.on_position_tick(gains);
+    if (std::memcmp(&before, &gains, sizeof gains) != 0) ++gain_sets;
     v[0] = static_cast<float>(n);
     v[1] = static_cast<float>(scale);
     v[2] = static_cast<float>(gains.hosm_W);
     ++n;
     fault = end_fault;
+    if (supervisor.tripped()) {
+      fault = FaultCode::heartbeat_timeout;
+      return false;
+    }
     return end_after == 0 || n < end_after;
   }
-  void set_gains(const smc::control::ControllerGains& g) override {
-    gains = g;
-    ++gain_sets;
+  bool post_gains(const smc::control::ControllerGains& g) override { return supervisor.post_gains(g); }
+  void feed_watchdog() override { supervisor.feed(); }
+  // PIL: answers step k with v_ds = 2 * theta, after `pil_latency` polls (an interrupt's delay).
+  bool pil_submit(const PilSensors& in) override {
+    if (pil_pending) return false;
+    pil_pending = true;
+    pil_in = in;
+    pil_wait = pil_latency;
+    return true;
   }
-  void set_command_scale(smc::control::real_t k) override { scale = k; }
+  bool pil_poll(PilCommand& c, FaultCode& fault) override {
+    if (!pil_pending || pil_wait-- > 0) return false;
+    pil_pending = false;
+    c = PilCommand{};
+    c.step = pil_in.step;
+    c.v_ds_V = 2.0f * pil_in.theta_rad;
+    fault = FaultCode::none;
+    return true;
+  }
+  void stats(TargetStats& s) const override {
+    s.clock_Hz = 1000;
+    s.control_ticks = static_cast<std::uint64_t>(ticks);
+  }
   void end_run() override {
     ++ends;
     running = false;
   }
 
   TelemetryHeader header_{};
+  smc::control::DriveSupervisor supervisor;
   smc::control::ControllerGains gains{};
   ControllerKind run_kind = ControllerKind::hosm;
   smc::control::real_t scale = 1;
   long n = 0, ticks = 0, end_after = 0;  ///< end_after > 0: tick() returns false on that tick
   FaultCode end_fault = FaultCode::none;
   bool refuse = false, running = false;
+  PilSensors pil_in{};
+  bool pil_pending = false;
+  int pil_latency = 0, pil_wait = 0;
   int begins = 0, ends = 0, gain_sets = 0;
 };
 
@@ -173,8 +207,9 @@ struct Rig {
     sink.frames.clear();
   }
   // Starts a run and consumes its STATUS ok.
-  bool start(std::uint16_t decimation, std::uint8_t spf, std::uint32_t duration = 0) {
-    send(StartRun{decimation, spf, duration});
+  bool start(std::uint16_t decimation, std::uint8_t spf, std::uint32_t duration = 0,
+             RunMode mode = RunMode::own_plant) {
+    send(StartRun{decimation, spf, duration, mode});
     const Status s = sink.status();
     return s.answers == 0x22 && s.result == CommandResult::ok && s.state == TargetState::running;
   }

@@ -6,3 +6,4 @@ smc_add_test(test_smc_target SOURCES test_smc_target.cpp LIBS Qt6::Core smc_prot
 target_compile_definitions(test_smc_target PRIVATE SMC_TARGET_PATH="$<TARGET_FILE:smc-target>")
 add_dependencies(test_smc_target smc-target)
 set_tests_properties(test_smc_target PROPERTIES TIMEOUT 300)
+smc_add_test(test_target_pil SOURCES test_target_pil.cpp LIBS smc_target_core smc_protocol smc_control)

@@ -5,7 +5,6 @@
 #include <QTest>
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 #include "hardware/protocol/frame.h"
@@ -139,6 +138,13 @@ class TestProtocolMessages : public QObject {
     check_round_trip(ref);
     check_round_trip(StartRun{5, 10, 20000});
     check_round_trip(StartRun{});
+    check_round_trip(StartRun{1, 0, 0, RunMode::pil});
+    check_round_trip(PilSensors{7, 1.5f, -2.25f, 3.125f, -0.5f, 300.0f});
+    check_round_trip(PilSensors{0xFFFFFFFFu, -3.4e38f, 0, 0, 0, 0});
+    check_round_trip(PilCommand{9, 100.0f, -50.0f, 9.0f, -0.25f, 1.0f, 8.8f,
+                                static_cast<std::uint8_t>(kPilCurrentLimited | kPilPositionTick)});
+    check_round_trip(GetStats{});
+    check_round_trip(TargetStats{25000000, 10000, 123456789012ull, 3, 4100, 5200, 4000, 120, 2048, 16384, 7});
     check_round_trip(Stop{});
     check_round_trip(Status{TargetState::running, FaultCode::none, 0x22, CommandResult::ok,
                             ControllerKind::reaching_law, 0x0102030405060708ull});
@@ -239,6 +245,10 @@ class TestProtocolMessages : public QObject {
     check_exact_length(SetReference{});
     check_exact_length(StartRun{});
     check_exact_length(Stop{});
+    check_exact_length(PilSensors{});
+    check_exact_length(PilCommand{});
+    check_exact_length(GetStats{});
+    check_exact_length(TargetStats{});
     check_exact_length(Status{});
     check_exact_length(example_header());
     check_exact_length(example_telemetry());
@@ -247,7 +257,14 @@ class TestProtocolMessages : public QObject {
   void malformedPayloadsAreRefused() {
     QCOMPARE(decode_payload<SelectController>({7}), DecodeStatus::malformed);  // kControllerCount = 7
     QCOMPARE(decode_payload<SelectController>({6}), DecodeStatus::ok);
-    QCOMPARE(decode_payload<StartRun>({0, 0, 0, 0, 0, 0, 0}), DecodeStatus::malformed);  // decimation 0
+    QCOMPARE(decode_payload<StartRun>({0, 0, 0, 0, 0, 0, 0, 0}), DecodeStatus::malformed);  // decimation 0
+    QCOMPARE(decode_payload<StartRun>({1, 0, 0, 0, 0, 0, 0, 1}), DecodeStatus::ok);         // PIL
+    QCOMPARE(decode_payload<StartRun>({1, 0, 0, 0, 0, 0, 0, 2}), DecodeStatus::malformed);  // no mode 2
+    QCOMPARE(decode_payload<StartRun>({1, 0, 0, 0, 0, 0, 0}), DecodeStatus::malformed);     // version 1's
+    Bytes pil = payload_of(PilCommand{});
+    pil.back() = 0x10;  // an undefined flag
+    QCOMPARE(decode_payload<PilCommand>(pil), DecodeStatus::malformed);
+    QVERIFY(encode(PilCommand{0, 0, 0, 0, 0, 0, 0, 0x80}).empty());
     Bytes status = payload_of(Status{});
     status[0] = 3;  // state
     QCOMPARE(decode_payload<Status>(status), DecodeStatus::malformed);
@@ -348,7 +365,8 @@ class TestProtocolMessages : public QObject {
   }
 
   void handshake() {
-    const Hello target = example_hello();
+    Hello target = example_hello();
+    target.protocol_version = kProtocolVersion;
     Hello host;
     host.schema_hash = target.schema_hash;
     QCOMPARE(check_hello(host, target), HandshakeResult::ok);
@@ -357,7 +375,7 @@ class TestProtocolMessages : public QObject {
     other.schema_hash ^= 1;
     QCOMPARE(check_hello(other, target), HandshakeResult::schema_mismatch);
     other = host;
-    other.protocol_version = 2;
+    other.protocol_version = 1;  // a version-1 host cannot drive a version-2 target
     QCOMPARE(check_hello(other, target), HandshakeResult::version_mismatch);
     QCOMPARE(check_hello(target, target), HandshakeResult::same_role);
     other = host;

@@ -142,7 +142,7 @@ class TestTargetRun : public QObject {
       r.ticks(250);
       r.send(Heartbeat{static_cast<std::uint32_t>(k)});
     }
-    QVERIFY(!r.session.ramping());
+    QVERIFY(!r.backend.supervisor.ramping());
     QCOMPARE(r.session.state(), TargetState::running);
     r.sink.frames.clear();
     // Silence: the ramp starts on the first tick more than 200 ms after the last heartbeat.
@@ -150,7 +150,7 @@ class TestTargetRun : public QObject {
     std::vector<float> scale;
     bool heartbeat_sent = false;
     while (r.session.state() == TargetState::running && r.now_us < last_hb + 1000000) {
-      if (r.session.ramping() && !heartbeat_sent) {
+      if (r.backend.supervisor.ramping() && !heartbeat_sent) {
         r.send(Heartbeat{99});  // too late: does not cancel the ramp
         heartbeat_sent = true;
       }

@@ -1,0 +1,253 @@
+#pragma once
+// The drive: everything that runs on a drive's processor each current-loop tick, without a plant.
+// The desktop simulation (model::ClosedLoop), the virtual target and the firmware run this object.
+//
+// Inputs per tick (DriveSensors): the measured stator currents in the stationary frame (the Clarke
+//   transform of the phase currents, transforms.h), the measured shaft angle and speed (read on
+//   position ticks only), the DC-link voltage.
+// Outputs per tick: the stationary-frame voltage command v*_dqs for the inverter, and the drive's
+//   telemetry (reference, the measurements as used, i*_qse, s, synchronous-frame currents and
+//   voltages, limit flags) through the accessors.
+// Schedule, one tick() per current-loop period Tc = 1/f_i, at t = t_start + k Tc:
+//   1. every N_pos-th tick (a position tick): staged gains are taken (all at once, at this
+//      boundary), the watchdog is checked (without feed_watchdog() for watchdog_ticks position
+//      ticks, i*_qse is ramped to zero over ramp_ticks position ticks, then the drive trips), the
+//      measured angle and speed pass the measurement-delay FIFO, the reference is evaluated at t and
+//      the position controller gives i*_qse (position_controller.h);
+//   2. indirect field orientation + synchronous-frame PI current loops give v*_dqs, with the
+//      delay compensation of the inverse-Park angle (vector_control.h);
+//   3. the command is held for the inverter: a target writes it to the PWM at the next period
+//      boundary (the one-tick computation delay); a simulation applies it as configured.
+// Concurrency on a target: tick() runs in the control interrupt; post_gains() and feed_watchdog()
+//   may be called from the main loop at any time (they touch only the gain mailbox and an atomic
+//   counter; nothing the interrupt waits on). configure() and the accessors only while the
+//   interrupt does not tick this drive.
+// No heap, no exceptions, no clock reads: the tick count is the drive's clock.
+#include <atomic>
+#include <cstdint>
+
+#include "control/controller_params.h"
+#include "control/drive_params.h"
+#include "control/position_controller.h"
+#include "control/reference.h"
+#include "control/scalar.h"
+#include "control/transforms.h"
+#include "control/vector_control.h"
+
+namespace smc::control {
+
+inline constexpr std::uint32_t kMaxMeasurementDelayTicks = 16;
+
+struct DriveSensors {
+  real_t i_ds_A, i_qs_A;   ///< measured stator currents, stationary frame
+  real_t theta_rad;        ///< measured mechanical angle (used on position ticks)
+  real_t omega_rad_per_s;  ///< measured mechanical speed (used on position ticks)
+  real_t v_dc_V;           ///< DC-link voltage
+};
+
+struct DriveConfig {
+  DriveParams drive{};  ///< with the controller's machine estimates resolved
+  ControllerKind kind = ControllerKind::hosm;
+  ControllerGains gains{};
+  ReferenceParams reference{};
+  const ReferenceTable* table = nullptr;      ///< kind table: nodes owned by the caller for the run
+  real_t t_start_s = 0;                       ///< time of the first tick
+  std::uint32_t computation_delay_ticks = 1;  ///< 0 or 1 current-loop periods
+  std::uint32_t measurement_delay_ticks = 0;  ///< 0..kMaxMeasurementDelayTicks position ticks
+  bool prefluxed = true;                      ///< start with the d-axis integrator at Rs^ i*_dse
+  std::uint32_t watchdog_ticks = 0;           ///< position ticks without a feed before the ramp; 0: off
+  std::uint32_t ramp_ticks = 50;              ///< position ticks of the ramp 1 -> 0 (0: trip at once)
+};
+
+/// One gain set from the main loop to the control tick: the drive's active gains and this slot are
+/// the double buffer. The main loop owns the slot while it is empty, the tick while it is full.
+class GainMailbox {
+ public:
+  /// false: the previous set has not been taken yet (try again later; nothing is overwritten).
+  bool post(const ControllerGains& g) noexcept {
+    if (full_.load(std::memory_order_acquire)) return false;
+    slot_ = g;
+    full_.store(true, std::memory_order_release);
+    return true;
+  }
+  bool take(ControllerGains& g) noexcept {
+    if (!full_.load(std::memory_order_acquire)) return false;
+    g = slot_;
+    full_.store(false, std::memory_order_release);
+    return true;
+  }
+  void clear() noexcept { full_.store(false, std::memory_order_relaxed); }
+
+ private:
+  ControllerGains slot_{};
+  std::atomic<bool> full_{false};
+};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<std::uint32_t>::is_always_lock_free);
+
+/// The drive's supervision at each position-tick boundary: the staged gains (GainMailbox) and the
+/// heartbeat watchdog with its torque ramp. Without feed() for more than watchdog_ticks position
+/// ticks the command scale steps down (n-1)/n, ..., 0 over ramp_ticks position ticks; the tick at
+/// zero is the last (tripped). A late feed does not cancel a ramp: the link was gone too long.
+/// post_gains() and feed() are the main loop's; everything else is the control tick's.
+class DriveSupervisor {
+ public:
+  /// watchdog_ticks 0: no watchdog. ramp_ticks 0: trip on the first late tick, without a ramp.
+  void configure(std::uint32_t watchdog_ticks, std::uint32_t ramp_ticks) noexcept {
+    watchdog_ticks_ = watchdog_ticks;
+    ramp_ticks_ = ramp_ticks;
+    mailbox_.clear();
+    feeds_seen_ = feeds_.load(std::memory_order_relaxed);
+    ticks_since_feed_ = 0;
+    ramping_ = false;
+    tripped_ = false;
+    ramp_done_ = 0;
+    scale_ = real_t(1);
+  }
+  /// At a position-tick boundary: staged gains replace `gains`; returns the command scale.
+  real_t on_position_tick(ControllerGains& gains) noexcept {
+    ControllerGains staged;
+    if (mailbox_.take(staged)) gains = staged;
+    if (watchdog_ticks_ == 0) return scale_;
+    const std::uint32_t feeds = feeds_.load(std::memory_order_relaxed);
+    if (feeds != feeds_seen_) {
+      feeds_seen_ = feeds;
+      ticks_since_feed_ = 0;
+    } else if (ticks_since_feed_ <= watchdog_ticks_) {
+      ++ticks_since_feed_;
+    }
+    if (!ramping_ && ticks_since_feed_ > watchdog_ticks_) {
+      ramping_ = true;
+      ramp_done_ = 0;
+    }
+    if (!ramping_) return scale_;
+    if (ramp_done_ < ramp_ticks_) ++ramp_done_;
+    scale_ = ramp_ticks_ == 0
+                 ? real_t(0)
+                 : static_cast<real_t>(ramp_ticks_ - ramp_done_) / static_cast<real_t>(ramp_ticks_);
+    if (ramp_done_ >= ramp_ticks_) tripped_ = true;
+    return scale_;
+  }
+  bool post_gains(const ControllerGains& g) noexcept { return mailbox_.post(g); }
+  void feed() noexcept { feeds_.fetch_add(1, std::memory_order_relaxed); }
+  bool ramping() const noexcept { return ramping_; }
+  bool tripped() const noexcept { return tripped_; }
+  real_t scale() const noexcept { return scale_; }
+
+ private:
+  GainMailbox mailbox_;
+  std::atomic<std::uint32_t> feeds_{0};
+  std::uint32_t watchdog_ticks_ = 0;
+  std::uint32_t ramp_ticks_ = 0;
+  std::uint32_t feeds_seen_ = 0;
+  std::uint32_t ticks_since_feed_ = 0;
+  std::uint32_t ramp_done_ = 0;
+  bool ramping_ = false;
+  bool tripped_ = false;
+  real_t scale_ = real_t(1);
+};
+
+class Drive {
+ public:
+  /// Resets every state for a new run (the configuration must be valid).
+  void configure(const DriveConfig& config) noexcept;
+
+  /// The next tick() is a position tick (it reads theta_rad and omega_rad_per_s).
+  bool position_tick_due() const noexcept { return pos_phase_ == 0; }
+
+  /// One current-loop tick (see the schedule above).
+  void tick(const DriveSensors& in) noexcept;
+
+  // --- The last tick's results (the telemetry).
+  /// v*_dqs of the last tick (before the first: the prefluxing voltage; after a trip: zero). With a
+  /// computation delay of one tick the inverter applies it over the next period, so the simulation
+  /// advances its plant with command() before calling tick().
+  DQ<real_t> command() const noexcept { return {vout_.v_ds_ref_V, vout_.v_qs_ref_V}; }
+  const VectorControlOut& current_loop() const noexcept { return vout_; }
+  const PositionControllerOut& position_out() const noexcept { return pc_out_; }
+  const ReferenceSample& reference() const noexcept { return ref_; }
+  real_t theta_meas_rad() const noexcept { return meas_.theta_rad; }  ///< as the controller used it
+  real_t omega_meas_rad_per_s() const noexcept { return meas_.omega_rad_per_s; }
+  real_t i_dse_ref_A() const noexcept { return cfg_.drive.i_dse_ref_A; }
+  const ControllerGains& gains() const noexcept { return gains_; }
+  ControllerKind kind() const noexcept { return cfg_.kind; }
+  real_t command_scale() const noexcept { return supervisor_.scale(); }
+  bool ramping() const noexcept { return supervisor_.ramping(); }
+  /// The watchdog ramp reached zero torque: the run must end (heartbeat_timeout).
+  bool tripped() const noexcept { return supervisor_.tripped(); }
+  std::uint64_t ticks() const noexcept { return ticks_; }
+  real_t period_s() const noexcept { return Tc_s_; }
+  std::uint32_t position_divider() const noexcept { return n_pos_; }
+
+  // --- Safe from the main loop while tick() runs in an interrupt.
+  /// Gains for the next position tick on (validated by the caller). false: the previous post has
+  /// not been taken yet; keep it staged and post again later.
+  bool post_gains(const ControllerGains& g) noexcept { return supervisor_.post_gains(g); }
+  /// A sign of life from the host (a HEARTBEAT).
+  void feed_watchdog() noexcept { supervisor_.feed(); }
+
+ private:
+  struct Measured {
+    real_t theta_rad;
+    real_t omega_rad_per_s;
+  };
+  void position_tick(const DriveSensors& in) noexcept;
+
+  DriveConfig cfg_{};
+  ControllerGains gains_{};
+  CurrentLoopGains cl_{};
+  real_t Tc_s_ = real_t(1e-4);
+  real_t T_pos_s_ = real_t(2e-4);
+  std::uint32_t n_pos_ = 2;
+  std::uint32_t pos_phase_ = 0;
+  std::uint64_t ticks_ = 0;
+
+  PositionControllerState pc_state_{};
+  VectorControlState vc_state_{};
+  PositionControllerOut pc_out_{};
+  VectorControlOut vout_{};
+  ReferenceSample ref_{};
+  Measured meas_{};
+  Measured meas_fifo_[kMaxMeasurementDelayTicks]{};
+  std::uint32_t meas_pos_ = 0;
+
+  DriveSupervisor supervisor_;  ///< the tick-boundary gain update and the watchdog
+};
+
+// Inline: the simulation calls these 10 000 times per simulated second and inlines them into its tick.
+inline void Drive::position_tick(const DriveSensors& in) noexcept {
+  const real_t scale = supervisor_.on_position_tick(gains_);
+  // Measurement delay: a short FIFO of position samples (a delay of 0 uses the sample at once).
+  const Measured now{in.theta_rad, in.omega_rad_per_s};
+  if (cfg_.measurement_delay_ticks == 0) {
+    meas_ = now;
+  } else {
+    meas_ = meas_fifo_[meas_pos_];
+    meas_fifo_[meas_pos_] = now;
+    if (++meas_pos_ == cfg_.measurement_delay_ticks) meas_pos_ = 0;
+  }
+  const real_t t = cfg_.t_start_s + static_cast<real_t>(ticks_) * Tc_s_;
+  ref_ = reference_at(cfg_.reference, cfg_.table, t);
+  const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
+                                 meas_.omega_rad_per_s};
+  pc_out_ = position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
+  if (scale != real_t(1)) pc_out_.i_qse_ref_A *= scale;
+}
+
+inline void Drive::tick(const DriveSensors& in) noexcept {
+  if (pos_phase_ == 0) {
+    if (supervisor_.tripped()) {  // after the ramp: no torque, no voltage, until configure()
+      vout_.v_ds_ref_V = vout_.v_qs_ref_V = real_t(0);
+      ++ticks_;
+      if (++pos_phase_ == n_pos_) pos_phase_ = 0;
+      return;
+    }
+    position_tick(in);
+  }
+  const VectorControlIn vin{in.i_ds_A,           in.i_qs_A, meas_.omega_rad_per_s, cfg_.drive.i_dse_ref_A,
+                            pc_out_.i_qse_ref_A, in.v_dc_V};
+  vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
+  ++ticks_;
+  if (++pos_phase_ == n_pos_) pos_phase_ = 0;
+}
+
+}  // namespace smc::control
