@@ -13,3 +13,16 @@ smc_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS smc_model smc_co
 smc_add_test(test_scenario_io SOURCES test_scenario_io.cpp LIBS smc_model smc_control)
 target_compile_definitions(test_scenario_io PRIVATE SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
 smc_add_test(test_fast_paths SOURCES test_fast_paths.cpp LIBS smc_model smc_control Eigen3::Eigen)
+smc_add_test(test_embedded_plant SOURCES test_embedded_plant.cpp LIBS smc_model smc_control Eigen3::Eigen)
+target_include_directories(test_embedded_plant PRIVATE ${PROJECT_SOURCE_DIR})
+# The on-target build of the plant: cross-compiled for a Cortex-M4F when the compiler is installed.
+find_program(SMC_ARM_GXX arm-none-eabi-g++)
+find_program(SMC_ARM_NM arm-none-eabi-nm)
+find_program(SMC_ARM_SIZE arm-none-eabi-size)
+if(SMC_ARM_GXX AND SMC_ARM_NM AND SMC_ARM_SIZE)
+  add_test(NAME test_embedded_plant_cortex_m4
+           COMMAND ${CMAKE_COMMAND} -DGXX=${SMC_ARM_GXX} -DNM=${SMC_ARM_NM} -DSIZE=${SMC_ARM_SIZE}
+                   -DSRC_DIR=${PROJECT_SOURCE_DIR} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/embedded_probe
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/embedded_probe/embedded_probe.cmake)
+  set_tests_properties(test_embedded_plant_cortex_m4 PROPERTIES TIMEOUT 120)
+endif()
