@@ -22,6 +22,12 @@
 // Storage: a FIXED-capacity std::array of nodes over the contiguous range k_lo..k_hi chosen by
 // build() from the largest expected speed; only nodes are stored (24 numbers each) and the cell in
 // use keeps its 24 increments, recomputed when the speed crosses a node.
+// PhiMinusI (the default for a scalar narrower than double): the three diagonal entries of Phi are
+// stored less one and the step adds x back, x_{n+1} = x_n + (Phi - I) x_n + Gamma v. Why: those
+// entries are ~0.998 (the rotor mode), and a rounding error e there shows in the currents as about
+// e / (1 - 0.998); stored as ~-0.002 they carry ~500 times less absolute rounding. In float this
+// makes the plant 3-8 times closer to the double one (measured in the tests); T = double keeps the
+// desktop's form and its operations exactly.
 // Out of range (policy chosen at build):
 //   OutOfRange::compute (default): the missing node is computed in the tick, in T, into a small
 //     cache of kFallbackNodes nodes; the step stays exact, only slower (one 4x4 complex exponential
@@ -242,11 +248,13 @@ enum class OutOfRange : std::uint8_t { compute, clamp };
 /// the reference's 12.1 rad/s peak) at 0.25 rad/s.
 inline constexpr std::size_t kPaperTableNodes = 401;
 
-template <typename T, std::size_t Capacity = kPaperTableNodes>
+template <typename T, std::size_t Capacity = kPaperTableNodes,
+          bool PhiMinusI = (std::numeric_limits<T>::digits < 53)>
 class ExactStepTable {
  public:
   static_assert(Capacity >= 2, "a table needs at least one cell");
   static constexpr std::size_t kFallbackNodes = 4;
+  static constexpr bool kPhiMinusI = PhiMinusI;
   using Node = std::array<T, 24>;
 
   /// Builds nodes k_lo..k_hi, k_hi = -k_lo = ceil(omega_re_max / d_omega) (so every speed up to
@@ -273,6 +281,8 @@ class ExactStepTable {
       const std::array<C, 24> z = exact_step_node(mc, C(k) * C(d_omega_re_rad_per_s), C(h_s));
       Node& n = nodes_[static_cast<std::size_t>(k - k_lo_)];
       for (std::size_t j = 0; j < 24; ++j) n[j] = T(z[j]);
+      if constexpr (PhiMinusI)
+        for (std::size_t r = 0; r < 3; ++r) n[diag(r)] = T(z[diag(r)] - C(1));  // before rounding to T
     }
     count_ = static_cast<std::size_t>(2 * kmax + 1);
     reset_caches();
@@ -317,7 +327,10 @@ class ExactStepTable {
       y[2 * r] = su_re - sv_im;
       y[2 * r + 1] = su_im + sv_re;
     }
-    i = {y[0], y[1], y[2], y[3], y[4], y[5]};
+    if constexpr (PhiMinusI)
+      i = {xs[0] + y[0], xs[1] + y[1], xs[2] + y[2], xs[3] + y[3], xs[4] + y[4], xs[5] + y[5]};
+    else
+      i = {y[0], y[1], y[2], y[3], y[4], y[5]};
   }
 
   /// The electrical step at an electrical speed (tests, or a caller with a frozen speed).
@@ -337,8 +350,15 @@ class ExactStepTable {
   T step_s() const { return h_; }
   OutOfRange policy() const { return policy_; }
   const MachineConstants<T>& machine() const { return mc_; }
-  /// A stored node (k in [first_node, last_node]).
+  /// A stored node (k in [first_node, last_node]), with Phi's diagonal less one if kPhiMinusI.
   const Node& node(std::int32_t k) const { return nodes_[static_cast<std::size_t>(k - k_lo_)]; }
+  /// A stored node as [Phi | Gamma] (ExpStepper::Node's meaning).
+  Node phi_gamma(std::int32_t k) const {
+    Node z = node(k);
+    if constexpr (PhiMinusI)
+      for (std::size_t r = 0; r < 3; ++r) z[diag(r)] += T(1);
+    return z;
+  }
 
   /// Steps whose cell was not in the table (computed on the fly or clamped, by policy).
   std::uint32_t out_of_range_steps() const { return out_of_range_steps_; }
@@ -359,6 +379,7 @@ class ExactStepTable {
   };
 
   std::int32_t k_hi() const { return k_lo_ + static_cast<std::int32_t>(count_) - 1; }
+  static constexpr std::size_t diag(std::size_t r) { return 2 * (4 * r + r); }  // re of Phi(r, r)
 
   // floor(x) by truncation for |x| < 2^31: no libm call.
   static std::int32_t floor_i32(T x) {
@@ -384,6 +405,8 @@ class ExactStepTable {
     if (fallback_used_ < kFallbackNodes) ++fallback_used_;
     slot.k = k;
     slot.z = exact_step_node<T>(mc_, T(k) * d_omega_, h_);
+    if constexpr (PhiMinusI)
+      for (std::size_t r = 0; r < 3; ++r) slot.z[diag(r)] -= T(1);
     ++fallback_computed_;
     return slot.z;
   }

@@ -22,6 +22,7 @@
 // (steady-state experiments) is not offered.
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "model/embedded_exp.h"
@@ -84,10 +85,12 @@ enum class EmbeddedConfigure : std::uint8_t {
   unsupported_load  ///< user torque profile
 };
 
-template <typename T, std::size_t Capacity = kPaperTableNodes>
+/// PhiMinusI: the table's storage form (embedded_exp.h), by default the accurate one for T.
+template <typename T, std::size_t Capacity = kPaperTableNodes,
+          bool PhiMinusI = (std::numeric_limits<T>::digits < 53)>
 class EmbeddedPlant {
  public:
-  using Table = ExactStepTable<T, Capacity>;
+  using Table = ExactStepTable<T, Capacity, PhiMinusI>;
 
   /// Builds the table (Capacity exponentials, computed in C) and sets the prefluxed start.
   template <typename C = double>

@@ -86,9 +86,10 @@ struct Comparison {
   bool saturated_seen = false;
 };
 
-template <typename T, std::size_t N>
-Comparison compare_run(const LoadParams& load, double t_end_s, double omega_r_max, EmbeddedPlant<T, N>& emb,
-                       OutOfRange policy = OutOfRange::compute, bool build_in_T = false) {
+template <typename T, std::size_t N, bool D>
+Comparison compare_run(const LoadParams& load, double t_end_s, double omega_r_max,
+                       EmbeddedPlant<T, N, D>& emb, OutOfRange policy = OutOfRange::compute,
+                       bool build_in_T = false) {
   const PlantParams p;
   DesktopPlant desk(p, load);
   EmbeddedPlantOptions opt;
@@ -156,6 +157,7 @@ LoadParams load_of(LoadCondition c) {
 // Large objects live here, not on the stack.
 EmbeddedPlant<double> g_plant_d;
 EmbeddedPlant<float> g_plant_f;
+EmbeddedPlant<float, kPaperTableNodes, false> g_plant_f_plain;  // [Phi | Gamma] stored as is
 
 }  // namespace
 
@@ -250,9 +252,14 @@ class TestEmbeddedPlant : public QObject {
     QCOMPARE(g_plant_f.table().out_of_range_steps(), 0u);
     // Currents to a few mA of their ~tens of A, speed and position to about 1e-4 of their range.
     QVERIFY(c.max_rel < 2e-3);
+    // Phi stored as is (the desktop's form) instead of Phi - I on its diagonal.
+    const Comparison cp = compare_run(l, 2.0, 25.0, g_plant_f_plain);
+    report("float, Phi stored as is, vs desktop", cp);
+    QVERIFY(c.max_rel < cp.max_rel);
+    QVERIFY(cp.max_rel < 2e-3);
     // The table built in float too (a fast start on a target without a double FPU): its nodes are
     // ~1e-6 off instead of ~6e-8, and an error e in Phi's entries near 1 shows in the currents as
-    // about e / (1 - lambda) with lambda = exp(-h Rr/Lr) ~ 0.998 the rotor mode: ~30 times worse.
+    // about e / (1 - lambda), lambda ~ 0.998 for the rotor mode: much worse than rounding alone.
     const Comparison cf = compare_run(l, 2.0, 25.0, g_plant_f, OutOfRange::compute, true);
     report("float, table built in float, vs desktop", cf);
     QVERIFY(cf.max_rel < 1e-2);
@@ -285,6 +292,14 @@ class TestEmbeddedPlant : public QObject {
     QVERIFY(clamped->build(p, kH, 5.0, 0.25, OutOfRange::clamp));
     QVERIFY(small_f->build(p, kH, 5.0));
     QVERIFY(big_f->build(p, kH, 50.0));
+    {  // the float table's stored form (Phi - I on the diagonal) gives back [Phi | Gamma]
+      const auto zd = exact_step_node<double>(machine_constants<double>(p), 28 * 0.25, kH);
+      const auto zf = big_f->phi_gamma(28);
+      double e = 0.0;
+      for (std::size_t j = 0; j < 24; ++j)
+        e = std::max(e, std::abs(double(zf[j]) - zd[j]) / std::max(1.0, std::abs(zd[j])));
+      QVERIFY(e < 1.2e-7);
+    }
     QVERIFY(!small->build(p, kH, 5.01));  // 43 nodes > 41: refused, table left empty
     QVERIFY(!small->built());
     QVERIFY(small->build(p, kH, 5.0));
