@@ -37,9 +37,11 @@
 //   OutOfRange::clamp: pos is clamped to the table (the edge node's matrices are used) and counted:
 //     a constant step time, for a caller that prefers it and watches the counter.
 //   A non-finite or absurd speed (|pos| >= 1e9) gives NaN currents, as the desktop stepper does.
-// Build cost: one 4x4 complex exponential per node, computed in double by default (build is off
-// the tick: before a run). T = float then stores each entry rounded once; build<float>() is the
-// faster alternative for a target without a double FPU (see the tests for its accuracy).
+// Build cost: one 4x4 complex exponential per node (~5000 flops), computed in double by default
+// (build is off the tick: before a run; on a Cortex-M4F that is soft-float, roughly a second for
+// 401 nodes). T = float then stores each entry rounded once; build<float>() is the fast
+// alternative, but its nodes are ~1e-6 off and the plant then ~100 times further from the double
+// one (see the tests).
 // RAM: Capacity * 24 * sizeof(T) for the nodes + (48 + kFallbackNodes * 25) * sizeof(T) + ~64 B.
 #include <array>
 #include <cmath>

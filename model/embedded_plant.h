@@ -20,6 +20,11 @@
 // configure() builds the table (not for the tick); step() allocates nothing and, for T = float,
 // uses no double (checked by the tests with the cross compiler). The speed lock of PlantConstants
 // (steady-state experiments) is not offered.
+// Cost of a step (DC load, unclipped, no node crossed): ~190 flops (145 of them the interpolation
+// and the complex 3x4 product), 2 divisions, one expf (Stribeck) and one sinf (ripple). Crossing a
+// grid node adds 24 subtractions; a clipped command a square root, a division and 2 products; a
+// node computed out of range (OutOfRange::compute) ~4000 flops.
+// RAM of EmbeddedPlant<float> with the default 401-node table: 39.4 kB (38.5 kB of nodes).
 #include <cmath>
 #include <cstdint>
 #include <limits>
