@@ -43,7 +43,8 @@ bool report_invalid_plant(const model::PlantParams& p) {
 }
 
 void add_schema_command(CLI::App& app, Runner& runner) {
-  auto* cmd = app.add_subcommand("schema", "Print the JSON Schema of scenario documents (from the parameter tables)");
+  auto* cmd =
+      app.add_subcommand("schema", "Print the JSON Schema of scenario documents (from the parameter tables)");
   cmd->callback([&runner] {
     runner = [] {
       std::fputs(model::scenario_json_schema().c_str(), stdout);

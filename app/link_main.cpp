@@ -6,6 +6,8 @@
 //   smc-link set ENDPOINT KEY=VALUE...           write with read-back (all or nothing)
 //   smc-link run ENDPOINT [SCENARIO] [--controller ..] [--set ..] --out DIR
 //                                                upload the scenario's gains, run, record DIR/recording.csv
+//   smc-link pil ENDPOINT [SCENARIO | --paper] [--duration S] [--out DIR]
+//                                                processor-in-the-loop runs compared with the host simulation
 // ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Exit codes: 0 done, 1 link/target failure, 2 usage.
 #include <CLI/CLI.hpp>
 #include <QCoreApplication>
@@ -14,6 +16,7 @@
 #include <cstdio>
 #include <functional>
 
+#include "app/link_pil.h"
 #include "app/scenario_args.h"
 #include "hardware/protocol/params.h"
 #include "hardware/target_link.h"
@@ -213,6 +216,18 @@ int main(int argc, char** argv) {
   run->add_option("--out", a.out, "Folder for recording.csv")->required();
   run->add_option("--decimation", a.decimation, "Control ticks per telemetry sample");
   run->add_flag("--drive", a.drive, "Also upload the drive parameters (only while idle)");
+  app::PilArgs pil_args;
+  auto* pil = cli.add_subcommand(
+      "pil",
+      "Processor-in-the-loop: the host steps the plant, the target's drive computes each tick; "
+      "prints the differences from the all-host simulation");
+  pil->add_option("endpoint", pil_args.endpoint, "/dev/ttyACM0[@baud] or host:port")->required();
+  app::add_scenario_options(pil, pil_args.scenario);
+  pil->add_flag("--paper", pil_args.paper,
+                "The paper run of hosm, sgn, slotine and ppi, one after the other");
+  pil->add_option("--duration", pil_args.duration_s, "Seconds of each run (replaces sim.duration_s)")
+      ->check(CLI::Range(1e-3, 3600.0));
+  pil->add_option("--out", pil_args.out, "Folder for pil-CONTROLLER.csv (theta and i*_qse of both runs)");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -225,5 +240,6 @@ int main(int argc, char** argv) {
   if (*info) return cmd_info(a);
   if (*get) return cmd_get(a);
   if (*set) return cmd_set(a);
+  if (*pil) return app::run_pil(pil_args);
   return cmd_run(a);
 }

@@ -154,6 +154,8 @@ bool SimBackend::pil_submit(const protocol::PilSensors& in) {
   pil_out_.s_rad_per_s = static_cast<float>(pc.s_rad_per_s);
   pil_out_.i_qse_A = static_cast<float>(vc.i_qse_A);
   pil_out_.i_dse_A = static_cast<float>(vc.i_dse_A);
+  pil_out_.v_dse_V = static_cast<float>(vc.v_dse_V);
+  pil_out_.v_qse_V = static_cast<float>(vc.v_qse_V);
   pil_out_.flags = static_cast<std::uint8_t>((pc.saturated ? protocol::kPilCurrentLimited : 0) |
                                              (vc.voltage_limited ? protocol::kPilVoltageLimited : 0) |
                                              (position_tick ? protocol::kPilPositionTick : 0) |

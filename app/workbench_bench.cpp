@@ -19,8 +19,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <functional>
 #include <cstdio>
+#include <functional>
 #include <thread>
 #include <vector>
 
@@ -203,7 +203,7 @@ Fps frames(MainWindow& w, int n) {
 struct Responsive {
   Stats latency;
   Stats timer_interval;  ///< a 10 ms QTimer on the UI thread: intervals between its ticks
-  double live_fps = 0;  ///< main-figure replots per wall second while streaming
+  double live_fps = 0;   ///< main-figure replots per wall second while streaming
   double wall_s = 0;
 };
 
@@ -280,13 +280,14 @@ Memory memory_layout(MainWindow& w) {
 }
 
 void print_stats(const char* what, const Stats& s, const char* target = "") {
-  std::printf("  %-44s median %8.2f  p95 %8.2f  min %8.2f  max %8.2f  (n=%zu) %s\n", what, s.median, s.p95, s.min,
-              s.max, s.n, target);
+  std::printf("  %-44s median %8.2f  p95 %8.2f  min %8.2f  max %8.2f  (n=%zu) %s\n", what, s.median, s.p95,
+              s.min, s.max, s.n, target);
 }
 
 void print_live(const char* title, const LiveTuning& l) {
   std::printf("(a) live tuning [ms], %s:\n", title);
-  print_stats("edit -> main figure replotted", l.total, l.total.median <= 50 ? "target <= 50: met" : "target <= 50: MISSED");
+  print_stats("edit -> main figure replotted", l.total,
+              l.total.median <= 50 ? "target <= 50: met" : "target <= 50: MISSED");
   print_stats("  edit -> run started (debounce)", l.to_start);
   print_stats("  run started -> finished (sim + drain)", l.run);
   print_stats("  finished -> replotted", l.to_replot);
@@ -296,8 +297,10 @@ void print_live(const char* title, const LiveTuning& l) {
 }
 
 void print_resp(const char* title, const Responsive& r) {
-  std::printf("(c) responsiveness while a paper run streams at real-time pacing, %s (%.2f s wall):\n", title, r.wall_s);
-  print_stats("posted event latency [ms]", r.latency, r.latency.max <= 50 ? "target <= 50: met" : "target <= 50: MISSED");
+  std::printf("(c) responsiveness while a paper run streams at real-time pacing, %s (%.2f s wall):\n", title,
+              r.wall_s);
+  print_stats("posted event latency [ms]", r.latency,
+              r.latency.max <= 50 ? "target <= 50: met" : "target <= 50: MISSED");
   print_stats("10 ms UI timer interval [ms]", r.timer_interval);
   std::printf("  main figure replots while streaming: %.1f per second\n", r.live_fps);
 }
@@ -308,10 +311,13 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setApplicationName("smc-workbench-bench");
   QCommandLineParser cli;
-  cli.setApplicationDescription("Benchmark of the SMC Workbench GUI (prints figures; headless with QT_QPA_PLATFORM=offscreen)");
+  cli.setApplicationDescription(
+      "Benchmark of the SMC Workbench GUI (prints figures; headless with QT_QPA_PLATFORM=offscreen)");
   cli.addHelpOption();
-  const QCommandLineOption trials_opt("trials", "Trials of the live-tuning measurement (default 21).", "N", "21");
-  const QCommandLineOption frames_opt("frames", "Forced replots for the frame rate (default 100).", "N", "100");
+  const QCommandLineOption trials_opt("trials", "Trials of the live-tuning measurement (default 21).", "N",
+                                      "21");
+  const QCommandLineOption frames_opt("frames", "Forced replots for the frame rate (default 100).", "N",
+                                      "100");
   cli.addOptions({trials_opt, frames_opt});
   cli.process(app);
   const int trials = std::max(1, cli.value(trials_opt).toInt());
@@ -323,8 +329,8 @@ int main(int argc, char** argv) {
   w.show();
   settle(w);
   std::printf("smc-workbench-bench: platform %s, window %dx%d, Qt %s, QCustomPlot %s, %u hardware threads\n",
-              qPrintable(QGuiApplication::platformName()), w.width(), w.height(), qVersion(), QCUSTOMPLOT_VERSION_STR,
-              std::thread::hardware_concurrency());
+              qPrintable(QGuiApplication::platformName()), w.width(), w.height(), qVersion(),
+              QCUSTOMPLOT_VERSION_STR, std::thread::hardware_concurrency());
 
   const long rss_empty = rss_kib();
   if (!load_paper_runs(w, 8)) {
@@ -345,25 +351,29 @@ int main(int argc, char** argv) {
   std::printf("\n");
   print_live("no other run shown", live0);
   print_live("8 paper runs overlaid", live8);
-  std::printf("(b) main figure, 4 panels x 8 paper runs (%d graphs, %dx%d px), %d forced replots:\n", fps.graphs,
-              fps.width, fps.height, nframes);
+  std::printf("(b) main figure, 4 panels x 8 paper runs (%d graphs, %dx%d px), %d forced replots:\n",
+              fps.graphs, fps.width, fps.height, nframes);
   print_stats("frame (rpImmediateRefresh) [ms]", fps.frame_ms);
   std::printf("  %.1f frames per second (%s); QCustomPlot draw time %.2f ms/frame\n", fps.fps,
               fps.fps >= 30 ? "target >= 30: met" : "target >= 30: MISSED", fps.draw_ms);
   print_resp("8 paper runs overlaid", resp8);
   print_resp("no other run shown", resp0);
   std::printf("(d) memory:\n");
-  std::printf("  sizeof(model::Sample) %zu B; per run %d QCPGraph x %zu B + %d QCPCurve x %zu B\n", mem.sample_bytes,
-              mem.graphs, sizeof(QCPGraphData), mem.curves, sizeof(QCPCurveData));
-  std::printf("  => %zu B per stored sample; a paper run (%ld samples) %.2f MB, 8 runs %.1f MB\n", mem.per_sample,
-              mem.samples_per_run, static_cast<double>(mem.per_sample) * static_cast<double>(mem.samples_per_run) / 1e6,
+  std::printf("  sizeof(model::Sample) %zu B; per run %d QCPGraph x %zu B + %d QCPCurve x %zu B\n",
+              mem.sample_bytes, mem.graphs, sizeof(QCPGraphData), mem.curves, sizeof(QCPCurveData));
+  std::printf("  => %zu B per stored sample; a paper run (%ld samples) %.2f MB, 8 runs %.1f MB\n",
+              mem.per_sample, mem.samples_per_run,
+              static_cast<double>(mem.per_sample) * static_cast<double>(mem.samples_per_run) / 1e6,
               8.0 * static_cast<double>(mem.per_sample) * static_cast<double>(mem.samples_per_run) / 1e6);
-  std::printf("  VmRSS empty %.1f MB, with 8 paper runs %.1f MB (+%.1f MB)\n", static_cast<double>(rss_empty) / 1024.0,
-              static_cast<double>(rss_8) / 1024.0, static_cast<double>(rss_8 - rss_empty) / 1024.0);
+  std::printf("  VmRSS empty %.1f MB, with 8 paper runs %.1f MB (+%.1f MB)\n",
+              static_cast<double>(rss_empty) / 1024.0, static_cast<double>(rss_8) / 1024.0,
+              static_cast<double>(rss_8 - rss_empty) / 1024.0);
 
   std::printf("\n| measure | figure | target |\n|---|---|---|\n");
-  std::printf("| live tuning, edit -> replotted (median, no other run) | %.1f ms | <= 50 ms |\n", live0.total.median);
-  std::printf("| live tuning, edit -> replotted (median, 8 runs shown) | %.1f ms | <= 50 ms |\n", live8.total.median);
+  std::printf("| live tuning, edit -> replotted (median, no other run) | %.1f ms | <= 50 ms |\n",
+              live0.total.median);
+  std::printf("| live tuning, edit -> replotted (median, 8 runs shown) | %.1f ms | <= 50 ms |\n",
+              live8.total.median);
   std::printf("| frame rate, 4 panels x 8 runs | %.1f fps (%.2f ms/frame median) | >= 30 fps |\n", fps.fps,
               fps.frame_ms.median);
   std::printf("| input latency while streaming (median / max, 8 runs shown) | %.2f / %.2f ms | <= 50 ms |\n",

@@ -1,5 +1,6 @@
 // smc-workbench: the GUI. A thin shell over smc::ui::MainWindow plus the automation hooks
-//   smc-workbench [--scenario FILE] [--session FILE] [--run | --run-all] [--screenshot out.png] [--export DIR] [--quit]
+//   smc-workbench [--scenario FILE] [--session FILE] [--run | --run-all] [--screenshot out.png] [--export
+//   DIR] [--quit]
 // which work headless (QT_QPA_PLATFORM=offscreen). Exit codes: 0 ok, 1 a file could not be
 // written, 2 bad input.
 #include <QApplication>
@@ -27,8 +28,10 @@ int main(int argc, char** argv) {
   const QCommandLineOption session("session", "Open a session file.", "FILE");
   const QCommandLineOption run("run", "Run the scenario at start.");
   const QCommandLineOption run_all("run-all", "Run the paper's four controllers on the scenario at start.");
-  const QCommandLineOption shot("screenshot", "After the run(s), save a screenshot of the window (PNG).", "FILE");
-  const QCommandLineOption exp("export", "After the run(s), export CSV, MAT, plots and metrics into DIR.", "DIR");
+  const QCommandLineOption shot("screenshot", "After the run(s), save a screenshot of the window (PNG).",
+                                "FILE");
+  const QCommandLineOption exp("export", "After the run(s), export CSV, MAT, plots and metrics into DIR.",
+                               "DIR");
   const QCommandLineOption quit("quit", "Quit when done.");
   cli.addOptions({scenario, session, run, run_all, shot, exp, quit});
   cli.process(app);

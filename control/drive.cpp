@@ -15,7 +15,7 @@ void Drive::configure(const DriveConfig& config) noexcept {
   n_pos_ = n < 1 ? 1u : static_cast<std::uint32_t>(n);
   T_pos_s_ = Tc_s_ * static_cast<real_t>(n_pos_);
   pos_phase_ = 0;
-  ticks_ = 0;
+  pos_ticks_ = 0;
 
   reset(pc_state_);
   vc_state_ = VectorControlState{};

@@ -174,7 +174,10 @@ class Drive {
   bool ramping() const noexcept { return supervisor_.ramping(); }
   /// The watchdog ramp reached zero torque: the run must end (heartbeat_timeout).
   bool tripped() const noexcept { return supervisor_.tripped(); }
-  std::uint64_t ticks() const noexcept { return ticks_; }
+  /// Ticks since configure().
+  std::uint64_t ticks() const noexcept {
+    return pos_phase_ == 0 ? pos_ticks_ * n_pos_ : (pos_ticks_ - 1) * n_pos_ + pos_phase_;
+  }
   real_t period_s() const noexcept { return Tc_s_; }
   std::uint32_t position_divider() const noexcept { return n_pos_; }
 
@@ -199,7 +202,7 @@ class Drive {
   real_t T_pos_s_ = real_t(2e-4);
   std::uint32_t n_pos_ = 2;
   std::uint32_t pos_phase_ = 0;
-  std::uint64_t ticks_ = 0;
+  std::uint64_t pos_ticks_ = 0;  ///< position ticks begun (the tick count is kept this way: cheaper)
 
   PositionControllerState pc_state_{};
   VectorControlState vc_state_{};
@@ -225,7 +228,8 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
     meas_fifo_[meas_pos_] = now;
     if (++meas_pos_ == cfg_.measurement_delay_ticks) meas_pos_ = 0;
   }
-  const real_t t = cfg_.t_start_s + static_cast<real_t>(ticks_) * Tc_s_;
+  // t = t_start + k Tc with k = the tick count, exactly as a simulation computes its time.
+  const real_t t = cfg_.t_start_s + static_cast<real_t>(pos_ticks_ * n_pos_) * Tc_s_;
   ref_ = reference_at(cfg_.reference, cfg_.table, t);
   const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
                                  meas_.omega_rad_per_s};
@@ -237,16 +241,16 @@ inline void Drive::tick(const DriveSensors& in) noexcept {
   if (pos_phase_ == 0) {
     if (supervisor_.tripped()) {  // after the ramp: no torque, no voltage, until configure()
       vout_.v_ds_ref_V = vout_.v_qs_ref_V = real_t(0);
-      ++ticks_;
+      ++pos_ticks_;
       if (++pos_phase_ == n_pos_) pos_phase_ = 0;
       return;
     }
     position_tick(in);
+    ++pos_ticks_;
   }
   const VectorControlIn vin{in.i_ds_A,           in.i_qs_A, meas_.omega_rad_per_s, cfg_.drive.i_dse_ref_A,
                             pc_out_.i_qse_ref_A, in.v_dc_V};
   vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
-  ++ticks_;
   if (++pos_phase_ == n_pos_) pos_phase_ = 0;
 }
 

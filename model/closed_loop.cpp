@@ -40,6 +40,9 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   fric_ = friction_coefficients<double>(sc_.plant);
   T_pos_s_ = Tc_s_ * static_cast<double>(n_pos_);
   ideal_current_sensors_ = sc_.sensors.adc_bits == 0.0 && sc_.sensors.current_offset_A == 0.0;
+  // The ideal encoder without a filter reads the shaft as it is (Encoder::sample returns exactly
+  // that); the paper scenario's case, taken without the call.
+  ideal_encoder_ = sc_.sensors.encoder_lines == 0.0 && sc_.sensors.speed_filter_Hz == 0.0;
   ticks_total_ = std::lround((sc_.sim.duration_s - t_start_s_) / Tc_s_);
   if (sc_.sim.integration == 0.0 && sc_.inverter.mode == 0.0)
     exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
@@ -93,8 +96,23 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
   }
 }
 
+template <bool kRemote>
+ClosedLoop::DriveView ClosedLoop::drive_view() const {
+  if constexpr (kRemote) {
+    const auto& r = remote_out_;
+    return {r.i_qse_ref_A, r.s_rad_per_s, r.i_qse_A,         r.i_dse_A,
+            r.v_dse_V,     r.v_qse_V,     r.current_limited, r.voltage_limited};
+  }
+  const auto& pc = drive_.position_out();
+  const auto& vc = drive_.current_loop();
+  return {pc.i_qse_ref_A, pc.s_rad_per_s, vc.i_qse_A,   vc.i_dse_A,
+          vc.v_dse_V,     vc.v_qse_V,     pc.saturated, vc.voltage_limited};
+}
+
 // flatten: the helpers of this file and the drive's tick (friction, the exact step, the sample) are
 // inlined here, so no call in the middle of the tick spills its live values (3 % fewer instructions).
+// kRemote (processor-in-the-loop) is a template argument so the usual path pays nothing for it.
+template <bool kRemote>
 [[gnu::flatten]] void ClosedLoop::tick(SampleSink& sink) {
   const double t = time_s();
   // The state at t: every step below but 4 reads it. With the one-tick computation delay the
@@ -112,10 +130,12 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
       load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_);
   // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const bool delayed = delay_ticks_ != 0;
-  if (delayed) advance_plant(command_V(), T_load, fr.total_N_m());  // 4.
+  if (delayed) advance_plant(command_V<kRemote>(), T_load, fr.total_N_m());  // 4.
 
   // 1. Sensors: the encoder on the drive's position ticks, the current sensors every tick.
-  if (drive_.position_tick_due()) enc_ = encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
+  if (drive_.position_tick_due())
+    enc_ = ideal_encoder_ ? EncoderSample{x0.theta_r_rad, x0.omega_r_rad_per_s}
+                          : encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
   control::DQ<double> i_meas{x0.i.i_ds_A, x0.i.i_qs_A};
   if (!ideal_current_sensors_) {
     const auto abc = control::inverse_clarke(i_meas);
@@ -124,21 +144,30 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
                                                   measure_current_A(sc_.sensors, abc.c)});
   }
   // 2. The drive.
-  drive_.tick(control::DriveSensors{
+  const control::DriveSensors readings{
       static_cast<real_t>(i_meas.d), static_cast<real_t>(i_meas.q), static_cast<real_t>(enc_.theta_meas_rad),
-      static_cast<real_t>(enc_.omega_meas_rad_per_s), static_cast<real_t>(sc_.inverter.V_dc_V)});
-  if (!delayed) advance_plant(command_V(), T_load, fr.total_N_m());  // 4. without the delay
+      static_cast<real_t>(enc_.omega_meas_rad_per_s), static_cast<real_t>(sc_.inverter.V_dc_V)};
+  drive_.tick(readings);
+  if constexpr (kRemote) {
+    std::string why;
+    if (!remote_->step(readings, remote_out_, why)) {
+      outcome_.end = RunOutcome::End::stopped;
+      outcome_.fault = SimFault{t, "remote drive", 0.0, why};
+      done_ = true;
+    }
+  }
+  if (!delayed) advance_plant(command_V<kRemote>(), T_load, fr.total_N_m());  // 4. without the delay
 
   // 5. The sample describes the instant t (before the plant moved on).
   if (sample_now) {
-    const auto& pc = drive_.position_out();
+    const DriveView dv = drive_view<kRemote>();
     const auto& ref = drive_.reference();
     if (metrics_only_)
       metrics_only_->add(t, drive_.theta_meas_rad() - ref.theta_rad,
-                         drive_.omega_meas_rad_per_s() - ref.omega_rad_per_s, pc.i_qse_ref_A, pc.s_rad_per_s,
-                         sample_flags(inverter_saturated, t));
+                         drive_.omega_meas_rad_per_s() - ref.omega_rad_per_s, dv.i_qse_ref_A, dv.s_rad_per_s,
+                         sample_flags(dv, inverter_saturated, t));
     else
-      emit_sample(sink, t, x0, fr, inverter_saturated);
+      emit_sample(sink, t, x0, fr, dv, inverter_saturated);
   }
   ++tick_;
   // A phase counter instead of tick_ % n: an integer division per tick is measurable here.
@@ -146,9 +175,7 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
 }
 
 void ClosedLoop::emit_sample(SampleSink& sink, double t, const PlantState<double>& x,
-                             const FrictionTerms<double>& fr, bool inverter_saturated) {
-  const auto& vout = drive_.current_loop();
-  const auto& pc = drive_.position_out();
+                             const FrictionTerms<double>& fr, const DriveView& dv, bool inverter_saturated) {
   const auto& ref = drive_.reference();
   const double theta = drive_.theta_meas_rad();
   const double omega = drive_.omega_meas_rad_per_s();
@@ -163,11 +190,11 @@ void ClosedLoop::emit_sample(SampleSink& sink, double t, const PlantState<double
       .omega_rad_per_s = omega,
       .theta_err_rad = theta - ref.theta_rad,
       .omega_err_rad_per_s = omega - ref.omega_rad_per_s,
-      .i_qse_ref_A = pc.i_qse_ref_A,
-      .i_qse_A = vout.i_qse_A,
+      .i_qse_ref_A = dv.i_qse_ref_A,
+      .i_qse_A = dv.i_qse_A,
       .i_dse_ref_A = drive_.i_dse_ref_A(),
-      .i_dse_A = vout.i_dse_A,
-      .s_rad_per_s = pc.s_rad_per_s,
+      .i_dse_A = dv.i_dse_A,
+      .s_rad_per_s = dv.s_rad_per_s,
       .T_e_N_m = air_gap_torque_N_m(pc_.machine, x.i),
       .T_fric_N_m = fr.total_N_m(),
       .T_visc_N_m = fr.viscous_N_m,
@@ -175,22 +202,44 @@ void ClosedLoop::emit_sample(SampleSink& sink, double t, const PlantState<double
       .T_coul_N_m = fr.coulomb_N_m,
       .T_strib_N_m = fr.stribeck_N_m,
       .T_load_N_m = load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t),
-      .v_dse_V = vout.v_dse_V,
-      .v_qse_V = vout.v_qse_V,
+      .v_dse_V = dv.v_dse_V,
+      .v_qse_V = dv.v_qse_V,
       .i_ds_A = x.i.i_ds_A,
       .i_qs_A = x.i.i_qs_A,
       .psi_r_Wb = std::sqrt(psi_d * psi_d + psi_q * psi_q),
       .theta_true_rad = x.theta_r_rad,
       .omega_true_rad_per_s = x.omega_r_rad_per_s,
-      .flags = sample_flags(inverter_saturated, t),
+      .flags = sample_flags(dv, inverter_saturated, t),
   };
   sink.on_sample(s);
 }
 
-std::uint32_t ClosedLoop::sample_flags(bool inverter_saturated, double t) const {
-  return (drive_.position_out().saturated ? kFlagCurrentLimited : 0u) |
-         (drive_.current_loop().voltage_limited ? kFlagVoltageLimited : 0u) |
+std::uint32_t ClosedLoop::sample_flags(const DriveView& dv, bool inverter_saturated, double t) {
+  return (dv.current_limited ? kFlagCurrentLimited : 0u) | (dv.voltage_limited ? kFlagVoltageLimited : 0u) |
          (inverter_saturated ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
+}
+
+template <bool kRemote>
+bool ClosedLoop::run_ticks(long end, SampleSink& sink) {
+  while (tick_ < end) {
+    tick<kRemote>(sink);
+    if constexpr (kRemote)
+      if (done_) return false;
+    // Checked before every position tick (samples are built only there): nothing non-finite reaches
+    // a sink, and a divergence is caught within one position period.
+    if (!drive_.position_tick_due()) continue;
+    if (!plant_state_plausible(x_))
+      if (auto fault = check_plant_state(x_, time_s())) {
+        outcome_.end = RunOutcome::End::diverged;
+        outcome_.fault = fault;
+        return false;
+      }
+    if (drive_.tripped()) {  // the zero-torque position tick was the last
+      outcome_.end = RunOutcome::End::tripped;
+      return false;
+    }
+  }
+  return true;
 }
 
 bool ClosedLoop::advance(long n, SampleSink& sink) {
@@ -198,23 +247,8 @@ bool ClosedLoop::advance(long n, SampleSink& sink) {
   // A plain MetricsSink reads five fields of each sample; it gets them without the rest being built.
   metrics_only_ = sink.metrics_only();
   const long end = tick_ + std::min(n * n_pos_, ticks_total_ - tick_);
-  while (tick_ < end) {
-    tick(sink);
-    // Checked before every position tick (samples are built only there): nothing non-finite reaches
-    // a sink, and a divergence is caught within one position period.
-    if (drive_.position_tick_due() && !plant_state_plausible(x_))
-      if (auto fault = check_plant_state(x_, time_s())) {
-        outcome_.end = RunOutcome::End::diverged;
-        outcome_.fault = fault;
-        done_ = true;
-        break;
-      }
-    if (drive_.tripped() && drive_.position_tick_due()) {  // the zero-torque tick was the last
-      outcome_.end = RunOutcome::End::tripped;
-      done_ = true;
-      break;
-    }
-  }
+  const bool going = remote_ ? run_ticks<true>(end, sink) : run_ticks<false>(end, sink);
+  if (!going) done_ = true;
   outcome_.t_end_s = time_s();
   outcome_.position_ticks = tick_ / n_pos_;
   if (tick_ >= ticks_total_) done_ = true;

@@ -35,6 +35,23 @@ struct RunOutcome {
   long position_ticks = 0;
 };
 
+/// A drive that runs elsewhere (processor-in-the-loop): the closed loop sends it each current-loop
+/// tick's sensor readings and applies the command it returns, in place of its own drive's.
+class RemoteDrive {
+ public:
+  struct Out {
+    double v_ds_V = 0, v_qs_V = 0;  ///< voltage command, stationary frame
+    double i_qse_ref_A = 0, s_rad_per_s = 0;
+    double i_qse_A = 0, i_dse_A = 0, v_dse_V = 0, v_qse_V = 0;
+    bool current_limited = false, voltage_limited = false;
+  };
+  /// One tick. false: the remote drive is gone or ended the run; `why` is a sentence for the user.
+  virtual bool step(const control::DriveSensors& in, Out& out, std::string& why) = 0;
+
+ protected:
+  ~RemoteDrive() = default;
+};
+
 /// The drive's configuration for a scenario (estimates resolved, delays, the reference table view
 /// `table`, which must outlive the run; null unless the reference kind is table).
 control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTable* table,
@@ -57,6 +74,12 @@ class ClosedLoop {
   /// Drive::feed_watchdog); a tripped watchdog ends the run (RunOutcome::End::tripped).
   control::Drive& drive() { return drive_; }
   const control::Drive& drive() const { return drive_; }
+  /// Processor-in-the-loop: from the next tick on, `remote` computes the commands (null: the local
+  /// drive again). The local drive still runs alongside on the same readings and gives the samples
+  /// their reference and measured position/speed; i*_qse, s, the synchronous-frame currents and
+  /// voltages and the limit flags are the remote drive's. A failed step stops the run (End::stopped,
+  /// with the reason as the fault).
+  void set_remote_drive(RemoteDrive* remote) { remote_ = remote; }
   /// Position-controller ticks done so far.
   long position_ticks() const { return tick_ / n_pos_; }
 
@@ -66,16 +89,29 @@ class ClosedLoop {
   const Scenario& scenario() const { return sc_; }
 
  private:
+  template <bool kRemote>
   void tick(SampleSink& sink);
+  /// Ticks up to `end`; false when a divergence, a trip or a remote failure ended the run.
+  template <bool kRemote>
+  bool run_ticks(long end, SampleSink& sink);
+  /// What the samples report of the drive this tick (the local drive's, or the remote's).
+  struct DriveView {
+    double i_qse_ref_A, s_rad_per_s, i_qse_A, i_dse_A, v_dse_V, v_qse_V;
+    bool current_limited, voltage_limited;
+  };
+  template <bool kRemote>
+  DriveView drive_view() const;
   /// The drive's command in the plant's precision.
+  template <bool kRemote>
   control::DQ<double> command_V() const {
+    if constexpr (kRemote) return {remote_out_.v_ds_V, remote_out_.v_qs_V};
     return {static_cast<double>(drive_.command().d), static_cast<double>(drive_.command().q)};
   }
   /// T_fric_N_m: friction at the current speed (used by the exact stepper).
   void advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m);
   void emit_sample(SampleSink& sink, double t, const PlantState<double>& x, const FrictionTerms<double>& fr,
-                   bool inverter_saturated);
-  std::uint32_t sample_flags(bool inverter_saturated, double t) const;
+                   const DriveView& dv, bool inverter_saturated);
+  static std::uint32_t sample_flags(const DriveView& dv, bool inverter_saturated, double t);
 
   Scenario sc_;
   control::Drive drive_;
@@ -97,9 +133,12 @@ class ClosedLoop {
   control::ReferenceTable table_view_{};
   bool inverter_saturated_ = false;
   bool ideal_current_sensors_ = true;
+  bool ideal_encoder_ = true;
   long delay_ticks_ = 1;
   RunOutcome outcome_;
   bool done_ = false;
+  RemoteDrive* remote_ = nullptr;
+  RemoteDrive::Out remote_out_{};        ///< the remote drive's last answer (its command is applied next)
   MetricsSink* metrics_only_ = nullptr;  ///< the sink of this advance() when it is a plain MetricsSink
 };
 

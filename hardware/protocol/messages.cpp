@@ -299,7 +299,8 @@ void read_payload(Reader& r, PilSensors& m) noexcept {
   m.v_dc_V = r.f32();
 }
 
-// ---- PIL_COMMAND: u32 step, f32 v_ds, v_qs, i*_qse, s, i_qse, i_dse, u8 flags (PilFlags only)
+// ---- PIL_COMMAND: u32 step, f32 v_ds, v_qs, i*_qse, s, i_qse, i_dse, v_dse, v_qse, u8 flags
+// (PilFlags only)
 void write_payload(Writer& w, const PilCommand& m) noexcept {
   if ((m.flags & ~kPilFlagsMask) != 0) w.fail();
   w.u32(m.step);
@@ -309,6 +310,8 @@ void write_payload(Writer& w, const PilCommand& m) noexcept {
   w.f32(m.s_rad_per_s);
   w.f32(m.i_qse_A);
   w.f32(m.i_dse_A);
+  w.f32(m.v_dse_V);
+  w.f32(m.v_qse_V);
   w.u8(m.flags);
 }
 void read_payload(Reader& r, PilCommand& m) noexcept {
@@ -319,6 +322,8 @@ void read_payload(Reader& r, PilCommand& m) noexcept {
   m.s_rad_per_s = r.f32();
   m.i_qse_A = r.f32();
   m.i_dse_A = r.f32();
+  m.v_dse_V = r.f32();
+  m.v_qse_V = r.f32();
   m.flags = r.u8();
   if ((m.flags & ~kPilFlagsMask) != 0) r.fail();
 }

@@ -166,6 +166,7 @@ struct PilCommand {
   float i_qse_ref_A = 0;           ///< the position controller's command
   float s_rad_per_s = 0;           ///< its sliding variable
   float i_qse_A = 0, i_dse_A = 0;  ///< measured currents in the drive's synchronous frame
+  float v_dse_V = 0, v_qse_V = 0;  ///< the voltage command in the synchronous frame
   std::uint8_t flags = 0;          ///< PilFlags
   friend bool operator==(const PilCommand&, const PilCommand&) = default;
 };

@@ -141,7 +141,7 @@ class TestProtocolMessages : public QObject {
     check_round_trip(StartRun{1, 0, 0, RunMode::pil});
     check_round_trip(PilSensors{7, 1.5f, -2.25f, 3.125f, -0.5f, 300.0f});
     check_round_trip(PilSensors{0xFFFFFFFFu, -3.4e38f, 0, 0, 0, 0});
-    check_round_trip(PilCommand{9, 100.0f, -50.0f, 9.0f, -0.25f, 1.0f, 8.8f,
+    check_round_trip(PilCommand{9, 100.0f, -50.0f, 9.0f, -0.25f, 1.0f, 8.8f, 12.0f, -3.0f,
                                 static_cast<std::uint8_t>(kPilCurrentLimited | kPilPositionTick)});
     check_round_trip(GetStats{});
     check_round_trip(TargetStats{25000000, 10000, 123456789012ull, 3, 4100, 5200, 4000, 120, 2048, 16384, 7});
@@ -271,7 +271,7 @@ class TestProtocolMessages : public QObject {
     Bytes pil = payload_of(PilCommand{});
     pil.back() = 0x10;  // an undefined flag
     QCOMPARE(decode_payload<PilCommand>(pil), DecodeStatus::malformed);
-    QVERIFY(encode(PilCommand{0, 0, 0, 0, 0, 0, 0, 0x80}).empty());
+    QVERIFY(encode(PilCommand{0, 0, 0, 0, 0, 0, 0, 0, 0, 0x80}).empty());
     Bytes status = payload_of(Status{});
     status[0] = 3;  // state
     QCOMPARE(decode_payload<Status>(status), DecodeStatus::malformed);
