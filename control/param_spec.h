@@ -4,7 +4,8 @@
 // option, files and (later) the GUI editor and the link protocol, so nothing is listed twice.
 //
 // Inputs: a candidate value. Output: a ParamCheck verdict; format_range() writes the allowed
-// range as text into a caller-supplied buffer (no heap: this header is target code).
+// range as text into a caller-supplied buffer (no heap: this header is target code). format_range is
+// defined in param_format.cpp, desktop only (snprintf): the firmware does not link it.
 #include <cstddef>
 
 namespace smc::control {

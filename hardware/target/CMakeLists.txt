@@ -1,7 +1,7 @@
 # target: a target's side of the conversation (session logic, watchdog, telemetry batching), shared by
 # the virtual target smc-target and any MCU build. Like control/: no Qt, no heap, no exceptions, no RTTI.
-add_library(smc_target_core STATIC
-  session.cpp
-)
+# The file list is sources.cmake (shared with the firmware build).
+include(sources.cmake)
+add_library(smc_target_core STATIC ${SMC_TARGET_CORE_SOURCES})
 target_include_directories(smc_target_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(smc_target_core PUBLIC smc_protocol smc_control PRIVATE smc_target_code smc_warnings)

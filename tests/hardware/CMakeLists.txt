@@ -13,10 +13,8 @@ include(link_tests.cmake OPTIONAL)
 # into it again with coverage instrumentation; it runs as a ctest for a bounded time under ASan/UBSan.
 option(SMC_FUZZ "Build the libFuzzer target of the protocol decoder (needs clang)" ON)
 if(SMC_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  get_target_property(protocol_sources smc_protocol SOURCES)
-  get_target_property(protocol_dir smc_protocol SOURCE_DIR)
-  list(TRANSFORM protocol_sources PREPEND "${protocol_dir}/")
-  add_executable(fuzz_decoder fuzz_decoder.cpp ${protocol_sources})
+  include(${PROJECT_SOURCE_DIR}/hardware/protocol/sources.cmake)
+  add_executable(fuzz_decoder fuzz_decoder.cpp ${SMC_PROTOCOL_SOURCES})
   target_include_directories(fuzz_decoder PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(fuzz_decoder PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
                          -fno-omit-frame-pointer -fno-exceptions -fno-rtti)

@@ -1,0 +1,15 @@
+# The sources of control/, listed once (cmake/smc_sources.cmake): read by control/CMakeLists.txt and by
+# the firmware build (hardware/firmware/CMakeLists.txt).
+include(${CMAKE_CURRENT_LIST_DIR}/../cmake/smc_sources.cmake)
+smc_source_list(SMC_CONTROL
+  TARGET
+    controller_params.cpp
+    drive_params.cpp
+    gain_check.cpp
+    param_spec.cpp
+    position_controller.cpp
+    reference.cpp
+    vector_control.cpp
+  HOST
+    param_format.cpp  # format_range: snprintf, text for the CLI, GUI and host driver
+)
