@@ -44,6 +44,8 @@ add_subdirectory(model)
 add_subdirectory(hardware)
 add_subdirectory(ui)
 add_subdirectory(app)
+# The firmware for the emulated Cortex-M4F board (issue 9), cross-compiled as a project of its own.
+include(cmake/firmware.cmake)
 
 if(SMC_BUILD_TESTS)
   enable_testing()

@@ -6,6 +6,7 @@ SMC_PACKAGES=(
   qt6-base-dev qt6-serialport-dev libqcustomplot-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
   libmatio-dev qt6-svg-dev socat
   clang-14 libclang-rt-14-dev
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 
 smc_install_deps() {
