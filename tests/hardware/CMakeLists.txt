@@ -8,6 +8,8 @@ smc_add_test(test_protocol_no_alloc SOURCES test_protocol_no_alloc.cpp LIBS smc_
 # The target side (hardware/target, smc-target) and the host side (hardware/, over pty and TCP).
 include(target_tests.cmake OPTIONAL)
 include(link_tests.cmake OPTIONAL)
+# The firmware of the emulated Cortex-M4F board: no-heap probes and the boot under QEMU.
+include(firmware_tests.cmake)
 
 # libFuzzer target of the frame and message decoders (clang only). The protocol sources are compiled
 # into it again with coverage instrumentation; it runs as a ctest for a bounded time under ASan/UBSan.

@@ -185,6 +185,7 @@ class Client {
   bool eof = false;
 };
 
+#ifdef SMC_TARGET_PATH  // the smc-target process (a test of another target, e.g. the firmware, has none)
 // Starts smc-target with `args` and waits for its ready line; returns the text after "on ".
 struct TargetProcess {
   QProcess proc;
@@ -224,6 +225,7 @@ struct TargetProcess {
     }
   }
 };
+#endif  // SMC_TARGET_PATH
 
 struct RunResult {
   Status start{};
@@ -358,6 +360,7 @@ ParamStatus write_gain(Client& c, double value) {
   return ParamStatus::unknown_table;
 }
 
+#ifdef SMC_TARGET_PATH
 // A started smc-target (TCP, a free port) with a handshaken client: open() returns "" or what failed.
 struct TcpTarget {
   TargetProcess p;
@@ -373,5 +376,6 @@ struct TcpTarget {
     return {};
   }
 };
+#endif  // SMC_TARGET_PATH
 
 }  // namespace smc_target_test
