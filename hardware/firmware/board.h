@@ -46,8 +46,9 @@ std::uint64_t time_us() noexcept;
 std::uint32_t cycles() noexcept;
 
 // ---- UART (the protocol link) ---------------------------------------------------------------------
-/// Main loop only. Queues as much of `bytes` as fits in the TX ring (the TX interrupt drains it);
-/// returns the count queued. Never blocks.
+/// Main loop only. Queues as much of `bytes` as fits in the TX ring; returns the count queued. Never
+/// blocks. The ring is drained into the UART by idle() (mps2-an386) or by the TX interrupt or DMA (a
+/// board whose UART has a FIFO): either way, call idle() in the main loop.
 std::size_t uart_write(std::span<const std::uint8_t> bytes) noexcept;
 /// Main loop only. Room in the TX ring [bytes].
 std::size_t uart_tx_free() noexcept;
@@ -64,9 +65,10 @@ struct UartCounters {
 UartCounters uart_counters() noexcept;
 
 // ---- Sleep --------------------------------------------------------------------------------------
-/// Main loop only. Sleeps until an interrupt has happened since the previous call (returns at once if
-/// one already has), without a lost wake-up: interrupts are masked while the flag is tested and the
-/// core waits (cpsid i; if none yet: wfi; cpsie i), and every interrupt handler sets the flag.
+/// Main loop only. Sends queued UART bytes (a bounded chunk: returns at once if more can go), then
+/// sleeps until an interrupt has happened since the previous call (returns at once if one already
+/// has), without a lost wake-up: interrupts are masked while the flag is tested and the core waits
+/// (cpsid i; if none yet: wfi; cpsie i), and every interrupt handler sets the flag.
 void idle() noexcept;
 
 // ---- Diagnostics --------------------------------------------------------------------------------

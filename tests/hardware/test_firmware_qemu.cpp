@@ -23,9 +23,11 @@ struct QemuTarget {
   QProcess proc;
   QString err;
   Clock::time_point started;
-  // Starts it and waits for the ready line; returns "127.0.0.1:PORT" or "".
-  QString start(const QStringList& firmware_args = {}) {
-    QStringList args{"--elf", SMC_FIRMWARE_ELF, "--port", "0", "--exit-with-parent"};
+  // Starts it (with further script options, then firmware options) and waits for the ready line;
+  // returns "127.0.0.1:PORT" or "".
+  QString start(const QStringList& firmware_args = {}, const QStringList& script_args = {}) {
+    QStringList args = QStringList{"--elf", SMC_FIRMWARE_ELF, "--port", "0", "--exit-with-parent"}
+                       << script_args;
     if (!firmware_args.isEmpty()) args << "--" << firmware_args;
     started = Clock::now();
     proc.start(QStringLiteral(SMC_QEMU_TARGET_SCRIPT), args);
@@ -111,7 +113,7 @@ class TestFirmwareQemu : public QObject {
  private slots:
   void initTestCase() {
     QVERIFY2(QFile::exists(QStringLiteral(SMC_FIRMWARE_ELF)), SMC_FIRMWARE_ELF);
-    const QString where = target_.start({"--stats-ms", "100"});
+    const QString where = target_.start({"--stats-ms", "100"}, {"--mode", "pil"});
     QVERIFY2(!where.isEmpty(), qPrintable(target_.err));
     // The ready line comes once QEMU listens: a client connecting at once must get in.
     client_ = std::make_unique<Client>(Client::connect_tcp(where.section(':', -1).toInt()));
@@ -260,6 +262,7 @@ class TestFirmwareQemu : public QObject {
     QVERIFY2(m.hasMatch(), qPrintable(target_.err));
     const int used = m.captured(1).toInt(), size = m.captured(2).toInt();
     QVERIFY(used > 0 && used < size / 2);
+    QVERIFY2(m.captured(0).contains(", mode pil, "), qPrintable(m.captured(0)));  // --mode reached it
     qInfo("%s", qPrintable(m.captured(0).trimmed()));
   }
 
@@ -275,6 +278,47 @@ class TestFirmwareQemu : public QObject {
     QCOMPARE(t.proc.exitCode(), 4);
     QVERIFY2(t.err.contains("smc-firmware: HardFault: pc 0x"), qPrintable(t.err));
     QVERIFY2(t.err.contains("cfsr 0x00010000"), qPrintable(t.err));  // UNDEFINSTR: the udf
+  }
+
+  void bootToHello() {
+    // The firmware boots when the client connects (wait=on): HELLO sent at once is answered after
+    // the boot. (A HELLO lost before the UART is up would be repeated by handshake() after 300 ms.)
+    QemuTarget t;
+    const QString where = t.start();
+    QVERIFY2(!where.isEmpty(), qPrintable(t.err));
+    const long ready_ms = ms_since(t.started);
+    const auto t0 = Clock::now();
+    Client c(Client::connect_tcp(where.section(':', -1).toInt()));
+    QVERIFY(c.fd_ >= 0);
+    Hello h;
+    TelemetryHeader th;
+    QVERIFY(c.handshake(h, th, 1));
+    const long hello_ms = ms_since(t0);
+    QVERIFY2(hello_ms < 2000, qPrintable(QString::number(hello_ms)));
+    qInfo(
+        "boot to HELLO: ready line %ld ms after starting the script, HELLO and TELEMETRY_HEADER %ld ms "
+        "after connecting",
+        ready_ms, hello_ms);
+  }
+
+  void icountBootsAndAnswers() {
+    // --icount 3: deterministic virtual time (8 ns per instruction); the link works the same.
+    QemuTarget t;
+    const QString where = t.start({}, {"--icount", "3"});
+    QVERIFY2(!where.isEmpty(), qPrintable(t.err));
+    Client c(Client::connect_tcp(where.section(':', -1).toInt()));
+    Hello h;
+    TelemetryHeader th;
+    QVERIFY(c.handshake(h, th));
+    QCOMPARE(h.schema_hash, schema_hash());
+    QVERIFY(t.proc.state() == QProcess::Running);
+    QStringList qemu_args;
+    for (const qint64 pid : children_named(t.proc.processId(), QStringLiteral("qemu-system-arm"))) {
+      QFile cmd(QStringLiteral("/proc/%1/cmdline").arg(pid));
+      QVERIFY(cmd.open(QIODevice::ReadOnly));
+      qemu_args = QString::fromUtf8(cmd.readAll()).split(QChar(0));
+    }
+    QVERIFY2(qemu_args.contains("shift=3,align=off"), qPrintable(qemu_args.join(' ')));
   }
 
   void badOptionExits2() {

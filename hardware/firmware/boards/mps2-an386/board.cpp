@@ -78,6 +78,10 @@ std::uint32_t cycles() noexcept {
 }
 
 void idle() noexcept {
+  // Send first; a budget keeps the pass short (QEMU sends a byte per register write, ~5 µs of wall
+  // time each), and bytes that cannot go now leave with the next TX interrupt's wake-up.
+  constexpr std::size_t kTxBudgetBytes = 256;
+  if (detail::uart_drain_tx(kTxBudgetBytes)) return;  // more to send: back to the main loop first
   __asm__ volatile("cpsid i" : : : "memory");
   if (!detail::g_wake) __asm__ volatile("wfi" : : : "memory");  // a pending interrupt wakes it, masked or not
   detail::g_wake = false;

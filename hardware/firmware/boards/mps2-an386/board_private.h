@@ -1,5 +1,6 @@
 #pragma once
 // mps2-an386 internals shared by its start-up code, board.cpp and uart.cpp (not part of the seam).
+#include <cstddef>
 #include <cstdint>
 
 extern "C" {
@@ -29,5 +30,8 @@ extern volatile bool g_wake;
 
 /// CMSDK UART0: registers, rings, interrupts (uart.cpp).
 void uart_init() noexcept;
+/// Main loop: moves up to `budget` bytes from the TX ring into the UART while it takes them; true if
+/// more could be sent right now (the budget ran out first).
+bool uart_drain_tx(std::size_t budget) noexcept;
 
 }  // namespace smc::board::detail

@@ -1,7 +1,10 @@
 // mps2-an386: CMSDK APB UART0 at 0x40004000 (RX interrupt IRQ 0, TX interrupt IRQ 1), the protocol
 // link; under QEMU its serial port (scripts/qemu-target puts it on TCP). One-byte holding registers
-// both ways, so the rings do the buffering: RX filled by the RX interrupt, TX drained by the TX
-// interrupt, which the UART raises each time its holding register empties.
+// both ways, so the rings do the buffering: RX filled by the RX interrupt; TX drained by the main loop
+// (board::idle), in bounded chunks, while the holding register takes bytes — the TX interrupt only
+// wakes the main loop when it empties. Why not drain TX in the interrupt: under QEMU a byte leaves at
+// once and the interrupt is pending again immediately, so an interrupt-driven drain would hold the
+// main loop (the session) off for as long as the ring has bytes (~50 ms for 8 KiB over TCP).
 #include "hardware/firmware/board.h"
 #include "hardware/firmware/boards/mps2-an386/board_private.h"
 #include "hardware/firmware/byte_ring.h"
@@ -48,17 +51,7 @@ constexpr std::uint8_t kUartPriority = 0x80;  // below SysTick (0)
 fw::ByteRing<8192> g_tx;
 // RX: the host sends little (commands, heartbeats); one frame and some.
 fw::ByteRing<2048> g_rx;
-UartCounters g_counters;  // rx_* written by the RX handler, tx_bytes by whoever feeds the UART
-
-// Feeds the holding register while it is empty. Caller: the TX handler, or the main loop with
-// interrupts masked (so the two never pop the ring at once).
-void feed_tx() noexcept {
-  std::uint8_t byte;
-  while ((uart_state() & kStateTxFull) == 0 && g_tx.pop(byte)) {
-    uart_data() = byte;
-    ++g_counters.tx_bytes;
-  }
-}
+UartCounters g_counters;  // rx_* written by the RX handler, tx_bytes by the main loop
 
 }  // namespace
 
@@ -75,15 +68,19 @@ void uart_init() noexcept {
   nvic_enable(kIrqTx);
 }
 
+bool uart_drain_tx(std::size_t budget) noexcept {
+  std::uint8_t byte;
+  for (; budget > 0 && (uart_state() & kStateTxFull) == 0 && g_tx.pop(byte); --budget) {
+    uart_data() = byte;
+    ++g_counters.tx_bytes;
+  }
+  return !g_tx.empty() && (uart_state() & kStateTxFull) == 0;
+}
+
 }  // namespace detail
 
 std::size_t uart_write(std::span<const std::uint8_t> bytes) noexcept {
-  const std::size_t n = g_tx.push(bytes);
-  // Start the transmission if the UART is idle; the TX interrupt of each sent byte does the rest.
-  const std::uint32_t saved = irq_save();
-  feed_tx();
-  irq_restore(saved);
-  return n;
+  return g_tx.push(bytes);
 }
 
 std::size_t uart_tx_free() noexcept {
@@ -119,9 +116,9 @@ extern "C" void uart0_rx_isr() noexcept {
   detail::g_wake = true;
 }
 
+// The holding register is empty: wake the main loop to send the next bytes.
 extern "C" void uart0_tx_isr() noexcept {
   using namespace smc::board;
   uart_intclear() = kIntTx;
-  feed_tx();
   detail::g_wake = true;
 }
