@@ -49,7 +49,9 @@ target_compile_options(smc_fw_flags INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion -Wconversion -Werror)
 target_compile_definitions(smc_fw_flags INTERFACE SMC_REAL_T_FLOAT)
 target_include_directories(smc_fw_flags INTERFACE ${SMC_ROOT})
-set(CMAKE_CXX_FLAGS_${CMAKE_BUILD_TYPE} "")
+foreach(config DEBUG RELEASE RELWITHDEBINFO MINSIZEREL)
+  set(CMAKE_CXX_FLAGS_${config} "")
+endforeach()
 
 # One object library per part, so the linker map tells their sizes apart (post_link.cmake).
 add_library(smc_fw_control OBJECT ${SMC_CONTROL_SOURCES})

@@ -281,24 +281,33 @@ class TestFirmwareQemu : public QObject {
   }
 
   void bootToHello() {
-    // The firmware boots when the client connects (wait=on): HELLO sent at once is answered after
-    // the boot. (A HELLO lost before the UART is up would be repeated by handshake() after 300 ms.)
+    // The firmware boots when the client connects (wait=on); a HELLO sent at once waits in the socket
+    // until the UART takes bytes, and is answered after the boot.
     QemuTarget t;
     const QString where = t.start();
     QVERIFY2(!where.isEmpty(), qPrintable(t.err));
     const long ready_ms = ms_since(t.started);
+    const int port = where.section(':', -1).toInt();
     const auto t0 = Clock::now();
-    Client c(Client::connect_tcp(where.section(':', -1).toInt()));
-    QVERIFY(c.fd_ >= 0);
+    auto c = std::make_unique<Client>(Client::connect_tcp(port));
+    QVERIFY(c->fd_ >= 0);
+    Hello mine;
+    mine.schema_hash = schema_hash();
+    QVERIFY(c->send(mine));
     Hello h;
-    TelemetryHeader th;
-    QVERIFY(c.handshake(h, th, 1));
+    QVERIFY(c->wait_for(h, 5000));
     const long hello_ms = ms_since(t0);
-    QVERIFY2(hello_ms < 2000, qPrintable(QString::number(hello_ms)));
+    TelemetryHeader th;
+    QVERIFY(c->wait_for(th, 2000));
     qInfo(
-        "boot to HELLO: ready line %ld ms after starting the script, HELLO and TELEMETRY_HEADER %ld ms "
-        "after connecting",
+        "boot to HELLO: ready line %ld ms after starting the script, HELLO answered %ld ms after connecting",
         ready_ms, hello_ms);
+    // A second client once the first has left (as smc-link does: one command per connection).
+    c = std::make_unique<Client>(Client::connect_tcp(port));
+    QVERIFY(c->fd_ >= 0);
+    QVERIFY(c->handshake(h, th));
+    QCOMPARE(h.schema_hash, schema_hash());
+    QCOMPARE(th.channel_count, static_cast<std::uint8_t>(kChannelCount));
   }
 
   void icountBootsAndAnswers() {

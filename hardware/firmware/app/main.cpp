@@ -9,7 +9,7 @@
 //       2. session ticks: one session.on_tick(now_us) per position-controller tick (tick_Hz =
 //          kControlHz / kPositionDivider = 5 kHz), counted from the control ticks, so the session's
 //          clock follows the control interrupt's; at most kMaxCatchUpTicks behind, else skipped;
-//       3. frames from the session -> UartSink -> UART TX ring (drained by the TX interrupt);
+//       3. frames from the session -> UartSink -> UART TX ring (sent by board::idle());
 //          TELEMETRY frames are dropped (counted) when the ring is full, every other frame waits;
 //       4. board::idle(): sleep until the next interrupt.
 // No heap, no exceptions, no RTTI, no printf; every object is static.

@@ -14,7 +14,7 @@ class Line {
   const char* c_str() const noexcept { return buf_.data(); }
 
  private:
-  std::array<char, 256> buf_{};
+  std::array<char, 320> buf_{};
   std::size_t size_ = 0;
 };
 

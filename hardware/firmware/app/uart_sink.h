@@ -1,7 +1,7 @@
 #pragma once
 // The session's ByteSink on the board's UART TX ring (main loop only). TELEMETRY frames are dropped
 // whole when the ring lacks room (counted; the session consumes their sequence numbers, so the host
-// counts the loss); every other frame waits for room, sleeping until the TX interrupt frees some.
+// counts the loss); every other frame waits for room in board::idle() (which sends queued bytes).
 #include <cstdint>
 #include <span>
 

@@ -61,11 +61,11 @@ SECTIONS
     *(.bss .bss.* COMMON)
     . = ALIGN(4);
     __bss_end = .;
-  } > RAM
+  } > RAM AT > RAM  /* load address = run address (else it would follow .data's into CODE) */
 
   .stack (NOLOAD) : ALIGN(8) {
     __stack_bottom = .;
     . += __stack_size;
     __stack_top = .;
-  } > RAM
+  } > RAM AT > RAM
 }
