@@ -9,6 +9,7 @@ add_library(smc_model STATIC
   metrics.cpp
   sinks.cpp
   scenario_io.cpp
+  json_check.cpp
   scenario_schema.cpp
   runner.cpp
   gain_bounds.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -121,6 +122,12 @@ std::variant<LoadProfile, std::string> parse_load_profile_csv(std::string_view t
     for (std::size_t k = 0; k < 2; ++k)
       if (!parse_number(fields[k], values[k]))
         return at_line(line_no) + names[k] + " '" + std::string(fields[k]) + "' is not a finite number";
+    const double bounds[2] = {kProfileMaxAbsTime_s, kProfileMaxAbsTorque_N_m};
+    const char* units[2] = {"s", "N m"};
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!(std::abs(values[k]) <= bounds[k]))
+        return at_line(line_no) + names[k] + " " + fmt(values[k]) + " " + units[k] +
+               " is outside the allowed [-" + fmt(bounds[k]) + ", " + fmt(bounds[k]) + "] " + units[k];
     if (!profile.points.empty() && !(values[0] > profile.points.back().t_s))
       return at_line(line_no) + "time " + fmt(values[0]) + " s is not after the previous time " +
              fmt(profile.points.back().t_s) + " s (times must increase strictly)";
@@ -133,10 +140,13 @@ std::variant<LoadProfile, std::string> parse_load_profile_csv(std::string_view t
 }
 
 std::variant<LoadProfile, std::string> read_load_profile_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return "'" + path + "' is a directory, not a load profile";
   std::ifstream in(path, std::ios::binary);
   if (!in) return "cannot open load profile '" + path + "'";
   std::ostringstream buf;
   buf << in.rdbuf();
+  if (in.bad()) return "cannot read load profile '" + path + "'";
   auto result = parse_load_profile_csv(buf.str());
   if (auto* err = std::get_if<std::string>(&result)) *err = path + ": " + *err;
   return result;

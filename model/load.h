@@ -64,8 +64,13 @@ struct LoadProfile {
   double torque_at(double t_s) const;
 };
 
+// Bounds of a profile's values: the torque as load.T0_N_m's range, times as a reference table's.
+inline constexpr double kProfileMaxAbsTime_s = 1e4;
+inline constexpr double kProfileMaxAbsTorque_N_m = 100.0;
+
 /// Parses CSV text: two columns, time [s] and torque [N m]; an optional header line (a first line
-/// without numbers); '#' starts a comment; blank lines are skipped. Errors name the line number.
+/// without numbers); '#' starts a comment; blank lines are skipped. Values must lie within the bounds
+/// above. Errors name the line number.
 std::variant<LoadProfile, std::string> parse_load_profile_csv(std::string_view text);
 
 /// Reads and parses a CSV file; errors name the file.

@@ -162,6 +162,26 @@ std::optional<std::string> check_derivative(const std::vector<double>& t, const 
   return std::nullopt;
 }
 
+constexpr double kColumnBounds[4] = {kTableMaxAbsTime_s, kTableMaxAbsTheta_rad, kTableMaxAbsOmega_rad_per_s,
+                                     kTableMaxAbsAlpha_rad_per_s2};
+
+std::string bound_text(std::size_t c) {
+  return "[-" + fmt(kColumnBounds[c]) + ", " + fmt(kColumnBounds[c]) + "]";
+}
+
+// A derived column (c: 2 omega, 3 alpha) beyond its bound names the row where it is largest; the
+// check is !(|v| <= bound) so that a NaN is refused too.
+std::optional<std::string> check_derived(const std::vector<double>& v, std::size_t c,
+                                         const std::vector<std::size_t>& lines) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!(std::abs(v[i]) <= kColumnBounds[c]))
+      return at_line(lines[i], std::string(c == 2 ? "omega" : "alpha") + " derived from the table is " +
+                                   fmt(v[i]) + " " + (c == 2 ? "rad/s" : "rad/s^2") +
+                                   ", outside the allowed " + bound_text(c) +
+                                   ": space the rows further apart or give the column");
+  return std::nullopt;
+}
+
 std::variant<OwnedReferenceTable, std::string> parse(std::string_view text) {
   OwnedReferenceTable tb;
   std::vector<std::size_t> lines;  // source line of each row
@@ -204,12 +224,19 @@ std::variant<OwnedReferenceTable, std::string> parse(std::string_view text) {
       if (!x)
         return at_line(line_no, quoted(fields[c]) + " in column " + std::to_string(c + 1) + " (" +
                                     kColumnNames[c] + ") is not a finite number");
+      if (!(std::abs(*x) <= kColumnBounds[c]))
+        return at_line(line_no, std::string(kColumnNames[c]) + " " + fmt(*x) + " is outside the allowed " +
+                                    bound_text(c));
       v[c] = *x;
     }
     if (!tb.t.empty() && !(v[0] > tb.t.back()))
       return at_line(line_no, "time " + fmt(v[0]) + " s is not greater than " + fmt(tb.t.back()) +
                                   " s on line " + std::to_string(lines.back()) +
                                   " (time must strictly increase)");
+    if (!tb.t.empty() && v[0] - tb.t.back() < kTableMinStep_s)
+      return at_line(line_no, "time step " + fmt(v[0] - tb.t.back()) + " s from line " +
+                                  std::to_string(lines.back()) + " is shorter than the minimum " +
+                                  fmt(kTableMinStep_s) + " s");
     tb.t.push_back(v[0]);
     tb.theta.push_back(v[1]);
     if (columns >= 3) tb.omega.push_back(v[2]);
@@ -225,12 +252,14 @@ std::variant<OwnedReferenceTable, std::string> parse(std::string_view text) {
   } else {
     tb.omega = monotone_slopes(tb.t, tb.theta);
     tb.omega_derived = true;
+    if (auto err = check_derived(tb.omega, 2, lines)) return *err;
   }
   if (columns == 4) {
     if (auto err = check_derivative(tb.t, tb.omega, tb.alpha, lines, "omega", "alpha")) return *err;
   } else {
     tb.alpha = hermite_alpha(tb.t, tb.theta, tb.omega);
     tb.alpha_derived = true;
+    if (auto err = check_derived(tb.alpha, 3, lines)) return *err;
   }
   return tb;
 }

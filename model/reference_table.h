@@ -6,7 +6,8 @@
 //   alpha [rad/s^2] (omega must be present for alpha). Fields are separated by ',' (or ';', or blanks
 //   when a line has neither); '#' starts a comment; blank lines are skipped; the first non-comment line
 //   may be a header (its first field is not a number) and then fixes the column count. At least 2 rows,
-//   strictly increasing t, finite numbers.
+//   strictly increasing t with steps of at least kTableMinStep_s, finite numbers within the kTableMax*
+//   bounds below (derived columns too).
 // Output: the table, or an error message naming the line ("line 7: ...").
 // Derived columns:
 //   omega missing: monotone-safe finite differences: the second-order three-point slope, 0 at local
@@ -32,6 +33,16 @@ namespace smc::model {
 
 inline constexpr double kTableRelTol = 0.1;     ///< of the interval's own motion
 inline constexpr double kTableRangeTol = 1e-3;  ///< of the whole table's range of theta (omega)
+
+// Bounds on what a table may hold, given or derived, so that no table can reach the controller with
+// values that overflow (theta = 1e308 gave NaN in every row; a step of 1e-300 s gave omega = 1e300).
+// theta and omega match the built-in references' widest ranges (trapezoid D, v_max); alpha allows a
+// position step of 1 rad over 0.25 ms; the shortest step is far below any controller period.
+inline constexpr double kTableMaxAbsTime_s = 1e4;
+inline constexpr double kTableMinStep_s = 1e-6;
+inline constexpr double kTableMaxAbsTheta_rad = 1e4;
+inline constexpr double kTableMaxAbsOmega_rad_per_s = 1e4;
+inline constexpr double kTableMaxAbsAlpha_rad_per_s2 = 1e8;
 
 struct OwnedReferenceTable {
   std::vector<double> t;       ///< [s], strictly increasing

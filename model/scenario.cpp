@@ -1,6 +1,7 @@
 #include "model/scenario.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "model/plant_sim.h"
 
@@ -51,7 +52,33 @@ std::vector<std::string> validate_scenario(const Scenario& s) {
     e.push_back("inverter.f_pwm_Hz must equal drive.f_current_Hz (one regular-sampled PWM period per tick)");
   if (s.sim.integration != 0.0 && s.sim.rk4_step_s > Tc)
     e.push_back("sim.rk4_step_s must not exceed the current-loop period");
+  // Judged only when the rates and the duration are themselves valid (else they are reported above).
+  const double rate = output_rate_Hz(s);
+  const double samples = s.sim.duration_s * rate;
+  if (e.empty() && std::isfinite(samples) && samples < kMinRunSamples) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "sim.duration_s = %g s at %g output samples/s (drive.f_current_Hz / drive.position_divider "
+                  "/ sim.output_divider = %g / %g / %g) gives %.3g samples; a run needs at least %g: "
+                  "sim.duration_s must be at least %g s",
+                  s.sim.duration_s, rate, static_cast<double>(s.drive.f_current_Hz),
+                  static_cast<double>(s.drive.position_divider), s.sim.output_divider, samples,
+                  kMinRunSamples, kMinRunSamples / rate);
+    std::string msg = buf;
+    const double max_divider = std::floor(s.sim.duration_s * static_cast<double>(s.drive.f_current_Hz) /
+                                          static_cast<double>(s.drive.position_divider) / kMinRunSamples);
+    if (max_divider >= 1.0) {
+      std::snprintf(buf, sizeof buf, " or sim.output_divider at most %g", max_divider);
+      msg += buf;
+    }
+    e.push_back(msg);
+  }
   return e;
+}
+
+double output_rate_Hz(const Scenario& s) {
+  return static_cast<double>(s.drive.f_current_Hz) / static_cast<double>(s.drive.position_divider) /
+         s.sim.output_divider;
 }
 
 control::DriveParams effective_drive(const Scenario& s) {

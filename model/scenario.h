@@ -62,6 +62,14 @@ struct Scenario {
 Scenario paper_scenario(control::ControllerKind c = control::ControllerKind::hosm,
                         LoadCondition condition = LoadCondition::nominal);
 
+/// Fewest output samples a run may produce (sim.duration_s x the output rate f_current_Hz /
+/// position_divider / output_divider): metrics over fewer cannot judge it (one sample at
+/// output_divider = 1e6 hid a lost-tracking run), and a 1e-9 s run "completed" with none.
+inline constexpr double kMinRunSamples = 100.0;
+
+/// Output samples per second of simulated time: f_current_Hz / position_divider / output_divider.
+double output_rate_Hz(const Scenario& s);
+
 /// Every problem of the scenario, one message each (empty: valid).
 std::vector<std::string> validate_scenario(const Scenario& s);
 

@@ -1,9 +1,14 @@
 #include "model/scenario_io.h"
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "model/json_check.h"
 
 namespace smc::model {
 
@@ -68,11 +73,36 @@ std::optional<std::string> group_from_json(const char* group, std::span<const Fi
     }
     const auto num = json_to_number(v);
     if (!num)
-      return std::string(group) + "." + key + " must be a number (got " + std::string(value.type_name()) +
+      return std::string(group) + "." + key + " must be a number (decimal, or \"inf\"; got " +
+             (value.is_string() ? "the string '" + value.template get<std::string>() + "'"
+                                : std::string(value.type_name())) +
              ")";
     if (auto err = set_param(table, s, row->spec.key, *num)) return std::string(group) + "." + *err;
   }
   return std::nullopt;
+}
+
+// [+-]digits[.digits][e[+-]digits] (or .digits): what a person means by a number.
+bool is_decimal_number(std::string_view s) {
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+    return i - from;
+  };
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == s.size();
 }
 
 std::string rows_to_csv(const json& rows, const char* what, std::size_t min_cols, std::size_t max_cols,
@@ -103,29 +133,44 @@ std::string rows_to_csv(const json& rows, const char* what, std::size_t min_cols
   return csv.str();
 }
 
-// Version 1 -> 2: "condition" moved into the load group.
-void migrate_v1(json& doc) {
+// Version 1 -> 2: "condition" moved into the load group (which must then be an object or absent:
+// json's operator[] throws on any other type).
+std::optional<std::string> migrate_v1(json& doc) {
   if (doc.contains("condition")) {
+    if (doc.contains("load") && !doc["load"].is_object())
+      return std::string("load must be an object (got ") + doc["load"].type_name() + ")";
     doc["load"]["condition"] = doc["condition"];
     doc.erase("condition");
   }
   doc["version"] = 2;
+  return std::nullopt;
+}
+
+// "version": an integer 1 .. kScenarioFormatVersion, compared in 64 bits so that 4294967298 cannot
+// wrap to 2 in an int.
+std::variant<int, std::string> read_version(const json& v) {
+  const std::string allowed = "1 to " + std::to_string(kScenarioFormatVersion);
+  if (!v.is_number_integer()) return "\"version\" must be an integer (" + allowed + ")";
+  const bool too_new = v.is_number_unsigned() ? v.get<std::uint64_t>() > kScenarioFormatVersion
+                                              : v.get<std::int64_t>() > kScenarioFormatVersion;
+  if (too_new)
+    return "scenario format version " + v.dump() + " is newer than this program understands (" + allowed +
+           "); update SMC Workbench";
+  if (v.get<std::int64_t>() < 1)
+    return "scenario format version " + v.dump() + " is not valid (" + allowed + ")";
+  return static_cast<int>(v.get<std::int64_t>());
 }
 
 std::variant<Scenario, std::string> from_doc(json doc) {
   if (!doc.is_object()) return std::string("a scenario must be a JSON object");
   if (!doc.contains("format") || doc["format"] != kFormat)
     return std::string("not a scenario document (\"format\" must be \"") + kFormat + "\")";
-  if (!doc.contains("version") || !doc["version"].is_number_integer())
-    return std::string("\"version\" must be an integer");
-  const int version = doc["version"].get<int>();
-  if (version > kScenarioFormatVersion)
-    return "scenario format version " + std::to_string(version) +
-           " is newer than this program understands (" + std::to_string(kScenarioFormatVersion) +
-           "); update SMC Workbench";
-  if (version < 1) return "scenario format version " + std::to_string(version) + " is not valid";
+  const auto read = read_version(doc.contains("version") ? doc["version"] : json());
+  if (const auto* e = std::get_if<std::string>(&read)) return *e;
+  const int version = std::get<int>(read);
   const bool by_symbol = version == 1;
-  if (version == 1) migrate_v1(doc);
+  if (version == 1)
+    if (auto e = migrate_v1(doc)) return *e;
 
   Scenario s;
   for (const auto& [key, value] : doc.items()) {
@@ -208,17 +253,15 @@ std::optional<LoadCondition> parse_load_condition(std::string_view name) {
 }
 
 std::variant<Scenario, std::string> scenario_from_json(std::string_view text) {
-  // The parser's own message says where and why (a truncated file: "unexpected end of input").
-  json doc;
+  // Syntax (the parser's own message: a truncated file says "unexpected end of input"), numbers
+  // beyond a double, duplicate keys and deep nesting are refused before the document is built.
+  if (auto e = check_json_text(text)) return *e;
   try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    const auto at = what.find("parse error");
-    if (at != std::string::npos) what.erase(0, at);
-    return "not valid JSON (" + what + ")";
+    return from_doc(json::parse(text));
+  } catch (const std::exception& e) {
+    // Every access above is checked; this is a net so that no file can abort a program.
+    return std::string("cannot read the scenario (") + e.what() + ")";
   }
-  return from_doc(std::move(doc));
 }
 
 std::string scenario_to_json(const Scenario& s) {
@@ -247,14 +290,18 @@ std::string scenario_to_json(const Scenario& s) {
     for (std::size_t k = 0; k < t.t.size(); ++k) rows.push_back({t.t[k], t.theta[k], t.omega[k], t.alpha[k]});
     doc["reference_table"] = rows;
   }
-  return doc.dump(2) + "\n";
+  // A name from a file was valid UTF-8; replace rather than throw should one not be.
+  return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 std::variant<Scenario, std::string> load_scenario_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return "'" + path + "' is a directory, not a scenario file";
   std::ifstream in(path, std::ios::binary);
   if (!in) return "cannot open scenario '" + path + "'";
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) return "cannot read scenario '" + path + "'";
   auto r = scenario_from_json(ss.str());
   if (auto* e = std::get_if<std::string>(&r)) return path + ": " + *e;
   return r;
@@ -273,12 +320,18 @@ std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view
     return std::nullopt;
   }
   json value;
-  char* end = nullptr;
-  const double num = std::strtod(text.c_str(), &end);
-  if (!text.empty() && end && *end == '\0')
+  if (is_decimal_number(text)) {
+    // Decimal only: strtod would also read "0x10" as 16 and "nan" or "infinity".
+    const std::string_view digits = text.front() == '+' ? std::string_view(text).substr(1) : text;
+    double num = 0.0;
+    const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), num);
+    if (ec != std::errc() || ptr != digits.data() + digits.size())
+      return path + ": " + text +
+             " is outside the range of a double (magnitudes from 2.2e-308 to 1.8e308, or 0)";
     value = num;
-  else
-    value = text;  // "inf", or a name for condition / ref_kind
+  } else {
+    value = text;  // "inf", or a name for condition / ref_kind; anything else is refused by name
+  }
 
   // Build a one-key document over the current scenario and read it back through the same path.
   json doc = json::parse(scenario_to_json(s));

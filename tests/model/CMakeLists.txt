@@ -13,3 +13,4 @@ smc_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS smc_model smc_co
 smc_add_test(test_scenario_io SOURCES test_scenario_io.cpp LIBS smc_model smc_control)
 target_compile_definitions(test_scenario_io PRIVATE SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
 smc_add_test(test_fast_paths SOURCES test_fast_paths.cpp LIBS smc_model smc_control Eigen3::Eigen)
+smc_add_test(test_input_limits SOURCES test_input_limits.cpp LIBS smc_model smc_control)
