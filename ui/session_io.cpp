@@ -4,7 +4,10 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <cmath>
+#include <optional>
 
+#include "model/json_check.h"
 #include "model/scenario_io.h"
 #include "ui/exporter.h"
 
@@ -57,11 +60,48 @@ std::variant<std::vector<model::Sample>, QString> data_from(const QJsonObject& o
     if (QString e = column(c.name, [field](model::Sample& s, double v) { s.*field = v; }); !e.isEmpty())
       return e;
   }
-  if (QString e =
-          column("flags", [](model::Sample& s, double v) { s.flags = static_cast<std::uint32_t>(v); });
+  // Flags are bits of a 32-bit word: a value outside it (or a fraction) would be undefined to convert.
+  bool flags_ok = true;
+  if (QString e = column("flags",
+                         [&flags_ok](model::Sample& s, double v) {
+                           if (!(v >= 0.0 && v <= 4294967295.0 && v == std::floor(v))) {
+                             flags_ok = false;
+                             return;
+                           }
+                           s.flags = static_cast<std::uint32_t>(v);
+                         });
       !e.isEmpty())
     return e;
+  if (!flags_ok)
+    return QStringLiteral("%1: data column 'flags' holds a value that is not an integer 0 to 4294967295")
+        .arg(where);
   return samples;
+}
+
+// A member that is present must have the type the reader expects; absent members take their default.
+std::optional<QString> check_type(const QJsonObject& o, const char* key, QJsonValue::Type type,
+                                  const QString& where, const char* what) {
+  const QJsonValue v = o.value(QLatin1String(key));
+  if (v.isUndefined() || v.type() == type) return std::nullopt;
+  return QStringLiteral("%1%2 must be %3").arg(where.isEmpty() ? QString() : where + ".", key, what);
+}
+
+std::optional<QString> check_run_types(const QJsonObject& o, const QString& where) {
+  for (const char* k : {"name", "colour", "end"})
+    if (auto e = check_type(o, k, QJsonValue::String, where, "a string")) return e;
+  for (const char* k : {"visible", "baseline", "hardware"})
+    if (auto e = check_type(o, k, QJsonValue::Bool, where, "true or false")) return e;
+  return check_type(o, "data", QJsonValue::Object, where, "an object of columns");
+}
+
+std::optional<QString> check_view_types(const QJsonObject& v) {
+  for (const char* k : {"t_lo_s", "t_hi_s", "tab", "cursor_a_s", "cursor_b_s"})
+    if (auto e = check_type(v, k, QJsonValue::Double, QStringLiteral("view"), "a number")) return e;
+  if (auto e = check_type(v, "frozen", QJsonValue::Bool, QStringLiteral("view"), "true or false")) return e;
+  const double tab = v.value("tab").toDouble(0.0);
+  if (!(tab >= 0.0 && tab <= 100.0 && tab == std::floor(tab)))
+    return QStringLiteral("view.tab must be an integer 0 to 100");
+  return std::nullopt;
 }
 
 }  // namespace
@@ -95,6 +135,13 @@ QByteArray session_to_json(const Session& s, bool with_data) {
 }
 
 std::variant<Session, QString> session_from_json(const QByteArray& bytes) {
+  // Duplicate keys (Qt keeps one silently), numbers beyond a double and deep nesting, named by path.
+  if (auto e =
+          model::check_json_text(std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size()))))
+    return (e->starts_with("not valid JSON")
+                ? QStringLiteral("not a valid session file (truncated or corrupt): ")
+                : QStringLiteral("not a valid session file: ")) +
+           QString::fromStdString(*e);
   QJsonParseError err{};
   const QJsonDocument d = QJsonDocument::fromJson(bytes, &err);
   if (err.error != QJsonParseError::NoError)
@@ -113,15 +160,21 @@ std::variant<Session, QString> session_from_json(const QByteArray& bytes) {
                "version reads up to %2)")
         .arg(version)
         .arg(kSessionFormatVersion);
-  if (version < 1) return QStringLiteral("not a session file: bad version");
+  if (version < 1)
+    return QStringLiteral("not a session file: \"version\" must be an integer 1 to %1")
+        .arg(kSessionFormatVersion);
   Session s;
   auto sc = scenario_from(doc.value("scenario"), "scenario");
   if (auto* e = std::get_if<QString>(&sc)) return *e;
   s.scenario = std::get<model::Scenario>(std::move(sc));
+  if (auto e = check_type(doc, "runs", QJsonValue::Array, {}, "an array of runs")) return *e;
+  if (auto e = check_type(doc, "view", QJsonValue::Object, {}, "an object")) return *e;
   const QJsonArray runs = doc.value("runs").toArray();
   for (qsizetype i = 0; i < runs.size(); ++i) {
-    const QJsonObject o = runs[i].toObject();
     const QString where = QStringLiteral("runs[%1]").arg(i);
+    if (!runs[i].isObject()) return where + QStringLiteral(" must be an object");
+    const QJsonObject o = runs[i].toObject();
+    if (auto e = check_run_types(o, where)) return *e;
     SessionRun r;
     r.name = o.value("name").toString();
     r.colour = QColor(o.value("colour").toString());
@@ -141,6 +194,7 @@ std::variant<Session, QString> session_from_json(const QByteArray& bytes) {
     s.runs.push_back(std::move(r));
   }
   const QJsonObject v = doc.value("view").toObject();
+  if (auto e = check_view_types(v)) return *e;
   s.view.t_lo_s = v.value("t_lo_s").toDouble(0.0);
   s.view.t_hi_s = v.value("t_hi_s").toDouble(1.0);
   s.view.tab = v.value("tab").toInt(0);

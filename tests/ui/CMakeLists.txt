@@ -13,3 +13,5 @@ if(TARGET smc-target)
   # A real-time run against a process: keep it off the other link tests' CPU.
   set_tests_properties(test_ui_target_panel PROPERTIES RUN_SERIAL TRUE)
 endif()
+# Hostile session files: refused by name, never an abort (issue 10).
+smc_add_test(test_ui_session_files SOURCES test_session_files.cpp LIBS ${SMC_UI_TEST_LIBS})
