@@ -1,6 +1,15 @@
 // `smc-sim run`: one closed-loop run of a scenario -> DIR/samples.csv and DIR/run.json.
+//
+// A killed run must not leave a report that describes other samples: run.json is replaced (atomically:
+// a temporary file, fsync, rename, fsync of the folder) by an "in_progress" report before samples.csv
+// is truncated, and by the final report only after samples.csv is complete on disk. A reader sees
+// either a finished report matching samples.csv, or "status": "in_progress".
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -12,6 +21,42 @@
 
 namespace smc::app {
 namespace {
+
+// Writes `text` to `path` so that `path` holds either its old content or all of `text`, also after a
+// crash or power cut; returns an error message or empty.
+std::string write_file_atomic(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  const auto fail = [&](const std::filesystem::path& p) {
+    return "cannot write '" + p.string() + "': " + std::strerror(errno);
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return fail(tmp);
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string e = fail(tmp);
+      ::close(fd);
+      return e;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const std::string e = fail(tmp);
+    ::close(fd);
+    return e;
+  }
+  if (::close(fd) != 0) return fail(tmp);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) return fail(path);
+  // The rename itself is durable once the folder is synced.
+  const auto parent = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  const int dir = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+  return {};
+}
 
 struct RunOptions {
   ScenarioArgs scenario;
@@ -28,29 +73,24 @@ int run_run(const RunOptions& o) {
     return 1;
   }
   const auto dir = std::filesystem::path(o.out_dir);
+  if (auto e = write_file_atomic(dir / "run.json", model::run_in_progress_json(*s, kProjectVersion));
+      !e.empty()) {
+    std::cerr << "error: " << e << "\n";
+    return 1;
+  }
+  // A run that could not write its samples has no report at all (not one "in progress" for ever).
+  const auto failed = [&](const std::string& e) {
+    std::cerr << "error: " << e << "\n";
+    std::filesystem::remove(dir / "run.json", ec);
+    return 1;
+  };
   model::CsvSink csv((dir / "samples.csv").string());
-  if (!csv.error().empty()) {
-    std::cerr << "error: " << csv.error() << "\n";
-    return 1;
-  }
+  if (!csv.error().empty()) return failed(csv.error());
   const auto report = model::run_scenario(*s, &csv);
-  if (!csv.error().empty()) {
-    std::cerr << "error: " << csv.error() << "\n";
-    return 1;
-  }
-  const std::string json = model::run_report_json(*s, report, kProjectVersion);
-  const auto tmp = dir / "run.json.tmp";
-  {
-    std::ofstream f(tmp);
-    f << json;
-    if (!f) {
-      std::cerr << "error: cannot write '" << tmp.string() << "'\n";
-      return 1;
-    }
-  }
-  std::filesystem::rename(tmp, dir / "run.json", ec);
-  if (ec) {
-    std::cerr << "error: cannot write '" << (dir / "run.json").string() << "': " << ec.message() << "\n";
+  if (!csv.error().empty()) return failed(csv.error());
+  if (auto e = write_file_atomic(dir / "run.json", model::run_report_json(*s, report, kProjectVersion));
+      !e.empty()) {
+    std::cerr << "error: " << e << "\n";
     return 1;
   }
   const auto& m = report.metrics;

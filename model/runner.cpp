@@ -61,6 +61,7 @@ std::string load_capacity_note(const Scenario& s) {
 std::string run_report_json(const Scenario& s, const RunReport& r, const char* project_version) {
   using nlohmann::json;
   json doc;
+  doc["status"] = "finished";
   doc["project_version"] = project_version;
   doc["scenario"] = json::parse(scenario_to_json(s));
   json m;
@@ -74,6 +75,15 @@ std::string run_report_json(const Scenario& s, const RunReport& r, const char* p
   doc["verdict"] = r.verdict.empty() ? "tracked" : r.verdict;
   doc["wall_time_s"] = r.wall_s;
   doc["simulated_s"] = r.simulated_s;
+  return doc.dump(2) + "\n";
+}
+
+std::string run_in_progress_json(const Scenario& s, const char* project_version) {
+  using nlohmann::json;
+  json doc;
+  doc["status"] = "in_progress";
+  doc["project_version"] = project_version;
+  doc["scenario"] = json::parse(scenario_to_json(s));
   return doc.dump(2) + "\n";
 }
 

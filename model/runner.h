@@ -24,7 +24,11 @@ RunReport run_scenario(const Scenario& s, SampleSink* extra = nullptr,
 /// When a DC load needs more torque current than the controller can command, says so (else empty).
 std::string load_capacity_note(const Scenario& s);
 
-/// run.json text for a finished run.
+/// run.json text for a finished run ("status": "finished").
 std::string run_report_json(const Scenario& s, const RunReport& r, const char* project_version);
+
+/// run.json text while a run is in progress ("status": "in_progress", the scenario, no results): what a
+/// reader finds next to a samples.csv cut off by a killed run.
+std::string run_in_progress_json(const Scenario& s, const char* project_version);
 
 }  // namespace smc::model

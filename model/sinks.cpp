@@ -1,5 +1,7 @@
 #include "model/sinks.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 
@@ -44,7 +46,8 @@ void CsvSink::on_sample(const Sample& s) {
 
 void CsvSink::finish() {
   if (!f_) return;
-  if (std::fflush(f_) != 0 || std::ferror(f_))
+  // On disk before the run's report says it finished (smc-sim run writes run.json after this).
+  if (std::fflush(f_) != 0 || std::ferror(f_) || ::fsync(fileno(f_)) != 0)
     error_ = "writing '" + path_ + "' failed: " + std::strerror(errno);
 }
 

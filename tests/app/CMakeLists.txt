@@ -6,3 +6,9 @@ target_compile_definitions(test_smc_sim_run PRIVATE SMC_SIM_PATH="$<TARGET_FILE:
                            SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios"
                            SMC_VERSION="${PROJECT_VERSION}")
 add_dependencies(test_smc_sim_run smc-sim)
+# Hostile inputs through every binary that reads scenarios, and a killed run (issue 10).
+smc_add_test(test_smc_sim_inputs SOURCES test_smc_sim_inputs.cpp LIBS Qt6::Core)
+target_compile_definitions(test_smc_sim_inputs PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>"
+                           SMC_TARGET_PATH="$<TARGET_FILE:smc-target>" SMC_LINK_PATH="$<TARGET_FILE:smc-link>"
+                           SMC_WORKBENCH_PATH="$<TARGET_FILE:smc-workbench>")
+add_dependencies(test_smc_sim_inputs smc-sim smc-target smc-link smc-workbench)
