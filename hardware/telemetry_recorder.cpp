@@ -3,13 +3,64 @@
 #include <unistd.h>
 
 #include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
 #include <QRegularExpression>
 #include <QTextStream>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
+#include <optional>
 
 namespace smc::hardware {
+
+namespace {
+
+// The firmware id as the body of a JSON string: a quote or newline in it cannot end the comment line.
+QByteArray json_escaped(const QByteArray& in) {
+  QByteArray out;
+  for (const char ch : in) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += ch;  // UTF-8 as it is
+    }
+  }
+  return out;
+}
+
+// A CSV field, quoted as RFC 4180 when it holds a comma, quote or line break ("" for a quote).
+QByteArray csv_field(const QByteArray& in) {
+  if (!in.contains(',') && !in.contains('"') && !in.contains('\n') && !in.contains('\r')) return in;
+  QByteArray out = "\"";
+  for (const char ch : in) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+QString recorded_unit(const QString& unit) {
+  QString u = unit;
+  return u.replace(QStringLiteral(" ["), QStringLiteral(" ("));
+}
 
 bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChannel>& channels,
                              std::uint32_t tick_Hz, const QString& firmware_id) {
@@ -24,9 +75,10 @@ bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChan
   tick_Hz_ = tick_Hz == 0 ? 1 : tick_Hz;
   have_t0_ = false;
   rows_ = 0;
-  QByteArray header = "# smc-workbench hardware recording, firmware \"" + firmware_id.toUtf8() +
+  QByteArray header = "# smc-workbench hardware recording, firmware \"" + json_escaped(firmware_id.toUtf8()) +
                       "\", tick_Hz " + QByteArray::number(tick_Hz_) + "\ntick,t [s]";
-  for (const auto& c : channels) header += "," + c.name.toUtf8() + " [" + c.unit.toUtf8() + "]";
+  for (const auto& c : channels)
+    header += "," + csv_field(c.name.toUtf8() + " [" + recorded_unit(c.unit).toUtf8() + "]");
   header += "\n";
   std::fwrite(header.constData(), 1, static_cast<std::size_t>(header.size()), f_);
   flush();
@@ -53,7 +105,8 @@ void TelemetryRecorder::append(std::uint64_t first_tick, std::uint32_t decimatio
     p = std::to_chars(p, end, t, std::chars_format::fixed, 7).ptr;
     for (std::size_t c = 0; c < channel_count && c < 64; ++c) {
       *p++ = ',';
-      const float v = values[i * channel_count + c];
+      float v = values[i * channel_count + c];
+      if (std::isnan(v)) v = std::numeric_limits<float>::quiet_NaN();  // "nan", never "-nan" (unreadable)
       p = scales[c] == 1.0f
               ? std::to_chars(p, end, v).ptr
               : std::to_chars(p, end, static_cast<double>(v) * static_cast<double>(scales[c])).ptr;
@@ -88,6 +141,57 @@ void TelemetryRecorder::close() {
   f_ = nullptr;
 }
 
+namespace {
+
+// Line 1 after "firmware \"": the JSON string body up to its unescaped closing quote, decoded; `end`
+// is left after the quote. A recording of an older version with a backslash that is no JSON escape
+// is taken literally.
+std::optional<QString> read_firmware_id(const QByteArray& line, qsizetype from, qsizetype& end) {
+  qsizetype i = from;
+  while (i < line.size() && line[i] != '"') i += line[i] == '\\' ? 2 : 1;
+  if (i >= line.size()) return std::nullopt;
+  end = i + 1;
+  const QByteArray body = line.mid(from, i - from);
+  QJsonParseError err{};
+  const QJsonDocument d = QJsonDocument::fromJson("[\"" + body + "\"]", &err);
+  if (err.error == QJsonParseError::NoError && d.isArray()) return d.array().at(0).toString();
+  return QString::fromUtf8(body);
+}
+
+// The header row from `pos`: RFC 4180 fields (a quoted field may hold commas, quotes and line breaks)
+// up to the first unquoted '\n'; `pos` is left after it. False if the file ends inside the row.
+bool read_header_fields(const QByteArray& all, qsizetype& pos, QList<QByteArray>& fields) {
+  QByteArray field;
+  bool quoted = false;
+  for (qsizetype i = pos; i < all.size(); ++i) {
+    const char c = all[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < all.size() && all[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',' || c == '\n') {
+      fields.push_back(field);
+      field.clear();
+      if (c == '\n') {
+        pos = i + 1;
+        return true;
+      }
+    } else {
+      field += c;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 bool read_recording(const QString& path, Recording& out, QString& error) {
   out = Recording{};
   QFile file(path);
@@ -95,33 +199,44 @@ bool read_recording(const QString& path, Recording& out, QString& error) {
     error = QStringLiteral("cannot read %1: %2").arg(path, file.errorString());
     return false;
   }
-  const QByteArray all = file.readAll();
-  QList<QByteArray> lines = all.split('\n');
-  // A file that does not end in '\n' was cut mid-line (crash): the last piece is not a row.
-  if (!lines.isEmpty() && !lines.back().isEmpty()) {
-    out.truncated_last_line = true;
-    lines.pop_back();
-  } else if (!lines.isEmpty()) {
-    lines.pop_back();
-  }
-  if (lines.size() < 2 || !lines[0].startsWith("# smc-workbench hardware recording")) {
-    error = QStringLiteral("%1: not a hardware recording (first line)").arg(path);
+  return parse_recording(file.readAll(), path, out, error);
+}
+
+bool parse_recording(const QByteArray& all, const QString& path, Recording& out, QString& error) {
+  out = Recording{};
+  const qsizetype eol1 = all.indexOf('\n');
+  const QByteArray first = all.left(eol1 < 0 ? 0 : eol1);
+  static constexpr char kMagic[] = "# smc-workbench hardware recording";
+  static constexpr char kFirmware[] = ", firmware \"";
+  if (eol1 < 0 || !first.startsWith(kMagic) || !first.mid(sizeof kMagic - 1).startsWith(kFirmware)) {
+    error = first.startsWith(kMagic) ? QStringLiteral("%1:1: no firmware / tick_Hz").arg(path)
+                                     : QStringLiteral("%1: not a hardware recording (first line)").arg(path);
     return false;
   }
-  static const QRegularExpression meta(QStringLiteral(R"re(firmware "([^"]*)", tick_Hz (\d+))re"));
-  const auto m = meta.match(QString::fromUtf8(lines[0]));
-  if (!m.hasMatch()) {
-    error = QStringLiteral("%1:1: no firmware / tick_Hz").arg(path);
+  qsizetype after = 0;
+  const auto id = read_firmware_id(first, sizeof kMagic - 1 + sizeof kFirmware - 1, after);
+  static const QRegularExpression tick(QStringLiteral(R"(^, tick_Hz (\d{1,10})\b)"));
+  const auto m = id ? tick.match(QString::fromUtf8(first.mid(after))) : QRegularExpressionMatch();
+  bool tick_ok = false;
+  const qulonglong tick_Hz = m.hasMatch() ? m.captured(1).toULongLong(&tick_ok) : 0;
+  if (!m.hasMatch() || !tick_ok || tick_Hz == 0 || tick_Hz > 0xffffffffULL) {
+    error = QStringLiteral("%1:1: no firmware / tick_Hz (an integer 1 to 4294967295)").arg(path);
     return false;
   }
-  out.firmware_id = m.captured(1);
-  out.tick_Hz = m.captured(2).toUInt();
-  const QList<QByteArray> head = lines[1].split(',');
-  if (head.size() < 2 || head[0] != "tick" || head[1] != "t [s]") {
+  out.firmware_id = *id;
+  out.tick_Hz = static_cast<std::uint32_t>(tick_Hz);
+
+  qsizetype pos = eol1 + 1;
+  QList<QByteArray> head;
+  if (!read_header_fields(all, pos, head) || head.size() < 2 || head[0] != "tick" || head[1] != "t [s]") {
     error = QStringLiteral("%1:2: the header must start with tick,t [s]").arg(path);
     return false;
   }
-  static const QRegularExpression col(QStringLiteral(R"(^(.+) \[(.*)\]$)"));
+  // Line numbers of rows count the line breaks inside quoted header fields.
+  const qsizetype header_lines = all.left(pos).count('\n');
+  // The unit follows the last " [" (recorded_unit() keeps " [" out of units); a name may be empty.
+  static const QRegularExpression col(QStringLiteral(R"(^(.*) \[(.*)\]$)"),
+                                      QRegularExpression::DotMatchesEverythingOption);
   for (qsizetype i = 2; i < head.size(); ++i) {
     const auto cm = col.match(QString::fromUtf8(head[i]));
     if (!cm.hasMatch()) {
@@ -133,12 +248,21 @@ bool read_recording(const QString& path, Recording& out, QString& error) {
     }
     out.channels.push_back({cm.captured(1), cm.captured(2)});
   }
+
+  QList<QByteArray> lines = all.mid(pos).split('\n');
+  // A file that does not end in '\n' was cut mid-line (crash): the last piece is not a row.
+  if (!lines.back().isEmpty()) out.truncated_last_line = true;
+  lines.pop_back();
   out.columns.assign(out.channels.size(), {});
-  for (qsizetype n = 2; n < lines.size(); ++n) {
+  for (qsizetype n = 0; n < lines.size(); ++n) {
+    const qsizetype line_no = header_lines + n + 1;
     const QList<QByteArray> f = lines[n].split(',');
     if (f.size() != head.size()) {
-      error =
-          QStringLiteral("%1:%2: %3 fields, expected %4").arg(path).arg(n + 1).arg(f.size()).arg(head.size());
+      error = QStringLiteral("%1:%2: %3 fields, expected %4")
+                  .arg(path)
+                  .arg(line_no)
+                  .arg(f.size())
+                  .arg(head.size());
       return false;
     }
     bool ok = true;
@@ -148,7 +272,7 @@ bool read_recording(const QString& path, Recording& out, QString& error) {
     ok = ok && ok_t;
     for (qsizetype c = 2; c < f.size() && ok; ++c) out.columns[c - 2].push_back(f[c].toDouble(&ok));
     if (!ok) {
-      error = QStringLiteral("%1:%2: a field is not a number").arg(path).arg(n + 1);
+      error = QStringLiteral("%1:%2: a field is not a number").arg(path).arg(line_no);
       return false;
     }
   }

@@ -9,8 +9,12 @@
 //   # smc-workbench hardware recording, firmware "smc-target 0.2.0", tick_Hz 5000
 //   tick,t [s],theta_ref [rad],theta [rad],...       <- one column per telemetry channel
 //   12345,0.0000000,0.1,...                          <- t = (tick - first tick of the run) / tick_Hz
+// The firmware id is the body of a JSON string (\" \\ \n \uXXXX escaped; UTF-8 as it is); a column
+// header holding a comma, quote or line break is quoted as RFC 4180 ("a,b [V]", "" for a quote); the
+// unit is what follows the header's last " [", so " [" in a unit is written " (" (recorded_unit()).
 // Values: the shortest decimal text that reads back to the same float32 (scale 1) or double.
 // read_recording() parses such a file; a last line cut short by a crash is ignored (and reported).
+#include <QByteArray>
 #include <QString>
 #include <QStringList>
 #include <cstdint>
@@ -57,6 +61,9 @@ class TelemetryRecorder {
   qint64 last_flush_ms_ = -1;
 };
 
+/// The unit as a recording's header holds it: " [" becomes " (" (which the reader could not split).
+QString recorded_unit(const QString& unit);
+
 struct Recording {
   QString firmware_id;
   std::uint32_t tick_Hz = 0;
@@ -69,5 +76,7 @@ struct Recording {
 
 /// Parses a recording; on failure returns false with `error` naming the line and the problem.
 bool read_recording(const QString& path, Recording& out, QString& error);
+/// The same over the file's bytes (`path` names it in messages).
+bool parse_recording(const QByteArray& bytes, const QString& path, Recording& out, QString& error);
 
 }  // namespace smc::hardware

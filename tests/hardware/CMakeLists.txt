@@ -4,6 +4,8 @@ smc_add_test(test_protocol_sequence SOURCES test_protocol_sequence.cpp LIBS smc_
 smc_add_test(test_protocol_messages SOURCES test_protocol_messages.cpp LIBS smc_protocol)
 smc_add_test(test_protocol_schema SOURCES test_protocol_schema.cpp LIBS smc_protocol)
 smc_add_test(test_protocol_no_alloc SOURCES test_protocol_no_alloc.cpp LIBS smc_protocol)
+# Recordings: hostile header text round-trips (issue 10).
+smc_add_test(test_recording SOURCES test_recording.cpp LIBS smc_hardware Qt6::Core)
 
 # The target side (hardware/target, smc-target) and the host side (hardware/, over pty and TCP).
 include(target_tests.cmake OPTIONAL)

@@ -1,0 +1,100 @@
+// Recordings whose header text is hostile (issue 10, defect 11): `smc-target --firmware-id 'fw "q"'`
+// made the file unreadable. What the recorder writes is escaped and the reader gives it back exactly:
+// quotes, commas, line breaks, backslashes, control and non-ASCII characters, in the firmware id and
+// in channel names and units. Older recordings (nothing escaped) still read.
+#include <QFile>
+#include <QTemporaryDir>
+#include <QTest>
+#include <cmath>
+#include <limits>
+
+#include "hardware/telemetry_recorder.h"
+
+using namespace smc::hardware;
+
+class TestRecording : public QObject {
+  Q_OBJECT
+ private slots:
+  void hostileTextRoundTrips() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("r.csv"));
+    const QString id =
+        QString::fromUtf8("fw \"q\", v1\nline2\\x\t\x01 \xc2\xb5s \xe2\x86\x92 \xf0\x9f\x9a\x80");
+    const std::vector<RecordedChannel> channels = {
+        {QStringLiteral("plain"), QStringLiteral("rad")},
+        {QStringLiteral("a,b \"c\""), QStringLiteral("A")},
+        {QString::fromUtf8("two\nlines \xce\xb8"), QString::fromUtf8("\xc2\xb0")},
+        {QStringLiteral("x [y"), QStringLiteral("V,s")},
+    };
+    TelemetryRecorder rec;
+    QVERIFY(rec.open(path, channels, 5000, id));
+    // A NaN with its sign bit set: to_chars writes "-nan", which no reader took back.
+    const float values[] = {1.0f, -std::numeric_limits<float>::quiet_NaN(), 3.0f, 4.0f, 5.0f, 6.0f, 7.0f,
+                            8.0f};
+    const float scales[] = {1.0f, 1.0f, 1.0f, 1.0f};
+    rec.append(10, 1, 4, 2, values, scales);
+    rec.close();
+
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QByteArray bytes = f.readAll();
+    f.close();
+    QVERIFY(bytes.startsWith(
+        "# smc-workbench hardware recording, firmware \"fw \\\"q\\\", v1\\nline2\\\\x\\t\\u0001 "));
+
+    Recording r;
+    QString err;
+    QVERIFY2(read_recording(path, r, err), qPrintable(err));
+    QCOMPARE(r.firmware_id, id);
+    QCOMPARE(r.tick_Hz, 5000u);
+    QCOMPARE(r.channels.size(), channels.size());
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      QCOMPARE(r.channels[c].name, channels[c].name);
+      QCOMPARE(r.channels[c].unit, channels[c].unit);
+    }
+    QCOMPARE(r.ticks, (std::vector<std::uint64_t>{10, 11}));
+    QCOMPARE(r.columns[3][1], 8.0);
+    QVERIFY(std::isnan(r.columns[1][0]));
+    QVERIFY(!r.truncated_last_line);
+
+    // A damaged row names its line, counting the line break inside the quoted header field.
+    QVERIFY(f.open(QIODevice::Append));
+    f.write("12,zz,1,2,3,4\n");
+    f.close();
+    QVERIFY(!read_recording(path, r, err));
+    QVERIFY2(err.contains(QStringLiteral(":6:")), qPrintable(err));
+  }
+
+  void olderRecordingsStillRead() {
+    const QByteArray old =
+        "# smc-workbench hardware recording, firmware \"smc-target 0.2.0\", tick_Hz 5000\n"
+        "tick,t [s],theta_ref [rad],i_qse_ref [A]\n"
+        "7,0.0000000,0.5,-1.25\n8,0.0002000,0.25,nan\n";
+    Recording r;
+    QString err;
+    QVERIFY2(parse_recording(old, QStringLiteral("old.csv"), r, err), qPrintable(err));
+    QCOMPARE(r.firmware_id, QStringLiteral("smc-target 0.2.0"));
+    QCOMPARE(r.channels.size(), std::size_t{2});
+    QCOMPARE(r.channels[1].name, QStringLiteral("i_qse_ref"));
+    QCOMPARE(r.columns[1][0], -1.25);
+    QVERIFY(std::isnan(r.columns[1][1]));  // what to_chars writes for a NaN reads back
+  }
+
+  void badHeadersAreRefused() {
+    Recording r;
+    QString err;
+    const QByteArray cases[] = {
+        "",
+        "# smc-workbench hardware recording\n",
+        "# smc-workbench hardware recording, firmware \"x\", tick_Hz 0\ntick,t [s]\n",
+        "# smc-workbench hardware recording, firmware \"x\", tick_Hz 99999999999\ntick,t [s]\n",
+        "# smc-workbench hardware recording, firmware \"x, tick_Hz 10\ntick,t [s]\n",
+        "# smc-workbench hardware recording, firmware \"x\", tick_Hz 10\ntick,\"t [s]\n",
+        "# smc-workbench hardware recording, firmware \"x\", tick_Hz 10\ntick,t [s],novalue\n",
+    };
+    for (const auto& c : cases) QVERIFY2(!parse_recording(c, QStringLiteral("f"), r, err), c.constData());
+  }
+};
+
+QTEST_GUILESS_MAIN(TestRecording)
+#include "test_recording.moc"
