@@ -57,20 +57,21 @@ std::vector<std::string> validate_scenario(const Scenario& s) {
   const double samples = s.sim.duration_s * rate;
   if (e.empty() && std::isfinite(samples) && samples < kMinRunSamples) {
     char buf[400];
-    std::snprintf(buf, sizeof buf,
-                  "sim.duration_s = %g s at %g output samples/s (drive.f_current_Hz / drive.position_divider "
-                  "/ sim.output_divider = %g / %g / %g) gives %.3g samples; a run needs at least %g: "
-                  "sim.duration_s must be at least %g s",
-                  s.sim.duration_s, rate, static_cast<double>(s.drive.f_current_Hz),
-                  static_cast<double>(s.drive.position_divider), s.sim.output_divider, samples,
-                  kMinRunSamples, kMinRunSamples / rate);
+    std::snprintf(
+        buf, sizeof buf,
+        "too few output samples: %.3g, a run needs at least %g (sim.duration_s = %g s at %g samples/s "
+        "= drive.f_current_Hz / drive.position_divider / sim.output_divider = %g / %g / %g): ",
+        samples, kMinRunSamples, s.sim.duration_s, rate, static_cast<double>(s.drive.f_current_Hz),
+        static_cast<double>(s.drive.position_divider), s.sim.output_divider);
     std::string msg = buf;
     const double max_divider = std::floor(s.sim.duration_s * static_cast<double>(s.drive.f_current_Hz) /
                                           static_cast<double>(s.drive.position_divider) / kMinRunSamples);
     if (max_divider >= 1.0) {
-      std::snprintf(buf, sizeof buf, " or sim.output_divider at most %g", max_divider);
+      std::snprintf(buf, sizeof buf, "sim.output_divider must be at most %g or ", max_divider);
       msg += buf;
     }
+    std::snprintf(buf, sizeof buf, "sim.duration_s at least %g s", kMinRunSamples / rate);
+    msg += buf;
     e.push_back(msg);
   }
   return e;

@@ -40,7 +40,8 @@ QList<BadFile> bad_files() {
        kHead + R"(,"reference":{"ref_kind":"table"},"reference_table":[[0,0],[1e-300,1],[1,1]]})",
        "shorter than the minimum 1e-06 s"},
       {"short-run", kHead + R"(,"sim":{"duration_s":1e-9}})", "a run needs at least 100"},
-      {"sparse-output", kHead + R"(,"sim":{"output_divider":1000000}})", "sim.output_divider at most 100"},
+      {"sparse-output", kHead + R"(,"sim":{"output_divider":1000000}})",
+       "sim.output_divider must be at most 100"},
   };
 }
 

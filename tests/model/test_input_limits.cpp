@@ -140,13 +140,14 @@ class TestInputLimits : public QObject {
     s = paper_scenario();
     const auto tiny = apply_scenario_override(s, "sim.duration_s=1e-9");  // "completed" with 0 samples
     QVERIFY(tiny);
-    QVERIFY2(has(*tiny, "sim.duration_s") && has(*tiny, "at least 100") && has(*tiny, "at least 0.02 s"),
+    QVERIFY2(has(*tiny, "too few output samples: 5e-06, a run needs at least 100") &&
+                 has(*tiny, "sim.duration_s at least 0.02 s") && !has(*tiny, "sim.output_divider must"),
              tiny->c_str());
     s = paper_scenario();
     const auto sparse = apply_scenario_override(s, "sim.output_divider=1000000");  // metrics on one sample
     QVERIFY(sparse);
-    QVERIFY2(has(*sparse, "sim.output_divider") && has(*sparse, "0.01 samples") &&
-                 has(*sparse, "sim.output_divider at most 100"),
+    QVERIFY2(has(*sparse, "sim.output_divider") && has(*sparse, "too few output samples: 0.01,") &&
+                 has(*sparse, "sim.output_divider must be at most 100"),
              sparse->c_str());
   }
 
