@@ -75,16 +75,20 @@ QJsonObject read_json(const QString& path) {
 class TestSmcSimInputs : public QObject {
   Q_OBJECT
  private slots:
+  void everyReproducerIsRefusedByName_data() {
+    QTest::addColumn<QByteArray>("text");
+    QTest::addColumn<QString>("must_say");
+    for (const auto& b : bad_files()) QTest::newRow(b.name) << b.text << QString(b.must_say);
+  }
   void everyReproducerIsRefusedByName() {
+    QFETCH(QByteArray, text);
+    QFETCH(QString, must_say);
     QTemporaryDir dir;
-    for (const auto& b : bad_files()) {
-      const QString path = write(dir, QString(b.name) + ".json", b.text);
-      const auto r = run_smc_sim({"run", path, "--out", dir.filePath(QString("out-") + b.name)});
-      QVERIFY2(r.code == 2, qPrintable(QString("%1: exit %2, %3").arg(b.name).arg(r.code).arg(r.err)));
-      QVERIFY2(r.err.contains(path) && r.err.contains(b.must_say),
-               qPrintable(QString(b.name) + ": " + r.err));
-      QVERIFY(!QFile::exists(dir.filePath(QString("out-") + b.name + "/run.json")));
-    }
+    const QString path = write(dir, "bad.json", text);
+    const auto r = run_smc_sim({"run", path, "--out", dir.filePath("out")});
+    QVERIFY2(r.code == 2, qPrintable(QString("exit %1, %2").arg(r.code).arg(r.err)));
+    QVERIFY2(r.err.contains(path) && r.err.contains(must_say), qPrintable(r.err));
+    QVERIFY(!QFile::exists(dir.filePath("out/run.json")));
   }
 
   void aDirectoryIsNamedAsSuch() {
