@@ -360,7 +360,12 @@ std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view
   } else {
     doc[group][key] = value;
   }
-  auto r = from_doc(std::move(doc));
+  std::variant<Scenario, std::string> r;
+  try {
+    r = from_doc(std::move(doc));
+  } catch (const std::exception& e) {  // the same net as for files: no assignment aborts a program
+    return std::string("cannot apply '") + std::string(assignment) + "' (" + e.what() + ")";
+  }
   if (auto* e = std::get_if<std::string>(&r)) return *e;
   s = std::get<Scenario>(std::move(r));
   return std::nullopt;
