@@ -287,7 +287,14 @@ std::string scenario_to_json(const Scenario& s) {
   if (s.reference_table) {
     json rows = json::array();
     const auto& t = *s.reference_table;
-    for (std::size_t k = 0; k < t.t.size(); ++k) rows.push_back({t.t[k], t.theta[k], t.omega[k], t.alpha[k]});
+    // The columns the table was given: derived ones are derived again on reading. (A derived alpha,
+    // the Hermite interpolant's, need not pass the check of a given one: such a file did not read.)
+    for (std::size_t k = 0; k < t.t.size(); ++k) {
+      json row = {t.t[k], t.theta[k]};
+      if (!t.omega_derived) row.push_back(t.omega[k]);
+      if (!t.omega_derived && !t.alpha_derived) row.push_back(t.alpha[k]);
+      rows.push_back(std::move(row));
+    }
     doc["reference_table"] = rows;
   }
   // A name from a file was valid UTF-8; replace rather than throw should one not be.

@@ -182,6 +182,29 @@ class TestInputLimits : public QObject {
     QVERIFY2(has(s, "load_profile: load profile, line 2") && has(s, "torque"), s.c_str());
   }
 
+  void derivedTableColumnsAreNotWritten() {
+    // Found by fuzz_scenario: a table given theta and omega was written with the derived alpha, which
+    // failed the consistency check of a given alpha, so the saved scenario (or session) did not read.
+    const std::string doc =
+        std::string(kHead) +
+        R"(,"reference":{"ref_kind":"table"},"reference_table":[[0,0,0],[0.5,1,7],[1,1.5,0]]})";
+    const auto r = scenario_from_json(doc);
+    QVERIFY(std::holds_alternative<Scenario>(r));
+    const std::string text = scenario_to_json(std::get<Scenario>(r));
+    QVERIFY2(has(text, "[\n      0.5,\n      1.0,\n      7.0\n    ]"), text.c_str());  // three columns
+    const auto again = scenario_from_json(text);
+    QVERIFY2(std::holds_alternative<Scenario>(again), refusal(text).c_str());
+    const auto& a = *std::get<Scenario>(r).reference_table;
+    const auto& b = *std::get<Scenario>(again).reference_table;
+    QVERIFY(a.alpha == b.alpha && b.alpha_derived && !b.omega_derived);
+    QCOMPARE(scenario_to_json(std::get<Scenario>(again)), text);
+    // Two given columns stay two.
+    const auto two = scenario_from_json(
+        std::string(kHead) + R"(,"reference":{"ref_kind":"table"},"reference_table":[[0,0],[1,2]]})");
+    QVERIFY(std::holds_alternative<Scenario>(two));
+    QVERIFY(has(scenario_to_json(std::get<Scenario>(two)), "[\n      1.0,\n      2.0\n    ]"));
+  }
+
   void checkerPathsAndAcceptance() {
     QVERIFY(!check_json_text(R"({"a":[1,{"b":2,"c":[true,null,"x"]}],"d":{}})"));
     const auto e = check_json_text(R"({"runs":[{"x":1},{"scenario":{"k":1,"k":2}}]})");
