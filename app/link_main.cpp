@@ -1,7 +1,8 @@
 // smc-link: the hardware link from the command line, for batch work against a target.
 //
 //   smc-link ports                               serial ports the system knows
-//   smc-link info ENDPOINT                       handshake; firmware, tick rate, schema, channels
+//   smc-link info ENDPOINT                       handshake; firmware, tick rate, schema, channels, and
+//                                                the target's execution profile (load, jitter, stack)
 //   smc-link get ENDPOINT KEY...                 read parameters
 //   smc-link set ENDPOINT KEY=VALUE...           write with read-back (all or nothing)
 //   smc-link run ENDPOINT [SCENARIO] [--controller ..] [--set ..] --out DIR
@@ -13,10 +14,13 @@
 #include <QTimer>
 #include <cstdio>
 #include <functional>
+#include <memory>
+#include <optional>
 
 #include "app/scenario_args.h"
 #include "hardware/protocol/params.h"
 #include "hardware/target_link.h"
+#include "hardware/target_stats.h"
 #include "hardware/transport.h"
 
 using namespace smc;
@@ -75,6 +79,45 @@ bool lookup(const std::string& key, protocol::ParamId& id) {
   return false;
 }
 
+// `info`: how long to wait for the first STATS (the link polls at once, then every 500 ms).
+constexpr int kInfoStatsWaitMs = 1500;
+
+// The execution profile, as `info` prints it: "not reported" for what the target cannot measure.
+void print_stats(const protocol::TargetStats& s) {
+  const StatsFigures f = derive_figures(s);
+  const char* unit = cycle_unit(s.clock_Hz);
+  const auto us = [](const std::optional<double>& v) {
+    return v ? QString::number(*v, 'f', 3) : QStringLiteral("-");
+  };
+  const auto pct = [](const std::optional<double>& v) {
+    return v ? QStringLiteral("%1 %").arg(*v, 0, 'f', 2) : QStringLiteral("not reported");
+  };
+  if (s.control_Hz != 0)
+    std::printf("control   %u Hz (%s us a tick), %llu ticks\n", s.control_Hz,
+                qPrintable(us(f.tick_budget_us)), static_cast<unsigned long long>(s.control_ticks));
+  else
+    std::printf("control   not reported\n");
+  if (f.cost_mean_us || f.cost_max_us || f.cost_last_us)
+    std::printf("cost      mean %u, max %u, last %u %s a tick (%s, %s, %s us; counter %u Hz)\n",
+                s.cycles_mean, s.cycles_max, s.cycles_last, unit, qPrintable(us(f.cost_mean_us)),
+                qPrintable(us(f.cost_max_us)), qPrintable(us(f.cost_last_us)), s.clock_Hz);
+  else
+    std::printf("cost      not reported\n");
+  std::printf("load      mean %s, max %s\n", qPrintable(pct(f.load_mean_pct)),
+              qPrintable(pct(f.load_max_pct)));
+  std::printf("overruns  %u\n", s.overruns);
+  if (f.jitter_max_us)
+    std::printf("jitter    max %u %s (%s us)\n", s.jitter_max_cycles, unit, qPrintable(us(f.jitter_max_us)));
+  else
+    std::printf("jitter    not reported\n");
+  if (f.stack_use_pct)
+    std::printf("stack     %u of %u bytes (%s)\n", s.stack_used_bytes, s.stack_size_bytes,
+                qPrintable(pct(f.stack_use_pct)));
+  else
+    std::printf("stack     not reported\n");
+  std::printf("dropped   %u telemetry frames\n", s.telemetry_dropped);
+}
+
 int cmd_info(const Args& a) {
   return with_link(a, [](TargetLink& l, auto done) {
     const auto& t = l.target();
@@ -84,7 +127,21 @@ int cmd_info(const Args& a) {
     for (const auto& c : l.channels())
       std::printf("  %-15s [%s] x %g\n", qPrintable(c.name), qPrintable(c.unit),
                   static_cast<double>(c.scale));
-    done(0);
+    // Then the execution profile once: the link asks for it right after the handshake.
+    auto finished = std::make_shared<bool>(false);
+    const auto finish = [finished, done](const QString& not_reported) {
+      if (*finished) return;
+      *finished = true;
+      if (!not_reported.isEmpty()) std::printf("profile   not reported (%s)\n", qPrintable(not_reported));
+      done(0);
+    };
+    QObject::connect(&l, &TargetLink::stats_received, [finished, finish](const protocol::TargetStats& s) {
+      if (*finished) return;
+      print_stats(s);
+      finish({});
+    });
+    QObject::connect(&l, &TargetLink::stats_unavailable, finish);
+    QTimer::singleShot(kInfoStatsWaitMs, &l, [finish] { finish(QStringLiteral("no answer to GET_STATS")); });
   });
 }
 

@@ -7,6 +7,7 @@ add_library(smc_hardware STATIC
   telemetry_recorder.cpp
   target_link.cpp
   target_link_ops.cpp
+  target_stats.cpp
   link_thread.cpp
 )
 set_target_properties(smc_hardware PROPERTIES AUTOMOC ON)

@@ -32,6 +32,9 @@ const char* describe(LinkState s) {
 
 namespace {
 
+// Consecutive unanswered GET_STATS after which a silent target's profile counts as unavailable.
+constexpr int kStatsUnansweredLimit = 3;
+
 void register_types() {
   static const bool once = [] {
     qRegisterMetaType<LinkEndpoint>();
@@ -44,6 +47,7 @@ void register_types() {
     qRegisterMetaType<RunRequest>();
     qRegisterMetaType<RunSummary>();
     qRegisterMetaType<Status>();
+    qRegisterMetaType<TargetStats>();
     return true;
   }();
   (void)once;
@@ -109,6 +113,7 @@ void TargetLink::go_down(const QString& reason) {
   if (op_ != Op::none) fail_op(QStringLiteral("link lost: %1").arg(reason));
   outstanding_.reset();
   hb_in_flight_.clear();
+  reset_stats();
   got_hello_ = got_header_ = false;
   set_state(LinkState::disconnected, reason);
   if (want_connected_ && options_.auto_reconnect) schedule_reconnect();
@@ -221,6 +226,14 @@ void TargetLink::on_frame(const Frame& frame) {
       maybe_finish_handshake();
       return;
     }
+    case MsgType::stats: {
+      TargetStats st;
+      if (decode_message(frame, st) == DecodeStatus::ok)
+        on_stats(st);
+      else
+        bad();
+      return;
+    }
     case MsgType::telemetry: {
       Telemetry& t = rx_header_->telemetry;
       if (decode_message(frame, t) == DecodeStatus::ok)
@@ -261,8 +274,51 @@ void TargetLink::maybe_finish_handshake() {
   backoff_ms_ = 100;
   hb_in_flight_.clear();
   last_hb_sent_ms_ = -1;
+  reset_stats();
   set_state(LinkState::ready, QStringLiteral("%1, %2 Hz").arg(info_.firmware_id).arg(info_.tick_Hz));
   emit handshake_done(info_, channels_);
+}
+
+// --- execution profile -------------------------------------------------------------------------
+// GET_STATS goes beside the request queue, like HEARTBEAT, not through it: its answer has a type of
+// its own (STATS), and a refusal names it in STATUS.answers, which never equals the outstanding
+// request's type, so neither can be taken for the answer to a parameter request or command. Queued,
+// it would delay an upload by a round trip every period, and a target that never answers would hold
+// the queue for request_retries x request_timeout_ms. It needs no retry of its own: the next poll is
+// one, and the poll period is its timeout.
+
+void TargetLink::reset_stats() {
+  last_stats_sent_ms_ = -1;
+  stats_in_flight_ = false;
+  stats_supported_ = true;
+  stats_unanswered_ = 0;
+  stats_sent_ = 0;
+}
+
+void TargetLink::poll_stats(qint64 now_ms) {
+  if (stats_in_flight_ && ++stats_unanswered_ == kStatsUnansweredLimit)
+    emit stats_unavailable(QStringLiteral("no answer to %1 GET_STATS requests").arg(kStatsUnansweredLimit));
+  last_stats_sent_ms_ = now_ms;
+  stats_in_flight_ = true;
+  ++stats_sent_;
+  send_frame(frame_of(GetStats{}));
+}
+
+void TargetLink::on_stats(const TargetStats& st) {
+  stats_in_flight_ = false;
+  stats_unanswered_ = 0;
+  emit stats_received(st);
+}
+
+void TargetLink::on_stats_refused(const Status& st) {
+  stats_in_flight_ = false;
+  // unknown_message: a target built without the profile; asking again cannot help. Anything else
+  // (not_ready after a target restart, ...) is transient: the next poll asks again.
+  if (st.result != CommandResult::unknown_message || !stats_supported_) return;
+  stats_supported_ = false;
+  emit stats_unavailable(
+      QStringLiteral("the target does not report its execution profile (%1 answered %2)")
+          .arg(QString::fromUtf8(message_name(st.answers)), QString::fromUtf8(describe(st.result))));
 }
 
 void TargetLink::on_tick() {
@@ -299,6 +355,9 @@ void TargetLink::on_tick() {
         if (hb_in_flight_.size() > 32) hb_in_flight_.remove(0);
         send_frame(frame_of(Heartbeat{hb_counter_}));
       }
+      if (options_.stats_period_ms > 0 && stats_supported_ &&
+          (last_stats_sent_ms_ < 0 || now - last_stats_sent_ms_ >= options_.stats_period_ms))
+        poll_stats(now);
       break;
   }
   if (outstanding_ && now - outstanding_since_ms_ > options_.request_timeout_ms &&

@@ -16,6 +16,12 @@
 // request_retries times (all requests are idempotent; a START_RUN whose answer was lost shows up
 // as telemetry or as "busy, running"), then the operation fails.
 //
+// Execution profile: every stats_period_ms in ready/running/faulted a GET_STATS, beside the request
+// queue like HEARTBEAT (target_link.cpp says why); each STATS is emitted as stats_received(). A
+// target that answers STATUS unknown_message is asked no more until the next connection, and
+// stats_unavailable() says so; one that stays silent gets stats_unavailable() after a few polls (and
+// is still asked: an answer resumes stats_received()).
+//
 // Parameter upload (apply_params): optional local validation against the same tables (nothing
 // sent if a value is out of range), then every current value is read, every new value written and
 // its read-back compared; on a refusal or mismatch the values already written are restored, so
@@ -52,6 +58,7 @@ struct LinkOptions {
   int connect_timeout_ms = 3000;
   int request_timeout_ms = 150;
   int request_retries = 6;
+  int stats_period_ms = 500;  ///< GET_STATS poll period in ready/running/faulted; 0: never
   bool auto_reconnect = false;
   std::uint32_t schema_hash_override = 0;  ///< tests: send this hash instead of ours (0: ours)
 };
@@ -147,6 +154,9 @@ class TargetLink : public QObject {
   qint64 now_ms() const { return clock_.elapsed(); }
   qint64 last_heartbeat_sent_ms() const { return last_hb_sent_ms_; }
   bool upload_in_progress() const { return upload_ != nullptr; }
+  /// False once the target answered GET_STATS with unknown_message (until the next connection).
+  bool stats_supported() const { return stats_supported_; }
+  int stats_requests_sent() const { return stats_sent_; }  ///< GET_STATS sent on this connection
 
  public slots:
   void connect_to(const smc::hardware::LinkEndpoint& endpoint, const smc::hardware::LinkOptions& options);
@@ -171,6 +181,10 @@ class TargetLink : public QObject {
   void run_started(std::uint64_t tick);
   void run_finished(const smc::hardware::RunSummary& summary);
   void status_received(const smc::protocol::Status& status);
+  /// The target's execution profile, every stats_period_ms (LinkOptions).
+  void stats_received(const smc::protocol::TargetStats& stats);
+  /// The target does not report it (`why`: unknown message, or no answer to a few GET_STATS).
+  void stats_unavailable(const QString& why);
   void command_failed(const QString& message);
   void inspector_dump_ready(const QString& text);
 
@@ -195,6 +209,10 @@ class TargetLink : public QObject {
   void on_status(const protocol::Status& st);
   void on_param_value(const protocol::ParamValue& pv);
   void on_telemetry(const protocol::Telemetry& t);
+  void on_stats(const protocol::TargetStats& st);
+  void on_stats_refused(const protocol::Status& st);
+  void poll_stats(qint64 now_ms);
+  void reset_stats();  ///< a new connection: ask again, whatever the last target said
   void on_tick();
   void send_frame(const QByteArray& frame);
   template <typename M>
@@ -236,6 +254,11 @@ class TargetLink : public QObject {
   std::uint32_t hb_counter_ = 0;
   bool heartbeats_enabled_ = true;
   QVector<QPair<std::uint32_t, qint64>> hb_in_flight_;  ///< counter, send time [ns]
+  qint64 last_stats_sent_ms_ = -1;
+  bool stats_in_flight_ = false;  ///< a GET_STATS sent and not yet answered
+  bool stats_supported_ = true;
+  int stats_unanswered_ = 0;  ///< consecutive polls without an answer
+  int stats_sent_ = 0;
 
   std::optional<Request> outstanding_;
   qint64 outstanding_since_ms_ = 0;
@@ -262,3 +285,4 @@ Q_DECLARE_METATYPE(smc::hardware::UploadResult)
 Q_DECLARE_METATYPE(smc::hardware::RunRequest)
 Q_DECLARE_METATYPE(smc::hardware::RunSummary)
 Q_DECLARE_METATYPE(smc::protocol::Status)
+Q_DECLARE_METATYPE(smc::protocol::TargetStats)

@@ -321,6 +321,7 @@ void TargetLink::finish_run(const QString& end) {
 
 void TargetLink::on_status(const Status& st) {
   emit status_received(st);
+  if (st.answers == static_cast<std::uint8_t>(MsgType::get_stats)) return on_stats_refused(st);
   if (outstanding_ && st.answers == outstanding_->type && st.answers != 0) {
     switch (op_) {
       case Op::run_start:

@@ -18,6 +18,7 @@ add_library(smc_ui STATIC
   main_window_runs.cpp
   telemetry_samples.cpp
   target_panel.cpp
+  target_stats_view.cpp
 )
 target_include_directories(smc_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(smc_ui

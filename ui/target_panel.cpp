@@ -23,6 +23,7 @@
 #include "hardware/transport.h"
 #include "ui/run_list_model.h"
 #include "ui/scenario_panel.h"
+#include "ui/target_stats_view.h"
 
 namespace smc::ui {
 
@@ -67,6 +68,8 @@ TargetPanel::TargetPanel(ScenarioPanel* scenario, RunListModel& runs, bool use_s
   connect(l, &hardware::TargetLink::run_finished, this, &TargetPanel::on_run_finished);
   connect(l, &hardware::TargetLink::command_failed, this, &TargetPanel::on_command_failed);
   connect(l, &hardware::TargetLink::inspector_dump_ready, inspector_, &QPlainTextEdit::setPlainText);
+  connect(l, &hardware::TargetLink::stats_received, stats_, &TargetStatsView::show_stats);
+  connect(l, &hardware::TargetLink::stats_unavailable, stats_, &TargetStatsView::show_unavailable);
 
   flush_timer_.setInterval(kFlushIntervalMs);
   connect(&flush_timer_, &QTimer::timeout, this, &TargetPanel::flush_samples);
@@ -186,6 +189,9 @@ void TargetPanel::build_ui() {
     ++k;
   }
   top->addWidget(cnt);
+
+  stats_ = new TargetStatsView(this);
+  top->addWidget(stats_);
 
   auto* par = new QGroupBox(tr("Parameters"), this);
   auto* pv = new QVBoxLayout(par);
@@ -339,6 +345,8 @@ void TargetPanel::on_state(LinkState s, const QString& reason) {
   QString text = QStringLiteral("<b>%1</b>").arg(QString::fromUtf8(hardware::describe(s)));
   if (!reason.isEmpty()) text += QStringLiteral(": ") + coloured(reason, !bad);
   state_label_->setText(text);
+  // Kept after a lost link (what the target did last), but greyed: it is no longer current.
+  stats_->setEnabled(s == LinkState::ready || s == LinkState::running || s == LinkState::faulted);
   if (s == LinkState::ready && before == LinkState::handshaking && !connected_text_.isEmpty())
     remember_endpoint(connected_text_);  // only endpoints that reached a target go to the list
   if (s == LinkState::faulted)
@@ -367,6 +375,7 @@ void TargetPanel::remember_endpoint(const QString& text) {
 void TargetPanel::on_handshake(const hardware::TargetInfo& info,
                                const QVector<hardware::ChannelInfo>& channels) {
   info_ = info;
+  stats_->clear();  // a new connection: the last target's profile no longer applies
   mapping_ = map_channels(channels);
   identity_->setText(tr("%1, %2 Hz tick, %3 channels (%4 plotted)")
                          .arg(info.firmware_id.toHtmlEscaped())

@@ -3,7 +3,8 @@
 //
 //   endpoint (serial port or host:port, parse_endpoint's error shown as typed), baud, Connect /
 //   Disconnect, auto-reconnect, the link timeout; the link state with its reason; the target's identity; the
-//   link counters (refreshed from counters_changed); the raw byte inspector (every 500 ms while shown);
+//   link counters (refreshed from counters_changed); the target's execution profile (Execution group,
+//   ui/target_stats_view.h, from stats_received); the raw byte inspector (every 500 ms while shown);
 //   "Apply gains to target" (the scenario's controller gains, optionally the drive parameters,
 //   written with read-back; the driver rolls back on a refusal); Start / Stop a hardware run
 //   (the scenario's controller and reference, a decimation, a per-run CSV recording).
@@ -41,6 +42,8 @@ namespace smc::ui {
 
 class RunListModel;
 class ScenarioPanel;
+
+class TargetStatsView;
 
 class TargetPanel : public QWidget {
   Q_OBJECT
@@ -90,6 +93,7 @@ class TargetPanel : public QWidget {
   QLabel* recordingLabel() const { return recording_label_; }
   QLabel* counterLabel(const QString& key) const;  ///< "bytes_rx", "crc_errors", "rtt", ...
   QPlainTextEdit* inspector() const { return inspector_; }
+  TargetStatsView* statsView() const { return stats_; }
 
  signals:
   void message(const QString& text, int timeout_ms);  ///< for the status bar
@@ -148,6 +152,7 @@ class TargetPanel : public QWidget {
   QLabel *endpoint_error_, *state_label_, *identity_, *upload_label_, *run_label_, *recording_label_;
   std::vector<std::pair<QString, QLabel*>> counter_labels_;
   QPlainTextEdit* inspector_;
+  TargetStatsView* stats_;
 };
 
 }  // namespace smc::ui

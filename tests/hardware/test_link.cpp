@@ -164,7 +164,15 @@ class TestLink : public QObject {
   void paper_run_matches_in_process_simulation() {
     QCOMPARE(fx->start({QStringLiteral("--speed"), QStringLiteral("4")}), QString());
     make_link();
-    QVERIFY(connect_link());
+    // The execution profile, with the link state at each arrival.
+    QVector<QPair<protocol::TargetStats, LinkState>> stats;
+    connect(link.get(), &TargetLink::stats_received, this, [this, &stats](const protocol::TargetStats& st) {
+      stats.push_back({st, link->state()});
+    });
+    QSignalSpy stats_unavailable(link.get(), &TargetLink::stats_unavailable);
+    LinkOptions o;
+    o.stats_period_ms = 100;  // several during the 0.5 s run
+    QVERIFY(connect_link(o));
     QCOMPARE(link->target().schema_hash, protocol::schema_hash());
     QCOMPARE(link->channels().size(), 12);
 
@@ -194,6 +202,30 @@ class TestLink : public QObject {
     QCOMPARE(rx.samples(), static_cast<std::uint64_t>(sim.size()));
     QCOMPARE(compare_with(sim, rx.blocks.front().first_tick), static_cast<std::uint64_t>(sim.size()));
     QVERIFY(link->counters().rtt_ms >= 0.0);
+
+    // STATS came periodically, from smc-target's wall clock, with a cost per tick once it ran.
+    const qsizetype at_end = stats.size();
+    QTRY_VERIFY_WITH_TIMEOUT(stats.size() > at_end && stats.size() >= 4, 5000);  // one after the run
+    QVERIFY(stats_unavailable.isEmpty());
+    QVERIFY(link->stats_supported());
+    int during_run = 0;
+    for (qsizetype k = 0; k < stats.size(); ++k) {
+      const auto& st = stats[k].first;
+      QCOMPARE(st.clock_Hz, 1000000000u);
+      QCOMPARE(st.control_Hz, 5000u);
+      QCOMPARE(st.stack_size_bytes, 0u);  // smc-target has no stack figure
+      QCOMPARE(st.telemetry_dropped, 0u);
+      if (k > 0) QVERIFY(st.control_ticks >= stats[k - 1].first.control_ticks);
+      if (stats[k].second == LinkState::running && st.control_ticks > 0) {
+        ++during_run;
+        QVERIFY(st.cycles_mean > 0 && st.cycles_last > 0);
+        QVERIFY(st.cycles_max >= st.cycles_mean);
+        QVERIFY2(st.cycles_mean < 200000, qPrintable(QString::number(st.cycles_mean)));  // < a 200 us tick
+      }
+    }
+    QVERIFY2(during_run >= 1, qPrintable(QString::number(stats.size())));
+    QCOMPARE(stats.last().first.control_ticks, static_cast<std::uint64_t>(sim.size()));
+    QCOMPARE(link->counters().undecodable, 0u);
   }
 
   void schema_mismatch_is_refused() {

@@ -1,6 +1,6 @@
 // Host-side pieces without a real target: endpoint parsing, the byte inspector, the recorder and
 // its reader, and the link state machine against a scripted fake target on TCP (read-back
-// mismatch with rollback, silence, handshake timeout, reconnect).
+// mismatch with rollback, silence, handshake timeout, reconnect, the execution-profile poll).
 #include <QSignalSpy>
 #include <QTcpServer>
 #include <QTcpSocket>
@@ -21,7 +21,8 @@ using namespace smc::protocol;
 namespace {
 
 // A target written in a few lines: answers HELLO, HEARTBEAT, PARAM_READ and PARAM_WRITE; the write of
-// `skew_id` is "applied" as value + 1 (a target that rounds or clamps silently).
+// `skew_id` is "applied" as value + 1 (a target that rounds or clamps silently). GET_STATS: as
+// `stats_mode` says (a profile, STATUS unknown_message like a target without one, or silence).
 class FakeTarget : public QObject {
  public:
   FakeTarget() {
@@ -79,6 +80,20 @@ class FakeTarget : public QObject {
         send(ParamValue{w.id, ParamStatus::ok, values[key(w.id)]});
         return;
       }
+      case MsgType::get_stats: {
+        ++stats_requests;
+        if (stats_mode == StatsMode::answer) {
+          TargetStats st = stats;
+          st.control_ticks = static_cast<std::uint64_t>(stats_requests) * 2500;  // 0.5 s at 5 kHz
+          send(st);
+        } else if (stats_mode == StatsMode::unknown) {
+          Status status;
+          status.answers = f.type;
+          status.result = CommandResult::unknown_message;
+          send(status);
+        }
+        return;
+      }
       default:
         return;
     }
@@ -90,6 +105,10 @@ class FakeTarget : public QObject {
   FrameDecoder decoder;
   std::map<int, double> values;
   ParamId skew_id{ParamTable::controller_gains, 0xFFFF};
+  enum class StatsMode { answer, unknown, silent };
+  StatsMode stats_mode = StatsMode::silent;
+  TargetStats stats;
+  int stats_requests = 0;
   bool answer_hello = true;
   bool quiet = false;
   int frames = 0;
@@ -235,6 +254,111 @@ class TestLinkUnits : public QObject {
     QVERIFY2(ok.ok, qPrintable(ok.message));
     QCOMPARE(ok.written, 2);
     QCOMPARE(fake.values[FakeTarget::key(lambda)], 0.2);
+  }
+
+  void stats_are_polled_beside_the_requests() {
+    FakeTarget fake;
+    fake.stats_mode = FakeTarget::StatsMode::answer;
+    fake.stats.clock_Hz = 168000000;
+    fake.stats.control_Hz = 10000;
+    fake.stats.cycles_mean = 5040;
+    fake.stats.overruns = 2;
+    const ParamId lambda = id_of("hosm_lambda");
+    fake.values[FakeTarget::key(lambda)] = 0.1;
+    TargetLink link;
+    LinkOptions o;
+    o.stats_period_ms = 50;
+    QSignalSpy stats(&link, &TargetLink::stats_received);
+    QSignalSpy unavailable(&link, &TargetLink::stats_unavailable);
+    QSignalSpy done(&link, &TargetLink::upload_finished);
+    link.connect_to(LinkEndpoint::tcp(QStringLiteral("127.0.0.1"), fake.server.serverPort()), o);
+    QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::ready, 5000);
+    // Uploads while the poll goes on: neither answer is taken for the other's.
+    for (int k = 0; k < 5; ++k) {
+      link.apply_params({{lambda, 0.2 + 0.01 * k}});
+      QVERIFY(done.wait(5000));
+      const auto r = done.takeFirst().at(0).value<UploadResult>();
+      QVERIFY2(r.ok, qPrintable(r.message));
+    }
+    QTRY_VERIFY_WITH_TIMEOUT(stats.size() >= 4, 5000);
+    const auto first = stats.first().at(0).value<TargetStats>();
+    QCOMPARE(first.clock_Hz, 168000000u);
+    QCOMPARE(first.control_Hz, 10000u);
+    QCOMPARE(first.cycles_mean, 5040u);
+    QCOMPARE(first.overruns, 2u);
+    QVERIFY(stats.last().at(0).value<TargetStats>().control_ticks > first.control_ticks);
+    QVERIFY(unavailable.isEmpty());
+    QVERIFY(link.stats_supported());
+    QCOMPARE(link.counters().undecodable, 0u);
+    QCOMPARE(link.counters().retransmits, 0u);
+    QCOMPARE(link.state(), LinkState::ready);
+  }
+
+  void an_old_target_is_asked_once_and_the_link_stays_up() {
+    FakeTarget fake;
+    fake.stats_mode = FakeTarget::StatsMode::unknown;
+    const ParamId W = id_of("hosm_W");
+    fake.values[FakeTarget::key(W)] = 5.0;
+    TargetLink link;
+    LinkOptions o;
+    o.stats_period_ms = 50;
+    QSignalSpy stats(&link, &TargetLink::stats_received);
+    QSignalSpy unavailable(&link, &TargetLink::stats_unavailable);
+    link.connect_to(LinkEndpoint::tcp(QStringLiteral("127.0.0.1"), fake.server.serverPort()), o);
+    QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::ready, 5000);
+    QVERIFY(unavailable.wait(5000));
+    QVERIFY2(unavailable.first().at(0).toString().contains(QStringLiteral("unknown")),
+             qPrintable(unavailable.first().at(0).toString()));
+    QVERIFY(!link.stats_supported());
+    // A poll may have left before the first answer came; let it arrive, then count.
+    QTest::qWait(100);
+    const int asked = fake.stats_requests;
+    QCOMPARE(link.stats_requests_sent(), asked);
+    QVERIFY(asked >= 1 && asked <= 3);
+    QTest::qWait(300);
+    QCOMPARE(fake.stats_requests, asked);  // no more requests
+    QCOMPARE(unavailable.size(), 1);
+    QVERIFY(stats.isEmpty());
+    QCOMPARE(link.state(), LinkState::ready);
+    // The parameter requests are unaffected.
+    QSignalSpy reads(&link, &TargetLink::params_read);
+    link.read_params({W});
+    QVERIFY(reads.wait(5000));
+    QVERIFY2(reads.first().at(1).toString().isEmpty(), qPrintable(reads.first().at(1).toString()));
+    QCOMPARE(reads.first().at(0).value<QVector<ParamAssignment>>().front().value, 5.0);
+
+    // A new connection asks again (it may be another target).
+    link.disconnect_from();
+    fake.stats_mode = FakeTarget::StatsMode::answer;
+    fake.stats.clock_Hz = 1000000000;
+    link.connect_to(LinkEndpoint::tcp(QStringLiteral("127.0.0.1"), fake.server.serverPort()), o);
+    QVERIFY(stats.wait(5000));
+    QVERIFY(link.stats_supported());
+  }
+
+  void a_silent_target_is_reported_and_polling_can_be_off() {
+    FakeTarget fake;  // ignores GET_STATS, like a target that drops unknown frames
+    TargetLink link;
+    LinkOptions o;
+    o.stats_period_ms = 20;
+    QSignalSpy unavailable(&link, &TargetLink::stats_unavailable);
+    link.connect_to(LinkEndpoint::tcp(QStringLiteral("127.0.0.1"), fake.server.serverPort()), o);
+    QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::ready, 5000);
+    QVERIFY(unavailable.wait(5000));
+    QVERIFY2(unavailable.first().at(0).toString().contains(QStringLiteral("no answer")),
+             qPrintable(unavailable.first().at(0).toString()));
+    QTest::qWait(200);
+    QCOMPARE(unavailable.size(), 1);  // said once
+    QCOMPARE(link.state(), LinkState::ready);
+    link.disconnect_from();
+
+    o.stats_period_ms = 0;
+    link.connect_to(LinkEndpoint::tcp(QStringLiteral("127.0.0.1"), fake.server.serverPort()), o);
+    QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::ready, 5000);
+    const int before = fake.stats_requests;
+    QTest::qWait(200);
+    QCOMPARE(fake.stats_requests, before);
+    QCOMPARE(link.stats_requests_sent(), 0);
   }
 
   void silence_means_disconnected_and_reconnect_backs_off() {

@@ -49,6 +49,11 @@ class TestSmcLink : public QObject {
     QVERIFY2(r.out.contains(QStringLiteral("tick rate 5000 Hz")), qPrintable(r.out));
     QVERIFY(r.out.contains(QStringLiteral("channels  12")));
     QVERIFY(r.out.contains(QStringLiteral("theta_err")));
+    // The execution profile: smc-target's wall clock; before any run no cost, no stack figure.
+    QVERIFY2(r.out.contains(QStringLiteral("control   5000 Hz")), qPrintable(r.out));
+    QVERIFY(r.out.contains(QStringLiteral("overruns  0")));
+    QVERIFY(r.out.contains(QStringLiteral("stack     not reported")));
+    QVERIFY(r.out.contains(QStringLiteral("dropped   0 telemetry frames")));
   }
 
   void set_reads_back_and_refuses() {
@@ -81,6 +86,15 @@ class TestSmcLink : public QObject {
     QVERIFY2(hardware::read_recording(out + QStringLiteral("/recording.csv"), rec, err), qPrintable(err));
     QCOMPARE(rec.ticks.size(), std::size_t{10000});
     QCOMPARE(rec.t_s.back(), 9999.0 / 5000.0);
+    // After a run `info` has a cost per tick (ns) and a load.
+    const auto info = smc_link({QStringLiteral("info"), ep});
+    QVERIFY2(info.code == 0, qPrintable(info.err));
+    QVERIFY2(info.out.contains(QStringLiteral("control   5000 Hz")) &&
+                 info.out.contains(QStringLiteral(" ns a tick")),
+             qPrintable(info.out));
+    QVERIFY2(info.out.contains(QStringLiteral("load      mean ")) &&
+                 !info.out.contains(QStringLiteral("load      mean not")),
+             qPrintable(info.out));
   }
 
   void unreachable_target_fails_cleanly() {

@@ -5,6 +5,8 @@ smc_add_test(test_ui_workbench SOURCES test_workbench.cpp LIBS ${SMC_UI_TEST_LIB
 # The Target dock: the telemetry -> Sample mapping, and the panel against smc-target over TCP.
 smc_add_test(test_ui_telemetry_samples SOURCES test_telemetry_samples.cpp LIBS smc_ui smc_hardware smc_model)
 smc_add_test(test_ui_session_hardware SOURCES test_session_hardware.cpp LIBS ${SMC_UI_TEST_LIBS})
+# The Execution group (the target's STATS), alone and in the panel against a fake target.
+smc_add_test(test_ui_target_stats_view SOURCES test_target_stats_view.cpp LIBS ${SMC_UI_TEST_LIBS} smc_hardware smc_protocol Qt6::Network)
 if(TARGET smc-target)
   smc_add_test(test_ui_target_panel SOURCES test_target_panel.cpp LIBS ${SMC_UI_TEST_LIBS} smc_hardware Qt6::Network)
   target_compile_definitions(test_ui_target_panel PRIVATE SMC_TARGET_EXE="$<TARGET_FILE:smc-target>"

@@ -26,6 +26,7 @@
 #include "ui/run_list_model.h"
 #include "ui/scenario_panel.h"
 #include "ui/target_panel.h"
+#include "ui/target_stats_view.h"
 
 using smc::hardware::LinkState;
 using smc::hardware::UploadResult;
@@ -199,6 +200,13 @@ class TestTargetPanel : public QObject {
       QVERIFY2(lines >= 10000, qPrintable(QString::number(lines)));  // a header and one line per sample
     }
     QVERIFY2(p->runLabel()->text().contains("completed"), qPrintable(p->runLabel()->text()));
+    // The Execution group: smc-target's cost per tick (wall ns) and load after the run.
+    const smc::ui::TargetStatsView* ex = p->statsView();
+    QTRY_VERIFY_WITH_TIMEOUT(ex->valueLabel("load")->text().startsWith("mean "), 5000);
+    QVERIFY2(ex->valueLabel("rate")->text().startsWith("5000 Hz"),
+             qPrintable(ex->valueLabel("rate")->text()));
+    QVERIFY2(ex->valueLabel("cost")->text().contains(" ns = "), qPrintable(ex->valueLabel("cost")->text()));
+    QCOMPARE(ex->valueLabel("stack")->text(), QStringLiteral("not reported"));
 
     // The same scenario simulated from the GUI: the same samples (float tolerance: the link is f32).
     QSignalSpy sim_done(&w, &MainWindow::runFinished);
