@@ -103,8 +103,11 @@ void print_stats(const protocol::TargetStats& s) {
                 qPrintable(us(f.cost_max_us)), qPrintable(us(f.cost_last_us)), s.clock_Hz);
   else
     std::printf("cost      not reported\n");
-  std::printf("load      mean %s, max %s\n", qPrintable(pct(f.load_mean_pct)),
-              qPrintable(pct(f.load_max_pct)));
+  if (f.load_mean_pct || f.load_max_pct)
+    std::printf("load      mean %s, max %s\n", qPrintable(pct(f.load_mean_pct)),
+                qPrintable(pct(f.load_max_pct)));
+  else
+    std::printf("load      not reported\n");
   std::printf("overruns  %u\n", s.overruns);
   if (f.jitter_max_us)
     std::printf("jitter    max %u %s (%s us)\n", s.jitter_max_cycles, unit, qPrintable(us(f.jitter_max_us)));

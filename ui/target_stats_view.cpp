@@ -83,6 +83,7 @@ QLabel* TargetStatsView::add_row(const QString& key, const QString& name, const 
   v->setObjectName(QStringLiteral("stats:%1").arg(key));
   v->setToolTip(tooltip);
   v->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  v->setWordWrap(true);  // the dock is narrow; the cost line is long
   auto* form = static_cast<QFormLayout*>(layout());
   if (name.isEmpty()) {
     form->addRow(v);
@@ -150,7 +151,7 @@ void TargetStatsView::show_stats(const protocol::TargetStats& s) {
                     : kNotReported);
   load_bar_->setValue(f.load_mean_pct ? static_cast<int>(std::lround(std::min(*f.load_mean_pct, 100.0))) : 0);
   load_bar_->setFormat(f.load_mean_pct ? pct_text(f.load_mean_pct) : kNotReported);
-  load_bar_->setStyleSheet(saturated ? QStringLiteral("QProgressBar::chunk { background: #b00000; }")
+  load_bar_->setStyleSheet(saturated ? QStringLiteral("QProgressBar::chunk { background: #e07070; }")
                                      : QString());
 
   QLabel* over = valueLabel(QStringLiteral("overruns"));

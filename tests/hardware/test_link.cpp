@@ -198,12 +198,8 @@ class TestLink : public QObject {
     QCOMPARE(link->counters().lost_frames, 0u);
     QCOMPARE(link->counters().sequence_gaps, 0u);
     QCOMPARE(link->counters().crc_errors, 0u);
-    const auto sim = simulate(s);
-    QCOMPARE(rx.samples(), static_cast<std::uint64_t>(sim.size()));
-    QCOMPARE(compare_with(sim, rx.blocks.front().first_tick), static_cast<std::uint64_t>(sim.size()));
-    QVERIFY(link->counters().rtt_ms >= 0.0);
-
-    // STATS came periodically, from smc-target's wall clock, with a cost per tick once it ran.
+    // STATS came periodically, from smc-target's wall clock, with a cost per tick once it ran (checked
+    // now: the simulation below stalls the event loop for longer than the link timeout).
     const qsizetype at_end = stats.size();
     QTRY_VERIFY_WITH_TIMEOUT(stats.size() > at_end && stats.size() >= 4, 5000);  // one after the run
     QVERIFY(stats_unavailable.isEmpty());
@@ -224,8 +220,12 @@ class TestLink : public QObject {
       }
     }
     QVERIFY2(during_run >= 1, qPrintable(QString::number(stats.size())));
-    QCOMPARE(stats.last().first.control_ticks, static_cast<std::uint64_t>(sim.size()));
+    QCOMPARE(stats.last().first.control_ticks, std::uint64_t{10000});  // one per position tick
     QCOMPARE(link->counters().undecodable, 0u);
+    const auto sim = simulate(s);
+    QCOMPARE(rx.samples(), static_cast<std::uint64_t>(sim.size()));
+    QCOMPARE(compare_with(sim, rx.blocks.front().first_tick), static_cast<std::uint64_t>(sim.size()));
+    QVERIFY(link->counters().rtt_ms >= 0.0);
   }
 
   void schema_mismatch_is_refused() {

@@ -1,6 +1,7 @@
 // The Target panel's Execution group (ui/target_stats_view.h), headless: what it shows for a
 // microcontroller's STATS, for smc-target's, for a target that reports none, and in the panel once
 // a STATS has come over the link from a fake target.
+#include <QComboBox>
 #include <QLabel>
 #include <QProgressBar>
 #include <QSignalSpy>
@@ -133,8 +134,12 @@ class TestTargetStatsView : public QObject {
     QCOMPARE(text(v, "overruns"), QStringLiteral("3"));
     QVERIFY(v.valueLabel("overruns")->styleSheet().contains("#b00000"));
     QVERIFY(v.valueLabel("dropped")->styleSheet().contains("#b00000"));
-    QVERIFY(v.loadBar()->styleSheet().contains("#b00000"));
+    QVERIFY(v.loadBar()->styleSheet().contains("chunk"));
     QCOMPARE(text(v, "load"), QStringLiteral("mean 30.0 %, max 100.0 %"));
+    if (const QString shot = qEnvironmentVariable("SMC_STATS_VIEW_SCREENSHOT"); !shot.isEmpty()) {
+      v.resize(300, v.heightForWidth(300) > 0 ? v.heightForWidth(300) : v.sizeHint().height());
+      QVERIFY(v.grab().save(shot));
+    }
 
     v.clear();
     QCOMPARE(v.stats_received(), 0);
