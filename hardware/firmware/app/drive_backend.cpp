@@ -124,13 +124,10 @@ void DriveBackend::stats(protocol::TargetStats& s) const noexcept {
 void DriveBackend::control_tick() noexcept {
   const std::uint32_t entry = board::cycles();
   if (period_cycles_ == 0) period_cycles_ = board::core_Hz() / static_cast<std::uint32_t>(f_current_Hz_);
-  if (run_active_.load(std::memory_order_acquire) && !done_) {
-    if (mode_ == protocol::RunMode::own_plant)
-      plant_tick();
-    else
-      pil_tick();
-  }
-  profile(entry, board::cycles() - entry);
+  bool worked = false;
+  if (run_active_.load(std::memory_order_acquire) && !done_)
+    worked = mode_ == protocol::RunMode::own_plant ? (plant_tick(), true) : pil_tick();
+  profile(entry, board::cycles() - entry, worked);
 }
 
 void DriveBackend::capture(Record& r) const noexcept {
@@ -181,9 +178,9 @@ void DriveBackend::plant_tick() noexcept {
   pending_.last = false;
 }
 
-void DriveBackend::pil_tick() noexcept {
+bool DriveBackend::pil_tick() noexcept {
   protocol::PilSensors in;
-  if (!pil_in_.pop(in)) return;
+  if (!pil_in_.pop(in)) return false;
   const bool position_tick = drive_.position_tick_due();
   drive_.tick(control::DriveSensors{in.i_ds_A, in.i_qs_A, in.theta_rad, in.omega_rad_per_s, in.v_dc_V});
   const auto v = drive_.command();
@@ -205,13 +202,21 @@ void DriveBackend::pil_tick() noexcept {
                                       (drive_.tripped() ? protocol::kPilTripped : 0));
   pil_out_.push(c);  // room for it: the host sends the next step only after this answer
   if (drive_.tripped()) done_ = true;
+  return true;
 }
 
-void DriveBackend::profile(std::uint32_t entry, std::uint32_t cost) noexcept {
-  cost_last_.store(cost, std::memory_order_relaxed);
-  if (cost > cost_max_.load(std::memory_order_relaxed)) cost_max_.store(cost, std::memory_order_relaxed);
-  cost_mean_f_ += (static_cast<float>(cost) - cost_mean_f_) * (1.0f / 1024.0f);
-  cost_mean_.store(static_cast<std::uint32_t>(cost_mean_f_ + 0.5f), std::memory_order_relaxed);
+void DriveBackend::profile(std::uint32_t entry, std::uint32_t cost, bool worked) noexcept {
+  // The cost figures describe the drive's ticks (an idle interrupt, or a PIL tick without readings,
+  // would only dilute them); overruns and jitter concern every interrupt.
+  if (worked) {
+    cost_last_.store(cost, std::memory_order_relaxed);
+    if (cost > cost_max_.load(std::memory_order_relaxed)) cost_max_.store(cost, std::memory_order_relaxed);
+    // A running mean over about 1024 ticks (the plain mean while fewer have run).
+    ++cost_count_;
+    cost_mean_f_ += (static_cast<float>(cost) - cost_mean_f_) /
+                    static_cast<float>(cost_count_ < 1024 ? cost_count_ : 1024u);
+    cost_mean_.store(static_cast<std::uint32_t>(cost_mean_f_ + 0.5f), std::memory_order_relaxed);
+  }
   if (cost > period_cycles_) overruns_.fetch_add(1, std::memory_order_relaxed);
   if (have_entry_) {
     const std::uint32_t gap = entry - prev_entry_;

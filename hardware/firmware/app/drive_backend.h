@@ -64,9 +64,9 @@ class DriveBackend final : public target::TargetBackend {
     bool last;
   };
   void plant_tick() noexcept;
-  void pil_tick() noexcept;
+  bool pil_tick() noexcept;  ///< false: no readings waited
   void capture(Record& r) const noexcept;
-  void profile(std::uint32_t entry, std::uint32_t cost) noexcept;
+  void profile(std::uint32_t entry, std::uint32_t cost, bool worked) noexcept;
 
   protocol::TelemetryHeader header_;
   protocol::ParamId f_current_id_{}, divider_id_{};
@@ -94,6 +94,7 @@ class DriveBackend final : public target::TargetBackend {
   std::uint32_t prev_entry_ = 0;
   bool have_entry_ = false;
   float cost_mean_f_ = 0.0f;
+  std::uint32_t cost_count_ = 0;
   std::uint32_t period_cycles_ = 0;
 };
 
