@@ -123,7 +123,8 @@ bool PilClient::send(const M& m) {
   return n > 0 && send_frame(out.data(), n);
 }
 
-bool PilClient::wait_for(MsgType type, protocol::Frame& out, int timeout_ms, std::uint8_t answers) {
+bool PilClient::wait_for(MsgType type, protocol::Frame& out, int timeout_ms, std::uint8_t answers,
+                         std::uint8_t request) {
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
   for (;;) {
     for (std::size_t k = 0; k < pending_.size(); ++k) {
@@ -144,9 +145,10 @@ bool PilClient::wait_for(MsgType type, protocol::Frame& out, int timeout_ms, std
                 protocol::Frame{held_[0], std::span<const std::uint8_t>(held_.data() + 1, held_.size() - 1)};
             return true;
           }
-          if (st.answers == static_cast<std::uint8_t>(MsgType::pil_sensors) && type == MsgType::pil_command) {
+          if (request != 0 && st.answers == request && type != MsgType::status) {
             pending_.clear();
-            return fail(std::string("PIL_SENSORS refused: ") + protocol::describe(st.result));
+            return fail(std::string(protocol::message_name(request)) + " refused: " +
+                        protocol::describe(st.result) + " (target " + protocol::describe(st.state) + ")");
           }
         }
       } else if (t == type) {
@@ -216,7 +218,8 @@ bool PilClient::start(const model::Scenario& s) {
       if (table == protocol::ParamTable::reference) continue;  // SET_REFERENCE sends them all at once
       if (!send(protocol::ParamWrite{id, value})) return false;
       protocol::Frame f;
-      if (!wait_for(MsgType::param_value, f, 2000)) return false;
+      if (!wait_for(MsgType::param_value, f, 2000, 0, static_cast<std::uint8_t>(MsgType::param_write)))
+        return false;
       protocol::ParamValue pv;
       if (protocol::decode_message(f, pv) != protocol::DecodeStatus::ok) return fail("malformed PARAM_VALUE");
       const auto* spec = protocol::param_spec(id);
@@ -262,7 +265,8 @@ bool PilClient::step(const control::DriveSensors& in, Out& out, std::string& why
   m.v_dc_V = static_cast<float>(in.v_dc_V);
   protocol::Frame f;
   protocol::PilCommand c;
-  if (!send(m) || !wait_for(MsgType::pil_command, f, step_timeout_ms)) {
+  if (!send(m) || !wait_for(MsgType::pil_command, f, step_timeout_ms, 0,
+                            static_cast<std::uint8_t>(MsgType::pil_sensors))) {
     why = error_;
     return false;
   }

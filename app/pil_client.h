@@ -51,8 +51,10 @@ class PilClient final : public model::RemoteDrive {
   template <typename M>
   bool send(const M& m);
   /// Waits for the next frame of type `type` (others are handled: an unsolicited STATUS faulted
-  /// fails); false on timeout or link loss.
-  bool wait_for(protocol::MsgType type, protocol::Frame& out, int timeout_ms, std::uint8_t answers = 0);
+  /// fails, and so does a STATUS refusing `request`, the command this waits on); false on timeout or
+  /// link loss.
+  bool wait_for(protocol::MsgType type, protocol::Frame& out, int timeout_ms, std::uint8_t answers = 0,
+                std::uint8_t request = 0);
   bool handshake();
   bool fail(const std::string& why);
 

@@ -38,3 +38,12 @@ target_compile_definitions(test_firmware_qemu PRIVATE
   SMC_QEMU_TARGET_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/qemu-target" SMC_FIRMWARE_ELF="${SMC_FIRMWARE_ELF}")
 add_dependencies(test_firmware_qemu smc_firmware)
 set_tests_properties(test_firmware_qemu PROPERTIES LABELS "firmware;qemu" TIMEOUT 60)
+
+# The drive on the emulated MCU: an on-target run against the host simulation, the watchdog, a short
+# processor-in-the-loop run (the PIL client of smc-link, compiled in).
+smc_add_test(test_firmware_runs SOURCES test_firmware_runs.cpp ${PROJECT_SOURCE_DIR}/app/pil_client.cpp
+             LIBS Qt6::Core smc_protocol smc_model smc_control)
+target_compile_definitions(test_firmware_runs PRIVATE
+  SMC_QEMU_TARGET_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/qemu-target" SMC_FIRMWARE_ELF="${SMC_FIRMWARE_ELF}")
+add_dependencies(test_firmware_runs smc_firmware)
+set_tests_properties(test_firmware_runs PROPERTIES LABELS "firmware;qemu" TIMEOUT 120)

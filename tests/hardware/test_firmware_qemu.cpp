@@ -3,12 +3,13 @@
 // hash of the desktop build (the float firmware and smc-target are indistinguishable but for their
 // identity and timing), the 12-channel TELEMETRY_HEADER of smc-target, parameter reads (float-rounded
 // values), writes with read-back and refusals, heartbeat echoes (round trip measured), START_RUN
-// refused by the stub backend; the HardFault handler reports and exits 4; a bad option exits 2; and
+// with a reference table refused; the HardFault handler reports and exits 4; a bad option exits 2; and
 // QEMU never outlives the script (killed, or its parent gone).
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "qemu_target.h"
 #include "smc_target_client.h"
 
 using namespace smc_target_test;
@@ -17,41 +18,6 @@ namespace {
 
 const char* const kUnits[kChannelCount] = {"rad", "rad", "rad/s", "rad/s", "rad", "rad/s",
                                            "A",   "A",   "A",     "rad/s", "V",   "V"};
-
-// scripts/qemu-target with the firmware, a free port and --exit-with-parent.
-struct QemuTarget {
-  QProcess proc;
-  QString err;
-  Clock::time_point started;
-  // Starts it (with further script options, then firmware options) and waits for the ready line;
-  // returns "127.0.0.1:PORT" or "".
-  QString start(const QStringList& firmware_args = {}, const QStringList& script_args = {}) {
-    QStringList args = QStringList{"--elf", SMC_FIRMWARE_ELF, "--port", "0", "--exit-with-parent"}
-                       << script_args;
-    if (!firmware_args.isEmpty()) args << "--" << firmware_args;
-    started = Clock::now();
-    proc.start(QStringLiteral(SMC_QEMU_TARGET_SCRIPT), args);
-    if (!proc.waitForStarted(5000)) return {};
-    static const QRegularExpression ready(R"(qemu-target: listening on (\S+))");
-    while (ms_since(started) < 10000) {
-      proc.waitForReadyRead(50);
-      err += QString::fromUtf8(proc.readAllStandardError());
-      if (const auto m = ready.match(err); m.hasMatch()) return m.captured(1);
-      if (proc.state() == QProcess::NotRunning) return {};
-    }
-    return {};
-  }
-  void drain() { err += QString::fromUtf8(proc.readAllStandardError()); }
-  ~QemuTarget() {
-    if (proc.state() != QProcess::NotRunning) {
-      proc.terminate();
-      if (!proc.waitForFinished(5000)) {
-        proc.kill();
-        proc.waitForFinished(2000);
-      }
-    }
-  }
-};
 
 // The pids of running processes named `comm` whose parent is `parent`.
 QList<qint64> children_named(qint64 parent, const QString& comm) {
@@ -232,19 +198,25 @@ class TestFirmwareQemu : public QObject {
           *std::max_element(rtt_ms.begin(), rtt_ms.end()));
   }
 
-  void startRunRefusedByStub() {
+  void tableReferenceRefused() {
+    // A reference table lives on the host (it is not in the parameter set): the firmware refuses
+    // to run one, and stays idle.
     Client& c = *client_;
+    SetReference table;
+    table.params.ref_kind = 5;
     c.frames.clear();
-    QVERIFY(c.send(StartRun{1, 0, 0}));
+    QVERIFY(c.send(table));
     Status s;
+    QVERIFY(c.wait_for(s, 2000));
+    QCOMPARE(s.result, CommandResult::ok);
+    QVERIFY(c.send(StartRun{1, 0, 0}));
     QVERIFY(c.wait_for(s, 2000));
     QCOMPARE(s.answers, static_cast<std::uint8_t>(MsgType::start_run));
     QCOMPARE(s.result, CommandResult::invalid_value);
     QCOMPARE(s.state, TargetState::idle);
-    QVERIFY(c.send(Stop{}));  // still answered, still idle
+    QVERIFY(c.send(SetReference{}));  // back to the paper's cos1
     QVERIFY(c.wait_for(s, 2000));
     QCOMPARE(s.result, CommandResult::ok);
-    QCOMPARE(s.state, TargetState::idle);
   }
 
   void statsReportTheStack() {
