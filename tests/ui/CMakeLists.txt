@@ -15,5 +15,12 @@ if(TARGET smc-target)
   # A real-time run against a process: keep it off the other link tests' CPU.
   set_tests_properties(test_ui_target_panel PROPERTIES RUN_SERIAL TRUE)
 endif()
+# The workbench against the firmware on the emulated MCU (scripts/qemu-target).
+smc_add_test(test_ui_target_panel_firmware SOURCES test_target_panel_firmware.cpp
+             LIBS ${SMC_UI_TEST_LIBS} smc_hardware smc_protocol Qt6::Network)
+target_compile_definitions(test_ui_target_panel_firmware PRIVATE
+  SMC_QEMU_TARGET_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/qemu-target" SMC_FIRMWARE_ELF="${SMC_FIRMWARE_ELF}")
+add_dependencies(test_ui_target_panel_firmware smc_firmware)
+set_tests_properties(test_ui_target_panel_firmware PROPERTIES LABELS "firmware;qemu" TIMEOUT 120 RUN_SERIAL TRUE)
 # Hostile session files: refused by name, never an abort (issue 10).
 smc_add_test(test_ui_session_files SOURCES test_session_files.cpp LIBS ${SMC_UI_TEST_LIBS})
