@@ -1,5 +1,7 @@
 #include "app/target_backend.h"
 
+#include "hardware/target/pil_step.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -142,24 +144,7 @@ void SimBackend::feed_watchdog() {
 
 bool SimBackend::pil_submit(const protocol::PilSensors& in) {
   if (!pil_ || pil_ready_) return false;
-  const bool position_tick = pil_->position_tick_due();
-  pil_->tick(control::DriveSensors{in.i_ds_A, in.i_qs_A, in.theta_rad, in.omega_rad_per_s, in.v_dc_V});
-  const auto v = pil_->command();
-  const auto& pc = pil_->position_out();
-  const auto& vc = pil_->current_loop();
-  pil_out_.step = in.step;
-  pil_out_.v_ds_V = static_cast<float>(v.d);
-  pil_out_.v_qs_V = static_cast<float>(v.q);
-  pil_out_.i_qse_ref_A = static_cast<float>(pc.i_qse_ref_A);
-  pil_out_.s_rad_per_s = static_cast<float>(pc.s_rad_per_s);
-  pil_out_.i_qse_A = static_cast<float>(vc.i_qse_A);
-  pil_out_.i_dse_A = static_cast<float>(vc.i_dse_A);
-  pil_out_.v_dse_V = static_cast<float>(vc.v_dse_V);
-  pil_out_.v_qse_V = static_cast<float>(vc.v_qse_V);
-  pil_out_.flags = static_cast<std::uint8_t>((pc.saturated ? protocol::kPilCurrentLimited : 0) |
-                                             (vc.voltage_limited ? protocol::kPilVoltageLimited : 0) |
-                                             (position_tick ? protocol::kPilPositionTick : 0) |
-                                             (pil_->tripped() ? protocol::kPilTripped : 0));
+  pil_out_ = target::pil_step(*pil_, in);
   pil_ready_ = true;
   return true;
 }

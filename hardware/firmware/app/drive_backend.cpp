@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "hardware/firmware/board.h"
+#include "hardware/target/pil_step.h"
 
 namespace smc::fw {
 
@@ -181,25 +182,7 @@ void DriveBackend::plant_tick() noexcept {
 bool DriveBackend::pil_tick() noexcept {
   protocol::PilSensors in;
   if (!pil_in_.pop(in)) return false;
-  const bool position_tick = drive_.position_tick_due();
-  drive_.tick(control::DriveSensors{in.i_ds_A, in.i_qs_A, in.theta_rad, in.omega_rad_per_s, in.v_dc_V});
-  const auto v = drive_.command();
-  const auto& pc = drive_.position_out();
-  const auto& vc = drive_.current_loop();
-  protocol::PilCommand c;
-  c.step = in.step;
-  c.v_ds_V = v.d;
-  c.v_qs_V = v.q;
-  c.i_qse_ref_A = pc.i_qse_ref_A;
-  c.s_rad_per_s = pc.s_rad_per_s;
-  c.i_qse_A = vc.i_qse_A;
-  c.i_dse_A = vc.i_dse_A;
-  c.v_dse_V = vc.v_dse_V;
-  c.v_qse_V = vc.v_qse_V;
-  c.flags = static_cast<std::uint8_t>((pc.saturated ? protocol::kPilCurrentLimited : 0) |
-                                      (vc.voltage_limited ? protocol::kPilVoltageLimited : 0) |
-                                      (position_tick ? protocol::kPilPositionTick : 0) |
-                                      (drive_.tripped() ? protocol::kPilTripped : 0));
+  const protocol::PilCommand c = target::pil_step(drive_, in);
   pil_out_.push(c);  // room for it: the host sends the next step only after this answer
   if (drive_.tripped()) done_ = true;
   return true;
