@@ -17,7 +17,9 @@
 //   2. indirect field orientation + synchronous-frame PI current loops give v*_dqs, with the
 //      delay compensation of the inverse-Park angle (vector_control.h);
 //   3. the command is held for the inverter: a target writes it to the PWM at the next period
-//      boundary (the one-tick computation delay); a simulation applies it as configured.
+//      boundary (the one-tick computation delay, which delay_compensation in DriveParams assumes);
+//      a simulation applies it after 0 or 1 periods (sim.computation_delay_ticks), the drive does
+//      not know which.
 // Concurrency on a target: tick() runs in the control interrupt; post_gains() and feed_watchdog()
 //   may be called from the main loop at any time (they touch only the gain mailbox and an atomic
 //   counter; nothing the interrupt waits on). configure() and the accessors only while the
@@ -52,7 +54,6 @@ struct DriveConfig {
   ReferenceParams reference{};
   const ReferenceTable* table = nullptr;      ///< kind table: nodes owned by the caller for the run
   real_t t_start_s = 0;                       ///< time of the first tick
-  std::uint32_t computation_delay_ticks = 1;  ///< 0 or 1 current-loop periods
   std::uint32_t measurement_delay_ticks = 0;  ///< 0..kMaxMeasurementDelayTicks position ticks
   bool prefluxed = true;                      ///< start with the d-axis integrator at Rs^ i*_dse
   std::uint32_t watchdog_ticks = 0;           ///< position ticks without a feed before the ramp; 0: off

@@ -19,7 +19,6 @@ control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTab
   dc.reference = s.reference;
   dc.table = table;
   dc.t_start_s = static_cast<real_t>(start_time_s(s));
-  dc.computation_delay_ticks = static_cast<std::uint32_t>(std::lround(s.sim.computation_delay_ticks));
   dc.measurement_delay_ticks = static_cast<std::uint32_t>(std::lround(s.sim.measurement_delay_ticks));
   dc.prefluxed = s.sim.initially_fluxed != 0.0;
   dc.watchdog_ticks = watchdog_ticks;

@@ -60,7 +60,6 @@ protocol::CommandResult DriveBackend::begin_run(const protocol::ParamSet& params
   dc.gains = params.gains;
   dc.reference = params.reference;
   dc.t_start_s = setup.mode == protocol::RunMode::pil ? 0.0f : t_start_s_;
-  dc.computation_delay_ticks = 1;  // the PWM takes a command at the next period boundary
   dc.measurement_delay_ticks = 0;
   dc.prefluxed = true;
   dc.watchdog_ticks = setup.watchdog_ticks;
