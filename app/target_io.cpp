@@ -134,26 +134,61 @@ const char* state_name(protocol::TargetState s) {
 
 }  // namespace
 
-OutputQueue::OutputQueue(std::size_t capacity_bytes, double drop_pct, double corrupt_pct, std::uint64_t seed)
-    : capacity_(capacity_bytes), drop_p_(drop_pct / 100.0), corrupt_p_(corrupt_pct / 100.0), rng_(seed) {
-  buf_.reserve(capacity_ + protocol::kMaxFrameSize);
+void FrameRing::push(std::span<const std::uint8_t> frame) {
+  if (frame.empty()) return;
+  const std::size_t cap = buf_.size();
+  const std::size_t tail = (head_ + size_) % cap;
+  const std::size_t first = std::min(frame.size(), cap - tail);
+  std::copy_n(frame.begin(), first, buf_.begin() + static_cast<std::ptrdiff_t>(tail));
+  std::copy(frame.begin() + static_cast<std::ptrdiff_t>(first), frame.end(), buf_.begin());
+  size_ += frame.size();
+  lengths_.push_back(static_cast<std::uint16_t>(frame.size()));
 }
 
+std::size_t FrameRing::pop_length() {
+  const std::size_t n = lengths_.front();
+  lengths_.pop_front();
+  return n;
+}
+
+std::span<const std::uint8_t> FrameRing::front() const {
+  return {buf_.data() + head_, std::min(size_, buf_.size() - head_)};
+}
+
+void FrameRing::consume(std::size_t n) {
+  n = std::min(n, size_);
+  head_ = (head_ + n) % buf_.size();
+  size_ -= n;
+  if (size_ == 0) head_ = 0;
+}
+
+void FrameRing::clear() {
+  head_ = 0;
+  size_ = 0;
+  lengths_ = {};  // releases the deque's blocks, not only its elements
+}
+
+OutputQueue::OutputQueue(std::size_t telemetry_capacity_bytes, double drop_pct, double corrupt_pct,
+                         std::uint64_t seed)
+    : drop_p_(drop_pct / 100.0),
+      corrupt_p_(corrupt_pct / 100.0),
+      rng_(seed),
+      replies_(kReplyCapacity),
+      telemetry_(std::max(telemetry_capacity_bytes, protocol::kMaxFrameSize)) {}
+
 bool OutputQueue::write(std::span<const std::uint8_t> frame, bool droppable) {
-  if (droppable && size() + frame.size() > capacity_) {
-    ++frames_dropped_full_;  // whole frame: the host sees a sequence gap, never a torn frame
+  FrameRing& ring = droppable ? telemetry_ : replies_;
+  if (!ring.fits(frame.size()) || frame.size() > scratch_.size()) {
+    ++(droppable ? frames_dropped_full_ : replies_refused_);  // whole frame: never a torn one
     return false;
   }
-  if (head_ > 0 && head_ >= buf_.size() / 2) {  // compact: each byte moves at most about once
-    buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(head_));
-    head_ = 0;
-  }
   if (drop_p_ <= 0.0 && corrupt_p_ <= 0.0) {
-    buf_.insert(buf_.end(), frame.begin(), frame.end());
+    ring.push(frame);
     return true;
   }
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::uniform_int_distribution<int> pattern(1, 255);
+  std::size_t n = 0;
   for (std::uint8_t b : frame) {
     if (drop_p_ > 0.0 && u(rng_) < drop_p_) {
       ++bytes_dropped_;
@@ -163,22 +198,41 @@ bool OutputQueue::write(std::span<const std::uint8_t> frame, bool droppable) {
       b = static_cast<std::uint8_t>(b ^ pattern(rng_));
       ++bytes_corrupted_;
     }
-    buf_.push_back(b);
+    scratch_[n++] = b;
   }
+  ring.push(std::span<const std::uint8_t>(scratch_.data(), n));
   return true;
 }
 
-void OutputQueue::consume(std::size_t n) {
-  head_ += std::min(n, size());
-  if (head_ == buf_.size()) {
-    buf_.clear();
-    head_ = 0;
+std::span<const std::uint8_t> OutputQueue::pending() {
+  if (current_left_ == 0) {  // between frames: a reply goes first
+    current_ = replies_.has_frame() ? &replies_ : telemetry_.has_frame() ? &telemetry_ : nullptr;
+    if (current_ == nullptr) return {};
+    current_left_ = current_->pop_length();
   }
+  const auto bytes = current_->front();
+  return bytes.first(std::min(bytes.size(), current_left_));
+}
+
+void OutputQueue::consume(std::size_t n) {
+  if (current_ == nullptr) return;
+  n = std::min(n, current_left_);
+  current_->consume(n);
+  current_left_ -= n;
+  if (current_ == &replies_) reply_bytes_sent_ += n;
+}
+
+std::size_t OutputQueue::input_allowance() const {
+  const std::size_t reserve = 2 * protocol::kMaxFrameSize;
+  const std::size_t free = reply_free();
+  return free > reserve ? (free - reserve) / kReplyBytesPerInputByte : 0;
 }
 
 void OutputQueue::clear() {
-  buf_.clear();
-  head_ = 0;
+  replies_.clear();
+  telemetry_.clear();
+  current_ = nullptr;
+  current_left_ = 0;
 }
 
 int run_target_link(const LinkOptions& o, target::TargetSession& session, OutputQueue& queue,
@@ -219,6 +273,9 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
   bool running = false;
   bool stalled_this_run = false;
   std::array<std::uint8_t, 4096> rx{};
+  // The last time the replies were empty or moved: a TCP client they wait on too long is not reading.
+  std::uint64_t replies_moved_us = origin_us;
+  std::uint64_t reply_bytes_seen = 0;
 
   const auto drop_client = [&](const char* why) {
     std::cerr << "smc-target: client disconnected (" << why << ")" << std::endl;
@@ -263,6 +320,7 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
       // Frozen: the stalled ticks are not caught up (the simulated clock paused with the process).
       ticks_done = std::max(ticks_done, due_ticks(now));
       last_us = now;
+      replies_moved_us = now;  // the stall held the replies, not the client
       std::cerr << "smc-target: stall over" << std::endl;
       // On to I/O before ticking: what the host sent meanwhile is read first.
     } else {
@@ -275,6 +333,16 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
       }
     }
 
+    if (queue.reply_bytes() == 0 || queue.reply_bytes_sent() != reply_bytes_seen) {
+      reply_bytes_seen = queue.reply_bytes_sent();
+      replies_moved_us = now;
+    } else if (fd >= 0 && tcp &&
+               now - replies_moved_us >= static_cast<std::uint64_t>(kStuckReplyMs) * 1000u) {
+      queue.count_client_dropped();
+      drop_client("not reading: its replies did not move for 1000 ms");
+      replies_moved_us = now;
+    }
+
     // 2. I/O: wait for input, room to write, a client, or the next millisecond.
     if (o.baud > 0) {
       tokens = std::min(max_tokens, tokens + static_cast<double>(now - last_us) * bytes_per_us);
@@ -284,7 +352,8 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
     nfds_t n = 0;
     if (fd >= 0) {
       pfds[n].fd = fd;
-      pfds[n].events = POLLIN;
+      // Not polled for input it may not read (else poll returns at once, and the loop spins).
+      if (queue.input_allowance() > 0) pfds[n].events = POLLIN;
       if (queue.size() > 0 && (o.baud == 0 || tokens >= 1.0)) pfds[n].events |= POLLOUT;
       ++n;
     } else if (listen_fd >= 0) {
@@ -323,8 +392,11 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
       continue;
     }
 
-    if (re & (POLLIN | POLLHUP | POLLERR)) {
-      const ssize_t got = ::read(fd, rx.data(), rx.size());
+    // Input is read only as far as its replies are sure to fit: a client that sends without
+    // reading backs up in its own socket (or the serial line), not in this process.
+    const std::size_t allowance = std::min(rx.size(), queue.input_allowance());
+    if ((re & (POLLHUP | POLLERR)) || ((re & POLLIN) && allowance > 0)) {
+      const ssize_t got = ::read(fd, rx.data(), std::max<std::size_t>(allowance, 1));
       if (got > 0) {
         session.on_bytes(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(got)), now);
       } else if (got == 0 || (errno != EAGAIN && errno != EINTR) || (re & POLLHUP)) {
@@ -342,9 +414,9 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
       }
     }
     if ((re & POLLOUT) && queue.size() > 0) {
-      std::size_t n_write = queue.size();
-      if (o.baud > 0) n_write = std::min(n_write, static_cast<std::size_t>(tokens));
-      const auto out = queue.pending().first(n_write);
+      // One frame's bytes at most per write: a reply queued meanwhile goes next.
+      auto out = queue.pending();
+      if (o.baud > 0) out = out.first(std::min(out.size(), static_cast<std::size_t>(tokens)));
       const ssize_t put = ::write(fd, out.data(), out.size());
       if (put > 0) {
         queue.consume(static_cast<std::size_t>(put));

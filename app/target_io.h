@@ -7,10 +7,14 @@
 // Behaviour: every ~1 ms of wall time the ticks due at tick_Hz * speed run (catching up at most 50 ms
 //         of them), then poll() handles input and output. TCP serves one client at a time; a
 //         disconnect ends any run and the next client starts unhandshaken. Telemetry never blocks
-//         control: a full queue drops whole TELEMETRY frames. docs/protocol.md, "The virtual target
-//         smc-target", is the user's description.
+//         control: a full queue drops whole TELEMETRY frames; replies go ahead of telemetry. Input is
+//         read only while its replies are sure to fit; a TCP client whose replies do not move for
+//         kStuckReplyMs is disconnected. docs/protocol.md, "The virtual target smc-target", is the
+//         user's description.
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <random>
 #include <span>
 #include <string>
@@ -41,34 +45,90 @@ struct LinkOptions {
   std::size_t queue_bytes = std::size_t{1} << 20;
 };
 
-/// The bounded output queue: frames in, bytes out. Fault injection acts on the bytes as they are
-/// queued (so a dropped frame never reaches it, and every queued byte goes out once).
+/// Bytes of whole frames in a ring of fixed capacity, allocated once: memory never grows with the
+/// traffic. The frames' lengths are kept alongside (fault injection may have shortened a frame).
+class FrameRing {
+ public:
+  explicit FrameRing(std::size_t capacity_bytes) : buf_(capacity_bytes) {}
+
+  std::size_t capacity() const { return buf_.size(); }
+  std::size_t size() const { return size_; }  ///< bytes queued
+  bool fits(std::size_t n) const { return size_ + n <= buf_.size(); }
+  bool has_frame() const { return !lengths_.empty(); }
+  void push(std::span<const std::uint8_t> frame);  ///< fits(frame.size()) must hold
+  std::size_t pop_length();                        ///< the next frame's length, once
+  std::span<const std::uint8_t> front() const;     ///< the queued bytes up to the wrap
+  void consume(std::size_t n);
+  void clear();
+
+ private:
+  std::vector<std::uint8_t> buf_;
+  std::size_t head_ = 0;
+  std::size_t size_ = 0;
+  std::deque<std::uint16_t> lengths_;  ///< bounded by the bytes: no frame queued is empty
+};
+
+/// The output queue: frames in, bytes out, in two bounded rings. Replies and status (every frame not
+/// droppable) go ahead of telemetry, but a frame that has started going out is finished first, so a
+/// reply waits at most one frame (1034 bytes) behind telemetry. Full: a TELEMETRY frame is dropped
+/// whole (counted; the host sees a sequence gap); a reply is refused (counted) - run_target_link
+/// reads input only while the reply ring has room for the worst case it could cause, so a refused
+/// reply means a bug or a tick-made reply (an end-of-run STATUS, a PIL_COMMAND) with the ring full of
+/// replies the client did not read. Fault injection acts on each frame's bytes as it is queued (so a
+/// dropped frame never reaches it, and every queued byte goes out once).
 class OutputQueue final : public target::ByteSink {
  public:
-  OutputQueue(std::size_t capacity_bytes, double drop_pct, double corrupt_pct, std::uint64_t seed);
+  static constexpr std::size_t kReplyCapacity = std::size_t{64} << 10;
+  /// The most reply bytes one received byte can cause: a frame of kFrameOverhead bytes answered with
+  /// at most two frames (HELLO -> HELLO + TELEMETRY_HEADER).
+  static constexpr std::size_t kReplyBytesPerInputByte =
+      (2 * protocol::kMaxFrameSize + protocol::kFrameOverhead - 1) / protocol::kFrameOverhead;
+
+  OutputQueue(std::size_t telemetry_capacity_bytes, double drop_pct, double corrupt_pct, std::uint64_t seed);
 
   bool write(std::span<const std::uint8_t> frame, bool droppable) override;
 
-  std::span<const std::uint8_t> pending() const { return {buf_.data() + head_, buf_.size() - head_}; }
-  void consume(std::size_t n);
-  std::size_t size() const { return buf_.size() - head_; }
+  /// The next bytes to send: the rest of the frame in progress, else the next reply's, else the next
+  /// telemetry frame's (up to the ring's wrap). Empty: nothing queued.
+  std::span<const std::uint8_t> pending();
+  void consume(std::size_t n);  ///< n <= pending().size()
+  std::size_t size() const { return replies_.size() + telemetry_.size(); }
+  std::size_t reply_bytes() const { return replies_.size(); }
+  std::size_t reply_free() const { return replies_.capacity() - replies_.size(); }
+  /// How many input bytes may be read now without ever overflowing the reply ring (the decoder may
+  /// hold part of a frame already: two largest replies are kept in reserve for it).
+  std::size_t input_allowance() const;
   void clear();
 
   std::uint64_t frames_dropped_full() const { return frames_dropped_full_; }
+  std::uint64_t replies_refused() const { return replies_refused_; }
+  std::uint64_t reply_bytes_sent() const { return reply_bytes_sent_; }
+  /// TCP clients disconnected for not reading (kStuckReplyMs); counted here, where the summary is.
+  void count_client_dropped() { ++clients_dropped_; }
+  std::uint64_t clients_dropped() const { return clients_dropped_; }
   std::uint64_t bytes_dropped() const { return bytes_dropped_; }
   std::uint64_t bytes_corrupted() const { return bytes_corrupted_; }
 
  private:
-  std::size_t capacity_;
   double drop_p_;
   double corrupt_p_;
   std::mt19937_64 rng_;
-  std::vector<std::uint8_t> buf_;
-  std::size_t head_ = 0;
+  FrameRing replies_;
+  FrameRing telemetry_;
+  FrameRing* current_ = nullptr;  ///< the ring of the frame in progress
+  std::size_t current_left_ = 0;  ///< its bytes still to send
+  std::array<std::uint8_t, protocol::kMaxFrameSize> scratch_{};
   std::uint64_t frames_dropped_full_ = 0;
+  std::uint64_t replies_refused_ = 0;
+  std::uint64_t reply_bytes_sent_ = 0;
+  std::uint64_t clients_dropped_ = 0;
   std::uint64_t bytes_dropped_ = 0;
   std::uint64_t bytes_corrupted_ = 0;
 };
+
+/// A TCP client that has not taken a byte of its replies for this long (it does not read) is
+/// disconnected: it would hold the target, whose input it can no longer reach, for ever.
+inline constexpr long kStuckReplyMs = 1000;
 
 /// Runs the target until a signal (kExitOk), an I/O error (kExitIoError) or --close-after-ms
 /// (kExitClosedAfter). `queue` must be the session's sink; `tick_Hz` the session's tick rate.

@@ -74,6 +74,10 @@ int main(int argc, char** argv) {
   app.add_option("--baud", link.baud,
                  "Pace the outgoing bytes to N/10 bytes/s (0: unpaced; a pty ignores baud)")
       ->capture_default_str();
+  app.add_option("--queue-bytes", link.queue_bytes,
+                 "Bound of the telemetry queue in bytes (replies and status have their own 64 KiB)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{2048}, std::size_t{1} << 30));
   app.add_option("--drop-bytes", link.drop_pct, "Fault injection: drop this percentage of outgoing bytes")
       ->check(CLI::Range(0.0, 100.0));
   app.add_option("--corrupt-bytes", link.corrupt_pct,
@@ -151,8 +155,9 @@ int main(int argc, char** argv) {
   const int code = app::run_target_link(link, session, queue, tick_Hz);
   const auto& c = session.counters();
   std::cerr << "smc-target: " << c.runs << " runs, " << c.telemetry_sent << " telemetry frames sent, "
-            << c.telemetry_dropped << " dropped (queue full), " << session.decoder_counters().crc_errors
-            << " CRC errors in, " << queue.bytes_dropped() << " bytes dropped and " << queue.bytes_corrupted()
-            << " corrupted on purpose" << std::endl;
+            << c.telemetry_dropped << " dropped (queue full), " << queue.replies_refused()
+            << " replies refused, " << queue.clients_dropped() << " clients dropped for not reading, "
+            << session.decoder_counters().crc_errors << " CRC errors in, " << queue.bytes_dropped()
+            << " bytes dropped and " << queue.bytes_corrupted() << " corrupted on purpose" << std::endl;
   return code;
 }

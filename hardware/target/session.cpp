@@ -73,7 +73,10 @@ bool TargetSession::send(const M& m, bool droppable) noexcept {
   const std::size_t n = protocol::encode_message(m, out_);
   if (n == 0) return false;  // cannot happen for the messages built here; nothing half-sent
   const bool taken = sink_.write(std::span<const std::uint8_t>(out_.data(), n), droppable);
-  if (taken) ++counters_.frames_sent;
+  if (taken)
+    ++counters_.frames_sent;
+  else if (!droppable)
+    ++counters_.replies_refused;
   return taken;
 }
 

@@ -31,7 +31,9 @@ namespace smc::target {
 class ByteSink {
  public:
   /// `droppable` is true for TELEMETRY only: a sink whose queue is full may drop such a frame (whole,
-  /// never in part) and return false; every other frame must be taken (return true).
+  /// never in part) and return false. Every other frame (a reply, a STATUS, a PIL_COMMAND) should be
+  /// taken; a sink whose memory is bounded may refuse one when full (whole, return false), and the
+  /// session counts it (replies_refused) - a host that does not read its replies loses some.
   virtual bool write(std::span<const std::uint8_t> frame, bool droppable) = 0;
 
  protected:
@@ -92,6 +94,7 @@ struct SessionCounters {
   std::uint64_t frames_sent = 0;        ///< frames taken by the sink (all types)
   std::uint64_t telemetry_sent = 0;     ///< TELEMETRY frames taken by the sink
   std::uint64_t telemetry_dropped = 0;  ///< TELEMETRY frames the sink dropped (sequence consumed)
+  std::uint64_t replies_refused = 0;    ///< other frames the sink refused (its bounded queue full)
   std::uint64_t samples = 0;            ///< samples put into TELEMETRY frames (sent or dropped)
   std::uint64_t malformed = 0;          ///< frames answered STATUS malformed
   std::uint64_t unknown = 0;            ///< frames answered STATUS unknown_message

@@ -7,3 +7,7 @@ target_compile_definitions(test_smc_target PRIVATE SMC_TARGET_PATH="$<TARGET_FIL
 add_dependencies(test_smc_target smc-target)
 set_tests_properties(test_smc_target PROPERTIES TIMEOUT 300)
 smc_add_test(test_target_pil SOURCES test_target_pil.cpp LIBS smc_target_core smc_protocol smc_control)
+smc_add_test(test_smc_target_queues SOURCES test_smc_target_queues.cpp LIBS Qt6::Core smc_protocol smc_model smc_control)
+target_compile_definitions(test_smc_target_queues PRIVATE SMC_TARGET_PATH="$<TARGET_FILE:smc-target>")
+add_dependencies(test_smc_target_queues smc-target)
+set_tests_properties(test_smc_target_queues PROPERTIES TIMEOUT 120)
