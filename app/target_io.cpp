@@ -146,9 +146,32 @@ void FrameRing::push(std::span<const std::uint8_t> frame) {
 }
 
 std::size_t FrameRing::pop_length() {
-  const std::size_t n = lengths_.front();
-  lengths_.pop_front();
-  return n;
+  while (!lengths_.empty()) {
+    const std::uint16_t n = lengths_.front();
+    lengths_.pop_front();
+    if ((n & kDiscarded) == 0) return n;
+    consume(n & ~kDiscarded);
+  }
+  return 0;
+}
+
+std::size_t FrameRing::discard_oldest(std::size_t keep, std::size_t& kept) {
+  std::size_t queued = 0;
+  kept = 0;
+  for (const std::uint16_t n : lengths_)
+    if ((n & kDiscarded) == 0) {
+      queued += n;
+      ++kept;
+    }
+  std::size_t discarded = 0;
+  for (auto it = lengths_.begin(); it != lengths_.end() && queued > keep; ++it) {
+    if ((*it & kDiscarded) != 0) continue;
+    queued -= *it;
+    *it = static_cast<std::uint16_t>(*it | kDiscarded);
+    ++discarded;
+    --kept;
+  }
+  return discarded;
 }
 
 std::span<const std::uint8_t> FrameRing::front() const {
@@ -168,15 +191,39 @@ void FrameRing::clear() {
   lengths_ = {};  // releases the deque's blocks, not only its elements
 }
 
+namespace {
+
+// The unsolicited STATUS (answers 0) that ends every run.
+bool is_end_of_run(std::span<const std::uint8_t> frame) {
+  if (frame.size() < protocol::kFrameOverhead ||
+      frame[2] != static_cast<std::uint8_t>(protocol::MsgType::status))
+    return false;
+  protocol::Status s;
+  const protocol::Frame f{frame[2],
+                          frame.subspan(protocol::kHeaderSize, frame.size() - protocol::kFrameOverhead)};
+  return protocol::decode_message(f, s) == protocol::DecodeStatus::ok && s.answers == 0;
+}
+
+}  // namespace
+
 OutputQueue::OutputQueue(std::size_t telemetry_capacity_bytes, double drop_pct, double corrupt_pct,
-                         std::uint64_t seed)
-    : drop_p_(drop_pct / 100.0),
+                         std::uint64_t seed, std::size_t end_of_run_keep_bytes)
+    : end_keep_(end_of_run_keep_bytes),
+      drop_p_(drop_pct / 100.0),
       corrupt_p_(corrupt_pct / 100.0),
       rng_(seed),
       replies_(kReplyCapacity),
       telemetry_(std::max(telemetry_capacity_bytes, protocol::kMaxFrameSize)) {}
 
 bool OutputQueue::write(std::span<const std::uint8_t> frame, bool droppable) {
+  if (!droppable && is_end_of_run(frame)) {
+    // The run's last frames go in order (its telemetry, then this STATUS: the host stops reading
+    // telemetry there), but a link that is behind drops its oldest telemetry so the STATUS waits for
+    // at most end_keep_ bytes besides the frame in progress.
+    std::size_t kept = 0;
+    telemetry_trimmed_ += telemetry_.discard_oldest(end_keep_, kept);
+    barrier_ = kept;
+  }
   FrameRing& ring = droppable ? telemetry_ : replies_;
   if (!ring.fits(frame.size()) || frame.size() > scratch_.size()) {
     ++(droppable ? frames_dropped_full_ : replies_refused_);  // whole frame: never a torn one
@@ -205,10 +252,16 @@ bool OutputQueue::write(std::span<const std::uint8_t> frame, bool droppable) {
 }
 
 std::span<const std::uint8_t> OutputQueue::pending() {
-  if (current_left_ == 0) {  // between frames: a reply goes first
-    current_ = replies_.has_frame() ? &replies_ : telemetry_.has_frame() ? &telemetry_ : nullptr;
+  if (current_left_ == 0) {  // between frames: a reply goes first, unless the run's last
+    // telemetry must go before it (the barrier)
+    if (barrier_ > 0 && !telemetry_.has_frame()) barrier_ = 0;
+    current_ = replies_.has_frame() && barrier_ == 0 ? &replies_
+               : telemetry_.has_frame()              ? &telemetry_
+                                                     : nullptr;
     if (current_ == nullptr) return {};
     current_left_ = current_->pop_length();
+    if (current_left_ == 0) return {};  // only discarded frames were left: consumed
+    if (current_ == &telemetry_ && barrier_ > 0) --barrier_;
   }
   const auto bytes = current_->front();
   return bytes.first(std::min(bytes.size(), current_left_));
@@ -233,6 +286,7 @@ void OutputQueue::clear() {
   telemetry_.clear();
   current_ = nullptr;
   current_left_ = 0;
+  barrier_ = 0;
 }
 
 int run_target_link(const LinkOptions& o, target::TargetSession& session, OutputQueue& queue,

@@ -56,8 +56,12 @@ class FrameRing {
   bool fits(std::size_t n) const { return size_ + n <= buf_.size(); }
   bool has_frame() const { return !lengths_.empty(); }
   void push(std::span<const std::uint8_t> frame);  ///< fits(frame.size()) must hold
-  std::size_t pop_length();                        ///< the next frame's length, once
-  std::span<const std::uint8_t> front() const;     ///< the queued bytes up to the wrap
+  /// The next frame's length, once; a frame marked discarded is consumed here, unsent (0: none left).
+  std::size_t pop_length();
+  /// Marks the oldest queued frames discarded until at most `keep` bytes of frames remain (the
+  /// bytes of a frame already popped are not counted); returns how many, and `kept` the frames left.
+  std::size_t discard_oldest(std::size_t keep, std::size_t& kept);
+  std::span<const std::uint8_t> front() const;  ///< the queued bytes up to the wrap
   void consume(std::size_t n);
   void clear();
 
@@ -65,15 +69,19 @@ class FrameRing {
   std::vector<std::uint8_t> buf_;
   std::size_t head_ = 0;
   std::size_t size_ = 0;
-  std::deque<std::uint16_t> lengths_;  ///< bounded by the bytes: no frame queued is empty
+  static constexpr std::uint16_t kDiscarded = 0x8000;  ///< flag in lengths_ (frames are <= 1034)
+  std::deque<std::uint16_t> lengths_;                  ///< bounded by the bytes: no frame queued is empty
 };
 
 /// The output queue: frames in, bytes out, in two bounded rings. Replies and status (every frame not
 /// droppable) go ahead of telemetry, but a frame that has started going out is finished first, so a
-/// reply waits at most one frame (1034 bytes) behind telemetry. Full: a TELEMETRY frame is dropped
-/// whole (counted; the host sees a sequence gap); a reply is refused (counted) - run_target_link
-/// reads input only while the reply ring has room for the worst case it could cause, so a refused
-/// reply means a bug or a tick-made reply (an end-of-run STATUS, a PIL_COMMAND) with the ring full of
+/// reply waits at most one frame (1034 bytes) behind telemetry. One exception keeps the protocol's
+/// order at a run's end (its telemetry, then the unsolicited STATUS): that STATUS, and replies after
+/// it, wait for the run's telemetry still queued, of which a paced link keeps only the newest
+/// kMaxFrameSize bytes (the older frames are dropped, counted in telemetry_trimmed: a sequence gap). Full: a
+/// TELEMETRY frame is dropped whole (counted; the host sees a sequence gap); a reply is refused (counted) -
+/// run_target_link reads input only while the reply ring has room for the worst case it could cause, so a
+/// refused reply means a bug or a tick-made reply (an end-of-run STATUS, a PIL_COMMAND) with the ring full of
 /// replies the client did not read. Fault injection acts on each frame's bytes as it is queued (so a
 /// dropped frame never reaches it, and every queued byte goes out once).
 class OutputQueue final : public target::ByteSink {
@@ -84,7 +92,10 @@ class OutputQueue final : public target::ByteSink {
   static constexpr std::size_t kReplyBytesPerInputByte =
       (2 * protocol::kMaxFrameSize + protocol::kFrameOverhead - 1) / protocol::kFrameOverhead;
 
-  OutputQueue(std::size_t telemetry_capacity_bytes, double drop_pct, double corrupt_pct, std::uint64_t seed);
+  /// `end_of_run_keep_bytes`: the telemetry kept ahead of the end-of-run STATUS (see write()); a
+  /// paced link keeps one maximum frame, an unpaced one (which drains at once) everything.
+  OutputQueue(std::size_t telemetry_capacity_bytes, double drop_pct, double corrupt_pct, std::uint64_t seed,
+              std::size_t end_of_run_keep_bytes = SIZE_MAX);
 
   bool write(std::span<const std::uint8_t> frame, bool droppable) override;
 
@@ -102,6 +113,7 @@ class OutputQueue final : public target::ByteSink {
 
   std::uint64_t frames_dropped_full() const { return frames_dropped_full_; }
   std::uint64_t replies_refused() const { return replies_refused_; }
+  std::uint64_t telemetry_trimmed() const { return telemetry_trimmed_; }  ///< at a run's end
   std::uint64_t reply_bytes_sent() const { return reply_bytes_sent_; }
   /// TCP clients disconnected for not reading (kStuckReplyMs); counted here, where the summary is.
   void count_client_dropped() { ++clients_dropped_; }
@@ -110,6 +122,7 @@ class OutputQueue final : public target::ByteSink {
   std::uint64_t bytes_corrupted() const { return bytes_corrupted_; }
 
  private:
+  std::size_t end_keep_;
   double drop_p_;
   double corrupt_p_;
   std::mt19937_64 rng_;
@@ -117,9 +130,11 @@ class OutputQueue final : public target::ByteSink {
   FrameRing telemetry_;
   FrameRing* current_ = nullptr;  ///< the ring of the frame in progress
   std::size_t current_left_ = 0;  ///< its bytes still to send
+  std::size_t barrier_ = 0;       ///< telemetry frames to start before the next reply (a run's end)
   std::array<std::uint8_t, protocol::kMaxFrameSize> scratch_{};
   std::uint64_t frames_dropped_full_ = 0;
   std::uint64_t replies_refused_ = 0;
+  std::uint64_t telemetry_trimmed_ = 0;
   std::uint64_t reply_bytes_sent_ = 0;
   std::uint64_t clients_dropped_ = 0;
   std::uint64_t bytes_dropped_ = 0;

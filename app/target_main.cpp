@@ -148,7 +148,8 @@ int main(int argc, char** argv) {
   config.watchdog_us = static_cast<std::uint64_t>(
       std::llround(static_cast<double>(watchdog_ms) * 1000.0 * (link.speed > 0.0 ? link.speed : 1.0)));
   config.ramp_ticks = std::max<std::uint32_t>(1, config.tick_Hz / 100);  // 10 ms of ticks
-  app::OutputQueue queue(link.queue_bytes, link.drop_pct, link.corrupt_pct, link.seed);
+  app::OutputQueue queue(link.queue_bytes, link.drop_pct, link.corrupt_pct, link.seed,
+                         link.baud > 0 ? protocol::kMaxFrameSize : SIZE_MAX);
   target::TargetSession session(config, backend, queue, backend.initial_params(), scenario->controller);
   std::cerr << version << ": scenario " << scenario->name << ", " << config.tick_Hz << " ticks/s, speed "
             << link.speed << ", watchdog " << watchdog_ms << " ms" << std::endl;
@@ -156,7 +157,8 @@ int main(int argc, char** argv) {
   const auto& c = session.counters();
   std::cerr << "smc-target: " << c.runs << " runs, " << c.telemetry_sent << " telemetry frames sent, "
             << c.telemetry_dropped << " dropped (queue full), " << queue.replies_refused()
-            << " replies refused, " << queue.clients_dropped() << " clients dropped for not reading, "
+            << " replies refused, " << queue.telemetry_trimmed() << " trimmed at a run's end, "
+            << queue.clients_dropped() << " clients dropped for not reading, "
             << session.decoder_counters().crc_errors << " CRC errors in, " << queue.bytes_dropped()
             << " bytes dropped and " << queue.bytes_corrupted() << " corrupted on purpose" << std::endl;
   return code;

@@ -2,7 +2,7 @@
 // floods HELLO without reading keeps smc-target's memory bounded, is disconnected, and the next client
 // is served; on a link that telemetry overloads (decimation 1 at --baud 1000000) heartbeat echoes and
 // the STOP and end-of-run STATUS come back within one maximum frame's time, and telemetry is what is
-// dropped (sequence gaps).
+// dropped (sequence gaps); the run's last telemetry still comes before its end-of-run STATUS.
 #include <tuple>
 
 #include "smc_target_client.h"
@@ -105,7 +105,7 @@ class TestSmcTargetQueues : public QObject {
     QCOMPARE(write_gain(c, kGainW), ParamStatus::ok);
 
     long worst_echo_ms = 0, stop_ms = -1, end_ms = -1, end_after_stop_ms = -1;
-    std::uint64_t echoes = 0;
+    std::uint64_t echoes = 0, after_end = 0;
     SequenceTracker seq;
     std::map<std::uint32_t, Clock::time_point> sent;
     const auto run_once = [&](bool stop_after_200ms) {
@@ -162,8 +162,10 @@ class TestSmcTargetQueues : public QObject {
         if (!c.frames.empty()) last_frame = Clock::now();
         for (; !c.frames.empty(); c.frames.pop_front()) {
           Telemetry t;
-          if (decode_message(Frame{c.frames.front().type, c.frames.front().payload}, t) == DecodeStatus::ok)
+          if (decode_message(Frame{c.frames.front().type, c.frames.front().payload}, t) == DecodeStatus::ok) {
             seq.on_sequence(t.sequence);
+            ++after_end;
+          }
         }
       }
     };
@@ -179,7 +181,8 @@ class TestSmcTargetQueues : public QObject {
         worst_echo_ms, static_cast<unsigned long long>(echoes));
     QVERIFY2(worst_echo_ms <= kReplyBoundMs, qPrintable(QString::number(worst_echo_ms)));
     QVERIFY2(run_end_ms < 500 + 250, qPrintable(QString::number(run_end_ms)));
-    QVERIFY(lost > 100);  // telemetry is what gives way
+    QVERIFY(lost > 100);                    // telemetry is what gives way
+    QCOMPARE(after_end, std::uint64_t{0});  // the protocol's order: a run's telemetry, then its end
     QVERIFY(received > 20);
 
     worst_echo_ms = 0;
