@@ -260,7 +260,7 @@ std::span<const std::uint8_t> OutputQueue::pending() {
                                                      : nullptr;
     if (current_ == nullptr) return {};
     current_left_ = current_->pop_length();
-    if (current_left_ == 0) return {};  // only discarded frames were left: consumed
+    if (current_left_ == 0) return pending();  // only discarded frames were left: now a reply may go
     if (current_ == &telemetry_ && barrier_ > 0) --barrier_;
   }
   const auto bytes = current_->front();

@@ -1,8 +1,8 @@
 // smc-target's output queues against the real process (issue 10, defects 3 and 4): a TCP client that
 // floods HELLO without reading keeps smc-target's memory bounded, is disconnected, and the next client
-// is served; on a link that telemetry overloads (decimation 1 at --baud 1000000) heartbeat echoes and
-// the STOP and end-of-run STATUS come back within one maximum frame's time, and telemetry is what is
-// dropped (sequence gaps); the run's last telemetry still comes before its end-of-run STATUS.
+// is served; on a link that telemetry overloads (decimation 1 at --baud 1000000) heartbeat echoes
+// come back within one maximum frame's time, the end-of-run STATUS and STOP's answer within two (the
+// run's last telemetry still goes before them), and telemetry is what is dropped (sequence gaps).
 #include <tuple>
 
 #include "smc_target_client.h"
@@ -23,6 +23,9 @@ long vm_rss_kib(qint64 pid) {
 // One maximum frame at 1 Mbaud (1034 bytes at 100 000 bytes/s) plus the target's 1 ms loop and the
 // test's own polling, with slack for a loaded 2-core machine.
 constexpr long kReplyBoundMs = 25;
+// The end-of-run STATUS (and STOP's answer after it) follows the run's last telemetry, of which a
+// paced link keeps one maximum frame: two frames' time.
+constexpr long kEndBoundMs = 35;
 
 }  // namespace
 
@@ -192,10 +195,15 @@ class TestSmcTargetQueues : public QObject {
         "STOP 200 ms into a run: the run's end STATUS after %ld ms, the STOP's after %ld ms; worst "
         "heartbeat echo %ld ms",
         end_after_stop_ms, stop_ms, worst_echo_ms);
-    QVERIFY2(end_after_stop_ms >= 0 && end_after_stop_ms <= kReplyBoundMs,
+    QVERIFY2(end_after_stop_ms >= 0 && end_after_stop_ms <= kEndBoundMs,
              qPrintable(QString::number(end_after_stop_ms)));
-    QVERIFY2(stop_ms >= 0 && stop_ms <= kReplyBoundMs, qPrintable(QString::number(stop_ms)));
+    QVERIFY2(stop_ms >= 0 && stop_ms <= kEndBoundMs, qPrintable(QString::number(stop_ms)));
     QVERIFY2(worst_echo_ms <= kReplyBoundMs, qPrintable(QString::number(worst_echo_ms)));
+    // Replies cut in between frames and the rings' wrap (a 64 KiB ring of 1034-byte frames) never
+    // tear or garble a frame: every byte the decoder saw was part of a valid one.
+    QCOMPARE(c.decoder.counters().crc_errors, std::uint64_t{0});
+    QCOMPARE(c.decoder.counters().length_errors, std::uint64_t{0});
+    QCOMPARE(c.decoder.counters().bytes_skipped, std::uint64_t{0});
     QCOMPARE(p.stop(), 0);
   }
 };
