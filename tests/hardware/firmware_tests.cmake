@@ -1,6 +1,7 @@
 # The firmware (hardware/firmware, built by cmake/firmware.cmake): the no-heap link checks proven by
 # probes that must fail to link, and the firmware booted under QEMU speaking the protocol
-# (test_firmware_qemu). Label "firmware" for all, "qemu" for the emulator test: ctest -L qemu.
+# (test_firmware_qemu, test_firmware_runs). Label "firmware" for all, "qemu" for the emulator tests (run
+# serially: QEMU keeps a core busy, and the link tests next to it are real-time): ctest -L qemu.
 # Included by CMakeLists.txt here.
 find_program(SMC_QEMU_SYSTEM_ARM qemu-system-arm)
 if(NOT SMC_QEMU_SYSTEM_ARM)
@@ -37,7 +38,7 @@ smc_add_test(test_firmware_qemu SOURCES test_firmware_qemu.cpp LIBS Qt6::Core sm
 target_compile_definitions(test_firmware_qemu PRIVATE
   SMC_QEMU_TARGET_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/qemu-target" SMC_FIRMWARE_ELF="${SMC_FIRMWARE_ELF}")
 add_dependencies(test_firmware_qemu smc_firmware)
-set_tests_properties(test_firmware_qemu PROPERTIES LABELS "firmware;qemu" TIMEOUT 60)
+set_tests_properties(test_firmware_qemu PROPERTIES LABELS "firmware;qemu" TIMEOUT 60 RUN_SERIAL TRUE)
 
 # The drive on the emulated MCU: an on-target run against the host simulation, the watchdog, a short
 # processor-in-the-loop run (the PIL client of smc-link, compiled in).
@@ -46,4 +47,4 @@ smc_add_test(test_firmware_runs SOURCES test_firmware_runs.cpp ${PROJECT_SOURCE_
 target_compile_definitions(test_firmware_runs PRIVATE
   SMC_QEMU_TARGET_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/qemu-target" SMC_FIRMWARE_ELF="${SMC_FIRMWARE_ELF}")
 add_dependencies(test_firmware_runs smc_firmware)
-set_tests_properties(test_firmware_runs PROPERTIES LABELS "firmware;qemu" TIMEOUT 120)
+set_tests_properties(test_firmware_runs PROPERTIES LABELS "firmware;qemu" TIMEOUT 120 RUN_SERIAL TRUE)
