@@ -57,7 +57,9 @@ class TestByteRing : public QObject {
       std::size_t sent = 0;
       std::array<std::uint8_t, 37> chunk{};
       while (sent < kBytes) {
-        const std::size_t n = std::min(chunk.size(), kBytes - sent) - sent % 7;
+        // Chunks of varying size (never 0, never past the end: a remainder below sent % 7 is sent whole).
+        const std::size_t want = std::min(chunk.size(), kBytes - sent);
+        const std::size_t n = want > sent % 7 ? want - sent % 7 : want;
         for (std::size_t i = 0; i < n; ++i) chunk[i] = static_cast<std::uint8_t>((sent + i) * 131u);
         sent += r.push(std::span(chunk.data(), n));
       }
