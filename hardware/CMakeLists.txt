@@ -3,8 +3,4 @@
 # (transports, connection state machine, recording) is this folder's own library.
 add_subdirectory(protocol)
 add_subdirectory(target)
-include(host.cmake OPTIONAL RESULT_VARIABLE smc_host_cmake)
-if(NOT smc_host_cmake)
-  add_library(smc_hardware INTERFACE)
-  target_link_libraries(smc_hardware INTERFACE smc_protocol)
-endif()
+include(host.cmake)

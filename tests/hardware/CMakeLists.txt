@@ -8,8 +8,8 @@ smc_add_test(test_protocol_no_alloc SOURCES test_protocol_no_alloc.cpp LIBS smc_
 smc_add_test(test_recording SOURCES test_recording.cpp LIBS smc_hardware Qt6::Core)
 
 # The target side (hardware/target, smc-target) and the host side (hardware/, over pty and TCP).
-include(target_tests.cmake OPTIONAL)
-include(link_tests.cmake OPTIONAL)
+include(target_tests.cmake)
+include(link_tests.cmake)
 # The firmware of the emulated Cortex-M4F board: no-heap probes and the boot under QEMU.
 include(firmware_tests.cmake)
 
