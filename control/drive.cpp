@@ -6,6 +6,11 @@ namespace smc::control {
 
 void Drive::configure(const DriveConfig& config) noexcept {
   cfg_ = config;
+  // Hard limits: i*_dse first (the flux), i*_qse gets what is left of i_max_A (below). Infinite
+  // limits leave every value as it is (inf * inf = inf; sqrt(inf) = inf).
+  const DriveLimits& l = cfg_.limits;
+  if (cfg_.drive.i_dse_ref_A > l.i_max_A) cfg_.drive.i_dse_ref_A = l.i_max_A;
+  if (cfg_.drive.i_dse_ref_A < -l.i_max_A) cfg_.drive.i_dse_ref_A = -l.i_max_A;
   if (cfg_.measurement_delay_ticks > kMaxMeasurementDelayTicks)
     cfg_.measurement_delay_ticks = kMaxMeasurementDelayTicks;
   gains_ = cfg_.gains;
@@ -34,6 +39,24 @@ void Drive::configure(const DriveConfig& config) noexcept {
   }
 
   supervisor_.configure(cfg_.watchdog_ticks, cfg_.ramp_ticks);
+
+  const real_t rest_sq = l.i_max_A * l.i_max_A - cfg_.drive.i_dse_ref_A * cfg_.drive.i_dse_ref_A;
+  i_qse_max_A_ = rest_sq > real_t(0) ? std::sqrt(rest_sq) : real_t(0);
+  i_trip_sq_ = l.i_trip_A * l.i_trip_A;
+  v_max_sq_ = l.v_max_V * l.v_max_V;
+  trip_ = DriveTrip::none;
+  i_clamped_ = v_clamped_ = false;
+}
+
+const char* check_limits(const DriveLimits& l) noexcept {
+  // Written so that NaN fails every test (a comparison with NaN is false).
+  if (!(l.i_max_A > real_t(0))) return "i_max_A must be > 0";
+  if (!(l.i_trip_A >= l.i_max_A)) return "i_trip_A must be >= i_max_A";
+  if (!(l.v_max_V > real_t(0))) return "v_max_V must be > 0";
+  if (!(l.omega_max_rad_per_s > real_t(0))) return "omega_max_rad_per_s must be > 0";
+  if (!(l.theta_min_rad < l.theta_max_rad)) return "theta_min_rad must be < theta_max_rad";
+  if (l.max_run_ticks == 0) return "max_run_ticks must be >= 1";
+  return "";
 }
 
 }  // namespace smc::control

@@ -26,9 +26,11 @@
 //   interrupt does not tick this drive.
 // No heap, no exceptions, no clock reads: the tick count is the drive's clock.
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 
 #include "control/controller_params.h"
+#include "control/drive_limits.h"
 #include "control/drive_params.h"
 #include "control/position_controller.h"
 #include "control/reference.h"
@@ -58,6 +60,7 @@ struct DriveConfig {
   bool prefluxed = true;                      ///< start with the d-axis integrator at Rs^ i*_dse
   std::uint32_t watchdog_ticks = 0;           ///< position ticks without a feed before the ramp; 0: off
   std::uint32_t ramp_ticks = 50;              ///< position ticks of the ramp 1 -> 0 (0: trip at once)
+  DriveLimits limits{};                       ///< the target's hard limits (drive_limits.h)
 };
 
 /// One gain set from the main loop to the control tick: the drive's active gains and this slot are
@@ -173,8 +176,17 @@ class Drive {
   ControllerKind kind() const noexcept { return cfg_.kind; }
   real_t command_scale() const noexcept { return supervisor_.scale(); }
   bool ramping() const noexcept { return supervisor_.ramping(); }
-  /// The watchdog ramp reached zero torque: the run must end (heartbeat_timeout).
-  bool tripped() const noexcept { return supervisor_.tripped(); }
+  /// The watchdog ramp reached zero torque, or a hard limit tripped: the run must end (trip()).
+  bool tripped() const noexcept { return trip_ != DriveTrip::none || supervisor_.tripped(); }
+  /// Why the drive tripped (a limit trip wins over a watchdog trip in the same tick).
+  DriveTrip trip() const noexcept {
+    return trip_ != DriveTrip::none ? trip_ : supervisor_.tripped() ? DriveTrip::watchdog : DriveTrip::none;
+  }
+  const DriveLimits& limits() const noexcept { return cfg_.limits; }
+  /// The last tick's current command was cut by limits().i_max_A.
+  bool current_clamped() const noexcept { return i_clamped_; }
+  /// The last tick's voltage command was cut by limits().v_max_V.
+  bool voltage_clamped() const noexcept { return v_clamped_; }
   /// Ticks since configure().
   std::uint64_t ticks() const noexcept {
     return pos_phase_ == 0 ? pos_ticks_ * n_pos_ : (pos_ticks_ - 1) * n_pos_ + pos_phase_;
@@ -195,6 +207,8 @@ class Drive {
     real_t omega_rad_per_s;
   };
   void position_tick(const DriveSensors& in) noexcept;
+  void check_position_limits(const DriveSensors& in) noexcept;
+  void clamp_voltage() noexcept;
 
   DriveConfig cfg_{};
   ControllerGains gains_{};
@@ -215,6 +229,13 @@ class Drive {
   std::uint32_t meas_pos_ = 0;
 
   DriveSupervisor supervisor_;  ///< the tick-boundary gain update and the watchdog
+  // Hard limits, derived at configure() (squares: no square root per tick).
+  DriveTrip trip_ = DriveTrip::none;
+  real_t i_qse_max_A_ = 0;  ///< what i_max_A leaves for i*_qse next to i*_dse
+  real_t i_trip_sq_ = 0;
+  real_t v_max_sq_ = 0;
+  bool i_clamped_ = false;
+  bool v_clamped_ = false;
 };
 
 // Inline: the simulation calls these 10 000 times per simulated second and inlines them into its tick.
@@ -236,9 +257,48 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
                                  meas_.omega_rad_per_s};
   pc_out_ = position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
   if (scale != real_t(1)) pc_out_.i_qse_ref_A *= scale;
+  // The hard current limit, after every gain and tunable limit (a no-op when infinite).
+  i_clamped_ = pc_out_.i_qse_ref_A > i_qse_max_A_ || pc_out_.i_qse_ref_A < -i_qse_max_A_;
+  if (i_clamped_) {
+    pc_out_.i_qse_ref_A = pc_out_.i_qse_ref_A > 0 ? i_qse_max_A_ : -i_qse_max_A_;
+    pc_out_.saturated = true;
+  }
+}
+
+inline void Drive::check_position_limits(const DriveSensors& in) noexcept {
+  // The raw sensor readings (not the delayed ones the controller sees): the soonest trip. NaN does
+  // not trip here (non_finite_state is the plant's / session's verdict).
+  const real_t w = in.omega_rad_per_s < 0 ? -in.omega_rad_per_s : in.omega_rad_per_s;
+  if (w > cfg_.limits.omega_max_rad_per_s)
+    trip_ = DriveTrip::overspeed;
+  else if (in.theta_rad > cfg_.limits.theta_max_rad || in.theta_rad < cfg_.limits.theta_min_rad)
+    trip_ = DriveTrip::travel_limit;
+  else if (pos_ticks_ >= cfg_.limits.max_run_ticks)
+    trip_ = DriveTrip::run_length;
+}
+
+inline void Drive::clamp_voltage() noexcept {
+  const real_t v_sq = vout_.v_ds_ref_V * vout_.v_ds_ref_V + vout_.v_qs_ref_V * vout_.v_qs_ref_V;
+  v_clamped_ = v_sq > v_max_sq_;
+  if (v_clamped_) {
+    const real_t k = cfg_.limits.v_max_V / std::sqrt(v_sq);
+    vout_.v_ds_ref_V *= k;
+    vout_.v_qs_ref_V *= k;
+  }
 }
 
 inline void Drive::tick(const DriveSensors& in) noexcept {
+  if (trip_ == DriveTrip::none &&
+      in.i_ds_A * in.i_ds_A + in.i_qs_A * in.i_qs_A > i_trip_sq_)  // every tick: the fastest trip
+    trip_ = DriveTrip::overcurrent;
+  if (pos_phase_ == 0 && trip_ == DriveTrip::none) check_position_limits(in);
+  if (trip_ != DriveTrip::none) {  // a hard-limit trip: no voltage from this tick on, until configure()
+    vout_.v_ds_ref_V = vout_.v_qs_ref_V = real_t(0);
+    pc_out_.i_qse_ref_A = real_t(0);
+    if (pos_phase_ == 0) ++pos_ticks_;
+    if (++pos_phase_ == n_pos_) pos_phase_ = 0;
+    return;
+  }
   if (pos_phase_ == 0) {
     if (supervisor_.tripped()) {  // after the ramp: no torque, no voltage, until configure()
       vout_.v_ds_ref_V = vout_.v_qs_ref_V = real_t(0);
@@ -252,6 +312,7 @@ inline void Drive::tick(const DriveSensors& in) noexcept {
   const VectorControlIn vin{in.i_ds_A,           in.i_qs_A, meas_.omega_rad_per_s, cfg_.drive.i_dse_ref_A,
                             pc_out_.i_qse_ref_A, in.v_dc_V};
   vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
+  clamp_voltage();
   if (++pos_phase_ == n_pos_) pos_phase_ = 0;
 }
 

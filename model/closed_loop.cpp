@@ -11,7 +11,8 @@ namespace smc::model {
 using control::real_t;
 
 control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTable* table,
-                                  std::uint32_t watchdog_ticks, std::uint32_t ramp_ticks) {
+                                  std::uint32_t watchdog_ticks, std::uint32_t ramp_ticks,
+                                  const control::DriveLimits& limits) {
   control::DriveConfig dc;
   dc.drive = effective_drive(s);
   dc.kind = s.controller;
@@ -23,10 +24,12 @@ control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTab
   dc.prefluxed = s.sim.initially_fluxed != 0.0;
   dc.watchdog_ticks = watchdog_ticks;
   dc.ramp_ticks = ramp_ticks;
+  dc.limits = limits;
   return dc;
 }
 
-ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, std::uint32_t ramp_ticks)
+ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, std::uint32_t ramp_ticks,
+                       const control::DriveLimits& limits)
     : sc_(scenario),
       pc_(plant_constants<double>(sc_.plant, sc_.load.J_added_kg_m2)),
       encoder_(sc_.sensors),
@@ -49,7 +52,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
 
   const control::DriveConfig dc =
-      drive_config(sc_, sc_.reference_table ? &table_view_ : nullptr, watchdog_ticks, ramp_ticks);
+      drive_config(sc_, sc_.reference_table ? &table_view_ : nullptr, watchdog_ticks, ramp_ticks, limits);
   drive_.configure(dc);
   if (dc.prefluxed) {
     // At rest with the rotor flux built up along theta_e = 0: i_s = i*_dse, i_r = 0, i_m = i_s is an

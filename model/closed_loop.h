@@ -54,15 +54,19 @@ class RemoteDrive {
 
 /// The drive's configuration for a scenario (estimates resolved, delays, the reference table view
 /// `table`, which must outlive the run; null unless the reference kind is table).
+/// `limits`: the drive's hard limits (a target's; the default, infinite, changes nothing).
 control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTable* table,
-                                  std::uint32_t watchdog_ticks = 0, std::uint32_t ramp_ticks = 50);
+                                  std::uint32_t watchdog_ticks = 0, std::uint32_t ramp_ticks = 50,
+                                  const control::DriveLimits& limits = {});
 
 class ClosedLoop {
  public:
   /// The scenario must be valid (validate_scenario() empty).
   /// `watchdog_ticks`/`ramp_ticks`: the drive's watchdog (position ticks; 0: off), for a target.
+  /// `limits`: the drive's hard limits (a target's); a limit trip ends the run (End::tripped,
+  /// drive().trip() says which).
   explicit ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks = 0,
-                      std::uint32_t ramp_ticks = 50);
+                      std::uint32_t ramp_ticks = 50, const control::DriveLimits& limits = {});
 
   /// Runs to the end of the scenario, or until *stop becomes true (checked every position tick).
   RunOutcome run(SampleSink& sink, const std::atomic<bool>* stop = nullptr);
