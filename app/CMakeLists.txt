@@ -29,7 +29,7 @@ target_link_libraries(smc-workbench-bench PRIVATE smc_ui Qt6::Widgets QCustomPlo
 # smc-target: the virtual target (issue 5): the link protocol on a serial device or TCP, control/ against
 # the simulated plant in real time. POSIX I/O, no Qt.
 add_executable(smc-target target_main.cpp target_backend.cpp target_io.cpp scenario_args.cpp)
-target_link_libraries(smc-target PRIVATE smc_target_core smc_protocol smc_model smc_control CLI11::CLI11 smc_warnings)
+target_link_libraries(smc-target PRIVATE smc_key_auth smc_target_core smc_protocol smc_model smc_control CLI11::CLI11 smc_warnings)
 target_compile_definitions(smc-target PRIVATE SMC_VERSION="${PROJECT_VERSION}")
 install(TARGETS smc-target RUNTIME DESTINATION bin)
 

@@ -1,5 +1,6 @@
 #include "app/target_backend.h"
 
+#include "hardware/target/drive_fault.h"
 #include "hardware/target/pil_step.h"
 
 #include <algorithm>
@@ -54,8 +55,9 @@ void sample_to_channels(const model::Sample& s, std::span<float> out) {
   for (std::size_t c = 0; c < n; ++c) out[c] = static_cast<float>(s.*fields[c]);
 }
 
-SimBackend::SimBackend(model::Scenario base)
+SimBackend::SimBackend(model::Scenario base, const control::DriveLimits& limits)
     : base_(std::move(base)),
+      limits_(limits),
       header_(telemetry_channels()),
       f_current_id_(drive_id("f_current_Hz")),
       divider_id_(drive_id("position_divider")) {
@@ -97,11 +99,11 @@ protocol::CommandResult SimBackend::begin_run(const protocol::ParamSet& params, 
         pil_scenario_.reference_table ? pil_scenario_.reference_table->view() : control::ReferenceTable{};
     pil_ = std::make_unique<control::Drive>();
     pil_->configure(model::drive_config(pil_scenario_, pil_scenario_.reference_table ? &pil_table_ : nullptr,
-                                        supervision.watchdog_ticks, supervision.ramp_ticks));
+                                        supervision.watchdog_ticks, supervision.ramp_ticks, limits_));
     pil_ready_ = false;
     return protocol::CommandResult::ok;
   }
-  loop_ = std::make_unique<model::ClosedLoop>(s, supervision.watchdog_ticks, supervision.ramp_ticks);
+  loop_ = std::make_unique<model::ClosedLoop>(s, supervision.watchdog_ticks, supervision.ramp_ticks, limits_);
   sink_ = LastSample{};
   return protocol::CommandResult::ok;
 }
@@ -128,7 +130,7 @@ bool SimBackend::tick(std::span<float> channel_values, protocol::FaultCode& faul
       std::cerr << "smc-target: run diverged: " << loop_->outcome().fault->message << "\n";
   }
   if (!more && loop_->outcome().end == model::RunOutcome::End::tripped)
-    fault = protocol::FaultCode::heartbeat_timeout;
+    fault = target::fault_of(loop_->drive().trip());
   return more;
 }
 
@@ -153,7 +155,7 @@ bool SimBackend::pil_poll(protocol::PilCommand& command, protocol::FaultCode& fa
   if (!pil_ready_) return false;
   pil_ready_ = false;
   command = pil_out_;
-  fault = (pil_out_.flags & protocol::kPilTripped) != 0 ? protocol::FaultCode::heartbeat_timeout
+  fault = (pil_out_.flags & protocol::kPilTripped) != 0 ? target::fault_of(pil_->trip())
                                                         : protocol::FaultCode::none;
   return true;
 }

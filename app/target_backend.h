@@ -35,7 +35,7 @@ void sample_to_channels(const model::Sample& s, std::span<float> out);
 class SimBackend final : public target::TargetBackend {
  public:
   /// `base` must be valid; its sim.output_divider is forced to 1 (one sample per tick).
-  explicit SimBackend(model::Scenario base);
+  explicit SimBackend(model::Scenario base, const control::DriveLimits& limits = {});
 
   /// f_current_Hz / position_divider of the base scenario (5000 for the paper).
   double tick_Hz() const;
@@ -70,6 +70,7 @@ class SimBackend final : public target::TargetBackend {
   };
 
   model::Scenario base_;
+  control::DriveLimits limits_;  ///< the target's hard limits, fixed for the process
   protocol::TelemetryHeader header_;
   protocol::ParamId f_current_id_{};
   protocol::ParamId divider_id_{};

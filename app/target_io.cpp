@@ -276,7 +276,7 @@ void OutputQueue::consume(std::size_t n) {
 }
 
 std::size_t OutputQueue::input_allowance() const {
-  const std::size_t reserve = 2 * protocol::kMaxFrameSize;
+  const std::size_t reserve = kMaxReplyBytesPerFrame;
   const std::size_t free = reply_free();
   return free > reserve ? (free - reserve) / kReplyBytesPerInputByte : 0;
 }
@@ -331,6 +331,8 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
   std::uint64_t replies_moved_us = origin_us;
   std::uint64_t reply_bytes_seen = 0;
 
+  std::uint64_t client_since_us = 0;  // when the client connected
+  std::uint64_t last_rx_us = 0;       // its last byte (or the connection)
   const auto drop_client = [&](const char* why) {
     std::cerr << "smc-target: client disconnected (" << why << ")" << std::endl;
     ::close(fd);
@@ -396,6 +398,17 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
       drop_client("not reading: its replies did not move for 1000 ms");
       replies_moved_us = now;
     }
+    // A client may not hold the only connection without a handshake, or silently between runs.
+    if (fd >= 0 && tcp && !session.handshake_complete() && o.handshake_timeout_ms > 0 &&
+        now - client_since_us >= static_cast<std::uint64_t>(o.handshake_timeout_ms) * 1000u) {
+      const std::string why =
+          "no complete handshake within " + std::to_string(o.handshake_timeout_ms) + " ms";
+      drop_client(why.c_str());
+    } else if (fd >= 0 && tcp && !running && o.idle_timeout_ms > 0 &&
+               now - last_rx_us >= static_cast<std::uint64_t>(o.idle_timeout_ms) * 1000u) {
+      const std::string why = "idle: no byte for " + std::to_string(o.idle_timeout_ms) + " ms";
+      drop_client(why.c_str());
+    }
 
     // 2. I/O: wait for input, room to write, a client, or the next millisecond.
     if (o.baud > 0) {
@@ -436,6 +449,7 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
           setsockopt(c, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
           fd = c;
           queue.clear();
+          client_since_us = last_rx_us = mono_us();
           std::array<char, NI_MAXHOST> host{};
           std::array<char, NI_MAXSERV> serv{};
           getnameinfo(reinterpret_cast<sockaddr*>(&peer), len, host.data(), host.size(), serv.data(),
@@ -452,6 +466,7 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
     if ((re & (POLLHUP | POLLERR)) || ((re & POLLIN) && allowance > 0)) {
       const ssize_t got = ::read(fd, rx.data(), std::max<std::size_t>(allowance, 1));
       if (got > 0) {
+        last_rx_us = now;
         session.on_bytes(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(got)), now);
       } else if (got == 0 || (errno != EAGAIN && errno != EINTR) || (re & POLLHUP)) {
         // POLLHUP without data (a pty whose other side is gone) must not spin on EAGAIN.

@@ -9,8 +9,9 @@
 //         disconnect ends any run and the next client starts unhandshaken. Telemetry never blocks
 //         control: a full queue drops whole TELEMETRY frames; replies go ahead of telemetry. Input is
 //         read only while its replies are sure to fit; a TCP client whose replies do not move for
-//         kStuckReplyMs is disconnected. docs/protocol.md, "The virtual target smc-target", is the
-//         user's description.
+//         kStuckReplyMs is disconnected, so is one without a complete handshake after
+//         handshake_timeout_ms or silent for idle_timeout_ms between runs. docs/protocol.md, "The virtual
+//         target smc-target", is the user's description.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -43,6 +44,12 @@ struct LinkOptions {
   long stall_for_ms = 0;     ///< ... for this long
   long close_after_ms = -1;  ///< this long after a run starts: close the link, exit kExitClosedAfter
   std::size_t queue_bytes = std::size_t{1} << 20;
+  /// TCP: a client that has not completed HELLO (and, with a key, authentication) this long after
+  /// connecting is disconnected, so a silent connection cannot hold the target (0: never).
+  long handshake_timeout_ms = 2000;
+  /// TCP: a client that has sent no byte this long while no run is on is disconnected (0: never;
+  /// during a run the drive's watchdog ends the run first).
+  long idle_timeout_ms = 10000;
 };
 
 /// Bytes of whole frames in a ring of fixed capacity, allocated once: memory never grows with the
@@ -87,10 +94,11 @@ class FrameRing {
 class OutputQueue final : public target::ByteSink {
  public:
   static constexpr std::size_t kReplyCapacity = std::size_t{64} << 10;
-  /// The most reply bytes one received byte can cause: a frame of kFrameOverhead bytes answered with
-  /// at most two frames (HELLO -> HELLO + TELEMETRY_HEADER).
+  /// The most reply bytes one frame can cause: HELLO -> HELLO + TELEMETRY_HEADER + AUTH_CHALLENGE.
+  static constexpr std::size_t kMaxReplyBytesPerFrame = 3 * protocol::kMaxFrameSize;
+  /// The most reply bytes one received byte can cause (the smallest frame is kFrameOverhead bytes).
   static constexpr std::size_t kReplyBytesPerInputByte =
-      (2 * protocol::kMaxFrameSize + protocol::kFrameOverhead - 1) / protocol::kFrameOverhead;
+      (kMaxReplyBytesPerFrame + protocol::kFrameOverhead - 1) / protocol::kFrameOverhead;
 
   /// `end_of_run_keep_bytes`: the telemetry kept ahead of the end-of-run STATUS (see write()); a
   /// paced link keeps one maximum frame, an unpaced one (which drains at once) everything.

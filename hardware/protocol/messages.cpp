@@ -49,6 +49,12 @@ const char* message_name(std::uint8_t type) noexcept {
       return "HELLO";
     case MsgType::heartbeat:
       return "HEARTBEAT";
+    case MsgType::auth_challenge:
+      return "AUTH_CHALLENGE";
+    case MsgType::auth_response:
+      return "AUTH_RESPONSE";
+    case MsgType::auth_result:
+      return "AUTH_RESULT";
     case MsgType::param_read:
       return "PARAM_READ";
     case MsgType::param_write:
@@ -67,6 +73,8 @@ const char* message_name(std::uint8_t type) noexcept {
       return "PIL_SENSORS";
     case MsgType::get_stats:
       return "GET_STATS";
+    case MsgType::clear_fault:
+      return "CLEAR_FAULT";
     case MsgType::status:
       return "STATUS";
     case MsgType::stats:
@@ -134,6 +142,10 @@ const char* describe(FaultCode fault) noexcept {
       return "invalid parameters";
     case FaultCode::internal:
       return "internal error";
+    case FaultCode::travel_limit:
+      return "travel limit";
+    case FaultCode::run_length:
+      return "run length limit";
   }
   return "?";
 }
@@ -154,6 +166,8 @@ const char* describe(CommandResult result) noexcept {
       return "unknown message";
     case CommandResult::malformed:
       return "malformed message";
+    case CommandResult::unauthenticated:
+      return "not authenticated";
   }
   return "?";
 }
@@ -364,6 +378,8 @@ void read_payload(Reader& r, TargetStats& m) noexcept {
 // ---- STOP: empty
 void write_payload(Writer&, const Stop&) noexcept {}
 void read_payload(Reader&, Stop&) noexcept {}
+void write_payload(Writer&, const ClearFault&) noexcept {}
+void read_payload(Reader&, ClearFault&) noexcept {}
 
 // ---- STATUS: u8 state, u8 fault, u8 answers, u8 result, u8 controller, u64 tick
 void write_payload(Writer& w, const Status& m) noexcept {

@@ -22,7 +22,9 @@ namespace smc::protocol {
 
 /// 2: START_RUN carries a run mode; PIL_SENSORS / PIL_COMMAND (processor-in-the-loop) and
 /// GET_STATS / STATS (the target's execution profile) are new.
-inline constexpr std::uint16_t kProtocolVersion = 2;
+/// 3: AUTH_CHALLENGE / AUTH_RESPONSE / AUTH_RESULT (auth.h), CLEAR_FAULT, the faults travel_limit and
+/// run_length, the result unauthenticated; STOP is accepted in every state and no longer clears a fault.
+inline constexpr std::uint16_t kProtocolVersion = 3;
 inline constexpr std::size_t kFirmwareIdMax = 31;
 inline constexpr std::size_t kMaxChannels = 32;
 inline constexpr std::size_t kChannelNameMax = 15;
@@ -40,6 +42,9 @@ constexpr std::size_t max_samples_per_frame(std::size_t channels) noexcept {
 enum class MsgType : std::uint8_t {
   hello = 0x01,              ///< both: handshake
   heartbeat = 0x02,          ///< H->T, echoed T->H
+  auth_challenge = 0x03,     ///< T->H after a matching HELLO: the target's nonce (auth.h)
+  auth_response = 0x04,      ///< H->T: the host's nonce and proof, answered by auth_result
+  auth_result = 0x05,        ///< T->H: the verdict and the target's proof
   param_read = 0x10,         ///< H->T, answered by param_value
   param_write = 0x11,        ///< H->T, answered by param_value (read-back)
   param_value = 0x12,        ///< T->H
@@ -49,6 +54,7 @@ enum class MsgType : std::uint8_t {
   stop = 0x23,               ///< H->T, answered by status
   pil_sensors = 0x24,  ///< H->T during a PIL run: one drive tick's sensor readings, answered by pil_command
   get_stats = 0x25,    ///< H->T, answered by stats
+  clear_fault = 0x26,  ///< H->T, answered by status: faulted -> idle
   status = 0x30,       ///< T->H: answer to a command, or unsolicited on a state change / fault
   stats = 0x31,        ///< T->H: the target's execution profile
   telemetry_header = 0x40,  ///< T->H: the channel list
@@ -200,6 +206,12 @@ struct Stop {
   friend bool operator==(const Stop&, const Stop&) = default;
 };
 
+/// Acknowledges a latched fault (faulted -> idle); STOP does not.
+struct ClearFault {
+  static constexpr MsgType kType = MsgType::clear_fault;
+  friend bool operator==(const ClearFault&, const ClearFault&) = default;
+};
+
 enum class TargetState : std::uint8_t { idle = 0, running = 1, faulted = 2 };
 enum class FaultCode : std::uint8_t {
   none = 0,
@@ -209,18 +221,21 @@ enum class FaultCode : std::uint8_t {
   non_finite_state = 4,    ///< a NaN or infinity in the control or plant state
   invalid_parameters = 5,  ///< the parameter set failed the target's own check at start
   internal = 6,
+  travel_limit = 7,  ///< the measured angle left the target's travel range
+  run_length = 8,    ///< the run exceeded the target's maximum run length
 };
 enum class CommandResult : std::uint8_t {
   ok = 0,
   invalid_value = 1,    ///< a field out of range (e.g. a reference parameter)
   busy = 2,             ///< not allowed in the current state (e.g. START_RUN while running)
-  faulted = 3,          ///< the target is faulted; STOP acknowledges the fault
+  faulted = 3,          ///< the target is faulted; CLEAR_FAULT acknowledges the fault
   not_ready = 4,        ///< no successful HELLO yet
   unknown_message = 5,  ///< `answers` holds a type the target does not know
   malformed = 6,        ///< the payload did not decode
+  unauthenticated = 7,  ///< the session must authenticate first (auth.h)
 };
-inline constexpr std::uint8_t kFaultCodeCount = 7;
-inline constexpr std::uint8_t kCommandResultCount = 7;
+inline constexpr std::uint8_t kFaultCodeCount = 9;
+inline constexpr std::uint8_t kCommandResultCount = 8;
 const char* describe(TargetState state) noexcept;
 const char* describe(FaultCode fault) noexcept;
 const char* describe(CommandResult result) noexcept;
@@ -277,6 +292,7 @@ void write_payload(Writer& w, const SelectController& m) noexcept;
 void write_payload(Writer& w, const SetReference& m) noexcept;
 void write_payload(Writer& w, const StartRun& m) noexcept;
 void write_payload(Writer& w, const Stop& m) noexcept;
+void write_payload(Writer& w, const ClearFault& m) noexcept;
 void write_payload(Writer& w, const Status& m) noexcept;
 void write_payload(Writer& w, const TelemetryHeader& m) noexcept;
 void write_payload(Writer& w, const Telemetry& m) noexcept;
@@ -293,6 +309,7 @@ void read_payload(Reader& r, SelectController& m) noexcept;
 void read_payload(Reader& r, SetReference& m) noexcept;
 void read_payload(Reader& r, StartRun& m) noexcept;
 void read_payload(Reader& r, Stop& m) noexcept;
+void read_payload(Reader& r, ClearFault& m) noexcept;
 void read_payload(Reader& r, Status& m) noexcept;
 void read_payload(Reader& r, TelemetryHeader& m) noexcept;
 void read_payload(Reader& r, Telemetry& m) noexcept;

@@ -3,6 +3,7 @@
 include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/smc_sources.cmake)
 smc_source_list(SMC_PROTOCOL
   TARGET
+    auth.cpp
     crc.cpp
     frame.cpp
     messages.cpp

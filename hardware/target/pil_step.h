@@ -27,10 +27,10 @@ inline protocol::PilCommand pil_step(control::Drive& drive, const protocol::PilS
   c.i_dse_A = static_cast<float>(vc.i_dse_A);
   c.v_dse_V = static_cast<float>(vc.v_dse_V);
   c.v_qse_V = static_cast<float>(vc.v_qse_V);
-  c.flags = static_cast<std::uint8_t>((pc.saturated ? protocol::kPilCurrentLimited : 0) |
-                                      (vc.voltage_limited ? protocol::kPilVoltageLimited : 0) |
-                                      (position_tick ? protocol::kPilPositionTick : 0) |
-                                      (drive.tripped() ? protocol::kPilTripped : 0));
+  c.flags = static_cast<std::uint8_t>(
+      (pc.saturated ? protocol::kPilCurrentLimited : 0) |
+      (vc.voltage_limited || drive.voltage_clamped() ? protocol::kPilVoltageLimited : 0) |
+      (position_tick ? protocol::kPilPositionTick : 0) | (drive.tripped() ? protocol::kPilTripped : 0));
   return c;
 }
 

@@ -35,6 +35,8 @@ constexpr bool is_host_command(std::uint8_t type) noexcept {
     case MsgType::stop:
     case MsgType::pil_sensors:
     case MsgType::get_stats:
+    case MsgType::auth_response:
+    case MsgType::clear_fault:
       return true;
     case MsgType::param_value:
     case MsgType::status:
@@ -42,6 +44,8 @@ constexpr bool is_host_command(std::uint8_t type) noexcept {
     case MsgType::telemetry_header:
     case MsgType::telemetry:
     case MsgType::pil_command:
+    case MsgType::auth_challenge:
+    case MsgType::auth_result:
       return false;
   }
   return false;
@@ -113,6 +117,11 @@ void TargetSession::handle(const protocol::Frame& frame) noexcept {
       send_status(frame.type, CommandResult::not_ready);
       return false;
     }
+    if (config_.auth_required && !authenticated_) {
+      ++counters_.unauthenticated;
+      send_status(frame.type, CommandResult::unauthenticated);
+      return false;
+    }
     if (state_ == TargetState::faulted && !allowed_when_faulted) {
       send_status(frame.type, CommandResult::faulted);
       return false;
@@ -170,9 +179,30 @@ void TargetSession::handle(const protocol::Frame& frame) noexcept {
     case MsgType::stop: {
       protocol::Stop m;
       if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (!gate(true)) return;
+      // STOP always wins: in every state, before a handshake and without authentication.
       on_stop();
       send_status(frame.type, CommandResult::ok);
+      return;
+    }
+    case MsgType::clear_fault: {
+      protocol::ClearFault m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (!gate(true)) return;
+      if (state_ == TargetState::faulted) {  // the only way out of a latched fault
+        state_ = TargetState::idle;
+        fault_ = FaultCode::none;
+      }
+      send_status(frame.type, CommandResult::ok);
+      return;
+    }
+    case MsgType::auth_response: {
+      protocol::AuthResponse m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
+      if (!handshaken_) {
+        send_status(frame.type, CommandResult::not_ready);
+        return;
+      }
+      on_auth_response(m);
       return;
     }
     case MsgType::pil_sensors: {
@@ -204,8 +234,49 @@ void TargetSession::handle(const protocol::Frame& frame) noexcept {
 void TargetSession::on_hello(const protocol::Hello& theirs) noexcept {
   // Always answered, so a mismatched host learns why; only a matching HELLO unlocks commands.
   handshaken_ = protocol::check_hello(hello_, theirs) == protocol::HandshakeResult::ok;
+  // Every HELLO starts a new authentication: an old challenge or session proof is void.
+  authenticated_ = false;
+  challenge_live_ = false;
   send(hello_);
   send(backend_.channels());
+  if (!handshaken_) return;
+  host_hello_ = theirs;
+  protocol::AuthChallenge c;
+  c.flags = static_cast<std::uint8_t>((has_key() ? protocol::kAuthKey : 0) |
+                                      (config_.auth_required ? protocol::kAuthRequired : 0));
+  if (has_key()) {
+    config_.auth->random(challenge_);  // fresh from the OS for each HELLO: a nonce is used once
+    challenge_live_ = true;
+    c.nonce = challenge_;
+  }
+  send(c);
+}
+
+void TargetSession::on_auth_response(const protocol::AuthResponse& m) noexcept {
+  protocol::AuthResult r;
+  if (!has_key()) {
+    r.verdict = protocol::AuthVerdict::no_key;
+  } else if (!challenge_live_) {
+    r.verdict = protocol::AuthVerdict::no_challenge;
+  } else {
+    challenge_live_ = false;  // one answer per challenge, right or wrong
+    protocol::Mac expected{};
+    const bool built = protocol::auth_mac(*config_.auth, protocol::AuthProver::host, challenge_, m.host_nonce,
+                                          host_hello_, hello_, expected);
+    if (built && config_.auth->equal(expected, m.mac)) {
+      authenticated_ = true;
+      r.verdict = protocol::AuthVerdict::ok;
+      protocol::auth_mac(*config_.auth, protocol::AuthProver::target, challenge_, m.host_nonce, host_hello_,
+                         hello_, r.mac);
+    } else {
+      r.verdict = protocol::AuthVerdict::refused;
+    }
+  }
+  if (r.verdict == protocol::AuthVerdict::ok)
+    ++counters_.auth_ok;
+  else
+    ++counters_.auth_refused;
+  send(r);
 }
 
 void TargetSession::on_param_read(const protocol::ParamRead& m) noexcept {
@@ -292,12 +363,8 @@ CommandResult TargetSession::on_start(const protocol::StartRun& m) noexcept {
 }
 
 void TargetSession::on_stop() noexcept {
-  if (state_ == TargetState::running) {
-    end_run(FaultCode::none);
-  } else if (state_ == TargetState::faulted) {
-    state_ = TargetState::idle;  // the fault is acknowledged
-    fault_ = FaultCode::none;
-  }
+  // A fault stays latched (CLEAR_FAULT clears it): stopping is not acknowledging.
+  if (state_ == TargetState::running) end_run(FaultCode::none);
 }
 
 void TargetSession::flush_batch() noexcept {
@@ -379,6 +446,8 @@ void TargetSession::on_link_lost() noexcept {
     batch_.sample_count = 0;
   }
   handshaken_ = false;
+  authenticated_ = false;
+  challenge_live_ = false;
   decoder_.reset();
 }
 

@@ -21,6 +21,7 @@
 
 #include "control/controller_params.h"
 #include "control/scalar.h"
+#include "hardware/protocol/auth.h"
 #include "hardware/protocol/frame.h"
 #include "hardware/protocol/messages.h"
 #include "hardware/protocol/params.h"
@@ -86,6 +87,12 @@ struct TargetConfig {
   std::uint32_t tick_Hz = 5000;            ///< rate of on_tick() (position-controller ticks)
   std::uint64_t watchdog_us = 200000;      ///< a run expects a HEARTBEAT at least this often (0: none)
   std::uint32_t ramp_ticks = 50;           ///< watchdog torque ramp 1 -> 0 (about 10 ms of ticks)
+  /// Control commands (PARAM_READ/WRITE, SELECT_CONTROLLER, SET_REFERENCE, START_RUN, PIL_SENSORS,
+  /// GET_STATS, CLEAR_FAULT) only in an authenticated session: smc-target sets it when it has a key
+  /// or listens beyond loopback. Without a key the session can then never run (docs/protocol.md).
+  bool auth_required = false;
+  /// The key and crypto (auth.h); nullptr or !has_key(): this target cannot authenticate a host.
+  protocol::AuthCrypto* auth = nullptr;
 };
 
 /// Counters of the session (the decoder's are in decoder_counters()).
@@ -101,6 +108,9 @@ struct SessionCounters {
   std::uint64_t runs = 0;               ///< runs started
   std::uint64_t watchdog_trips = 0;     ///< runs ended by the drive's watchdog (heartbeat_timeout)
   std::uint64_t pil_steps = 0;          ///< PIL_COMMAND frames sent
+  std::uint64_t auth_ok = 0;            ///< AUTH_RESPONSEs verified
+  std::uint64_t auth_refused = 0;       ///< AUTH_RESPONSEs refused (wrong MAC, no challenge, no key)
+  std::uint64_t unauthenticated = 0;    ///< commands refused with STATUS unauthenticated
 };
 
 class TargetSession {
@@ -125,6 +135,10 @@ class TargetSession {
   const protocol::ParamSet& params() const noexcept { return params_; }
   control::ControllerKind controller() const noexcept { return kind_; }
   bool handshaken() const noexcept { return handshaken_; }
+  bool authenticated() const noexcept { return authenticated_; }
+  /// HELLO matched and, if this target has a key, the host authenticated: the link's handshake
+  /// timeout stops here.
+  bool handshake_complete() const noexcept { return handshaken_ && (!has_key() || authenticated_); }
   std::uint32_t decimation() const noexcept { return decimation_; }
   protocol::RunMode mode() const noexcept { return mode_; }
   std::uint32_t samples_per_frame() const noexcept { return samples_per_frame_; }
@@ -136,6 +150,8 @@ class TargetSession {
  private:
   void handle(const protocol::Frame& frame) noexcept;
   void on_hello(const protocol::Hello& theirs) noexcept;
+  void on_auth_response(const protocol::AuthResponse& m) noexcept;
+  bool has_key() const noexcept { return config_.auth != nullptr && config_.auth->has_key(); }
   void on_param_read(const protocol::ParamRead& m) noexcept;
   void on_param_write(const protocol::ParamWrite& m) noexcept;
   protocol::CommandResult on_select(const protocol::SelectController& m) noexcept;
@@ -160,6 +176,11 @@ class TargetSession {
   protocol::TargetState state_ = protocol::TargetState::idle;
   protocol::FaultCode fault_ = protocol::FaultCode::none;
   bool handshaken_ = false;
+  // Authentication (auth.h): the host's HELLO of this handshake, and the challenge it may answer once.
+  protocol::Hello host_hello_{};
+  protocol::Nonce challenge_{};
+  bool challenge_live_ = false;
+  bool authenticated_ = false;
   std::uint64_t tick_ = 0;
 
   // The run.

@@ -11,3 +11,9 @@ smc_add_test(test_smc_target_queues SOURCES test_smc_target_queues.cpp LIBS Qt6:
 target_compile_definitions(test_smc_target_queues PRIVATE SMC_TARGET_PATH="$<TARGET_FILE:smc-target>")
 add_dependencies(test_smc_target_queues smc-target)
 set_tests_properties(test_smc_target_queues PROPERTIES TIMEOUT 120)
+# Security of the link: authentication, STOP, latched faults (needs the libsodium crypto).
+smc_add_test(test_target_auth SOURCES test_target_auth.cpp LIBS smc_target_core smc_key_auth smc_protocol smc_control)
+smc_add_test(test_smc_target_security SOURCES test_smc_target_security.cpp LIBS Qt6::Core smc_key_auth smc_protocol smc_model smc_control)
+target_compile_definitions(test_smc_target_security PRIVATE SMC_TARGET_PATH="$<TARGET_FILE:smc-target>")
+add_dependencies(test_smc_target_security smc-target)
+set_tests_properties(test_smc_target_security PROPERTIES TIMEOUT 120)

@@ -114,9 +114,9 @@ class TestFirmwareRuns : public QObject {
     // The last sample sent is at most 4 ticks before the zero tick of the 50-tick ramp: at most 4/50 of
     // the command before the ramp (|i*_qse| <= i_q_limit = 15 A): 1.2 A.
     QVERIFY(std::abs(last_i) <= 1.2f);
-    QVERIFY(client_->send(Stop{}));  // acknowledge the fault
+    QVERIFY(client_->send(ClearFault{}));  // acknowledge the fault
     Status s;
-    for (int k = 0; k < 10 && !(s.answers == 0x23 && s.state == TargetState::idle); ++k)
+    for (int k = 0; k < 10 && !(s.answers == 0x26 && s.state == TargetState::idle); ++k)
       QVERIFY(client_->wait_for(s, 2000));
     QCOMPARE(s.state, TargetState::idle);
   }

@@ -143,13 +143,17 @@ class TestSmcTarget : public QObject {
     // The last 50 ticks ramp i*_qse to zero: the final sample commands no torque.
     const Telemetry& last = r.frames.back();
     QCOMPARE(last.value(last.sample_count - 1, 6), 0.0f);
-    // Faulted: START_RUN refused until STOP acknowledges.
+    // Faulted: START_RUN refused until CLEAR_FAULT acknowledges (STOP does not).
     c.frames.clear();
     QVERIFY(c.send(StartRun{}));
     Status s;
     QVERIFY(c.wait_for(s, 2000));
     QCOMPARE(s.result, CommandResult::faulted);
     QVERIFY(c.send(Stop{}));
+    QVERIFY(c.wait_for(s, 2000));
+    QCOMPARE(s.result, CommandResult::ok);
+    QCOMPARE(s.state, TargetState::faulted);
+    QVERIFY(c.send(ClearFault{}));
     QVERIFY(c.wait_for(s, 2000));
     QCOMPARE(s.result, CommandResult::ok);
     QCOMPARE(s.state, TargetState::idle);

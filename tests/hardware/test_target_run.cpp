@@ -200,9 +200,13 @@ class TestTargetRun : public QObject {
     r.send(Heartbeat{5});
     Heartbeat hb;
     QVERIFY(r.sink.next(hb));
-    r.send(Stop{});  // acknowledges the fault
+    r.send(Stop{});  // stops nothing: the fault stays latched
     s = r.sink.status();
     QCOMPARE(s.answers, std::uint8_t{0x23});
+    QCOMPARE(s.state, TargetState::faulted);
+    r.send(ClearFault{});  // acknowledges the fault
+    s = r.sink.status();
+    QCOMPARE(s.answers, std::uint8_t{0x26});
     QCOMPARE(s.result, CommandResult::ok);
     QCOMPARE(s.state, TargetState::idle);
     QCOMPARE(s.fault, FaultCode::none);

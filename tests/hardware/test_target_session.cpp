@@ -22,8 +22,8 @@ class TestTargetSession : public QObject {
     QCOMPARE(r.sink.status().result, CommandResult::not_ready);
     r.send(StartRun{});
     QCOMPARE(r.sink.status().result, CommandResult::not_ready);
-    r.send(Stop{});
-    QCOMPARE(r.sink.status().result, CommandResult::not_ready);
+    r.send(Stop{});  // STOP always wins, even before a handshake
+    QCOMPARE(r.sink.status().result, CommandResult::ok);
     QCOMPARE(r.backend.begins, 0);
 
     r.send(host_hello());
@@ -37,6 +37,9 @@ class TestTargetSession : public QObject {
     TelemetryHeader th;
     QVERIFY(r.sink.next(th));
     QVERIFY(th == r.backend.header_);
+    AuthChallenge c;  // no key, not required (a loopback target): nothing to answer
+    QVERIFY(r.sink.next(c));
+    QCOMPARE(c.flags, std::uint8_t{0});
     QVERIFY(r.sink.frames.empty());
     QVERIFY(r.session.handshaken());
     r.send(ParamRead{id_of("hosm_W")});

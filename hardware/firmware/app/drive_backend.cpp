@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "hardware/firmware/board.h"
+#include "hardware/target/drive_fault.h"
 #include "hardware/target/pil_step.h"
 
 namespace smc::fw {
@@ -64,6 +65,14 @@ protocol::CommandResult DriveBackend::begin_run(const protocol::ParamSet& params
   dc.prefluxed = true;
   dc.watchdog_ticks = setup.watchdog_ticks;
   dc.ramp_ticks = setup.ramp_ticks;
+  dc.limits.i_max_A = kLimitCurrentA;
+  dc.limits.i_trip_A = kLimitCurrentTripA;
+  dc.limits.v_max_V = kLimitVoltageV;
+  dc.limits.omega_max_rad_per_s = kLimitSpeedRadPerS;
+  dc.limits.theta_min_rad = -kLimitTravelRad;
+  dc.limits.theta_max_rad = kLimitTravelRad;
+  dc.limits.max_run_ticks = static_cast<std::uint64_t>(kLimitRunS * f_current_Hz_ /
+                                                       (position_divider_ >= 1.0 ? position_divider_ : 1.0));
   drive_.configure(dc);
   mode_ = setup.mode;
   if (mode_ == protocol::RunMode::own_plant) {
@@ -101,7 +110,8 @@ bool DriveBackend::tick(std::span<float> values, protocol::FaultCode& fault) noe
 
 bool DriveBackend::pil_poll(protocol::PilCommand& command, protocol::FaultCode& fault) noexcept {
   if (!pil_out_.pop(command)) return false;
-  fault = (command.flags & protocol::kPilTripped) != 0 ? protocol::FaultCode::heartbeat_timeout
+  // The trip cause is latched by the interrupt before it queued this command.
+  fault = (command.flags & protocol::kPilTripped) != 0 ? target::fault_of(drive_.trip())
                                                        : protocol::FaultCode::none;
   return true;
 }
@@ -168,7 +178,7 @@ void DriveBackend::plant_tick() noexcept {
   if (!finite_state(plant_.state()))
     pending_.fault = protocol::FaultCode::non_finite_state;
   else if (drive_.tripped())
-    pending_.fault = protocol::FaultCode::heartbeat_timeout;
+    pending_.fault = target::fault_of(drive_.trip());
   else if (tick_ >= ticks_total_)
     pending_.fault = protocol::FaultCode::none;
   else

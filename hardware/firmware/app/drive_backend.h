@@ -27,6 +27,15 @@
 
 namespace smc::fw {
 
+/// The hard limits of this firmware (control/drive_limits.h), fixed at build: never writable over the
+/// link. The paper machine: i*_dse 8.8 A and i*_qse up to 15 A make |i*| 17.4 A; V_dc/sqrt(3) = 173 V.
+inline constexpr float kLimitCurrentA = 20.0f;       ///< current command vector
+inline constexpr float kLimitCurrentTripA = 25.0f;   ///< measured current trip
+inline constexpr float kLimitVoltageV = 200.0f;      ///< voltage command vector
+inline constexpr float kLimitSpeedRadPerS = 200.0f;  ///< measured speed trip
+inline constexpr float kLimitTravelRad = 50.0f;      ///< measured angle trip beyond +-this
+inline constexpr double kLimitRunS = 600.0;          ///< a run's longest duration (position ticks)
+
 class DriveBackend final : public target::TargetBackend {
  public:
   /// The firmware's fixed rates (writes that change f_current_Hz or position_divider are read_only).
