@@ -39,6 +39,7 @@ struct Args {
   int decimation = 1;
   bool drive = false;
   int connect_timeout_s = 10;
+  std::string key_file;  ///< the link's pre-shared key (hardware/key_auth.h); empty: none
 };
 
 // Runs `body` once the link is ready; every path ends the event loop with an exit code.
@@ -69,6 +70,7 @@ int with_link(const Args& a, std::function<void(TargetLink&, std::function<void(
   LinkOptions o;
   o.handshake_timeout_ms = a.connect_timeout_s * 1000;
   o.connect_timeout_ms = a.connect_timeout_s * 1000;
+  o.key_file = QString::fromStdString(a.key_file);
   link.connect_to(ep, o);
   QCoreApplication::exec();
   QObject::disconnect(&link, nullptr, nullptr, nullptr);
@@ -269,6 +271,8 @@ int main(int argc, char** argv) {
     c->add_option("--connect-timeout", a.connect_timeout_s,
                   "Seconds to wait for the connection and handshake")
         ->check(CLI::Range(1, 600));
+    c->add_option("--key-file", a.key_file,
+                  "Pre-shared key of a target started with --key-file (64-128 hex digits, mode 0600)");
   }
   get->add_option("keys", a.items, "Parameter keys (smc-sim params lists them)")->required();
   set->add_option("assignments", a.items, "KEY=VALUE ...")->required();

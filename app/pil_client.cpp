@@ -1,5 +1,7 @@
 #include "app/pil_client.h"
 
+#include "hardware/protocol/auth.h"
+
 #include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "hardware/protocol/auth.h"
 #include "hardware/protocol/params.h"
 #include "hardware/protocol/schema.h"
 
@@ -199,6 +202,13 @@ bool PilClient::handshake() {
     return fail("the target's HELLO is malformed");
   if (const auto r = protocol::check_hello(mine, theirs_); r != protocol::HandshakeResult::ok)
     return fail(std::string("handshake refused: ") + protocol::describe(r));
+  // A v3 target says after its HELLO whether control needs an authenticated session; this client
+  // has no key (authentication is TargetLink's), so it says so instead of failing on each command.
+  protocol::AuthChallenge challenge;
+  if (wait_for(MsgType::auth_challenge, f, 1000) &&
+      protocol::decode_message(f, challenge) == protocol::DecodeStatus::ok &&
+      (challenge.flags & (protocol::kAuthKey | protocol::kAuthRequired)) != 0)
+    return fail("the target requires an authenticated session, which smc-link pil does not support");
   handshaken_ = true;
   return true;
 }

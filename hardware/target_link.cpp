@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include "hardware/key_auth.h"
 #include "hardware/protocol/params.h"
 #include "hardware/protocol/schema.h"
 #include "hardware/target_link_internal.h"
@@ -89,6 +90,11 @@ void TargetLink::connect_to(const LinkEndpoint& endpoint, const LinkOptions& opt
   options_ = options;
   want_connected_ = true;
   reconnect_timer_.stop();
+  if (QString why; !load_key(why)) {
+    want_connected_ = false;  // retrying cannot help
+    set_state(LinkState::disconnected, why);
+    return;
+  }
   transport_ = make_transport(endpoint);
   connect(transport_.get(), &Transport::opened, this, &TargetLink::on_opened);
   connect(transport_.get(), &Transport::received, this, &TargetLink::on_bytes);
@@ -114,7 +120,8 @@ void TargetLink::go_down(const QString& reason) {
   outstanding_.reset();
   hb_in_flight_.clear();
   reset_stats();
-  got_hello_ = got_header_ = false;
+  got_hello_ = got_header_ = auth_done_ = false;
+  auth_pending_.clear();
   set_state(LinkState::disconnected, reason);
   if (want_connected_ && options_.auto_reconnect) schedule_reconnect();
 }
@@ -126,13 +133,15 @@ void TargetLink::schedule_reconnect() {
 
 void TargetLink::on_opened() {
   decoder_.reset();
-  got_hello_ = got_header_ = false;
+  got_hello_ = got_header_ = auth_done_ = false;
+  auth_pending_.clear();
   last_rx_ms_ = now_ms();
   set_state(LinkState::handshaking, transport_->describe());
   Hello h;
   h.role = Role::host;
   h.schema_hash = options_.schema_hash_override ? options_.schema_hash_override : schema_hash();
   h.firmware_id.assign("smc-workbench");
+  sent_hello_ = h;
   Request r;
   r.frame = frame_of(h);
   r.type = static_cast<std::uint8_t>(MsgType::hello);
@@ -179,6 +188,22 @@ void TargetLink::on_frame(const Frame& frame) {
       Hello h;
       if (decode_message(frame, h) == DecodeStatus::ok)
         on_hello(h);
+      else
+        bad();
+      return;
+    }
+    case MsgType::auth_challenge: {
+      AuthChallenge c;
+      if (decode_message(frame, c) == DecodeStatus::ok)
+        on_auth_challenge(c);
+      else
+        bad();
+      return;
+    }
+    case MsgType::auth_result: {
+      AuthResult r;
+      if (decode_message(frame, r) == DecodeStatus::ok)
+        on_auth_result(r);
       else
         bad();
       return;
@@ -264,12 +289,13 @@ void TargetLink::on_hello(const Hello& theirs) {
   }
   info_ = TargetInfo{QString::fromUtf8(theirs.firmware_id.c_str()), theirs.tick_Hz, theirs.schema_hash,
                      theirs.protocol_version};
+  target_hello_ = theirs;
   got_hello_ = true;
   maybe_finish_handshake();
 }
 
 void TargetLink::maybe_finish_handshake() {
-  if (state_ != LinkState::handshaking || !got_hello_ || !got_header_) return;
+  if (state_ != LinkState::handshaking || !got_hello_ || !got_header_ || !auth_done_) return;
   request_done();
   backoff_ms_ = 100;
   hb_in_flight_.clear();

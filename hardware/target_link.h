@@ -4,11 +4,15 @@
 // it is to run in (LinkThread does this off the UI thread) and call its slots from there, or
 // queued (QMetaObject::invokeMethod) from elsewhere; its signals are then delivered queued.
 //
-//   disconnected --connect_to--> connecting --opened--> handshaking --HELLO + header ok--> ready
+//   disconnected --connect_to--> connecting --opened--> handshaking --HELLO, header, auth ok--> ready
 //   ready --start_run: SELECT_CONTROLLER, SET_REFERENCE, START_RUN--> running --STATUS idle--> ready
-//   running/ready --STATUS faulted--> faulted --acknowledge (STOP)--> ready
+//   running/ready --STATUS faulted--> faulted --acknowledge (CLEAR_FAULT)--> ready
 //   any --port error, silence > silence_timeout_ms, handshake refused/timed out--> disconnected
 //        (then, with auto_reconnect, connecting again after a backoff of 100 ms doubling to 2 s)
+//
+// Authentication (protocol/auth.h, target_link_auth.cpp): the target's AUTH_CHALLENGE after its HELLO
+// says whether it has a key. With LinkOptions::key_file the host answers it and verifies the target's
+// proof (mutual); a target with a key and a host without one, or the reverse, do not run together.
 //
 // Liveness: a HEARTBEAT every heartbeat_ms in ready/running/faulted; the echo gives the round-trip
 // time; no byte for silence_timeout_ms means the target is gone. Requests (parameter reads/writes,
@@ -39,6 +43,7 @@
 #include "control/reference.h"
 #include "hardware/byte_inspector.h"
 #include "hardware/link_endpoint.h"
+#include "hardware/protocol/auth.h"
 #include "hardware/protocol/frame.h"
 #include "hardware/protocol/messages.h"
 #include "hardware/protocol/sequence.h"
@@ -47,6 +52,7 @@
 namespace smc::hardware {
 
 class Transport;
+class KeyAuth;
 
 enum class LinkState { disconnected, connecting, handshaking, ready, running, faulted };
 const char* describe(LinkState s);
@@ -61,6 +67,8 @@ struct LinkOptions {
   int stats_period_ms = 500;  ///< GET_STATS poll period in ready/running/faulted; 0: never
   bool auto_reconnect = false;
   std::uint32_t schema_hash_override = 0;  ///< tests: send this hash instead of ours (0: ours)
+  /// Pre-shared key file (hardware/key_auth.h: hex, mode 0600), read at connect_to; empty: no key.
+  QString key_file;
 };
 
 /// What the user sees in the counters panel (one snapshot, emitted a few times a second).
@@ -164,7 +172,7 @@ class TargetLink : public QObject {
   void apply_params(const QVector<smc::hardware::ParamAssignment>& values, bool validate_locally = true);
   void read_params(const QVector<smc::protocol::ParamId>& ids);
   void start_run(const smc::hardware::RunRequest& request);
-  /// Stops a run; in faulted state acknowledges the fault.
+  /// Stops a run; in faulted state acknowledges the fault (CLEAR_FAULT).
   void stop_run();
   /// Tests: stop sending heartbeats (the target's watchdog must then act).
   void set_heartbeats_enabled(bool enabled) { heartbeats_enabled_ = enabled; }
@@ -206,6 +214,10 @@ class TargetLink : public QObject {
   void on_frame(const protocol::Frame& frame);
   void on_hello(const protocol::Hello& hello);
   void maybe_finish_handshake();
+  void on_auth_challenge(const protocol::AuthChallenge& c);
+  void on_auth_result(const protocol::AuthResult& r);
+  /// Reads options_.key_file into key_; false (and the reason) when it cannot be used.
+  bool load_key(QString& error);
   void on_status(const protocol::Status& st);
   void on_param_value(const protocol::ParamValue& pv);
   void on_telemetry(const protocol::Telemetry& t);
@@ -240,6 +252,11 @@ class TargetLink : public QObject {
   QVector<ChannelInfo> channels_;
   QVector<float> scales_;
   bool got_hello_ = false, got_header_ = false;
+  // Authentication: the HELLOs of this handshake, and the nonce pairs of responses not yet answered.
+  std::unique_ptr<KeyAuth> key_;
+  protocol::Hello sent_hello_{}, target_hello_{};
+  bool auth_done_ = false;
+  QVector<QPair<protocol::Nonce, protocol::Nonce>> auth_pending_;  ///< (nonce_T, nonce_H)
 
   QElapsedTimer clock_;
   QTimer tick_timer_;       ///< 10 ms: heartbeats, silence, request timeouts, counters, recorder flush

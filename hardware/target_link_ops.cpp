@@ -305,8 +305,11 @@ void TargetLink::stop_run() {
   if (op_ != Op::none) fail_op(QStringLiteral("cancelled by stop"));
   op_ = Op::stop;
   Request req;
-  req.type = static_cast<std::uint8_t>(MsgType::stop);
-  req.frame = frame_of(Stop{});
+  // A latched fault needs CLEAR_FAULT (a STOP stops, but acknowledges nothing); its answer is
+  // handled as STOP's.
+  const bool clear = state_ == LinkState::faulted;
+  req.type = static_cast<std::uint8_t>(clear ? MsgType::clear_fault : MsgType::stop);
+  req.frame = clear ? frame_of(ClearFault{}) : frame_of(Stop{});
   send_request(req);
 }
 

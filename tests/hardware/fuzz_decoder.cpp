@@ -14,6 +14,7 @@
 #include <cstring>
 #include <span>
 
+#include "hardware/protocol/auth.h"
 #include "hardware/protocol/frame.h"
 #include "hardware/protocol/messages.h"
 #include "hardware/protocol/sequence.h"
@@ -93,6 +94,18 @@ void check_frame(const Frame& f) {
       break;
     case MsgType::get_stats:
       check_typed<GetStats>(f);
+      break;
+    case MsgType::clear_fault:
+      check_typed<ClearFault>(f);
+      break;
+    case MsgType::auth_challenge:
+      check_typed<AuthChallenge>(f);
+      break;
+    case MsgType::auth_response:
+      check_typed<AuthResponse>(f);
+      break;
+    case MsgType::auth_result:
+      check_typed<AuthResult>(f);
       break;
     case MsgType::stats:
       check_typed<TargetStats>(f);

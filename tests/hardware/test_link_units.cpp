@@ -59,6 +59,7 @@ class FakeTarget : public QObject {
         th.channels[0].name.assign("theta_err");
         th.channels[0].unit.assign("rad");
         send(th);
+        send(AuthChallenge{});  // no key, not required: a v3 target on a local link
         return;
       }
       case MsgType::heartbeat: {

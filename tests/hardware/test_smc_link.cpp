@@ -1,6 +1,8 @@
 // The smc-link command line against smc-target over TCP: info, get, set (read-back and refusal),
 // run with recording.
+#include <QFile>
 #include <QProcess>
+#include <QTemporaryDir>
 #include <QTest>
 
 #include "hardware/telemetry_recorder.h"
@@ -95,6 +97,43 @@ class TestSmcLink : public QObject {
     QVERIFY2(info.out.contains(QStringLiteral("load      mean ")) &&
                  !info.out.contains(QStringLiteral("load      mean not")),
              qPrintable(info.out));
+  }
+
+  // A target started with --key-file: smc-link with the same key runs (mutual HMAC), with another
+  // key or none it is refused, and a target with a key is refused by a host without one.
+  void key_file_authenticates() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const auto write_key = [&](const QString& name, char digit) {
+      const QString path = dir.filePath(name);
+      QFile f(path);
+      if (!f.open(QIODevice::WriteOnly)) return QString();
+      f.write(QByteArray(64, digit) + "\n");
+      f.close();
+      f.setPermissions(QFileDevice::ReadOwner | QFileDevice::WriteOwner);
+      return path;
+    };
+    const QString key = write_key(QStringLiteral("a.key"), 'a'),
+                  other = write_key(QStringLiteral("b.key"), 'b');
+    test::LinkFixture keyed{true};
+    QCOMPARE(keyed.start({QStringLiteral("--speed"), QStringLiteral("8"), QStringLiteral("--key-file"), key}),
+             QString());
+    const QString kep = keyed.endpoint().to_string();
+    auto r = smc_link(
+        {QStringLiteral("set"), kep, QStringLiteral("hosm_W=7.5"), QStringLiteral("--key-file"), key});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    r = smc_link(
+        {QStringLiteral("set"), kep, QStringLiteral("hosm_W=7.5"), QStringLiteral("--key-file"), other});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains(QStringLiteral("authentication failed")), qPrintable(r.err));
+    r = smc_link({QStringLiteral("info"), kep});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains(QStringLiteral("requires authentication")), qPrintable(r.err));
+    // A host with a key does not trust a target without one.
+    r = smc_link({QStringLiteral("info"), ep, QStringLiteral("--key-file"), key});
+    QCOMPARE(r.code, 1);
+    QVERIFY2(r.err.contains(QStringLiteral("the target has no key")), qPrintable(r.err));
+    QVERIFY(!keyed.target_stderr().contains(QStringLiteral("aaaa")));
   }
 
   void unreachable_target_fails_cleanly() {
