@@ -234,18 +234,23 @@ void TargetSession::handle(const protocol::Frame& frame) noexcept {
 void TargetSession::on_hello(const protocol::Hello& theirs) noexcept {
   // Always answered, so a mismatched host learns why; only a matching HELLO unlocks commands.
   handshaken_ = protocol::check_hello(hello_, theirs) == protocol::HandshakeResult::ok;
-  // Every HELLO starts a new authentication: an old challenge or session proof is void.
+  // Every HELLO starts a new authentication: the session's proof is void.
   authenticated_ = false;
-  challenge_live_ = false;
   send(hello_);
   send(backend_.channels());
-  if (!handshaken_) return;
+  if (!handshaken_) {
+    challenge_live_ = false;
+    return;
+  }
   host_hello_ = theirs;
   protocol::AuthChallenge c;
   c.flags = static_cast<std::uint8_t>((has_key() ? protocol::kAuthKey : 0) |
                                       (config_.auth_required ? protocol::kAuthRequired : 0));
   if (has_key()) {
-    config_.auth->random(challenge_);  // fresh from the OS for each HELLO: a nonce is used once
+    // A fresh nonce from the OS, used for one answer only. A HELLO repeated before the challenge was
+    // answered (the host's retry on a slow link) gets the same one again, so the host's answer to
+    // either challenge is good; once answered, or after a link loss, the next HELLO gets a new one.
+    if (!challenge_live_) config_.auth->random(challenge_);
     challenge_live_ = true;
     c.nonce = challenge_;
   }

@@ -260,8 +260,25 @@ class TestTargetAuth : public QObject {
     QCOMPARE(r.sink.status().result, CommandResult::unauthenticated);
   }
 
-  void keyOnLoopbackIsRequiredToo() {
-    // A target with a key asks for it on any link; one without a key on loopback runs as before.
+  void repeatedHelloKeepsTheUnansweredChallenge() {
+    // A host that repeats HELLO before the answers arrive answers the first challenge it sees; the
+    // second HELLO must not have voided it. Once answered, a HELLO gets a new nonce.
+    AuthRig r(0x4B, true);
+    KeyAuth host;
+    set_key(host, 0x4B);
+    Hello th;
+    const AuthChallenge c1 = r.hello(th);
+    const AuthChallenge c2 = r.hello(th);
+    QVERIFY(c1.nonce == c2.nonce);
+    r.send(r.response(host, c1, th));
+    QCOMPARE(r.result().verdict, AuthVerdict::ok);
+    const AuthChallenge c3 = r.hello(th);
+    QVERIFY(c3.nonce != c1.nonce);
+    QVERIFY(!r.session->authenticated());  // a HELLO starts over
+  }
+
+  void noKeyOnLoopbackRunsAsBefore() {
+    // A target without a key on loopback (or a serial line) runs without authentication, as before.
     AuthRig open(0, false);
     Hello th;
     QCOMPARE(open.hello(th).flags, std::uint8_t{0});
