@@ -9,10 +9,16 @@
 //                                                upload the scenario's gains, run, record DIR/recording.csv
 //   smc-link pil ENDPOINT [SCENARIO | --paper] [--duration S] [--out DIR]
 //                                                processor-in-the-loop runs compared with the host simulation
-// ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Exit codes: 0 done, 1 link/target failure, 2 usage.
+// ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Link timeouts: --silence-timeout-ms, ...
+// (LinkOptions). Exit codes: 0 done, 1 link/target failure, 2 usage, 3 a run ended with samples missing (or
+// its end not confirmed by the target); `run` writes DIR/run.json, the run's report, in every case but usage.
 #include <CLI/CLI.hpp>
 #include <QCoreApplication>
 #include <QDir>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QTimer>
 #include <cstdio>
 #include <functional>
@@ -39,7 +45,13 @@ struct Args {
   int decimation = 1;
   bool drive = false;
   int connect_timeout_s = 10;
+  LinkOptions link;               ///< the timeouts below; connect/handshake from connect_timeout_s
+  int handshake_timeout_ms = -1;  ///< -1: connect_timeout_s
+  bool reconnect = false;
 };
+
+// Exit code of a run that ended but whose samples are not all accounted for.
+constexpr int kExitIncomplete = 3;
 
 // Runs `body` once the link is ready; every path ends the event loop with an exit code.
 int with_link(const Args& a, std::function<void(TargetLink&, std::function<void(int)>)> body) {
@@ -49,13 +61,34 @@ int with_link(const Args& a, std::function<void(TargetLink&, std::function<void(
     std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
     return 2;
   }
+  LinkOptions o = a.link;
+  o.handshake_timeout_ms = a.handshake_timeout_ms > 0 ? a.handshake_timeout_ms : a.connect_timeout_s * 1000;
+  o.connect_timeout_ms = a.connect_timeout_s * 1000;
+  o.auto_reconnect = a.reconnect;
+  if (const QString bad = check_link_options(o); !bad.isEmpty()) {
+    std::fprintf(stderr, "smc-link: %s\n", qPrintable(bad));
+    return 2;
+  }
   TargetLink link;
   int code = 1;
   bool started = false;
+  bool finished = false;
   const auto done = [&](int c) {
+    if (finished) return;
+    finished = true;
     code = c;
     QTimer::singleShot(0, [] { QCoreApplication::exit(0); });
   };
+  // --reconnect: until the first handshake, a failed or lost connection is tried again (the link's
+  // backoff) for --connect-timeout in all; once the command is under way a loss ends it (exit 1),
+  // and a run is never started again.
+  if (a.reconnect)
+    QTimer::singleShot(a.connect_timeout_s * 1000, &link, [&] {
+      if (!started) {
+        std::fprintf(stderr, "smc-link: no connection within %d s\n", a.connect_timeout_s);
+        done(1);
+      }
+    });
   QObject::connect(&link, &TargetLink::state_changed, [&](LinkState s, const QString& why) {
     if (s == LinkState::ready && !started) {
       started = true;
@@ -63,12 +96,9 @@ int with_link(const Args& a, std::function<void(TargetLink&, std::function<void(
       body(link, done);
     } else if (s == LinkState::disconnected) {
       std::fprintf(stderr, "smc-link: disconnected: %s\n", qPrintable(why));
-      done(1);
+      if (!a.reconnect || started) done(1);
     }
   });
-  LinkOptions o;
-  o.handshake_timeout_ms = a.connect_timeout_s * 1000;
-  o.connect_timeout_ms = a.connect_timeout_s * 1000;
   link.connect_to(ep, o);
   QCoreApplication::exec();
   QObject::disconnect(&link, nullptr, nullptr, nullptr);
@@ -200,6 +230,40 @@ int cmd_set(const Args& a) {
   });
 }
 
+// DIR/run.json: the run's report (format "smc-link run report", version 1), for scripts.
+QString write_report(const QString& path, const RunSummary& r, const LinkCounters& c, int exit_code) {
+  QJsonObject o;
+  o[QStringLiteral("format")] = QStringLiteral("smc-link run report");
+  o[QStringLiteral("version")] = 1;
+  o[QStringLiteral("end")] = r.end;
+  o[QStringLiteral("complete")] = r.complete();
+  o[QStringLiteral("end_confirmed")] = r.end_confirmed;
+  o[QStringLiteral("exit_code")] = exit_code;
+  const auto num = [](std::uint64_t v) { return static_cast<double>(v); };  // exact below 2^53
+  o[QStringLiteral("samples_received")] = num(r.samples);
+  if (r.end_confirmed) {
+    o[QStringLiteral("samples_expected")] = num(r.samples_expected);
+    o[QStringLiteral("samples_missing")] = num(r.samples_missing);
+    o[QStringLiteral("frames_expected")] = num(r.frames_expected);
+    o[QStringLiteral("last_tick")] = num(r.last_tick);
+  }
+  o[QStringLiteral("frames_lost")] = num(r.lost_frames);
+  o[QStringLiteral("first_tick")] = num(r.first_tick);
+  o[QStringLiteral("decimation")] = static_cast<int>(r.decimation);
+  o[QStringLiteral("tick_Hz")] = static_cast<double>(r.tick_Hz);
+  o[QStringLiteral("crc_errors")] = num(c.crc_errors);
+  o[QStringLiteral("header_errors")] = num(c.length_errors);
+  o[QStringLiteral("frame_timeouts")] = num(c.frame_timeouts);
+  o[QStringLiteral("rtt_max_ms")] = c.rtt_max_ms;
+  o[QStringLiteral("longest_silence_ms")] = c.rx_gap_max_ms;
+  o[QStringLiteral("recording")] = r.recording_path;
+  if (!r.recording_error.isEmpty()) o[QStringLiteral("recording_error")] = r.recording_error;
+  QFile f(path);
+  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(QJsonDocument(o).toJson()) < 0)
+    return QStringLiteral("cannot write %1: %2").arg(path, f.errorString());
+  return {};
+}
+
 int cmd_run(const Args& a) {
   const auto s = app::resolve_scenario(a.scenario);
   if (!s) return 2;
@@ -220,7 +284,8 @@ int cmd_run(const Args& a) {
   req.reference = s->reference;
   req.decimation = static_cast<std::uint16_t>(a.decimation);
   req.recording_path = QString::fromStdString(a.out) + QStringLiteral("/recording.csv");
-  return with_link(a, [values, req](TargetLink& l, auto done) {
+  const QString out_dir = QString::fromStdString(a.out);
+  return with_link(a, [values, req, out_dir](TargetLink& l, auto done) {
     QObject::connect(&l, &TargetLink::upload_finished, [&l, req, done](const UploadResult& r) {
       report_upload(r);
       if (!r.ok) return done(1);
@@ -234,18 +299,38 @@ int cmd_run(const Args& a) {
       std::fprintf(stderr, "smc-link: run started at target tick %llu\n",
                    static_cast<unsigned long long>(tick));
     });
-    QObject::connect(&l, &TargetLink::run_finished, [&l, done](const RunSummary& r) {
+    QObject::connect(&l, &TargetLink::run_finished, [&l, done, out_dir](const RunSummary& r) {
       const auto& c = l.counters();
+      const bool target_ok =
+          r.end.startsWith(QLatin1String("completed")) || r.end.startsWith(QLatin1String("stopped"));
+      const int code = !r.recording_error.isEmpty() || !target_ok ? 1 : r.complete() ? 0 : kExitIncomplete;
+      const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+      if (r.complete())
+        std::printf("end %s\n", qPrintable(r.end));
+      else if (r.end_confirmed)
+        std::printf("end incomplete: %s with %llu of %llu samples missing\n", qPrintable(r.end),
+                    u(r.samples_missing), u(r.samples_expected));
+      else
+        std::printf("end incomplete: %s, missing samples unknown\n", qPrintable(r.end));
+      if (r.end_confirmed)
+        std::printf("samples %llu of %llu (%llu missing)\nlost frames %llu of %llu (gaps %llu)\n",
+                    u(r.samples), u(r.samples_expected), u(r.samples_missing), u(r.lost_frames),
+                    u(r.frames_expected), u(c.sequence_gaps));
+      else
+        std::printf("samples %llu (expected: unknown)\nlost frames %llu or more (gaps %llu)\n", u(r.samples),
+                    u(r.lost_frames), u(c.sequence_gaps));
       std::printf(
-          "end %s\nsamples %llu\nlost frames %llu (gaps %llu)\nCRC errors %llu, header errors %llu, resyncs "
-          "%llu\n"
-          "round trip %.1f ms (max %.1f)\nrecording %s\n",
-          qPrintable(r.end), static_cast<unsigned long long>(r.samples),
-          static_cast<unsigned long long>(r.lost_frames), static_cast<unsigned long long>(c.sequence_gaps),
-          static_cast<unsigned long long>(c.crc_errors), static_cast<unsigned long long>(c.length_errors),
-          static_cast<unsigned long long>(c.resyncs), c.rtt_ms, c.rtt_max_ms, qPrintable(r.recording_path));
+          "CRC errors %llu, header errors %llu, resyncs %llu, frame timeouts %llu\n"
+          "round trip %.1f ms (max %.1f), longest silence %.0f ms\nrecording %s\n",
+          u(c.crc_errors), u(c.length_errors), u(c.resyncs), u(c.frame_timeouts), c.rtt_ms, c.rtt_max_ms,
+          c.rx_gap_max_ms, qPrintable(r.recording_path));
       if (!r.recording_error.isEmpty()) std::fprintf(stderr, "smc-link: %s\n", qPrintable(r.recording_error));
-      done(r.end == QStringLiteral("completed") && r.recording_error.isEmpty() ? 0 : 1);
+      if (const QString err = write_report(out_dir + QStringLiteral("/run.json"), r, c, code);
+          !err.isEmpty()) {
+        std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
+        return done(1);
+      }
+      done(code);
     });
     l.apply_params(values);
   });
@@ -257,6 +342,9 @@ int main(int argc, char** argv) {
   QCoreApplication qapp(argc, argv);
   CLI::App cli{"smc-link - the hardware link of SMC Workbench from the command line"};
   cli.require_subcommand(1);
+  cli.footer(
+      "Exit codes: 0 done; 1 link or target failure (also a run that faulted or lost the link); 2 usage;\n"
+      "3 a run ended with samples missing or its end not confirmed by the target (run.json says how many).");
   Args a;
   auto* ports = cli.add_subcommand("ports", "List the serial ports the system knows");
   auto* info = cli.add_subcommand("info", "Connect and print the target's identity and telemetry channels");
@@ -268,7 +356,37 @@ int main(int argc, char** argv) {
     c->add_option("endpoint", a.endpoint, "/dev/ttyACM0[@baud][+rtscts] or host:port")->required();
     c->add_option("--connect-timeout", a.connect_timeout_s,
                   "Seconds to wait for the connection and handshake")
+        ->capture_default_str()
         ->check(CLI::Range(1, 600));
+    c->add_option("--handshake-timeout-ms", a.handshake_timeout_ms,
+                  "Wait for the target's HELLO this long (default: --connect-timeout)")
+        ->check(CLI::Range(100, 600000));
+    c->add_option("--silence-timeout-ms", a.link.silence_timeout_ms,
+                  "No byte from the target for this long: the link is lost (the host's patience; the "
+                  "target's own watchdog stops the motor after 200 ms without heartbeats)")
+        ->capture_default_str()
+        ->check(CLI::Range(50, 600000));
+    c->add_option("--heartbeat-ms", a.link.heartbeat_ms, "HEARTBEAT period")
+        ->capture_default_str()
+        ->check(CLI::Range(5, 10000));
+    c->add_option("--request-timeout-ms", a.link.request_timeout_ms,
+                  "An unanswered request is sent again after this long")
+        ->capture_default_str()
+        ->check(CLI::Range(10, 60000));
+    c->add_option("--request-retries", a.link.request_retries, "Times a request is sent again")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 100));
+    c->add_option("--frame-timeout-ms", a.link.frame_timeout_ms,
+                  "A received frame not complete this long after its header is dropped (resync)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 60000));
+    c->add_option("--run-end-timeout-ms", a.link.run_end_timeout_ms,
+                  "After a run's end STATUS, wait this long for its RUN_END (the sample accounting)")
+        ->capture_default_str()
+        ->check(CLI::Range(10, 60000));
+    c->add_flag("--reconnect", a.reconnect,
+                "Until the first handshake, retry a failed or lost connection for --connect-timeout; a "
+                "loss after it still ends the command, and a run is never restarted");
   }
   get->add_option("keys", a.items, "Parameter keys (smc-sim params lists them)")->required();
   set->add_option("assignments", a.items, "KEY=VALUE ...")->required();

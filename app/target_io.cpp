@@ -326,6 +326,7 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
   std::uint64_t run_start_us = 0;
   bool running = false;
   bool stalled_this_run = false;
+  bool close_armed = false;  // --close-after-ms counts from the last run start, ended or not
   std::array<std::uint8_t, 4096> rx{};
   // The last time the replies were empty or moved: a TCP client they wait on too long is not reading.
   std::uint64_t replies_moved_us = origin_us;
@@ -347,6 +348,7 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
       runs_seen = session.counters().runs;
       run_start_us = now;
       stalled_this_run = false;
+      close_armed = o.close_after_ms >= 0;
       std::cerr << "smc-target: run " << runs_seen << " started at tick " << session.tick() << std::endl;
     }
     const bool running_now = session.state() == protocol::TargetState::running;
@@ -357,8 +359,7 @@ int run_target_link(const LinkOptions& o, target::TargetSession& session, Output
     running = running_now;
 
     // Fault injection relative to the run's start.
-    if (running && o.close_after_ms >= 0 &&
-        now - run_start_us >= static_cast<std::uint64_t>(o.close_after_ms) * 1000u) {
+    if (close_armed && now - run_start_us >= static_cast<std::uint64_t>(o.close_after_ms) * 1000u) {
       std::cerr << "smc-target: closing the link " << o.close_after_ms
                 << " ms after the run start (--close-after-ms)" << std::endl;
       if (fd >= 0) ::close(fd);

@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   std::string firmware_id = version;
   std::string stall;
   long watchdog_ms = 200;
+  long frame_timeout_ms = 50;
   auto* serial =
       app.add_option("--serial", link.serial_path, "Serial device (or pty) to speak on, e.g. /dev/pts/5");
   auto* tcp = app.add_option("--tcp", link.tcp_port, "TCP port to listen on (0: any free port, printed)")
@@ -71,6 +72,11 @@ int main(int argc, char** argv) {
   app.add_option("--watchdog-ms", watchdog_ms, "Heartbeat watchdog during a run")
       ->capture_default_str()
       ->check(CLI::Range(1L, 3600000L));
+  app.add_option("--frame-timeout-ms", frame_timeout_ms,
+                 "A received frame not complete this long after its header is dropped and the decoder "
+                 "resyncs (below the watchdog, so heartbeats behind a truncated frame still count)")
+      ->capture_default_str()
+      ->check(CLI::Range(1L, 60000L));
   app.add_option("--baud", link.baud,
                  "Pace the outgoing bytes to N/10 bytes/s (0: unpaced; a pty ignores baud)")
       ->capture_default_str();
@@ -88,7 +94,8 @@ int main(int argc, char** argv) {
                  "T_MS:D_MS - in every run, T_MS after its start freeze (no reading, writing or ticking) for "
                  "D_MS; the stalled ticks are not caught up");
   app.add_option("--close-after-ms", link.close_after_ms,
-                 "Close the link this long after a run starts and exit with code 3 (a crash or unplug)")
+                 "Close the link this long after a run starts (also when the run has ended by then) and "
+                 "exit with code 3 (a crash or unplug)")
       ->check(CLI::Range(0L, 86400000L));
   bool exit_with_parent = false;
   app.add_flag("--exit-with-parent", exit_with_parent,
@@ -147,7 +154,8 @@ int main(int argc, char** argv) {
   // wall-clock patience (and a stall, which stops the ticks, never trips it).
   config.watchdog_us = static_cast<std::uint64_t>(
       std::llround(static_cast<double>(watchdog_ms) * 1000.0 * (link.speed > 0.0 ? link.speed : 1.0)));
-  config.ramp_ticks = std::max<std::uint32_t>(1, config.tick_Hz / 100);  // 10 ms of ticks
+  config.ramp_ticks = std::max<std::uint32_t>(1, config.tick_Hz / 100);            // 10 ms of ticks
+  config.frame_timeout_us = static_cast<std::uint64_t>(frame_timeout_ms) * 1000u;  // wall time, like now_us
   app::OutputQueue queue(link.queue_bytes, link.drop_pct, link.corrupt_pct, link.seed,
                          link.baud > 0 ? protocol::kMaxFrameSize : SIZE_MAX);
   target::TargetSession session(config, backend, queue, backend.initial_params(), scenario->controller);

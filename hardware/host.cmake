@@ -7,6 +7,7 @@ add_library(smc_hardware STATIC
   telemetry_recorder.cpp
   target_link.cpp
   target_link_ops.cpp
+  target_link_runs.cpp
   target_stats.cpp
   link_thread.cpp
 )

@@ -55,6 +55,36 @@ void register_types() {
 
 }  // namespace
 
+QString check_link_options(const LinkOptions& o) {
+  struct Field {
+    const char* name;
+    int value, min, max;
+  };
+  const Field fields[] = {
+      {"heartbeat_ms", o.heartbeat_ms, 5, 10000},
+      {"silence_timeout_ms", o.silence_timeout_ms, 50, 600000},
+      {"handshake_timeout_ms", o.handshake_timeout_ms, 100, 600000},
+      {"connect_timeout_ms", o.connect_timeout_ms, 100, 600000},
+      {"request_timeout_ms", o.request_timeout_ms, 10, 60000},
+      {"request_retries", o.request_retries, 0, 100},
+      {"frame_timeout_ms", o.frame_timeout_ms, 1, 60000},
+      {"run_end_timeout_ms", o.run_end_timeout_ms, 10, 60000},
+      {"stats_period_ms", o.stats_period_ms, 0, 600000},
+  };
+  for (const auto& f : fields)
+    if (f.value < f.min || f.value > f.max)
+      return QStringLiteral("%1 = %2: allowed %3..%4")
+          .arg(QString::fromUtf8(f.name))
+          .arg(f.value)
+          .arg(f.min)
+          .arg(f.max);
+  if (o.silence_timeout_ms <= o.heartbeat_ms)
+    return QStringLiteral("silence_timeout_ms = %1: must exceed heartbeat_ms (%2)")
+        .arg(o.silence_timeout_ms)
+        .arg(o.heartbeat_ms);
+  return {};
+}
+
 TargetLink::TargetLink(QObject* parent)
     : QObject(parent), tick_timer_(this), reconnect_timer_(this), rx_header_(std::make_unique<RxBuffers>()) {
   register_types();
@@ -87,8 +117,14 @@ void TargetLink::connect_to(const LinkEndpoint& endpoint, const LinkOptions& opt
   }
   endpoint_ = endpoint;
   options_ = options;
-  want_connected_ = true;
   reconnect_timer_.stop();
+  if (const QString bad = check_link_options(options); !bad.isEmpty()) {
+    want_connected_ = false;
+    set_state(LinkState::disconnected, QStringLiteral("invalid link options: %1").arg(bad));
+    return;
+  }
+  want_connected_ = true;
+  decoder_.set_frame_timeout_us(static_cast<std::uint64_t>(options.frame_timeout_ms) * 1000u);
   transport_ = make_transport(endpoint);
   connect(transport_.get(), &Transport::opened, this, &TargetLink::on_opened);
   connect(transport_.get(), &Transport::received, this, &TargetLink::on_bytes);
@@ -126,6 +162,7 @@ void TargetLink::schedule_reconnect() {
 
 void TargetLink::on_opened() {
   decoder_.reset();
+  last_run_end_ = 0;
   got_hello_ = got_header_ = false;
   last_rx_ms_ = now_ms();
   set_state(LinkState::handshaking, transport_->describe());
@@ -158,13 +195,21 @@ void TargetLink::request_done() {
 
 void TargetLink::on_bytes(const QByteArray& bytes) {
   const qint64 now = now_ms();
+  if (state_ == LinkState::ready || state_ == LinkState::running || state_ == LinkState::faulted)
+    counters_.rx_gap_max_ms = std::max(counters_.rx_gap_max_ms, static_cast<double>(now - last_rx_ms_));
   last_rx_ms_ = now;
   inspector_.record(ByteInspector::Direction::rx, bytes, now);
   counters_.bytes_rx += static_cast<std::uint64_t>(bytes.size());
   decoder_.feed(std::span(reinterpret_cast<const std::uint8_t*>(bytes.constData()),
                           static_cast<std::size_t>(bytes.size())),
+                static_cast<std::uint64_t>(clock_.nsecsElapsed() / 1000),
                 [this](const Frame& f) { on_frame(f); });
+  update_decoder_counters();
+}
+
+void TargetLink::update_decoder_counters() {
   const auto& dc = decoder_.counters();
+  counters_.frame_timeouts = dc.timeouts;
   counters_.frames = dc.frames;
   counters_.crc_errors = dc.crc_errors;
   counters_.length_errors = dc.length_errors;
@@ -226,6 +271,14 @@ void TargetLink::on_frame(const Frame& frame) {
       maybe_finish_handshake();
       return;
     }
+    case MsgType::run_end: {
+      RunEnd e;
+      if (decode_message(frame, e) == DecodeStatus::ok)
+        on_run_end(e);
+      else
+        bad();
+      return;
+    }
     case MsgType::stats: {
       TargetStats st;
       if (decode_message(frame, st) == DecodeStatus::ok)
@@ -274,6 +327,7 @@ void TargetLink::maybe_finish_handshake() {
   backoff_ms_ = 100;
   hb_in_flight_.clear();
   last_hb_sent_ms_ = -1;
+  counters_.rx_gap_max_ms = 0.0;
   reset_stats();
   set_state(LinkState::ready, QStringLiteral("%1, %2 Hz").arg(info_.firmware_id).arg(info_.tick_Hz));
   emit handshake_done(info_, channels_);
@@ -324,6 +378,9 @@ void TargetLink::on_stats_refused(const Status& st) {
 void TargetLink::on_tick() {
   const qint64 now = now_ms();
   recorder_.flush_if_due(now);
+  if (state_ != LinkState::disconnected && state_ != LinkState::connecting) {
+    check_run_end_deadline(now);
+  }
   switch (state_) {
     case LinkState::disconnected:
       break;

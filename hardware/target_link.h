@@ -5,8 +5,12 @@
 // queued (QMetaObject::invokeMethod) from elsewhere; its signals are then delivered queued.
 //
 //   disconnected --connect_to--> connecting --opened--> handshaking --HELLO + header ok--> ready
-//   ready --start_run: SELECT_CONTROLLER, SET_REFERENCE, START_RUN--> running --STATUS idle--> ready
-//   running/ready --STATUS faulted--> faulted --acknowledge (STOP)--> ready
+//   ready --start_run: SELECT_CONTROLLER, SET_REFERENCE, START_RUN--> running --RUN_END idle--> ready
+//   running/ready --RUN_END (or STATUS) faulted--> faulted --acknowledge (STOP)--> ready
+// A run ends on its RUN_END (the target's count of its samples and frames; repeated after heartbeat
+// echoes, so a lost copy costs a heartbeat period); an end STATUS without RUN_END ends it after
+// run_end_timeout_ms, unconfirmed. t = 0 of the recording is the run's first tick (the START_RUN answer,
+// or derived from a TELEMETRY's sequence when that answer was lost), never the first frame received.
 //   any --port error, silence > silence_timeout_ms, handshake refused/timed out--> disconnected
 //        (then, with auto_reconnect, connecting again after a backoff of 100 ms doubling to 2 s)
 //
@@ -51,17 +55,26 @@ class Transport;
 enum class LinkState { disconnected, connecting, handshaking, ready, running, faulted };
 const char* describe(LinkState s);
 
+// Timeouts: the host's patience, not the target's safety. The target's watchdog (200 ms of missing
+// heartbeats, in the target) stops the motor; these only decide when the host gives up on the link.
+// Defaults measured on a loaded 2-core desktop (docs/protocol.md, "Host timeouts"); check_link_options
+// names a field out of range.
 struct LinkOptions {
   int heartbeat_ms = 20;
-  int silence_timeout_ms = 60;      ///< > 2 heartbeat periods + a reply: a killed target shows within 100 ms
+  int silence_timeout_ms = 500;     ///< no byte for this long: the link is lost (also ends a run)
   int handshake_timeout_ms = 3000;  ///< HELLO is repeated every request_timeout_ms meanwhile
   int connect_timeout_ms = 3000;
-  int request_timeout_ms = 150;
+  int request_timeout_ms = 250;  ///< an unanswered request is sent again after this long
   int request_retries = 6;
-  int stats_period_ms = 500;  ///< GET_STATS poll period in ready/running/faulted; 0: never
-  bool auto_reconnect = false;
+  int frame_timeout_ms = 250;    ///< a received frame not complete this long after its header is dropped
+  int run_end_timeout_ms = 500;  ///< after a run's end STATUS, the wait for its RUN_END (accounting)
+  int stats_period_ms = 500;     ///< GET_STATS poll period in ready/running/faulted; 0: never
+  bool auto_reconnect = false;   ///< reconnect after a link loss (never restarts a run)
   std::uint32_t schema_hash_override = 0;  ///< tests: send this hash instead of ours (0: ours)
 };
+
+/// Empty when every field is in range, else e.g. "silence_timeout_ms = 5: allowed 50..600000".
+QString check_link_options(const LinkOptions& o);
 
 /// What the user sees in the counters panel (one snapshot, emitted a few times a second).
 struct LinkCounters {
@@ -76,9 +89,11 @@ struct LinkCounters {
   std::uint64_t lost_frames = 0;       ///< from sequence gaps (never interpolated)
   std::uint64_t sequence_gaps = 0;     ///< gap events
   std::uint64_t out_of_order = 0;
-  std::uint64_t retransmits = 0;  ///< requests sent again after a timeout
-  double rtt_ms = -1.0;           ///< last heartbeat round trip (-1: none yet)
+  std::uint64_t retransmits = 0;     ///< requests sent again after a timeout
+  std::uint64_t frame_timeouts = 0;  ///< partial frames dropped by the frame timeout
+  double rtt_ms = -1.0;              ///< last heartbeat round trip (-1: none yet)
   double rtt_max_ms = -1.0;
+  double rx_gap_max_ms = 0.0;  ///< longest silence seen since the handshake (sets silence_timeout_ms)
 };
 
 struct TargetInfo {
@@ -127,12 +142,28 @@ struct RunRequest {
   QString recording_path;            ///< empty: no recording
 };
 
+/// How a run ended and whether every sample arrived. The target's RUN_END gives the counts; without
+/// it (end_confirmed false: the link was lost, or RUN_END never came) they are unknown.
 struct RunSummary {
-  QString end;  ///< "completed", "stopped", "fault: heartbeat timeout", "link lost: ..."
-  std::uint64_t samples = 0;
-  std::uint64_t lost_frames = 0;
+  QString end;  ///< "completed", "stopped", "fault: heartbeat timeout", "link lost: ...", "... (end not
+                ///< confirmed ...)"
+  std::uint64_t samples = 0;      ///< samples received
+  std::uint64_t lost_frames = 0;  ///< TELEMETRY frames of the run not received (start, middle and end)
+  bool end_confirmed = false;     ///< RUN_END received: the counts below are the target's
+  std::uint64_t samples_expected = 0;
+  std::uint64_t samples_missing = 0;  ///< samples_expected - samples (0 when not confirmed)
+  std::uint64_t frames_expected = 0;
+  std::uint64_t first_tick = 0;  ///< the run's first sample (t = 0 of the recording)
+  std::uint64_t last_tick = 0;   ///< its last sample (when confirmed)
+  std::uint32_t decimation = 1;
+  std::uint32_t tick_Hz = 0;
   QString recording_path;
   QString recording_error;
+  /// The run ended as the target says (completed or stopped) and nothing is missing.
+  bool complete() const {
+    return end_confirmed && samples_missing == 0 &&
+           (end == QLatin1String("completed") || end == QLatin1String("stopped"));
+  }
 };
 
 /// Every row of the chosen tables of `set` as assignments (e.g. all controller gains of a scenario).
@@ -203,6 +234,7 @@ class TargetLink : public QObject {
   void go_down(const QString& reason);
   void on_opened();
   void on_bytes(const QByteArray& bytes);
+  void update_decoder_counters();
   void on_frame(const protocol::Frame& frame);
   void on_hello(const protocol::Hello& hello);
   void maybe_finish_handshake();
@@ -211,6 +243,10 @@ class TargetLink : public QObject {
   void on_telemetry(const protocol::Telemetry& t);
   void on_stats(const protocol::TargetStats& st);
   void on_stats_refused(const protocol::Status& st);
+  void on_run_end(const protocol::RunEnd& e);
+  void end_of_run_seen(const QString& end, LinkState next);
+  void check_run_end_deadline(qint64 now_ms);
+  std::uint32_t frame_samples() const;  ///< samples per TELEMETRY frame of the run requested
   void poll_stats(qint64 now_ms);
   void reset_stats();  ///< a new connection: ask again, whatever the last target said
   void on_tick();
@@ -224,8 +260,8 @@ class TargetLink : public QObject {
   void finish_upload();  ///< emits upload_->result and ends the upload
   void read_next();
   void run_start_next(const protocol::Status* answer);
-  void begin_running(std::uint64_t tick);
-  void finish_run(const QString& end);
+  void begin_running(std::uint64_t first_tick);
+  void finish_run(const QString& end, const protocol::RunEnd* accounting = nullptr);
   void schedule_reconnect();
 
   std::unique_ptr<Transport> transport_;
@@ -271,6 +307,13 @@ class TargetLink : public QObject {
   TelemetryRecorder recorder_;
   RunSummary run_;
   bool run_active_ = false;
+  std::uint64_t run_frames_ = 0;     ///< TELEMETRY frames of the run received
+  bool stop_sent_ = false;           ///< the run was stopped by us (its end is "stopped")
+  qint64 run_end_deadline_ms_ = -1;  ///< the end STATUS came: RUN_END is due by then
+  QString run_end_pending_;          ///< the end that STATUS announced
+  LinkState run_end_next_ = LinkState::ready;
+  std::uint32_t last_run_end_ = 0;    ///< run number of the last RUN_END taken (repeats ignored)
+  std::uint64_t run_tick_floor_ = 0;  ///< SET_REFERENCE's answer tick: the run starts at or after it
 };
 
 }  // namespace smc::hardware

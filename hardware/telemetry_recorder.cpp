@@ -63,7 +63,7 @@ QString recorded_unit(const QString& unit) {
 }
 
 bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChannel>& channels,
-                             std::uint32_t tick_Hz, const QString& firmware_id) {
+                             std::uint32_t tick_Hz, const QString& firmware_id, std::uint64_t first_tick) {
   close();
   error_.clear();
   path_ = path;
@@ -73,10 +73,12 @@ bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChan
     return false;
   }
   tick_Hz_ = tick_Hz == 0 ? 1 : tick_Hz;
-  have_t0_ = false;
+  t0_tick_ = first_tick;
   rows_ = 0;
-  QByteArray header = "# smc-workbench hardware recording, firmware \"" + json_escaped(firmware_id.toUtf8()) +
-                      "\", tick_Hz " + QByteArray::number(tick_Hz_) + "\ntick,t [s]";
+  QByteArray header = "# smc-workbench hardware recording, format " + QByteArray::number(kRecordingFormat) +
+                      ", firmware \"" + json_escaped(firmware_id.toUtf8()) + "\", tick_Hz " +
+                      QByteArray::number(tick_Hz_) + ", first_tick " +
+                      QByteArray::number(qulonglong{first_tick}) + "\ntick,t [s]";
   for (const auto& c : channels)
     header += "," + csv_field(c.name.toUtf8() + " [" + recorded_unit(c.unit).toUtf8() + "]");
   header += "\n";
@@ -88,16 +90,16 @@ bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChan
 void TelemetryRecorder::append(std::uint64_t first_tick, std::uint32_t decimation, std::size_t channel_count,
                                std::size_t sample_count, const float* values, const float* scales) {
   if (!f_) return;
-  if (!have_t0_) {
-    have_t0_ = true;
-    t0_tick_ = first_tick;
-  }
   // std::to_chars writes the shortest text that reads back to the same float (or double, for a
   // scaled channel): exact, and several times faster than printf's %.9g at 20 kS/s x 12 channels.
   char line[32 + 32 * 64];
   for (std::size_t i = 0; i < sample_count; ++i) {
     const std::uint64_t tick = first_tick + i * decimation;
-    const double t = static_cast<double>(tick - t0_tick_) / static_cast<double>(tick_Hz_);
+    // Signed: a sample before first_tick (a target that disagrees) gets a negative t, not 2^64.
+    // A sample before first_tick (a target that disagrees) gets a negative t, not 2^64 ticks.
+    const double dt =
+        tick >= t0_tick_ ? static_cast<double>(tick - t0_tick_) : -static_cast<double>(t0_tick_ - tick);
+    const double t = dt / static_cast<double>(tick_Hz_);
     char* p = line;
     char* const end = line + sizeof line;
     p = std::to_chars(p, end, tick).ptr;
@@ -117,6 +119,17 @@ void TelemetryRecorder::append(std::uint64_t first_tick, std::uint32_t decimatio
   rows_ += sample_count;
   if (std::ferror(f_) && error_.isEmpty())
     error_ = QStringLiteral("write error on %1: %2").arg(path_, QString::fromLocal8Bit(std::strerror(errno)));
+}
+
+void TelemetryRecorder::write_end(const RecordingEnd& e) {
+  if (!f_) return;
+  const auto n = [](std::uint64_t v) { return QByteArray::number(qulonglong{v}); };
+  const QByteArray line = "# end \"" + json_escaped(e.end.toUtf8()) + "\", confirmed " +
+                          (e.confirmed ? "1" : "0") + ", samples_expected " + n(e.samples_expected) +
+                          ", samples_received " + n(e.samples_received) + ", samples_missing " +
+                          n(e.samples_missing) + ", frames_expected " + n(e.frames_expected) +
+                          ", frames_lost " + n(e.frames_lost) + ", last_tick " + n(e.last_tick) + "\n";
+  std::fwrite(line.constData(), 1, static_cast<std::size_t>(line.size()), f_);
 }
 
 void TelemetryRecorder::flush_if_due(qint64 now_ms) {
@@ -142,6 +155,42 @@ void TelemetryRecorder::close() {
 }
 
 namespace {
+
+// The end line of format 2 ("# end \"...\", confirmed 1, samples_expected N, ..."); nullopt if malformed.
+std::optional<RecordingEnd> parse_end_line(const QByteArray& line) {
+  static constexpr char kEnd[] = "# end \"";
+  if (!line.startsWith(kEnd)) return std::nullopt;
+  qsizetype i = sizeof kEnd - 1;
+  const qsizetype from = i;
+  while (i < line.size() && line[i] != '"') i += line[i] == '\\' ? 2 : 1;
+  if (i >= line.size()) return std::nullopt;
+  RecordingEnd e;
+  QJsonParseError err{};
+  const QJsonDocument d = QJsonDocument::fromJson("[\"" + line.mid(from, i - from) + "\"]", &err);
+  if (err.error != QJsonParseError::NoError || !d.isArray()) return std::nullopt;
+  e.end = d.array().at(0).toString();
+  static const QRegularExpression kv(QStringLiteral(
+      R"(^, confirmed ([01]), samples_expected (\d+), samples_received (\d+), samples_missing (\d+), )"
+      R"(frames_expected (\d+), frames_lost (\d+), last_tick (\d+)$)"));
+  const auto m = kv.match(QString::fromUtf8(line.mid(i + 1)));
+  if (!m.hasMatch()) return std::nullopt;
+  bool ok = true;
+  const auto num = [&](int k) {
+    bool one = false;
+    const qulonglong v = m.captured(k).toULongLong(&one);
+    ok = ok && one;
+    return static_cast<std::uint64_t>(v);
+  };
+  e.confirmed = m.captured(1) == QLatin1String("1");
+  e.samples_expected = num(2);
+  e.samples_received = num(3);
+  e.samples_missing = num(4);
+  e.frames_expected = num(5);
+  e.frames_lost = num(6);
+  e.last_tick = num(7);
+  if (!ok) return std::nullopt;
+  return e;
+}
 
 // Line 1 after "firmware \"": the JSON string body up to its unescaped closing quote, decoded; `end`
 // is left after the quote. A recording of an older version with a backslash that is no JSON escape
@@ -208,20 +257,48 @@ bool parse_recording(const QByteArray& all, const QString& path, Recording& out,
   const QByteArray first = all.left(eol1 < 0 ? 0 : eol1);
   static constexpr char kMagic[] = "# smc-workbench hardware recording";
   static constexpr char kFirmware[] = ", firmware \"";
-  if (eol1 < 0 || !first.startsWith(kMagic) || !first.mid(sizeof kMagic - 1).startsWith(kFirmware)) {
-    error = first.startsWith(kMagic) ? QStringLiteral("%1:1: no firmware / tick_Hz").arg(path)
-                                     : QStringLiteral("%1: not a hardware recording (first line)").arg(path);
+  if (eol1 < 0 || !first.startsWith(kMagic)) {
+    error = QStringLiteral("%1: not a hardware recording (first line)").arg(path);
+    return false;
+  }
+  // Format 2 names its format; format 1 goes straight on with the firmware.
+  qsizetype at = sizeof kMagic - 1;
+  out.format = 1;
+  static const QRegularExpression fmt(QStringLiteral(R"(^, format (\d{1,3})\b)"));
+  if (const auto fm = fmt.match(QString::fromUtf8(first.mid(at))); fm.hasMatch()) {
+    out.format = fm.captured(1).toInt();
+    if (out.format < 2 || out.format > kRecordingFormat) {
+      error = QStringLiteral("%1:1: recording format %2; this build reads formats 1 to %3")
+                  .arg(path)
+                  .arg(fm.captured(1))
+                  .arg(kRecordingFormat);
+      return false;
+    }
+    at += fm.capturedLength(0);
+  }
+  if (!first.mid(at).startsWith(kFirmware)) {
+    error = QStringLiteral("%1:1: no firmware / tick_Hz").arg(path);
     return false;
   }
   qsizetype after = 0;
-  const auto id = read_firmware_id(first, sizeof kMagic - 1 + sizeof kFirmware - 1, after);
-  static const QRegularExpression tick(QStringLiteral(R"(^, tick_Hz (\d{1,10})\b)"));
+  const auto id = read_firmware_id(first, at + sizeof kFirmware - 1, after);
+  static const QRegularExpression tick(
+      QStringLiteral(R"(^, tick_Hz (\d{1,10})\b(, first_tick (\d{1,20}))?)"));
   const auto m = id ? tick.match(QString::fromUtf8(first.mid(after))) : QRegularExpressionMatch();
   bool tick_ok = false;
   const qulonglong tick_Hz = m.hasMatch() ? m.captured(1).toULongLong(&tick_ok) : 0;
   if (!m.hasMatch() || !tick_ok || tick_Hz == 0 || tick_Hz > 0xffffffffULL) {
     error = QStringLiteral("%1:1: no firmware / tick_Hz (an integer 1 to 4294967295)").arg(path);
     return false;
+  }
+  if (out.format >= 2) {
+    bool first_ok = false;
+    const qulonglong t0 = m.captured(3).toULongLong(&first_ok);
+    if (!first_ok) {
+      error = QStringLiteral("%1:1: no first_tick (an integer 0 to 18446744073709551615)").arg(path);
+      return false;
+    }
+    out.first_tick = t0;
   }
   out.firmware_id = *id;
   out.tick_Hz = static_cast<std::uint32_t>(tick_Hz);
@@ -253,6 +330,20 @@ bool parse_recording(const QByteArray& all, const QString& path, Recording& out,
   // A file that does not end in '\n' was cut mid-line (crash): the last piece is not a row.
   if (!lines.back().isEmpty()) out.truncated_last_line = true;
   lines.pop_back();
+  // Format 2: the run's end line is the last one (after it nothing; without it the run was cut short).
+  if (out.format >= 2 && !out.truncated_last_line && !lines.isEmpty() && lines.back().startsWith("# end ")) {
+    const qsizetype line_no = header_lines + lines.size();
+    out.end = parse_end_line(lines.back());
+    if (!out.end) {
+      error = QStringLiteral(
+                  "%1:%2: the end line does not read as '# end \"...\", confirmed 0|1, "
+                  "samples_expected N, ...'")
+                  .arg(path)
+                  .arg(line_no);
+      return false;
+    }
+    lines.pop_back();
+  }
   out.columns.assign(out.channels.size(), {});
   for (qsizetype n = 0; n < lines.size(); ++n) {
     const qsizetype line_no = header_lines + n + 1;

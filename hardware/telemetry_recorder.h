@@ -5,10 +5,15 @@
 // (at 900 ms, checked every 10 ms; flush_if_due() is also called from the link's timer, so an idle link
 // flushes too).
 //
-// Format (CSV, like the simulator's samples.csv):
-//   # smc-workbench hardware recording, firmware "smc-target 0.2.0", tick_Hz 5000
+// Format 2 (CSV, like the simulator's samples.csv):
+//   # smc-workbench hardware recording, format 2, firmware "smc-target 0.2.0", tick_Hz 5000, first_tick 12345
 //   tick,t [s],theta_ref [rad],theta [rad],...       <- one column per telemetry channel
-//   12345,0.0000000,0.1,...                          <- t = (tick - first tick of the run) / tick_Hz
+//   12345,0.0000000,0.1,...                          <- t = (tick - first_tick) / tick_Hz
+//   # end "completed", confirmed 1, samples_expected 10000, samples_received 10000, samples_missing 0,
+//     frames_expected 477, frames_lost 0, last_tick 22344      <- one line, when the run ended
+// first_tick is the run's first sample (the target's), so a lost first frame does not move t = 0; the
+// end line is the run's accounting (RunSummary); a file without it was cut short (crash, kill).
+// Format 1 (no "format", no first_tick, no end line; t = 0 at the first row) is still read.
 // The firmware id is the body of a JSON string (\" \\ \n \uXXXX escaped; UTF-8 as it is); a column
 // header holding a comma, quote or line break is quoted as RFC 4180 ("a,b [V]", "" for a quote); the
 // unit is what follows the header's last " [", so " [" in a unit is written " (" (recorded_unit()).
@@ -19,6 +24,7 @@
 #include <QStringList>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <vector>
 
 namespace smc::hardware {
@@ -26,6 +32,18 @@ namespace smc::hardware {
 struct RecordedChannel {
   QString name;
   QString unit;
+};
+
+inline constexpr int kRecordingFormat = 2;
+
+/// The last line of a format-2 recording: how the run ended and what was missing.
+struct RecordingEnd {
+  QString end;             ///< RunSummary::end
+  bool confirmed = false;  ///< the target's RUN_END gave the counts
+  std::uint64_t samples_expected = 0, samples_received = 0, samples_missing = 0;
+  std::uint64_t frames_expected = 0, frames_lost = 0;
+  std::uint64_t last_tick = 0;
+  friend bool operator==(const RecordingEnd&, const RecordingEnd&) = default;
 };
 
 class TelemetryRecorder {
@@ -36,8 +54,11 @@ class TelemetryRecorder {
   TelemetryRecorder& operator=(const TelemetryRecorder&) = delete;
 
   /// Creates (truncates) the file and writes the header; false with error() set on failure.
+  /// `first_tick`: the run's first sample, t = 0.
   bool open(const QString& path, const std::vector<RecordedChannel>& channels, std::uint32_t tick_Hz,
-            const QString& firmware_id);
+            const QString& firmware_id, std::uint64_t first_tick);
+  /// Writes the end line (call once, before close()).
+  void write_end(const RecordingEnd& end);
   /// Appends samples: sample i at tick first_tick + i * decimation, values sample-major.
   void append(std::uint64_t first_tick, std::uint32_t decimation, std::size_t channel_count,
               std::size_t sample_count, const float* values, const float* scales);
@@ -55,7 +76,6 @@ class TelemetryRecorder {
   QString path_;
   QString error_;
   std::uint32_t tick_Hz_ = 1;
-  bool have_t0_ = false;
   std::uint64_t t0_tick_ = 0;
   std::uint64_t rows_ = 0;
   qint64 last_flush_ms_ = -1;
@@ -65,8 +85,11 @@ class TelemetryRecorder {
 QString recorded_unit(const QString& unit);
 
 struct Recording {
+  int format = 0;  ///< 1 or 2
   QString firmware_id;
   std::uint32_t tick_Hz = 0;
+  std::optional<std::uint64_t> first_tick;  ///< format 2: t = 0 (format 1: the first row)
+  std::optional<RecordingEnd> end;          ///< format 2, the run ended: its accounting
   std::vector<RecordedChannel> channels;
   std::vector<std::uint64_t> ticks;
   std::vector<double> t_s;

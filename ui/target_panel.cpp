@@ -34,8 +34,8 @@ namespace {
 constexpr int kMaxRecent = 8;
 constexpr int kFlushIntervalMs = 30;  // as SimWorker's drain: one plot update per frame at most
 constexpr int kInspectorIntervalMs = 500;
-constexpr int kLinkTimeoutMs =
-    60;  // the driver's default: a lost target shows within 100 ms; raise on a loaded host
+// The driver's default (LinkOptions is the one place for it), measured to survive a loaded desktop.
+const int kLinkTimeoutMs = hardware::LinkOptions{}.silence_timeout_ms;
 
 QString coloured(const QString& text, bool ok) {
   return QStringLiteral("<span style=\"color:%1\">%2</span>")
@@ -538,11 +538,14 @@ void TargetPanel::on_run_finished(const hardware::RunSummary& summary) {
   run_id_ = -1;
   QString text =
       tr("%1: %2 samples, %3 lost frames").arg(summary.end).arg(summary.samples).arg(summary.lost_frames);
+  if (summary.samples_missing > 0)
+    text += tr(", %1 of %2 samples missing").arg(summary.samples_missing).arg(summary.samples_expected);
+  else if (!summary.end_confirmed)
+    text += tr(" (not confirmed by the target: missing samples unknown)");
   if (!summary.recording_path.isEmpty())
     text += summary.recording_error.isEmpty() ? tr("; recorded to %1").arg(summary.recording_path)
                                               : tr("; recording failed: %1").arg(summary.recording_error);
-  const bool ok = summary.end == QLatin1String("completed") || summary.end == QLatin1String("stopped");
-  show_run_message(text, ok && summary.recording_error.isEmpty());
+  show_run_message(text, summary.complete() && summary.recording_error.isEmpty());
   if (Run* r = runs_.find(id)) {
     r->metrics = metrics_of(r->scenario, r->samples);
     if (summary.end == QLatin1String("completed")) {

@@ -88,6 +88,7 @@ std::optional<Frame> FrameDecoder::poll() noexcept {
         continue;
       }
       pending_ = length + kFrameOverhead;
+      pending_since_us_ = now_us_;
     }
     if (avail < pending_) return std::nullopt;
     const std::size_t total = pending_;
@@ -106,6 +107,7 @@ std::optional<Frame> FrameDecoder::poll() noexcept {
 
 void FrameDecoder::reset() noexcept {
   start_ = end_ = pending_ = 0;
+  pending_since_us_ = 0;
   skipping_ = false;
 }
 

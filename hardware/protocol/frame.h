@@ -10,7 +10,11 @@
 // returns each valid frame once. A header whose check byte fails or whose length exceeds the maximum
 // is rejected as soon as its 6 bytes are in, so a corrupted length never makes the receiver wait; a
 // frame whose CRC fails is dropped and the search restarts one byte after its start marker, so a
-// good frame hidden inside a bad candidate is still found. Fixed buffer of 2 * kMaxFrameSize bytes.
+// good frame hidden inside a bad candidate is still found. A frame whose header was accepted but
+// which is not complete frame_timeout_us after that (a truncated frame: its claimed length never
+// arrives) is discarded by expire(now_us) and the search restarts one byte after its marker, so
+// the traffic behind it is not held back. The decoder reads no clock: the caller passes the time.
+// Fixed buffer of 2 * kMaxFrameSize bytes.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -49,11 +53,18 @@ struct DecoderCounters {
   std::uint64_t length_errors = 0;  ///< headers rejected: check byte wrong or length > kMaxPayload
   std::uint64_t resyncs = 0;        ///< times sync was lost (each run of skipped bytes counts once)
   std::uint64_t bytes_skipped = 0;  ///< bytes discarded outside valid frames
+  std::uint64_t timeouts = 0;       ///< partial frames discarded by expire() (frame timeout)
 };
 
 class FrameDecoder {
  public:
   static constexpr std::size_t kBufferSize = 2 * kMaxFrameSize;
+  /// Default frame timeout: a 1034-byte frame takes 90 ms at 115,200 baud (the slowest link the
+  /// protocol is sized for), plus scheduling slack of a loaded desktop (docs/protocol.md).
+  static constexpr std::uint64_t kDefaultFrameTimeoutUs = 250000;
+
+  explicit FrameDecoder(std::uint64_t frame_timeout_us = kDefaultFrameTimeoutUs) noexcept
+      : frame_timeout_us_(frame_timeout_us) {}
 
   /// Appends as many of `bytes` as fit and returns how many were taken. Never 0 for a non-empty
   /// input once poll() has returned nullopt.
@@ -63,6 +74,7 @@ class FrameDecoder {
   std::optional<Frame> poll() noexcept;
 
   /// write + poll until `bytes` is used up, calling on_frame(const Frame&) for each valid frame.
+  /// The time is that of the last call that gave one (a decoder never given a time never expires).
   template <typename OnFrame>
   void feed(std::span<const std::uint8_t> bytes, OnFrame&& on_frame) {
     while (!bytes.empty()) {
@@ -70,6 +82,33 @@ class FrameDecoder {
       while (const auto frame = poll()) on_frame(*frame);
     }
   }
+  /// The same, the bytes arriving at `now_us` (a monotonic time): the bytes are decoded first (so a
+  /// frame they complete is delivered, however late), then a partial frame still incomplete and
+  /// older than the timeout is expired (expire). Only bytes arriving can be held back behind a
+  /// truncated frame, so expiring on arrival suffices; a quiet link needs no timer.
+  template <typename OnFrame>
+  void feed(std::span<const std::uint8_t> bytes, std::uint64_t now_us, OnFrame&& on_frame) {
+    now_us_ = now_us;
+    feed(bytes, on_frame);
+    expire(now_us, on_frame);
+  }
+  /// Discards a partial frame whose header was accepted more than frame_timeout_us before `now_us`
+  /// (counted in `timeouts`, its bytes in bytes_skipped), resyncs one byte after its marker and
+  /// delivers the frames found in the bytes it held. Returns true if it discarded one.
+  template <typename OnFrame>
+  bool expire(std::uint64_t now_us, OnFrame&& on_frame) {
+    now_us_ = now_us;
+    if (pending_ == 0 || frame_timeout_us_ == 0 || now_us < pending_since_us_ ||
+        now_us - pending_since_us_ <= frame_timeout_us_)
+      return false;
+    ++counters_.timeouts;
+    skip(1);
+    while (const auto frame = poll()) on_frame(*frame);
+    return true;
+  }
+  std::uint64_t frame_timeout_us() const noexcept { return frame_timeout_us_; }
+  /// 0: never expire a partial frame.
+  void set_frame_timeout_us(std::uint64_t us) noexcept { frame_timeout_us_ = us; }
 
   const DecoderCounters& counters() const noexcept { return counters_; }
   /// Bytes held that are not yet a frame or discarded (bytes = frame bytes + skipped + buffered).
@@ -86,6 +125,9 @@ class FrameDecoder {
   std::size_t end_ = 0;      ///< one past the last buffered byte
   std::size_t pending_ = 0;  ///< total size of the frame whose header at start_ was accepted, 0: none
   bool skipping_ = false;    ///< inside a run of skipped bytes (for counting resyncs)
+  std::uint64_t frame_timeout_us_;
+  std::uint64_t now_us_ = 0;            ///< the last time given (feed with a time, expire)
+  std::uint64_t pending_since_us_ = 0;  ///< when the header at start_ was accepted
   DecoderCounters counters_;
 };
 

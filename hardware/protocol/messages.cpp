@@ -71,6 +71,8 @@ const char* message_name(std::uint8_t type) noexcept {
       return "STATUS";
     case MsgType::stats:
       return "STATS";
+    case MsgType::run_end:
+      return "RUN_END";
     case MsgType::pil_command:
       return "PIL_COMMAND";
     case MsgType::telemetry_header:
@@ -359,6 +361,42 @@ void read_payload(Reader& r, TargetStats& m) noexcept {
   m.stack_used_bytes = r.u32();
   m.stack_size_bytes = r.u32();
   m.telemetry_dropped = r.u32();
+}
+
+// ---- RUN_END: u32 run, u64 first_tick, u64 last_tick, u16 decimation, u64 samples, u32 frames,
+// u8 state (idle or faulted), u8 fault (none exactly when idle); the counts must agree
+namespace {
+bool valid_run_end(const RunEnd& m) noexcept {
+  if (m.decimation == 0 || m.state == TargetState::running) return false;
+  if ((m.state == TargetState::idle) != (m.fault == FaultCode::none)) return false;
+  if (m.samples == 0) return m.last_tick == m.first_tick && m.frames == 0;
+  // Unsigned arithmetic wraps alike on both ends: the check is exact, also for absurd values.
+  return m.frames >= 1 && m.frames <= m.samples &&
+         m.last_tick - m.first_tick == (m.samples - 1) * m.decimation;
+}
+}  // namespace
+
+void write_payload(Writer& w, const RunEnd& m) noexcept {
+  if (!valid_run_end(m)) w.fail();
+  w.u32(m.run);
+  w.u64(m.first_tick);
+  w.u64(m.last_tick);
+  w.u16(m.decimation);
+  w.u64(m.samples);
+  w.u32(m.frames);
+  write_enum(w, m.state, 3);
+  write_enum(w, m.fault, kFaultCodeCount);
+}
+void read_payload(Reader& r, RunEnd& m) noexcept {
+  m.run = r.u32();
+  m.first_tick = r.u64();
+  m.last_tick = r.u64();
+  m.decimation = r.u16();
+  m.samples = r.u64();
+  m.frames = r.u32();
+  m.state = read_enum<TargetState>(r, 3);
+  m.fault = read_enum<FaultCode>(r, kFaultCodeCount);
+  if (r.ok() && !valid_run_end(m)) r.fail();
 }
 
 // ---- STOP: empty

@@ -22,7 +22,9 @@ namespace smc::protocol {
 
 /// 2: START_RUN carries a run mode; PIL_SENSORS / PIL_COMMAND (processor-in-the-loop) and
 /// GET_STATS / STATS (the target's execution profile) are new.
-inline constexpr std::uint16_t kProtocolVersion = 2;
+/// 3: RUN_END (each run's accounting: first/last sample tick, samples, frames), repeated after
+/// heartbeat echoes; a STATUS busy answering START_RUN during a run carries that run's first tick.
+inline constexpr std::uint16_t kProtocolVersion = 3;
 inline constexpr std::size_t kFirmwareIdMax = 31;
 inline constexpr std::size_t kMaxChannels = 32;
 inline constexpr std::size_t kChannelNameMax = 15;
@@ -51,6 +53,7 @@ enum class MsgType : std::uint8_t {
   get_stats = 0x25,    ///< H->T, answered by stats
   status = 0x30,       ///< T->H: answer to a command, or unsolicited on a state change / fault
   stats = 0x31,        ///< T->H: the target's execution profile
+  run_end = 0x32,      ///< T->H: a run's end and its accounting (unsolicited, repeated)
   telemetry_header = 0x40,  ///< T->H: the channel list
   telemetry = 0x41,         ///< T->H: a batch of samples
   pil_command = 0x42,       ///< T->H: the drive's command for one PIL step
@@ -236,6 +239,25 @@ struct Status {
   friend bool operator==(const Status&, const Status&) = default;
 };
 
+/// The end of a run and what the host needs to count every sample of it (unsolicited, sent after the
+/// run's last TELEMETRY and its end STATUS, then again after each of the next HEARTBEAT echoes,
+/// up to kRunEndRepeats times, until the next START_RUN). Samples are at first_tick + i * decimation,
+/// i < samples, so last_tick = first_tick + (samples - 1) * decimation; no sample: last = first.
+struct RunEnd {
+  static constexpr MsgType kType = MsgType::run_end;
+  std::uint32_t run = 0;         ///< the target's run number (1, 2, ... since its start)
+  std::uint64_t first_tick = 0;  ///< tick of the run's first sample (the START_RUN answer's tick)
+  std::uint64_t last_tick = 0;   ///< tick of its last sample
+  std::uint16_t decimation = 1;  ///< >= 1
+  std::uint64_t samples = 0;     ///< samples taken into TELEMETRY frames (sent or dropped)
+  std::uint32_t frames = 0;      ///< TELEMETRY frames of the run (sent or dropped): sequences 0 .. frames-1
+  TargetState state = TargetState::idle;  ///< after the run: idle (fault none) or faulted
+  FaultCode fault = FaultCode::none;
+  friend bool operator==(const RunEnd&, const RunEnd&) = default;
+};
+/// How many times the target repeats RUN_END (after HEARTBEAT echoes) beyond the first copy.
+inline constexpr std::uint8_t kRunEndRepeats = 25;
+
 struct TelemetryChannel {
   FixedString<kChannelNameMax> name;  ///< non-empty, e.g. "theta_err"
   FixedString<kChannelUnitMax> unit;  ///< e.g. "rad/s", "-" for none
@@ -284,6 +306,7 @@ void write_payload(Writer& w, const PilSensors& m) noexcept;
 void write_payload(Writer& w, const PilCommand& m) noexcept;
 void write_payload(Writer& w, const GetStats& m) noexcept;
 void write_payload(Writer& w, const TargetStats& m) noexcept;
+void write_payload(Writer& w, const RunEnd& m) noexcept;
 void read_payload(Reader& r, Hello& m) noexcept;
 void read_payload(Reader& r, Heartbeat& m) noexcept;
 void read_payload(Reader& r, ParamRead& m) noexcept;
@@ -300,6 +323,7 @@ void read_payload(Reader& r, PilSensors& m) noexcept;
 void read_payload(Reader& r, PilCommand& m) noexcept;
 void read_payload(Reader& r, GetStats& m) noexcept;
 void read_payload(Reader& r, TargetStats& m) noexcept;
+void read_payload(Reader& r, RunEnd& m) noexcept;
 
 /// Writes the complete frame of `m` into `out`; returns its size, 0 if `m` is invalid or `out` is
 /// too small (kMaxFrameSize always suffices).

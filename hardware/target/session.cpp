@@ -39,6 +39,7 @@ constexpr bool is_host_command(std::uint8_t type) noexcept {
     case MsgType::param_value:
     case MsgType::status:
     case MsgType::stats:
+    case MsgType::run_end:
     case MsgType::telemetry_header:
     case MsgType::telemetry:
     case MsgType::pil_command:
@@ -60,7 +61,12 @@ protocol::FixedString<protocol::kFirmwareIdMax> firmware_string(const char* id) 
 
 TargetSession::TargetSession(const TargetConfig& config, TargetBackend& backend, ByteSink& sink,
                              const protocol::ParamSet& initial, control::ControllerKind initial_kind) noexcept
-    : config_(config), backend_(backend), sink_(sink), params_(initial), kind_(initial_kind) {
+    : config_(config),
+      backend_(backend),
+      sink_(sink),
+      decoder_(config.frame_timeout_us),
+      params_(initial),
+      kind_(initial_kind) {
   hello_.role = protocol::Role::target;
   hello_.schema_hash = protocol::schema_hash();
   hello_.tick_Hz = config_.tick_Hz;
@@ -91,8 +97,8 @@ void TargetSession::send_status(std::uint8_t answers, CommandResult result) noex
   send(s);
 }
 
-void TargetSession::on_bytes(std::span<const std::uint8_t> bytes, std::uint64_t /*now_us*/) noexcept {
-  decoder_.feed(bytes, [&](const protocol::Frame& frame) { handle(frame); });
+void TargetSession::on_bytes(std::span<const std::uint8_t> bytes, std::uint64_t now_us) noexcept {
+  decoder_.feed(bytes, now_us, [&](const protocol::Frame& frame) { handle(frame); });
 }
 
 void TargetSession::handle(const protocol::Frame& frame) noexcept {
@@ -133,6 +139,12 @@ void TargetSession::handle(const protocol::Frame& frame) noexcept {
       // link). Between runs there is nothing to feed: a run starts with a fed watchdog.
       if (state_ == TargetState::running) backend_.feed_watchdog();
       send(m);
+      // The end of the last run again, after the echo (which keeps its round-trip time): a host that
+      // lost the first copy learns within a heartbeat period that the run is over.
+      if (run_end_repeats_left_ > 0 && state_ != TargetState::running && send(run_end_)) {
+        --run_end_repeats_left_;
+        ++counters_.run_end_repeats;
+      }
       return;
     }
     case MsgType::param_read: {
@@ -164,6 +176,17 @@ void TargetSession::handle(const protocol::Frame& frame) noexcept {
       if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
       if (!gate(false)) return;
       const CommandResult r = on_start(m);
+      if (r == CommandResult::busy && state_ == TargetState::running) {
+        // A retried START_RUN whose first answer was lost: the host anchors t = 0 on this tick.
+        protocol::Status st;
+        st.state = state_;
+        st.answers = frame.type;
+        st.result = r;
+        st.controller = kind_;
+        st.tick = first_tick_;
+        send(st);
+        return;
+      }
       send_status(frame.type, r);
       return;
     }
@@ -284,6 +307,9 @@ CommandResult TargetSession::on_start(const protocol::StartRun& m) noexcept {
   run_ticks_ = 0;
   gains_staged_ = false;  // begin_run took the current gains
   sequence_ = 0;
+  first_tick_ = last_sample_tick_ = tick_;  // the next tick is the run's first, always sampled
+  run_samples_ = 0;
+  run_end_repeats_left_ = 0;  // the previous run's end is old news
   batch_.channel_count = static_cast<std::uint8_t>(channels);
   batch_.decimation = m.decimation;
   batch_.sample_count = 0;
@@ -319,6 +345,16 @@ void TargetSession::end_run(FaultCode fault) noexcept {
   state_ = fault == FaultCode::none ? TargetState::idle : TargetState::faulted;
   fault_ = fault;
   send_status(0, CommandResult::ok);  // unsolicited: the run is over
+  run_end_.run = static_cast<std::uint32_t>(counters_.runs);
+  run_end_.first_tick = first_tick_;
+  run_end_.last_tick = run_samples_ == 0 ? first_tick_ : last_sample_tick_;
+  run_end_.decimation = static_cast<std::uint16_t>(decimation_);
+  run_end_.samples = run_samples_;
+  run_end_.frames = sequence_;
+  run_end_.state = state_;
+  run_end_.fault = fault_;
+  send(run_end_);
+  run_end_repeats_left_ = protocol::kRunEndRepeats;
 }
 
 void TargetSession::on_tick(std::uint64_t /*now_us*/) noexcept {
@@ -339,6 +375,8 @@ void TargetSession::on_tick(std::uint64_t /*now_us*/) noexcept {
   const bool more = backend_.tick(std::span<float>(values_.data(), channels), fault);
   if (run_ticks_ % decimation_ == 0) {
     if (batch_.sample_count == 0) batch_.tick = this_tick;
+    last_sample_tick_ = this_tick;
+    ++run_samples_;
     std::copy_n(values_.begin(), channels, batch_.values.begin() + batch_.sample_count * channels);
     if (++batch_.sample_count == samples_per_frame_) flush_batch();
   }
@@ -379,6 +417,7 @@ void TargetSession::on_link_lost() noexcept {
     batch_.sample_count = 0;
   }
   handshaken_ = false;
+  run_end_repeats_left_ = 0;
   decoder_.reset();
 }
 

@@ -5,15 +5,17 @@
 //
 // Inputs:  received bytes (on_bytes, any chunking) and one on_tick() per control tick, at tick_Hz,
 //          idle or not (the tick counter is the target's clock); both with a monotonic time in µs
-//          (unused today: the watchdog counts the drive's ticks; kept for link timeouts).
+//          (the decoder's frame timeout; the watchdog counts the drive's ticks).
 // Outputs: complete frames handed to a ByteSink (answers, unsolicited STATUS, TELEMETRY), and calls
 //          into a TargetBackend (the drive, control::Drive: with a plant simulation on smc-target,
 //          with the on-target plant or the host's plant (PIL) in the firmware).
-// Behaviour: handshake (HELLO) gating, parameter reads and validated writes (gains posted to the
-//          drive during a run; the drive applies them at its next tick boundary), controller and
-//          reference selection, runs with decimated, batched telemetry, STOP, faults. The heartbeat
-//          watchdog and its torque ramp are the drive's (control::DriveSupervisor): the session
-//          feeds it on every HEARTBEAT and ends the run when the drive reports heartbeat_timeout.
+// Behaviour: a run ends with its last TELEMETRY, an unsolicited STATUS and RUN_END (its accounting),
+//          RUN_END repeated after the next kRunEndRepeats HEARTBEAT echoes; handshake (HELLO) gating,
+//          parameter reads and validated writes (gains posted to the drive during a run; the drive applies
+//          them at its next tick boundary), controller and reference selection, runs with decimated, batched
+//          telemetry, STOP, faults. The heartbeat watchdog and its torque ramp are the drive's
+//          (control::DriveSupervisor): the session feeds it on every HEARTBEAT and ends the run when the
+//          drive reports heartbeat_timeout.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -86,6 +88,10 @@ struct TargetConfig {
   std::uint32_t tick_Hz = 5000;            ///< rate of on_tick() (position-controller ticks)
   std::uint64_t watchdog_us = 200000;      ///< a run expects a HEARTBEAT at least this often (0: none)
   std::uint32_t ramp_ticks = 50;           ///< watchdog torque ramp 1 -> 0 (about 10 ms of ticks)
+  /// A received frame not complete this long after its header is discarded (FrameDecoder::expire):
+  /// the host's frames are at most 99 bytes (9 ms at 115,200 baud), and a truncated one must not
+  /// hold the heartbeats behind it past the watchdog (50 + one heartbeat period < 200 ms).
+  std::uint64_t frame_timeout_us = 50000;
 };
 
 /// Counters of the session (the decoder's are in decoder_counters()).
@@ -101,6 +107,7 @@ struct SessionCounters {
   std::uint64_t runs = 0;               ///< runs started
   std::uint64_t watchdog_trips = 0;     ///< runs ended by the drive's watchdog (heartbeat_timeout)
   std::uint64_t pil_steps = 0;          ///< PIL_COMMAND frames sent
+  std::uint64_t run_end_repeats = 0;    ///< RUN_END copies sent after HEARTBEAT echoes
 };
 
 class TargetSession {
@@ -129,6 +136,8 @@ class TargetSession {
   protocol::RunMode mode() const noexcept { return mode_; }
   std::uint32_t samples_per_frame() const noexcept { return samples_per_frame_; }
   std::uint64_t run_ticks() const noexcept { return run_ticks_; }  ///< ticks of the current/last run
+  /// The last run's RUN_END (run 0: no run has ended yet).
+  const protocol::RunEnd& last_run_end() const noexcept { return run_end_; }
   const protocol::DecoderCounters& decoder_counters() const noexcept { return decoder_.counters(); }
   const SessionCounters& counters() const noexcept { return counters_; }
   const TargetConfig& config() const noexcept { return config_; }
@@ -170,6 +179,11 @@ class TargetSession {
   std::uint32_t duration_ticks_ = 0;
   std::uint64_t run_ticks_ = 0;
   std::uint32_t sequence_ = 0;
+  std::uint64_t first_tick_ = 0;  ///< tick of the run's first sample
+  std::uint64_t last_sample_tick_ = 0;
+  std::uint64_t run_samples_ = 0;  ///< samples of this run (in frames sent or dropped)
+  protocol::RunEnd run_end_{};     ///< the last run's end, repeated after heartbeat echoes
+  std::uint8_t run_end_repeats_left_ = 0;
   std::array<float, protocol::kMaxChannels> values_{};
   protocol::Telemetry batch_{};
   SessionCounters counters_;

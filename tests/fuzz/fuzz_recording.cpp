@@ -46,7 +46,7 @@ void round_trip(const QByteArray& rest) {
   for (qsizetype i = 1; i + 1 < parts.size() && channels.size() < 64; i += 2)
     channels.push_back({QString::fromUtf8(parts[i]), QString::fromUtf8(parts[i + 1])});
   TelemetryRecorder rec;
-  if (!rec.open(scratch_path(), channels, 5000, id)) return;
+  if (!rec.open(scratch_path(), channels, 5000, id, 7)) return;
   std::vector<float> values(2 * channels.size(), 0.25f), scales(channels.size(), 1.0f);
   rec.append(7, 3, channels.size(), 2, values.data(), scales.data());
   rec.close();

@@ -1,6 +1,7 @@
 // libFuzzer target of the protocol decoder (docs/protocol.md, "Fuzzing"). The first input byte picks
 // a mode and a chunk size:
-//   even: the rest is a raw byte stream, fed to a FrameDecoder in chunks;
+//   even: the rest is a raw byte stream, fed to a FrameDecoder in chunks (bit 1 set: with arrival
+//         times, 7 ms a chunk, so partial frames expire on the way);
 //   odd:  the rest is [type, payload...], framed with encode_frame and embedded between garbage
 //         taken from the input, so the typed decoders see valid frames with arbitrary payloads.
 // For every frame delivered, and at the end, it checks (trapping on failure, under ASan/UBSan):
@@ -97,6 +98,9 @@ void check_frame(const Frame& f) {
     case MsgType::stats:
       check_typed<TargetStats>(f);
       break;
+    case MsgType::run_end:
+      check_typed<RunEnd>(f);
+      break;
     case MsgType::telemetry: {
       check_typed<Telemetry>(f);
       Telemetry t;
@@ -110,17 +114,26 @@ void check_frame(const Frame& f) {
   }
 }
 
-// Feeds `bytes` in chunks of `chunk`, checking every frame; returns the bytes in frames.
+// Feeds `bytes` in chunks of `chunk`, checking every frame; returns the bytes in frames. With
+// `timed`, each chunk arrives 7 ms after the last (the frame timeout is 50 ms), so partial frames
+// expire on the way and the invariant must hold across the resyncs.
 std::uint64_t run(FrameDecoder& d, std::span<const std::uint8_t> bytes, std::size_t chunk,
-                  std::uint64_t& frames) {
+                  std::uint64_t& frames, bool timed = false) {
   std::uint64_t frame_bytes = 0;
+  const auto on = [&](const Frame& f) {
+    check_frame(f);
+    frame_bytes += f.payload.size() + kFrameOverhead;
+    ++frames;
+  };
+  std::uint64_t t_us = 0;
   for (std::size_t i = 0; i < bytes.size(); i += chunk) {
-    d.feed(bytes.subspan(i, std::min(chunk, bytes.size() - i)), [&](const Frame& f) {
-      check_frame(f);
-      frame_bytes += f.payload.size() + kFrameOverhead;
-      ++frames;
-    });
+    const auto piece = bytes.subspan(i, std::min(chunk, bytes.size() - i));
+    if (timed)
+      d.feed(piece, t_us += 7000, on);
+    else
+      d.feed(piece, on);
   }
+  if (timed) d.expire(t_us + 1000000, on);
   return frame_bytes;
 }
 
@@ -131,11 +144,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t mode = data[0];
   const std::size_t chunk = 1 + (mode >> 1) * 9u;  // 1 .. 1144 bytes
   const std::span<const std::uint8_t> rest(data + 1, size - 1);
-  FrameDecoder d;
+  FrameDecoder d(50000);
   std::uint64_t frames = 0;
   std::uint64_t frame_bytes = 0;
   if ((mode & 1) == 0) {
-    frame_bytes = run(d, rest, chunk, frames);
+    frame_bytes = run(d, rest, chunk, frames, (mode & 2) != 0);
   } else {
     if (rest.empty()) return 0;
     // [type][payload]: frame the payload (up to the maximum) and put the input's tail, with its start

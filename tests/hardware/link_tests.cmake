@@ -2,6 +2,8 @@
 # socat pty pair and over TCP (one source, built twice).
 set(SMC_LINK_LIBS smc_hardware smc_model smc_protocol smc_control Qt6::Network Qt6::SerialPort)
 smc_add_test(test_link_units SOURCES test_link_units.cpp LIBS ${SMC_LINK_LIBS})
+# The run's accounting (RUN_END, t = 0, losses at the start and the end) against a scripted target.
+smc_add_test(test_link_runs SOURCES test_link_runs.cpp LIBS ${SMC_LINK_LIBS})
 # The figures derived from STATS (load, cost, jitter, stack).
 smc_add_test(test_target_stats SOURCES test_target_stats.cpp LIBS smc_hardware smc_protocol)
 if(TARGET smc-target)

@@ -231,6 +231,8 @@ struct RunResult {
   Status start{};
   Status end{};
   bool ended = false;
+  RunEnd run_end{};  // the run's accounting (protocol 3), if it came before the loop ended
+  bool got_run_end = false;
   std::vector<Telemetry> frames;  // as delivered, in order
   SequenceTracker seq;
   long longest_silence_ms = 0;    // the longest wall-time gap between two received frames during the run
@@ -297,6 +299,13 @@ RunResult run(Client& c, StartRun start, bool heartbeats = true, int timeout_ms 
         case MsgType::heartbeat: {
           Heartbeat h;
           if (decode_message(fr, h) != DecodeStatus::ok) ++r.undecodable;
+          break;
+        }
+        case MsgType::run_end: {
+          if (decode_message(fr, r.run_end) != DecodeStatus::ok)
+            ++r.undecodable;
+          else
+            r.got_run_end = true;
           break;
         }
         default:

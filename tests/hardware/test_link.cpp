@@ -228,6 +228,27 @@ class TestLink : public QObject {
     QVERIFY(link->counters().rtt_ms >= 0.0);
   }
 
+  void a_150_ms_stall_is_survived_with_the_default_options() {
+    // The target freezes for 150 ms mid-run (the document says the host tolerates stalls): with the
+    // default LinkOptions the run goes on and completes with every sample. The old 60 ms silence
+    // timeout dropped the link here.
+    QCOMPARE(fx->start({QStringLiteral("--speed"), QStringLiteral("4"), QStringLiteral("--stall-ms-at"),
+                        QStringLiteral("200:150")}),
+             QString());
+    make_link();
+    QVERIFY(connect_link(LinkOptions{}));
+    QSignalSpy finished(link.get(), &TargetLink::run_finished);
+    link->start_run(run_request(paper()));
+    QVERIFY(finished.wait(20000));
+    const auto summary = finished.takeFirst().at(0).value<RunSummary>();
+    QCOMPARE(summary.end, QStringLiteral("completed"));
+    QVERIFY(summary.complete());
+    QCOMPARE(summary.samples, std::uint64_t{10000});
+    QVERIFY2(link->counters().rx_gap_max_ms >= 140.0,
+             qPrintable(QString::number(link->counters().rx_gap_max_ms)));
+    QCOMPARE(link->state(), LinkState::ready);
+  }
+
   void schema_mismatch_is_refused() {
     QCOMPARE(fx->start(), QString());
     link = std::make_unique<TargetLink>();
@@ -327,7 +348,9 @@ class TestLink : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(down_ms >= 0, 2000);
     const qint64 noticed_ms = down_ms - killed_ms;
     qInfo("disconnect noticed %lld ms after the kill", static_cast<long long>(noticed_ms));
-    QVERIFY2(noticed_ms <= 100, qPrintable(QString::number(noticed_ms)));
+    // TCP: the closed socket, at once; a pty (socat keeps it open): the silence timeout, 500 ms by
+    // default. A run must end within 1 s of the link falling silent.
+    QVERIFY2(noticed_ms <= 1000, qPrintable(QString::number(noticed_ms)));
 
     // Everything older than a second was on disk before the disconnect, and it parses.
     Recording rec;

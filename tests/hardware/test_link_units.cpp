@@ -169,7 +169,7 @@ class TestLinkUnits : public QObject {
     TelemetryRecorder rec;
     QVERIFY(rec.open(
         path, {{QStringLiteral("a"), QStringLiteral("rad")}, {QStringLiteral("b"), QStringLiteral("A")}},
-        5000, QStringLiteral("fw 1")));
+        5000, QStringLiteral("fw 1"), 100));
     const float values[] = {1.5f, -2.0f, 0.1f, 3.0f, 7.0f, 8.0f};
     const float scales[] = {1.0f, 0.5f};
     rec.append(100, 2, 2, 3, values, scales);
@@ -375,8 +375,10 @@ class TestLinkUnits : public QObject {
     fake.quiet = true;
     QElapsedTimer t;
     t.start();
-    QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::disconnected, 2000);
-    QVERIFY2(t.elapsed() <= 150, qPrintable(QString::number(t.elapsed())));
+    QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::disconnected, 3000);
+    // Not before the silence timeout (500 ms by default), and within the 1 s a run may take to end.
+    QVERIFY2(t.elapsed() >= o.silence_timeout_ms - 20 && t.elapsed() <= 1000,
+             qPrintable(QString::number(t.elapsed())));
     QVERIFY(states.last().at(1).toString().contains(QStringLiteral("no data")));
     fake.quiet = false;
     QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::ready, 5000);  // reconnected

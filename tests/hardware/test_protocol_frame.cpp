@@ -217,6 +217,65 @@ class TestProtocolFrame : public QObject {
     QCOMPARE(d.counters().bytes_skipped, std::uint64_t{100});
   }
 
+  void truncatedHeaderExpiresAndTheTrafficBehindItIsDelivered() {
+    // A valid header claiming 1024 bytes, cut after its 6 bytes, then heartbeats every 20 ms. Without
+    // a time the decoder waits for 1034 bytes (74 heartbeats: 1.5 s); with one it resyncs once the
+    // partial frame is older than its timeout, and delivers the heartbeats it held.
+    const Bytes big = frame_of(0x41, Bytes(1024, 0x11));
+    FrameDecoder d(50000);
+    std::vector<Got> got;
+    const auto on = [&](const Frame& f) {
+      got.push_back({f.type, Bytes(f.payload.begin(), f.payload.end())});
+    };
+    std::uint64_t t_us = 1000000;
+    d.feed(std::span(big).first(kHeaderSize), t_us, on);
+    std::uint32_t sent = 0;
+    std::uint64_t first_delivery_us = 0;
+    for (; sent < 20; ++sent) {
+      t_us += 20000;
+      const Bytes hb = heartbeat(sent);
+      d.feed(hb, t_us, on);
+      if (!got.empty() && first_delivery_us == 0) first_delivery_us = t_us;
+    }
+    QCOMPARE(d.counters().timeouts, std::uint64_t{1});
+    QCOMPARE(got.size(), std::size_t{sent});  // every heartbeat, none lost
+    for (std::uint32_t i = 0; i < sent; ++i) QCOMPARE(got[i].payload[0], static_cast<std::uint8_t>(i));
+    // Delivered at the first arrival more than 50 ms after the header: 60 ms (3 heartbeats held).
+    QCOMPARE(first_delivery_us, std::uint64_t{1000000 + 60000});
+    QCOMPARE(d.counters().bytes_skipped, std::uint64_t{kHeaderSize});
+    QVERIFY(counters_consistent(d, got));
+
+    // The same stream without a time (or with the timeout off) holds them all back.
+    FrameDecoder off(0);
+    std::vector<Got> none;
+    off.feed(std::span(big).first(kHeaderSize), 0, [&](const Frame&) { none.push_back({}); });
+    for (std::uint32_t i = 0; i < 20; ++i)
+      off.feed(heartbeat(i), 20000u * (i + 1), [&](const Frame&) { none.push_back({}); });
+    QVERIFY(none.empty());
+    QCOMPARE(off.counters().timeouts, std::uint64_t{0});
+  }
+
+  void aFrameCompletedLateIsStillDelivered() {
+    // Its rest arrives after the timeout, in one piece: decoded before anything expires.
+    const Bytes hb = heartbeat(9);
+    FrameDecoder d(50000);
+    std::vector<Got> got;
+    const auto on = [&](const Frame& f) {
+      got.push_back({f.type, Bytes(f.payload.begin(), f.payload.end())});
+    };
+    d.feed(std::span(hb).first(7), 0, on);
+    d.feed(std::span(hb).subspan(7), 500000, on);
+    QCOMPARE(got.size(), std::size_t{1});
+    QCOMPARE(d.counters().timeouts, std::uint64_t{0});
+    // expire() alone, on a stale partial frame with nothing behind it: discarded, counted.
+    d.feed(std::span(hb).first(8), 600000, on);
+    QVERIFY(!d.expire(640000, on));
+    QVERIFY(d.expire(650001, on));
+    QCOMPARE(d.counters().timeouts, std::uint64_t{1});
+    QCOMPARE(got.size(), std::size_t{1});
+    QVERIFY(counters_consistent(d, got));
+  }
+
   void writeTakesWhatFits() {
     FrameDecoder d;
     const Bytes junk(3 * FrameDecoder::kBufferSize, 0x00);

@@ -76,7 +76,7 @@ void check_exact_length(const M& m) {
 
 Hello example_hello() {
   Hello h;
-  h.protocol_version = kProtocolVersion;
+  h.protocol_version = 2;  // example 5 of docs/protocol.md is a version-2 HELLO (same layout)
   h.role = Role::target;
   h.schema_hash = 0x12345678;
   h.tick_Hz = 10000;
@@ -109,6 +109,11 @@ Telemetry example_telemetry() {
   t.values[2] = 0.25f;
   t.values[3] = 2.0f;
   return t;
+}
+
+// docs/protocol.md example 11: the end of a 10,000-sample run at decimation 1 (21 samples a frame).
+RunEnd example_run_end() {
+  return RunEnd{1, 1000, 10999, 1, 10000, 477, TargetState::idle, FaultCode::none};
 }
 
 }  // namespace
@@ -146,6 +151,12 @@ class TestProtocolMessages : public QObject {
     check_round_trip(GetStats{});
     check_round_trip(TargetStats{25000000, 10000, 123456789012ull, 3, 4100, 5200, 4000, 120, 2048, 16384, 7});
     check_round_trip(Stop{});
+    check_round_trip(example_run_end());
+    check_round_trip(RunEnd{2, 20000, 20040, 4, 11, 2, TargetState::faulted, FaultCode::heartbeat_timeout});
+    check_round_trip(
+        RunEnd{3, 77, 77, 1, 0, 0, TargetState::idle, FaultCode::none});  // stopped before a tick
+    check_round_trip(RunEnd{0xFFFFFFFFu, 0, 0xFFFFFFFFFFFFFFFCull, 2, 0x7FFFFFFFFFFFFFFFull, 0xFFFFFFFFu,
+                            TargetState::idle, FaultCode::none});
     check_round_trip(Status{TargetState::running, FaultCode::none, 0x22, CommandResult::ok,
                             ControllerKind::reaching_law, 0x0102030405060708ull});
     check_round_trip(Status{TargetState::faulted, FaultCode::heartbeat_timeout, 0, CommandResult::faulted,
@@ -213,6 +224,63 @@ class TestProtocolMessages : public QObject {
              (Bytes{0xA5, 0x5A, 0x41, 0x20, 0x00, 0x16, 0x07, 0x00, 0x00, 0x00, 0xE8, 0x03, 0x00, 0x00,
                     0x00, 0x00, 0x00, 0x00, 0x02, 0x00, 0x02, 0x02, 0x00, 0x00, 0x80, 0x3F, 0x00, 0x00,
                     0x00, 0xBF, 0x00, 0x00, 0x80, 0x3E, 0x00, 0x00, 0x00, 0x40, 0x97, 0x0A, 0xB2, 0xBD}));
+    QCOMPARE(
+        encode(example_run_end()),
+        (Bytes{0xA5, 0x5A, 0x32, 0x24, 0x00, 0x98, 0x01, 0x00, 0x00, 0x00, 0xE8, 0x03, 0x00, 0x00, 0x00, 0x00,
+               0x00, 0x00, 0xF7, 0x2A, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x01, 0x00, 0x10, 0x27, 0x00, 0x00,
+               0x00, 0x00, 0x00, 0x00, 0xDD, 0x01, 0x00, 0x00, 0x00, 0x00, 0x80, 0x70, 0x70, 0xCB}));
+    QCOMPARE(
+        encode(RunEnd{2, 20000, 20040, 4, 11, 2, TargetState::faulted, FaultCode::heartbeat_timeout}),
+        (Bytes{0xA5, 0x5A, 0x32, 0x24, 0x00, 0x98, 0x02, 0x00, 0x00, 0x00, 0x20, 0x4E, 0x00, 0x00, 0x00, 0x00,
+               0x00, 0x00, 0x48, 0x4E, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x04, 0x00, 0x0B, 0x00, 0x00, 0x00,
+               0x00, 0x00, 0x00, 0x00, 0x02, 0x00, 0x00, 0x00, 0x02, 0x01, 0x1A, 0xF5, 0xBD, 0xEE}));
+    QCOMPARE(QString::fromLatin1(message_name(0x32)), QStringLiteral("RUN_END"));
+  }
+
+  void runEndCountsMustAgree() {
+    // Refused by the encoder and, as bytes, by the decoder: a RUN_END the host could not count with.
+    const RunEnd good = example_run_end();
+    Bytes p = payload_of(good);
+    const auto refused = [](const RunEnd& m) {
+      if (!encode(m).empty()) return false;
+      // The same fields written raw (as a broken target would): malformed.
+      Bytes raw(36);
+      Writer w(raw);
+      w.u32(m.run);
+      w.u64(m.first_tick);
+      w.u64(m.last_tick);
+      w.u16(m.decimation);
+      w.u64(m.samples);
+      w.u32(m.frames);
+      w.u8(static_cast<std::uint8_t>(m.state));
+      w.u8(static_cast<std::uint8_t>(m.fault));
+      return w.ok() && decode_payload<RunEnd>(raw) == DecodeStatus::malformed;
+    };
+    RunEnd m = good;
+    m.state = TargetState::running;
+    QVERIFY(refused(m));
+    m = good;
+    m.fault = FaultCode::overcurrent;  // idle with a fault
+    QVERIFY(refused(m));
+    m = good;
+    m.state = TargetState::faulted;  // faulted without one
+    QVERIFY(refused(m));
+    m = good;
+    m.decimation = 0;
+    QVERIFY(refused(m));
+    m = good;
+    m.last_tick += 1;  // not first + (samples - 1) * decimation
+    QVERIFY(refused(m));
+    m = good;
+    m.frames = 0;  // samples in no frame
+    QVERIFY(refused(m));
+    m = good;
+    m.frames = 10001;  // more frames than samples
+    QVERIFY(refused(m));
+    m = RunEnd{3, 77, 78, 1, 0, 0, TargetState::idle, FaultCode::none};  // no sample, yet a last tick
+    QVERIFY(refused(m));
+    p[34] = 3;  // the state byte (offset 34) out of range
+    QCOMPARE(decode_payload<RunEnd>(p), DecodeStatus::malformed);
   }
 
   void documentedFramesDecode() {
@@ -257,6 +325,7 @@ class TestProtocolMessages : public QObject {
     check_exact_length(GetStats{});
     check_exact_length(TargetStats{});
     check_exact_length(Status{});
+    check_exact_length(example_run_end());
     check_exact_length(example_header());
     check_exact_length(example_telemetry());
   }
@@ -372,7 +441,8 @@ class TestProtocolMessages : public QObject {
   }
 
   void handshake() {
-    const Hello target = example_hello();
+    Hello target = example_hello();
+    target.protocol_version = kProtocolVersion;
     Hello host;
     host.schema_hash = target.schema_hash;
     QCOMPARE(check_hello(host, target), HandshakeResult::ok);
@@ -381,7 +451,7 @@ class TestProtocolMessages : public QObject {
     other.schema_hash ^= 1;
     QCOMPARE(check_hello(other, target), HandshakeResult::schema_mismatch);
     other = host;
-    other.protocol_version = 1;  // a version-1 host cannot drive a version-2 target
+    other.protocol_version = 2;  // a version-2 host cannot drive a version-3 target (no RUN_END)
     QCOMPARE(check_hello(other, target), HandshakeResult::version_mismatch);
     QCOMPARE(check_hello(target, target), HandshakeResult::same_role);
     other = host;

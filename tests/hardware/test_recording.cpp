@@ -27,7 +27,7 @@ class TestRecording : public QObject {
         {QStringLiteral("x [y"), QStringLiteral("V,s")},
     };
     TelemetryRecorder rec;
-    QVERIFY(rec.open(path, channels, 5000, id));
+    QVERIFY(rec.open(path, channels, 5000, id, 10));
     // A NaN with its sign bit set: to_chars writes "-nan", which no reader took back.
     const float values[] = {1.0f, -std::numeric_limits<float>::quiet_NaN(), 3.0f, 4.0f, 5.0f, 6.0f, 7.0f,
                             8.0f};
@@ -40,7 +40,7 @@ class TestRecording : public QObject {
     const QByteArray bytes = f.readAll();
     f.close();
     QVERIFY(bytes.startsWith(
-        "# smc-workbench hardware recording, firmware \"fw \\\"q\\\", v1\\nline2\\\\x\\t\\u0001 "));
+        "# smc-workbench hardware recording, format 2, firmware \"fw \\\"q\\\", v1\\nline2\\\\x\\t\\u0001 "));
 
     Recording r;
     QString err;

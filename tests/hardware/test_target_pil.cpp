@@ -29,6 +29,9 @@ class TestTargetPil : public QObject {
     Status s = r.sink.status();
     QCOMPARE(s.answers, std::uint8_t{0});  // the run's end
     QCOMPARE(s.state, TargetState::idle);
+    RunEnd e;  // a PIL run sends no telemetry: no samples to count
+    QVERIFY(r.sink.next(e));
+    QCOMPARE(e.samples, std::uint64_t{0});
     QCOMPARE(r.sink.status().answers, std::uint8_t{0x23});
   }
 

@@ -37,6 +37,8 @@ class TestTargetRun : public QObject {
     QCOMPARE(end.state, TargetState::idle);
     QCOMPARE(end.fault, FaultCode::none);
     QCOMPARE(end.tick, std::uint64_t{57});
+    RunEnd e;  // then the run's accounting (test_target_run_end checks its fields)
+    QVERIFY(r.sink.next(e));
     QVERIFY(r.sink.frames.empty());  // and nothing after the run's end, though ticks went on
     QCOMPARE(r.backend.ends, 1);
     QCOMPARE(r.backend.ticks, 50L);
@@ -97,6 +99,9 @@ class TestTargetRun : public QObject {
     s = r.sink.status();
     QCOMPARE(s.answers, std::uint8_t{0});  // the run's end ...
     QCOMPARE(s.state, TargetState::idle);
+    RunEnd e;
+    QVERIFY(r.sink.next(e));  // ... its accounting ...
+    QCOMPARE(e.samples, std::uint64_t{13});
     s = r.sink.status();
     QCOMPARE(s.answers, std::uint8_t{0x23});  // ... then the answer
     QCOMPARE(s.result, CommandResult::ok);
@@ -200,6 +205,9 @@ class TestTargetRun : public QObject {
     r.send(Heartbeat{5});
     Heartbeat hb;
     QVERIFY(r.sink.next(hb));
+    RunEnd e;  // after the echo, the faulted run's end again (the repeats of RUN_END)
+    QVERIFY(r.sink.next(e));
+    QCOMPARE(e.fault, FaultCode::heartbeat_timeout);
     r.send(Stop{});  // acknowledges the fault
     s = r.sink.status();
     QCOMPARE(s.answers, std::uint8_t{0x23});
