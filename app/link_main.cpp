@@ -409,7 +409,8 @@ int main(int argc, char** argv) {
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    const int code = cli.exit(e);
+    return code == 0 ? 0 : 2;  // --help: 0; any usage error: 2, as documented (CLI11's own codes vary)
   }
   if (*ports) {
     for (const auto& p : available_serial_ports()) std::printf("%s\n", qPrintable(p));

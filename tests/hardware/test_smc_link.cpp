@@ -1,5 +1,9 @@
 // The smc-link command line against smc-target over TCP: info, get, set (read-back and refusal),
 // run with recording.
+#include <QElapsedTimer>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QTest>
 
@@ -80,7 +84,8 @@ class TestSmcLink : public QObject {
         {QStringLiteral("run"), ep, QStringLiteral(SMC_PAPER_SCENARIO), QStringLiteral("--out"), out});
     QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
     QVERIFY2(r.out.contains(QStringLiteral("end completed")), qPrintable(r.out));
-    QVERIFY(r.out.contains(QStringLiteral("lost frames 0")));
+    QVERIFY(r.out.contains(QStringLiteral("lost frames 0 of 477")));
+    QVERIFY(r.out.contains(QStringLiteral("samples 10000 of 10000 (0 missing)")));
     hardware::Recording rec;
     QString err;
     QVERIFY2(hardware::read_recording(out + QStringLiteral("/recording.csv"), rec, err), qPrintable(err));
@@ -95,6 +100,51 @@ class TestSmcLink : public QObject {
     QVERIFY2(info.out.contains(QStringLiteral("load      mean ")) &&
                  !info.out.contains(QStringLiteral("load      mean not")),
              qPrintable(info.out));
+  }
+
+  void lossy_run_ends_and_says_what_is_missing() {
+    // Defect 1 of issue 10: on a lossy link (corrupted and dropped bytes, a fixed seed) a run used to
+    // hang when its end STATUS was lost, or report "completed", exit 0, with no samples. It must end,
+    // exit 3, and its report count the missing samples (nearly all: a 1 KB frame rarely survives).
+    test::LinkFixture lossy{true};
+    QCOMPARE(lossy.start({QStringLiteral("--speed"), QStringLiteral("8"), QStringLiteral("--corrupt-bytes"),
+                          QStringLiteral("0.5"), QStringLiteral("--drop-bytes"), QStringLiteral("0.5"),
+                          QStringLiteral("--seed"), QStringLiteral("3")}),
+             QString());
+    const QString out = lossy.dir() + QStringLiteral("/lossy");
+    const auto r =
+        smc_link({QStringLiteral("run"), lossy.endpoint().to_string(), QStringLiteral(SMC_PAPER_SCENARIO),
+                  QStringLiteral("--out"), out, QStringLiteral("--connect-timeout"), QStringLiteral("50")});
+    QVERIFY2(r.code == 3, qPrintable(QStringLiteral("exit %1\n%2%3").arg(r.code).arg(r.err, r.out)));
+    QVERIFY2(r.out.startsWith(QStringLiteral("end incomplete: completed with ")), qPrintable(r.out));
+    QFile f(out + QStringLiteral("/run.json"));
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QJsonObject j = QJsonDocument::fromJson(f.readAll()).object();
+    QCOMPARE(j.value(QStringLiteral("format")).toString(), QStringLiteral("smc-link run report"));
+    QCOMPARE(j.value(QStringLiteral("exit_code")).toInt(), 3);
+    QVERIFY(j.value(QStringLiteral("end_confirmed")).toBool());
+    QVERIFY(!j.value(QStringLiteral("complete")).toBool());
+    QCOMPARE(j.value(QStringLiteral("samples_expected")).toInteger(), 10000);
+    const auto missing = j.value(QStringLiteral("samples_missing")).toInteger();
+    QVERIFY(missing > 0);
+    QCOMPARE(missing + j.value(QStringLiteral("samples_received")).toInteger(), 10000);
+    // The recording says the same in its end line.
+    hardware::Recording rec;
+    QString err;
+    QVERIFY2(hardware::read_recording(out + QStringLiteral("/recording.csv"), rec, err), qPrintable(err));
+    QVERIFY(rec.end.has_value());
+    QCOMPARE(static_cast<qint64>(rec.end->samples_missing), missing);
+    QCOMPARE(static_cast<qint64>(rec.ticks.size()), 10000 - missing);
+  }
+
+  void link_options_are_checked() {
+    const auto r =
+        smc_link({QStringLiteral("info"), ep, QStringLiteral("--silence-timeout-ms"), QStringLiteral("10")});
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(QStringLiteral("--silence-timeout-ms")), qPrintable(r.err));
+    const auto h = smc_link({QStringLiteral("run"), QStringLiteral("--help")});
+    QVERIFY(h.out.contains(QStringLiteral("--request-timeout-ms")) &&
+            h.out.contains(QStringLiteral("--reconnect")));
   }
 
   void unreachable_target_fails_cleanly() {
