@@ -92,7 +92,8 @@ class TestTargetPanel : public QObject {
 
     // Connect: state ready, identity, counters, raw bytes.
     QVERIFY(!p->startButton()->isEnabled());
-    QCOMPARE(p->linkTimeoutSpin()->value(), 60);
+    QCOMPARE(p->linkTimeoutSpin()->value(),
+             smc::hardware::LinkOptions{}.silence_timeout_ms);  // the driver's default
     p->linkTimeoutSpin()->setValue(2000);
     QVERIFY(connect_panel(p, QStringLiteral("127.0.0.1:%1").arg(fx.endpoint().tcp_port)));
     QVERIFY2(p->stateLabel()->text().contains("ready"), qPrintable(p->stateLabel()->text()));
