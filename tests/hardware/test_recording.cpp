@@ -80,6 +80,42 @@ class TestRecording : public QObject {
     QVERIFY(std::isnan(r.columns[1][1]));  // what to_chars writes for a NaN reads back
   }
 
+  void formatTwoCarriesFirstTickAndTheEnd() {
+    const QByteArray v2 =
+        "# smc-workbench hardware recording, format 2, firmware \"fw\", tick_Hz 5000, first_tick 100\n"
+        "tick,t [s],a [rad]\n"
+        "104,0.0008000,1.5\n"
+        "# end \"completed\", confirmed 1, samples_expected 8, samples_received 1, samples_missing 7, "
+        "frames_expected 2, frames_lost 1, last_tick 107\n";
+    Recording r;
+    QString err;
+    QVERIFY2(parse_recording(v2, QStringLiteral("v2.csv"), r, err), qPrintable(err));
+    QCOMPARE(r.format, 2);
+    QCOMPARE(r.first_tick, std::optional<std::uint64_t>{100});
+    QCOMPARE(r.ticks, (std::vector<std::uint64_t>{104}));
+    QVERIFY(r.end.has_value());
+    QCOMPARE(r.end->end, QStringLiteral("completed"));
+    QCOMPARE(r.end->samples_missing, std::uint64_t{7});
+    QCOMPARE(r.end->last_tick, std::uint64_t{107});
+    // Cut before its end line (a crash): the rows read, no end.
+    QVERIFY(parse_recording(v2.left(v2.indexOf("# end")), QStringLiteral("v2.csv"), r, err));
+    QVERIFY(!r.end.has_value());
+    // A damaged end line names its line; a newer format is refused by name; format 2 needs first_tick.
+    QByteArray bad = v2;
+    bad.replace("samples_missing 7", "samples_missing x");
+    QVERIFY(!parse_recording(bad, QStringLiteral("v2.csv"), r, err));
+    QVERIFY2(err.contains(QStringLiteral("v2.csv:4:")), qPrintable(err));
+    bad = v2;
+    bad.replace("format 2", "format 3");
+    QVERIFY(!parse_recording(bad, QStringLiteral("v3.csv"), r, err));
+    QVERIFY2(err.contains(QStringLiteral("format 3")) && err.contains(QStringLiteral("1 to 2")),
+             qPrintable(err));
+    bad = v2;
+    bad.replace(", first_tick 100", "");
+    QVERIFY(!parse_recording(bad, QStringLiteral("v2.csv"), r, err));
+    QVERIFY2(err.contains(QStringLiteral("first_tick")), qPrintable(err));
+  }
+
   void badHeadersAreRefused() {
     Recording r;
     QString err;
