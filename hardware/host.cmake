@@ -8,6 +8,7 @@ add_library(smc_hardware STATIC
   target_link.cpp
   target_link_ops.cpp
   target_link_auth.cpp
+  target_link_runs.cpp
   target_stats.cpp
   link_thread.cpp
 )

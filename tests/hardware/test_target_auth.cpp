@@ -302,9 +302,12 @@ class TestTargetAuth : public QObject {
     r.sink.frames.clear();
     QVERIFY(!r.session->handshaken());
     r.send(Stop{});
-    Status end = r.sink.status();  // the unsolicited end of the run, then STOP's answer
+    Status end = r.sink.status();  // the unsolicited end of the run, its RUN_END, then STOP's answer
     QCOMPARE(end.answers, std::uint8_t{0});
     QCOMPARE(end.state, TargetState::idle);
+    RunEnd run_end;
+    QVERIFY(r.sink.next(run_end));
+    QCOMPARE(run_end.state, TargetState::idle);
     const Status s = r.sink.status();
     QCOMPARE(s.answers, std::uint8_t{0x23});
     QCOMPARE(s.result, CommandResult::ok);
