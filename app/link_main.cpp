@@ -45,7 +45,7 @@ struct Args {
   int decimation = 1;
   bool drive = false;
   int connect_timeout_s = 10;
-  std::string key_file;  ///< the link's pre-shared key (hardware/key_auth.h); empty: none
+  std::string key_file;           ///< the link's pre-shared key (hardware/key_auth.h); empty: none
   LinkOptions link;               ///< the timeouts below; connect/handshake from connect_timeout_s
   int handshake_timeout_ms = -1;  ///< -1: connect_timeout_s
   bool reconnect = false;
