@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "control/transforms.h"
 #include "model/metrics.h"
@@ -161,12 +162,21 @@ template <bool kRemote>
   if (sample_now) {
     const DriveView dv = drive_view<kRemote>();
     const auto& ref = drive_.reference();
-    if (metrics_only_)
-      metrics_only_->add(t, drive_.theta_meas_rad() - ref.theta_rad,
-                         drive_.omega_meas_rad_per_s() - ref.omega_rad_per_s, dv.i_qse_ref_A, dv.s_rad_per_s,
-                         sample_flags(dv, inverter_saturated, t));
-    else
+    if (metrics_only_) {
+      const double e_theta = drive_.theta_meas_rad() - ref.theta_rad;
+      const double e_omega = drive_.omega_meas_rad_per_s() - ref.omega_rad_per_s;
+      if (std::isfinite(e_theta) && std::isfinite(e_omega) && std::isfinite(dv.i_qse_ref_A) &&
+          std::isfinite(dv.s_rad_per_s)) [[likely]]
+        metrics_only_->add(t, e_theta, e_omega, dv.i_qse_ref_A, dv.s_rad_per_s,
+                           sample_flags(dv, inverter_saturated, t));
+      else
+        note_nonfinite(t, {{"theta_err", e_theta},
+                           {"omega_err", e_omega},
+                           {"i_qse_ref", dv.i_qse_ref_A},
+                           {"s", dv.s_rad_per_s}});
+    } else {
       emit_sample(sink, t, x0, fr, dv, inverter_saturated);
+    }
   }
   ++tick_;
   // A phase counter instead of tick_ % n: an integer division per tick is measurable here.
@@ -210,7 +220,56 @@ void ClosedLoop::emit_sample(SampleSink& sink, double t, const PlantState<double
       .omega_true_rad_per_s = x.omega_r_rad_per_s,
       .flags = sample_flags(dv, inverter_saturated, t),
   };
+  // No non-finite value reaches a sink: one sum over the fields tests them all (a NaN or an infinity
+  // makes it non-finite; so would finite values near 1e308, which are a divergence too).
+  double sum = 0.0;
+  for (const auto& c : kSampleColumns) sum += s.*c.field;
+  if (!std::isfinite(sum)) [[unlikely]] {
+    const SampleColumn* worst = &kSampleColumns[0];  // the largest value, when the sum overflowed
+    for (const auto& c : kSampleColumns) {
+      if (!std::isfinite(s.*c.field)) return note_nonfinite(t, {{c.name, s.*c.field}});
+      if (std::abs(s.*c.field) > std::abs(s.*worst->field)) worst = &c;
+    }
+    return note_nonfinite(t, {{worst->name, s.*worst->field}});
+  }
   sink.on_sample(s);
+}
+
+void ClosedLoop::note_nonfinite(double t, std::initializer_list<std::pair<const char*, double>> values) {
+  if (bad_field_) return;  // the first one is the cause
+  // The first non-finite value, else (finite values whose sum overflowed) the first given.
+  bad_field_ = values.begin()->first;
+  bad_value_ = values.begin()->second;
+  for (const auto& [name, v] : values)
+    if (!std::isfinite(v)) {
+      bad_field_ = name;
+      bad_value_ = v;
+      break;
+    }
+  bad_t_s_ = t;
+}
+
+SimFault ClosedLoop::nonfinite_fault() const {
+  SimFault f;
+  const auto& ref = drive_.reference();
+  // The reference first: a non-finite reference is the cause of whatever follows from it.
+  if (!std::isfinite(ref.theta_rad) || !std::isfinite(ref.omega_rad_per_s)) {
+    f.t_s = time_s();
+    f.variable = std::isfinite(ref.theta_rad) ? "omega_ref" : "theta_ref";
+    f.value = std::isfinite(ref.theta_rad) ? ref.omega_rad_per_s : ref.theta_rad;
+  } else {
+    f.t_s = bad_t_s_;
+    f.variable = bad_field_ ? bad_field_ : "sample";
+    f.value = bad_value_;
+  }
+  char buf[300];
+  std::snprintf(buf, sizeof buf,
+                "simulation diverged at t = %.6g s: %s = %g (%s; the reference and every sample must be "
+                "finite)",
+                f.t_s, f.variable.c_str(), f.value,
+                std::isfinite(f.value) ? "the sample's values overflow" : "non-finite");
+  f.message = buf;
+  return f;
 }
 
 std::uint32_t ClosedLoop::sample_flags(const DriveView& dv, bool inverter_saturated, double t) {
@@ -227,6 +286,13 @@ bool ClosedLoop::run_ticks(long end, SampleSink& sink) {
     // Checked before every position tick (samples are built only there): nothing non-finite reaches
     // a sink, and a divergence is caught within one position period.
     if (!drive_.position_tick_due()) continue;
+    // The reference of the last position tick and the samples built since (note_nonfinite()).
+    const auto& ref = drive_.reference();
+    if (bad_field_ || !std::isfinite(ref.theta_rad + ref.omega_rad_per_s)) [[unlikely]] {
+      outcome_.end = RunOutcome::End::diverged;
+      outcome_.fault = nonfinite_fault();
+      return false;
+    }
     if (!plant_state_plausible(x_))
       if (auto fault = check_plant_state(x_, time_s())) {
         outcome_.end = RunOutcome::End::diverged;

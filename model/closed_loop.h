@@ -10,13 +10,16 @@
 //   5. one Sample per output tick, describing the instant the tick started (a plain MetricsSink as
 //      the sink gets only the fields it reads: MetricsSink::add)
 //
-// Inputs: a valid Scenario. Outputs: samples to a SampleSink; a RunOutcome with the time and cause
-// if the run stopped early (divergence, stop request).
+// Inputs: a valid Scenario. Outputs: samples to a SampleSink, every field finite; a RunOutcome with
+// the time and cause if the run stopped early (divergence: a plant state beyond its bounds, or a
+// non-finite reference or sample value; stop request).
 #include <array>
 #include <atomic>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "control/drive.h"
 #include "model/exp_stepper.h"
@@ -111,6 +114,10 @@ class ClosedLoop {
   void advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m);
   void emit_sample(SampleSink& sink, double t, const PlantState<double>& x, const FrictionTerms<double>& fr,
                    const DriveView& dv, bool inverter_saturated);
+  /// Records the first non-finite value of a sample (the run then ends at the next position tick).
+  void note_nonfinite(double t, std::initializer_list<std::pair<const char*, double>> values);
+  /// The fault of a non-finite reference or sample.
+  SimFault nonfinite_fault() const;
   static std::uint32_t sample_flags(const DriveView& dv, bool inverter_saturated, double t);
 
   Scenario sc_;
@@ -138,7 +145,9 @@ class ClosedLoop {
   RunOutcome outcome_;
   bool done_ = false;
   RemoteDrive* remote_ = nullptr;
-  RemoteDrive::Out remote_out_{};        ///< the remote drive's last answer (its command is applied next)
+  RemoteDrive::Out remote_out_{};    ///< the remote drive's last answer (its command is applied next)
+  const char* bad_field_ = nullptr;  ///< the first non-finite sample field (null: none so far)
+  double bad_value_ = 0.0, bad_t_s_ = 0.0;
   MetricsSink* metrics_only_ = nullptr;  ///< the sink of this advance() when it is a plain MetricsSink
 };
 

@@ -173,6 +173,41 @@ class TestClosedLoop : public QObject {
     QVERIFY(ok.verdict.empty());
   }
 
+  // Defect 8: a reference that overflows (a table built past the file reader's bounds) gave NaN in
+  // every row and a "completed" run with contradictory metrics. Now the first non-finite reference
+  // ends the run "diverged", naming it, and no non-finite value reaches a sink.
+  void nonFiniteReferenceDiverges_data() {
+    QTest::addColumn<bool>("metrics_only");
+    QTest::newRow("every field") << false;
+    QTest::newRow("metrics only") << true;
+  }
+  void nonFiniteReferenceDiverges() {
+    QFETCH(bool, metrics_only);
+    Scenario s = paper_scenario();
+    s.reference.ref_kind = static_cast<double>(smc::control::ReferenceKind::table);
+    OwnedReferenceTable tb;
+    tb.t = {0.0, 0.5, 1.0};
+    tb.theta = {0.0, 1e308, -1e308};  // the Hermite interpolant of the second interval overflows
+    tb.omega = {0.0, 0.0, 0.0};
+    tb.alpha = {0.0, 0.0, 0.0};
+    s.reference_table = tb;
+    RecorderSink rec;
+    const auto r = run_scenario(s, metrics_only ? nullptr : &rec);
+    qInfo("%s", r.verdict.c_str());
+    QCOMPARE(static_cast<int>(r.outcome.end), static_cast<int>(RunOutcome::End::diverged));
+    QVERIFY(r.outcome.fault);
+    // Named: the reference, or what overflowed from it first (the sliding variable s).
+    QVERIFY2(QByteArray("theta_ref omega_ref theta_err omega_err s i_qse_ref")
+                 .split(' ')
+                 .contains(QByteArray(r.outcome.fault->variable.c_str())),
+             r.outcome.fault->variable.c_str());
+    QVERIFY(r.outcome.fault->t_s > 0.0 && r.outcome.fault->t_s <= 0.5 + 1e-3);
+    QVERIFY(r.verdict.find("diverged") != std::string::npos);
+    for (const auto& smp : rec.samples)
+      for (const auto& c : kSampleColumns) QVERIFY2(std::isfinite(smp.*c.field), c.name);
+    QVERIFY(std::isfinite(r.metrics.theta_err_max_rad));
+  }
+
   void stopRequestEndsTheRun() {
     Scenario s = paper_scenario();
     std::atomic<bool> stop{true};
