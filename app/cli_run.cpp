@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -58,6 +60,29 @@ std::string write_file_atomic(const std::filesystem::path& path, const std::stri
   return {};
 }
 
+// Bytes of samples.csv per sample, for the free-space check: the paper run writes 301, a 600 s run
+// 306 (26 columns of up to 17 significant digits); 10 % more, for values with longer exponents.
+constexpr double kCsvBytesPerSample = 340.0;
+
+// Refuses a run whose samples would not fit on the output's file system (a 600 s run writes about
+// 1 GB), before anything is written; returns an error message or empty.
+std::string check_free_space(const std::filesystem::path& dir, const model::Scenario& s) {
+  std::error_code ec;
+  const auto info = std::filesystem::space(dir, ec);
+  if (ec) return {};  // unknown: the writes themselves report a full disk
+  const double samples = std::ceil(s.sim.duration_s * model::output_rate_Hz(s));
+  const double need_B = samples * kCsvBytesPerSample + 65536.0;  // + run.json
+  if (static_cast<double>(info.available) >= need_B) return {};
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "not enough free space in '%s': the run writes about %.1f MB (%.0f samples of about %.0f "
+                "bytes), %.1f MB are available; free space, or shorten sim.duration_s or raise "
+                "sim.output_divider",
+                dir.string().c_str(), need_B / 1e6, samples, kCsvBytesPerSample,
+                static_cast<double>(info.available) / 1e6);
+  return buf;
+}
+
 struct RunOptions {
   ScenarioArgs scenario;
   std::string out_dir;
@@ -73,6 +98,10 @@ int run_run(const RunOptions& o) {
     return 1;
   }
   const auto dir = std::filesystem::path(o.out_dir);
+  if (auto e = check_free_space(dir, *s); !e.empty()) {
+    std::cerr << "error: " << e << "\n";
+    return 1;
+  }
   if (auto e = write_file_atomic(dir / "run.json", model::run_in_progress_json(*s, kProjectVersion));
       !e.empty()) {
     std::cerr << "error: " << e << "\n";

@@ -74,6 +74,17 @@ std::vector<std::string> validate_scenario(const Scenario& s) {
     msg += buf;
     e.push_back(msg);
   }
+  if (e.empty() && std::isfinite(samples) && samples > kMaxRunSamples) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "too many output samples: %.4g, a run may produce at most %g (sim.duration_s = %g s at %g "
+                  "samples/s = drive.f_current_Hz / drive.position_divider / sim.output_divider = %g / %g / "
+                  "%g): sim.output_divider must be at least %g or sim.duration_s at most %g s",
+                  samples, kMaxRunSamples, s.sim.duration_s, rate, static_cast<double>(s.drive.f_current_Hz),
+                  static_cast<double>(s.drive.position_divider), s.sim.output_divider,
+                  std::ceil(s.sim.output_divider * samples / kMaxRunSamples), kMaxRunSamples / rate);
+    e.push_back(buf);
+  }
   return e;
 }
 

@@ -178,7 +178,12 @@ std::variant<Scenario, std::string> from_doc(json doc) {
     if (key == "format" || key == "version") continue;
     if (key == "name" || key == "description") {
       if (!value.is_string()) return key + " must be a string";
-      (key == "name" ? s.name : s.description) = value.get<std::string>();
+      const std::size_t max = key == "name" ? kMaxNameChars : kMaxDescriptionChars;
+      const auto& text = value.get_ref<const std::string&>();
+      if (text.size() > max)
+        return key + " is " + std::to_string(text.size()) + " bytes long; at most " + std::to_string(max) +
+               " are allowed";
+      (key == "name" ? s.name : s.description) = text;
     } else if (key == "controller") {
       control::ControllerKind k{};
       if (!value.is_string() || !control::parse_controller(value.get<std::string>().c_str(), k))
@@ -255,6 +260,9 @@ std::optional<LoadCondition> parse_load_condition(std::string_view name) {
 std::variant<Scenario, std::string> scenario_from_json(std::string_view text) {
   // Syntax (the parser's own message: a truncated file says "unexpected end of input"), numbers
   // beyond a double, duplicate keys and deep nesting are refused before the document is built.
+  if (text.size() > kMaxScenarioFileBytes)
+    return "the scenario is " + std::to_string(text.size()) + " bytes; at most " +
+           std::to_string(kMaxScenarioFileBytes) + " are allowed";
   if (auto e = check_json_text(text)) return *e;
   try {
     return from_doc(json::parse(text));
@@ -304,6 +312,9 @@ std::string scenario_to_json(const Scenario& s) {
 std::variant<Scenario, std::string> load_scenario_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) return "'" + path + "' is a directory, not a scenario file";
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxScenarioFileBytes)
+    return "'" + path + "' is " + std::to_string(size) + " bytes; a scenario file may be at most " +
+           std::to_string(kMaxScenarioFileBytes) + " bytes (64 MiB)";
   std::ifstream in(path, std::ios::binary);
   if (!in) return "cannot open scenario '" + path + "'";
   std::ostringstream ss;

@@ -11,6 +11,8 @@
 // error naming the key ("gains.hosm_W"). Infinity is written "inf". Version 1 documents (keys by the
 // paper's symbols, e.g. "Rs", and "condition" at the top level) are migrated on load.
 // `load.condition` and `reference.ref_kind` also accept their names ("dcload", "cos1").
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,6 +23,13 @@
 namespace smc::model {
 
 inline constexpr int kScenarioFormatVersion = 2;
+
+// What a scenario file can make a program hold: its size is checked before it is read (a reference
+// table of 10^5 rows is about 8 MB), and its strings before they are kept (a 10 MB name hung the
+// workbench's run list and plot legends).
+inline constexpr std::uintmax_t kMaxScenarioFileBytes = 64u << 20;
+inline constexpr std::size_t kMaxNameChars = 200;           ///< `name` (becomes a run's name)
+inline constexpr std::size_t kMaxDescriptionChars = 10000;  ///< `description`
 
 std::variant<Scenario, std::string> scenario_from_json(std::string_view text);
 std::string scenario_to_json(const Scenario& s);

@@ -43,6 +43,11 @@ QJsonObject data_object(const std::vector<model::Sample>& samples) {
 
 std::variant<std::vector<model::Sample>, QString> data_from(const QJsonObject& o, const QString& where) {
   const qsizetype n = o.value("t").toArray().size();
+  if (static_cast<double>(n) > model::kMaxRunSamples)
+    return QStringLiteral("%1: data holds %2 samples; a run has at most %3")
+        .arg(where)
+        .arg(n)
+        .arg(model::kMaxRunSamples);
   std::vector<model::Sample> samples(static_cast<std::size_t>(n), model::Sample{});
   auto column = [&](const char* name, auto&& set) -> QString {
     const QJsonValue v = o.value(QString::fromLatin1(name));
@@ -177,11 +182,21 @@ std::variant<Session, QString> session_from_json(const QByteArray& bytes) {
     if (auto e = check_run_types(o, where)) return *e;
     SessionRun r;
     r.name = o.value("name").toString();
+    if (r.name.size() > kMaxRunNameChars)
+      return QStringLiteral("%1.name is %2 characters long; at most %3 are allowed")
+          .arg(where)
+          .arg(r.name.size())
+          .arg(kMaxRunNameChars);
     r.colour = QColor(o.value("colour").toString());
     r.visible = o.value("visible").toBool(true);
     r.baseline = o.value("baseline").toBool(false);
     r.hardware = o.value("hardware").toBool(false);
     r.end_reason = o.value("end").toString();
+    if (r.end_reason.size() > kMaxEndReasonChars)
+      return QStringLiteral("%1.end is %2 characters long; at most %3 are allowed")
+          .arg(where)
+          .arg(r.end_reason.size())
+          .arg(kMaxEndReasonChars);
     auto rs = scenario_from(o.value("scenario"), where);
     if (auto* e = std::get_if<QString>(&rs)) return *e;
     r.scenario = std::get<model::Scenario>(std::move(rs));
@@ -211,6 +226,11 @@ QString save_session_file(const QString& path, const Session& s, bool with_data)
 std::variant<Session, QString> load_session_file(const QString& path) {
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly)) return QStringLiteral("cannot open '%1': %2").arg(path, f.errorString());
+  if (f.size() > kMaxSessionFileBytes)
+    return QStringLiteral("%1: the file is %2 bytes; a session file may be at most %3 bytes (128 MiB)")
+        .arg(path)
+        .arg(f.size())
+        .arg(kMaxSessionFileBytes);
   auto r = session_from_json(f.readAll());
   if (auto* e = std::get_if<QString>(&r)) return QStringLiteral("%1: %2").arg(path, *e);
   return r;

@@ -22,6 +22,11 @@
 namespace smc::ui {
 
 inline constexpr int kSessionFormatVersion = 1;
+/// Largest session file read (checked before reading; parsing takes about 3 times the file's size).
+inline constexpr qint64 kMaxSessionFileBytes = qint64(128) << 20;
+/// Longest run name and end reason kept from a file (model::kMaxNameChars is the scenario's).
+inline constexpr qsizetype kMaxRunNameChars = 200;
+inline constexpr qsizetype kMaxEndReasonChars = 1000;
 
 struct SessionRun {
   QString name;

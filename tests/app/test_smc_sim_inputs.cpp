@@ -42,6 +42,13 @@ QList<BadFile> bad_files() {
       {"short-run", kHead + R"(,"sim":{"duration_s":1e-9}})", "a run needs at least 100"},
       {"sparse-output", kHead + R"(,"sim":{"output_divider":1000000}})",
        "sim.output_divider must be at most 100"},
+      // Defect 10: size limits (a 3 600 s run was allowed; a 10 MB name hung the workbench).
+      {"long-run", kHead + R"(,"sim":{"duration_s":601}})", "sim.duration_s (T_run) = 601 is above"},
+      {"too-many-samples",
+       kHead + R"(,"drive":{"f_current_Hz":100000,"position_divider":1},"sim":{"duration_s":31}})",
+       "too many output samples: 3.1e+06, a run may produce at most 3e+06"},
+      {"long-name", kHead + R"(,"name":")" + QByteArray(201, 'n') + R"("})",
+       "name is 201 bytes long; at most 200"},
   };
 }
 
@@ -112,6 +119,24 @@ class TestSmcSimInputs : public QObject {
         run_smc_sim({"run", "paper", "--set", "sim.duration_s=1e-9", "--out", dir.filePath("o")});
     QCOMPARE(shortest.code, 2);
     QVERIFY2(shortest.err.contains("sim.duration_s"), qPrintable(shortest.err));
+  }
+
+  // Defect 10: a run whose samples cannot fit on the output's file system is refused before it
+  // writes anything (a 600 s run writes about 1 GB). Needs a small file system: a 1 MiB tmpfs.
+  void aRunThatCannotFitIsRefused() {
+    QTemporaryDir dir;
+    const QString mnt = dir.filePath("small");
+    QVERIFY(QDir().mkpath(mnt));
+    QProcess mount;
+    mount.start("mount", {"-t", "tmpfs", "-o", "size=1m", "tmpfs", mnt});
+    if (!mount.waitForFinished(10000) || mount.exitStatus() != QProcess::NormalExit || mount.exitCode() != 0)
+      QSKIP("cannot mount a small tmpfs here (needs root)");
+    // The paper run writes about 3 MB of samples.
+    const auto r = run_smc_sim({"run", "paper", "--out", mnt + "/out"});
+    QProcess::execute("umount", {mnt});
+    QVERIFY2(r.code == 1, qPrintable(QString("exit %1, %2").arg(r.code).arg(r.err)));
+    QVERIFY2(r.err.contains("not enough free space in '" + mnt + "/out'") && r.err.contains("10000 samples"),
+             qPrintable(r.err));
   }
 
   void otherBinariesRefuseTooNotAbort() {

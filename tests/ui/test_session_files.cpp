@@ -1,5 +1,7 @@
 // Hostile session files (issue 10, defect 2): each is refused with a message naming the key and what
 // is allowed; none aborts. The scenario reproducers reach the scenario reader through a session too.
+#include <QFile>
+#include <QTemporaryDir>
 #include <QTest>
 
 #include "ui/session_io.h"
@@ -81,6 +83,35 @@ class TestSessionFiles : public QObject {
     QCOMPARE(refusal(with_run(R"({"name":"a",)" + kScenario + R"(,"data":{)" + columns +
                               R"("flags":[4294967295]}})")),
              QString());
+  }
+
+  // Defect 10: strings and sizes from a file are bounded before they are kept (a 10 MB run name hung
+  // the workbench; a 500 MB session took 1.5 GB).
+  void longStringsAreRefused() {
+    const QString name = refusal(with_run(R"({"name":")" + QByteArray(201, 'n') + R"(",)" + kScenario + "}"));
+    QVERIFY2(name.contains("runs[0].name is 201 characters long; at most 200"), qPrintable(name));
+    QCOMPARE(refusal(with_run(R"({"name":")" + QByteArray(200, 'n') + R"(",)" + kScenario + "}")), QString());
+    const QString end =
+        refusal(with_run(R"({"name":"a","end":")" + QByteArray(1001, 'e') + R"(",)" + kScenario + "}"));
+    QVERIFY2(end.contains("runs[0].end is 1001 characters long; at most 1000"), qPrintable(end));
+    const QString sc =
+        refusal(kHead + R"(,"scenario":{"format":"smc-workbench-scenario","version":2,"name":")" +
+                QByteArray(201, 'n') + R"("}})");
+    QVERIFY2(sc.contains("name is 201 bytes long; at most 200"), qPrintable(sc));
+  }
+
+  void anOversizedFileIsRefusedBeforeReading() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("big.smcsession");
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    QVERIFY(f.write(kHead + "," + kScenario + "}") > 0);
+    QVERIFY(f.resize(kMaxSessionFileBytes + 1));  // sparse: nothing is written past the JSON
+    f.close();
+    const auto r = load_session_file(path);
+    const auto* e = std::get_if<QString>(&r);
+    QVERIFY(e);
+    QVERIFY2(e->contains("a session file may be at most 134217728 bytes"), qPrintable(*e));
   }
 
   void syntaxErrorsStillSayTruncated() {
