@@ -14,3 +14,9 @@ add_subdirectory(app)
 add_subdirectory(ui)
 add_subdirectory(hardware)
 add_subdirectory(fuzz)
+
+# A deliberate race that the tsan preset must report (not a test: it fails by design; see the file).
+if(SMC_SANITIZE STREQUAL "thread")
+  add_executable(tsan_race_probe EXCLUDE_FROM_ALL support/tsan_race_probe.cpp)
+  target_link_libraries(tsan_race_probe PRIVATE Qt6::Core smc_warnings)
+endif()

@@ -32,7 +32,7 @@ endforeach()
 # The firmware's lock-free UART ring, on the host (threads stand in for the interrupt and the main loop).
 smc_add_test(test_byte_ring SOURCES test_byte_ring.cpp LIBS Qt6::Core)
 target_include_directories(test_byte_ring PRIVATE ${PROJECT_SOURCE_DIR})
-set_tests_properties(test_byte_ring PROPERTIES LABELS firmware)
+set_tests_properties(test_byte_ring PROPERTIES LABELS "firmware;threaded")
 
 smc_add_test(test_firmware_qemu SOURCES test_firmware_qemu.cpp LIBS Qt6::Core smc_protocol smc_model smc_control)
 target_compile_definitions(test_firmware_qemu PRIVATE

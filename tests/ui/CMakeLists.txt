@@ -2,18 +2,23 @@
 set(SMC_UI_TEST_LIBS smc_ui Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control PkgConfig::MATIO)
 smc_add_test(test_ui_spsc_ring SOURCES test_spsc_ring.cpp LIBS smc_ui)
 smc_add_test(test_ui_workbench SOURCES test_workbench.cpp LIBS ${SMC_UI_TEST_LIBS})
+# LABEL threaded: the tests whose code runs on more than one thread (the SPSC ring, the simulation
+# worker, the panel's link thread); scripts/test runs them under ThreadSanitizer (preset tsan).
+set_tests_properties(test_ui_spsc_ring test_ui_workbench PROPERTIES LABELS threaded)
 # The Target dock: the telemetry -> Sample mapping, and the panel against smc-target over TCP.
 smc_add_test(test_ui_telemetry_samples SOURCES test_telemetry_samples.cpp LIBS smc_ui smc_hardware smc_model)
 smc_add_test(test_ui_session_hardware SOURCES test_session_hardware.cpp LIBS ${SMC_UI_TEST_LIBS})
+set_tests_properties(test_ui_session_hardware PROPERTIES LABELS threaded)
 # The Execution group (the target's STATS), alone and in the panel against a fake target.
 smc_add_test(test_ui_target_stats_view SOURCES test_target_stats_view.cpp LIBS ${SMC_UI_TEST_LIBS} smc_hardware smc_protocol Qt6::Network)
+set_tests_properties(test_ui_target_stats_view PROPERTIES LABELS threaded)
 if(TARGET smc-target)
   smc_add_test(test_ui_target_panel SOURCES test_target_panel.cpp LIBS ${SMC_UI_TEST_LIBS} smc_hardware Qt6::Network)
   target_compile_definitions(test_ui_target_panel PRIVATE SMC_TARGET_EXE="$<TARGET_FILE:smc-target>"
                              SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
   add_dependencies(test_ui_target_panel smc-target)
   # A real-time run against a process: keep it off the other link tests' CPU.
-  set_tests_properties(test_ui_target_panel PROPERTIES RUN_SERIAL TRUE)
+  set_tests_properties(test_ui_target_panel PROPERTIES RUN_SERIAL TRUE LABELS threaded)
 endif()
 # The workbench against the firmware on the emulated MCU (scripts/qemu-target).
 smc_add_test(test_ui_target_panel_firmware SOURCES test_target_panel_firmware.cpp
