@@ -6,8 +6,6 @@
 // TELEMETRY's sequence number). A run with missing samples is never complete().
 #include <QElapsedTimer>
 #include <QSignalSpy>
-#include <QTcpServer>
-#include <QTcpSocket>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
@@ -18,6 +16,7 @@
 #include "hardware/protocol/schema.h"
 #include "hardware/target_link.h"
 #include "hardware/telemetry_recorder.h"
+#include "tests/support/fake_target_server.h"
 
 using namespace smc;
 using namespace smc::hardware;
@@ -32,26 +31,8 @@ constexpr int kPerFrame = 4;  // samples per TELEMETRY (the run request asks for
 // A target in a few lines. A run: kFrames TELEMETRY frames of kPerFrame samples (one channel) from
 // kFirstTick, sent at once except those in `lose`, then the end STATUS and RUN_END unless told to
 // lose them. `run_end_on_heartbeat`: RUN_END (again) after the next heartbeat echo, like a target.
-class ScriptedTarget : public QObject {
+class ScriptedTarget : public test::FakeTargetServer {
  public:
-  ScriptedTarget() {
-    server.listen(QHostAddress::LocalHost, 0);
-    connect(&server, &QTcpServer::newConnection, this, [this] {
-      sock = server.nextPendingConnection();
-      connect(sock, &QTcpSocket::readyRead, this, [this] {
-        const QByteArray b = sock->readAll();
-        decoder.feed(std::span(reinterpret_cast<const std::uint8_t*>(b.constData()),
-                               static_cast<std::size_t>(b.size())),
-                     [this](const Frame& f) { on_frame(f); });
-      });
-    });
-  }
-  template <typename M>
-  void send(const M& m) {
-    std::array<std::uint8_t, kMaxFrameSize> buf{};
-    const auto n = encode_message(m, buf);
-    if (sock) sock->write(reinterpret_cast<const char*>(buf.data()), static_cast<qint64>(n));
-  }
   void answer(std::uint8_t type, CommandResult result, TargetState state, std::uint64_t tick) {
     Status st;
     st.state = state;
@@ -87,7 +68,7 @@ class ScriptedTarget : public QObject {
     if (!lose_run_end) send(run_end());
     ended = true;
   }
-  void on_frame(const Frame& f) {
+  void on_frame(const Frame& f) override {
     switch (static_cast<MsgType>(f.type)) {
       case MsgType::hello: {
         Hello h;
@@ -129,9 +110,6 @@ class ScriptedTarget : public QObject {
     }
   }
 
-  QTcpServer server;
-  QTcpSocket* sock = nullptr;
-  FrameDecoder decoder;
   std::set<int> lose;  ///< sequence numbers never sent
   bool lose_start_answer = false, lose_end_status = false, lose_run_end = false;
   bool run_end_on_heartbeat = false;

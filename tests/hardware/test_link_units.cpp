@@ -2,8 +2,6 @@
 // its reader, and the link state machine against a scripted fake target on TCP (read-back
 // mismatch with rollback, silence, handshake timeout, reconnect, the execution-profile poll).
 #include <QSignalSpy>
-#include <QTcpServer>
-#include <QTcpSocket>
 #include <QTemporaryDir>
 #include <QTest>
 #include <array>
@@ -13,6 +11,7 @@
 #include "hardware/protocol/schema.h"
 #include "hardware/target_link.h"
 #include "hardware/telemetry_recorder.h"
+#include "tests/support/fake_target_server.h"
 
 using namespace smc;
 using namespace smc::hardware;
@@ -23,27 +22,9 @@ namespace {
 // A target written in a few lines: answers HELLO, HEARTBEAT, PARAM_READ and PARAM_WRITE; the write of
 // `skew_id` is "applied" as value + 1 (a target that rounds or clamps silently). GET_STATS: as
 // `stats_mode` says (a profile, STATUS unknown_message like a target without one, or silence).
-class FakeTarget : public QObject {
+class FakeTarget : public test::FakeTargetServer {
  public:
-  FakeTarget() {
-    server.listen(QHostAddress::LocalHost, 0);
-    connect(&server, &QTcpServer::newConnection, this, [this] {
-      sock = server.nextPendingConnection();
-      connect(sock, &QTcpSocket::readyRead, this, [this] {
-        const QByteArray b = sock->readAll();
-        decoder.feed(std::span(reinterpret_cast<const std::uint8_t*>(b.constData()),
-                               static_cast<std::size_t>(b.size())),
-                     [this](const Frame& f) { on_frame(f); });
-      });
-    });
-  }
-  template <typename M>
-  void send(const M& m) {
-    std::array<std::uint8_t, kMaxFrameSize> buf{};
-    const auto n = encode_message(m, buf);
-    if (sock && !quiet) sock->write(reinterpret_cast<const char*>(buf.data()), static_cast<qint64>(n));
-  }
-  void on_frame(const Frame& f) {
+  void on_frame(const Frame& f) override {
     ++frames;
     switch (static_cast<MsgType>(f.type)) {
       case MsgType::hello: {
@@ -101,9 +82,6 @@ class FakeTarget : public QObject {
   }
   static int key(ParamId id) { return static_cast<int>(id.table) * 1000 + id.row; }
 
-  QTcpServer server;
-  QTcpSocket* sock = nullptr;
-  FrameDecoder decoder;
   std::map<int, double> values;
   ParamId skew_id{ParamTable::controller_gains, 0xFFFF};
   enum class StatsMode { answer, unknown, silent };
@@ -111,7 +89,6 @@ class FakeTarget : public QObject {
   TargetStats stats;
   int stats_requests = 0;
   bool answer_hello = true;
-  bool quiet = false;
   int frames = 0;
   int writes = 0;
 };

@@ -5,12 +5,11 @@
 #include <QLabel>
 #include <QProgressBar>
 #include <QSignalSpy>
-#include <QTcpServer>
-#include <QTcpSocket>
 #include <QTest>
 #include <array>
 
 #include "hardware/protocol/schema.h"
+#include "tests/support/fake_target_server.h"
 #include "ui/main_window.h"
 #include "ui/target_panel.h"
 #include "ui/target_stats_view.h"
@@ -41,27 +40,9 @@ protocol::TargetStats m4f_stats() {
 
 // Just enough of a target for the panel: HELLO and the channel header, HEARTBEAT echoed, and one
 // canned STATS for every GET_STATS.
-class StatsTarget : public QObject {
+class StatsTarget : public test::FakeTargetServer {
  public:
-  StatsTarget() {
-    server.listen(QHostAddress::LocalHost, 0);
-    connect(&server, &QTcpServer::newConnection, this, [this] {
-      sock = server.nextPendingConnection();
-      connect(sock, &QTcpSocket::readyRead, this, [this] {
-        const QByteArray b = sock->readAll();
-        decoder.feed(std::span(reinterpret_cast<const std::uint8_t*>(b.constData()),
-                               static_cast<std::size_t>(b.size())),
-                     [this](const protocol::Frame& f) { on_frame(f); });
-      });
-    });
-  }
-  template <typename M>
-  void send(const M& m) {
-    std::array<std::uint8_t, protocol::kMaxFrameSize> buf{};
-    const auto n = protocol::encode_message(m, buf);
-    sock->write(reinterpret_cast<const char*>(buf.data()), static_cast<qint64>(n));
-  }
-  void on_frame(const protocol::Frame& f) {
+  void on_frame(const protocol::Frame& f) override {
     using protocol::MsgType;
     switch (static_cast<MsgType>(f.type)) {
       case MsgType::hello: {
@@ -92,9 +73,6 @@ class StatsTarget : public QObject {
     }
   }
 
-  QTcpServer server;
-  QTcpSocket* sock = nullptr;
-  protocol::FrameDecoder decoder;
   protocol::TargetStats stats = m4f_stats();
 };
 
