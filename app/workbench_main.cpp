@@ -2,23 +2,73 @@
 //   smc-workbench [--scenario FILE] [--session FILE] [--run | --run-all] [--screenshot out.png] [--export
 //   DIR] [--quit]
 // which work headless (QT_QPA_PLATFORM=offscreen). Exit codes: 0 ok, 1 a file could not be
-// written, 2 bad input.
+// written, 2 bad input (or no display). --help and --version need no display.
 #include <QApplication>
 #include <QBuffer>
 #include <QCommandLineParser>
+#include <QStatusBar>
 #include <QTimer>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
 
 #include "ui/exporter.h"
 #include "ui/main_window.h"
 
+namespace {
+
+void set_identity() {
+  QCoreApplication::setOrganizationName("smc-workbench");
+  QCoreApplication::setApplicationName("smc-workbench");
+  QCoreApplication::setApplicationVersion(SMC_VERSION);
+}
+
+// QGuiApplication takes "-session"/"--session ID" out of argv for X11 session management before any
+// parser sees it (offscreen too), so "--session FILE" would be dropped silently. "--session=FILE" it
+// leaves alone: rewrite the two-word form into it.
+std::vector<std::string> protect_session_option(int argc, char** argv) {
+  std::vector<std::string> args;
+  for (int i = 0; i < argc; ++i) {
+    const bool session = std::strcmp(argv[i], "--session") == 0 || std::strcmp(argv[i], "-session") == 0;
+    if (session && i + 1 < argc) {
+      args.push_back(std::string("--session=") + argv[++i]);
+    } else {
+      args.emplace_back(argv[i]);
+    }
+  }
+  return args;
+}
+
+bool asks_only_for_text(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    for (const char* flag : {"-h", "--help", "-?", "--help-all", "-v", "--version"})
+      if (std::strcmp(argv[i], flag) == 0) return true;
+  return false;
+}
+
+// Without a display the xcb platform plugin aborts the process with only "Aborted" to show for it.
+bool has_display() {
+  auto set = [](const char* var) {
+    const char* v = std::getenv(var);
+    return v && *v;
+  };
+  const char* platform = std::getenv("QT_QPA_PLATFORM");
+  const bool windowed = !platform || !*platform || std::strncmp(platform, "xcb", 3) == 0 ||
+                        std::strncmp(platform, "wayland", 7) == 0;
+  return !windowed || set("DISPLAY") || set("WAYLAND_DISPLAY");  // offscreen, vnc, eglfs need none
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("smc-workbench");
-  QApplication::setApplicationName("smc-workbench");
-  QApplication::setApplicationVersion(SMC_VERSION);
-  QApplication::setDesktopFileName("smc-workbench");
+  std::vector<std::string> args = protect_session_option(argc, argv);
+  std::vector<char*> argv_fixed;
+  for (auto& a : args) argv_fixed.push_back(a.data());
+  argv_fixed.push_back(nullptr);
+  argc = static_cast<int>(args.size());
+  argv = argv_fixed.data();
 
   QCommandLineParser cli;
   cli.setApplicationDescription("Tuning workbench for sliding-mode position control of an induction machine");
@@ -34,6 +84,26 @@ int main(int argc, char** argv) {
                                "DIR");
   const QCommandLineOption quit("quit", "Quit when done.");
   cli.addOptions({scenario, session, run, run_all, shot, exp, quit});
+
+  // --help and --version print text: they need no window system (process() prints and exits).
+  if (asks_only_for_text(argc, argv)) {
+    QCoreApplication text_app(argc, argv);
+    set_identity();
+    cli.process(text_app);
+    return 0;
+  }
+  if (!has_display()) {
+    std::fprintf(
+        stderr,
+        "smc-workbench: error: no display (DISPLAY and WAYLAND_DISPLAY are not set). Run it on a desktop, "
+        "under xvfb-run, or with QT_QPA_PLATFORM=offscreen for the automation flags; `scripts/run` "
+        "runs the headless paper experiment instead, and `smc-sim` is the command-line tool.\n");
+    return 2;
+  }
+
+  QApplication app(argc, argv);
+  set_identity();
+  QApplication::setDesktopFileName("smc-workbench");
   cli.process(app);
 
   smc::ui::MainWindow w(!cli.isSet(quit));
@@ -43,6 +113,7 @@ int main(int argc, char** argv) {
   auto fail = [&](const QString& msg, int code) {
     std::fprintf(stderr, "smc-workbench: error: %s\n", qPrintable(msg));
     if (cli.isSet(quit)) std::exit(code);
+    w.statusBar()->showMessage(msg);  // an interactive start says it in the window too
   };
   if (cli.isSet(session))
     if (QString e = w.open_session(cli.value(session)); !e.isEmpty()) fail(e, 2);

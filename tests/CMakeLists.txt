@@ -8,6 +8,17 @@ function(smc_add_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
 endfunction()
 
+# The same test once more on a real X server (Xvfb, the xcb platform users run) as NAME_xvfb, label
+# xvfb. Not in sanitizer builds: the X client libraries are not instrumented and keep caches for life.
+find_program(SMC_XVFB_RUN xvfb-run)
+function(smc_add_xvfb_test name)
+  if(NOT SMC_XVFB_RUN OR SMC_SANITIZE)
+    return()
+  endif()
+  add_test(NAME ${name}_xvfb COMMAND ${SMC_XVFB_RUN} -a -s "-screen 0 1400x900x24" $<TARGET_FILE:${name}>)
+  set_tests_properties(${name}_xvfb PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS "xvfb" TIMEOUT 600)
+endfunction()
+
 add_subdirectory(control)
 add_subdirectory(model)
 add_subdirectory(app)

@@ -12,3 +12,10 @@ target_compile_definitions(test_smc_sim_inputs PRIVATE SMC_SIM_PATH="$<TARGET_FI
                            SMC_TARGET_PATH="$<TARGET_FILE:smc-target>" SMC_LINK_PATH="$<TARGET_FILE:smc-link>"
                            SMC_WORKBENCH_PATH="$<TARGET_FILE:smc-workbench>")
 add_dependencies(test_smc_sim_inputs smc-sim smc-target smc-link smc-workbench)
+# smc-workbench's own command line: the two-word --session, help without a display (issue 13).
+smc_add_test(test_workbench_cli SOURCES test_workbench_cli.cpp LIBS Qt6::Core)
+target_compile_definitions(test_workbench_cli PRIVATE SMC_WORKBENCH_PATH="$<TARGET_FILE:smc-workbench>"
+                           SMC_VERSION="${PROJECT_VERSION}"
+                           SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
+add_dependencies(test_workbench_cli smc-workbench)
+smc_add_xvfb_test(test_workbench_cli)
