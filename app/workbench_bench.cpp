@@ -140,6 +140,7 @@ LiveTuning live_tuning(MainWindow& w, int trials) {
     });
     t0 = Clock::now();
     field->setText(QString::number(W));  // as typed: textChanged -> the editor's edited()
+    emit field->editingFinished();       // then Return: committed() -> the live re-run
     const bool ok = spin_until([&] { return all_done; }, 10000);
     QObject::disconnect(c1);
     QObject::disconnect(c2);

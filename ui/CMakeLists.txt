@@ -3,6 +3,7 @@ set(CMAKE_AUTOMOC ON)
 add_library(smc_ui STATIC
   param_rows.cpp
   param_form.cpp
+  wheel_guard.cpp
   scenario_panel.cpp
   run.cpp
   sim_worker.cpp

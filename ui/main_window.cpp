@@ -18,6 +18,7 @@
 #include <QStatusBar>
 #include <QTableView>
 #include <QToolBar>
+#include <QVBoxLayout>
 
 #include "ui/cursors.h"
 #include "ui/metrics_table.h"
@@ -34,7 +35,18 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   setWindowIcon(QIcon::fromTheme("smc-workbench"));
   panel_ = new ScenarioPanel(this);
   plots_ = new PlotPanels(this);
-  setCentralWidget(plots_);
+  auto* centre = new QWidget(this);
+  auto* centre_layout = new QVBoxLayout(centre);
+  centre_layout->setContentsMargins(0, 0, 0, 0);
+  centre_layout->setSpacing(0);
+  stale_banner_ = new QLabel(centre);
+  stale_banner_->setObjectName("staleBanner");
+  stale_banner_->setWordWrap(true);
+  stale_banner_->setStyleSheet("background: #fff0c0; color: #603000; padding: 3px;");
+  stale_banner_->setVisible(false);
+  centre_layout->addWidget(stale_banner_);
+  centre_layout->addWidget(plots_, 1);
+  setCentralWidget(centre);
   build_actions();
   build_docks();
   build_target();
@@ -55,6 +67,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   debounce_.setInterval(30);
   connect(&debounce_, &QTimer::timeout, this, &MainWindow::on_debounce);
   connect(panel_, &ScenarioPanel::changed, this, &MainWindow::on_scenario_changed);
+  connect(panel_, &ScenarioPanel::committed, this, &MainWindow::on_scenario_committed);
   connect(&worker_, &SimWorker::samplesArrived, this, &MainWindow::on_samples);
   connect(&worker_, &SimWorker::finished, this, &MainWindow::on_finished);
 
@@ -63,6 +76,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
     plots_->add_run(id, r->name, r->colour);
     if (!r->samples.empty()) plots_->append(id, r->samples);
     if (!r->visible) plots_->set_run_visible(id, false);
+    refresh_stale();
   });
   connect(&runs_, &RunListModel::runAboutToBeRemoved, this, [this](int id) {
     if (id == current_) worker_.stop();
@@ -71,6 +85,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   connect(&runs_, &RunListModel::rowsRemoved, this, [this] {
     metrics_->refresh(runs_);
     cursors_->refresh();
+    refresh_stale();
   });
   connect(&runs_, &RunListModel::runChanged, this, [this](int id) {
     const Run* r = runs_.find(id);
@@ -126,7 +141,8 @@ void MainWindow::build_actions() {
   tb->addSeparator();
   auto_rerun_ = tb->addAction(tr("Auto re-run"));
   auto_rerun_->setCheckable(true);
-  auto_rerun_->setToolTip(tr("Re-simulate on every gain edit, replacing the previous live run"));
+  auto_rerun_->setToolTip(tr("Re-simulate each completed edit (Return or leaving the field, a slider move, a "
+                            "choice), replacing the previous live run; invalid values are never simulated"));
   freeze_ = tb->addAction(tr("Freeze view"));
   freeze_->setCheckable(true);
   freeze_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_F));
@@ -150,6 +166,7 @@ void MainWindow::build_actions() {
   });
   connect(run_all_, &QAction::triggered, this, &MainWindow::run_all_controllers);
   connect(clear_, &QAction::triggered, this, &MainWindow::clear_runs);
+  connect(auto_rerun_, &QAction::toggled, this, &MainWindow::refresh_stale);
   connect(freeze_, &QAction::toggled, plots_, &PlotPanels::set_frozen);
   connect(autoscale_, &QAction::triggered, this, [this] {
     plots_->autoscale();

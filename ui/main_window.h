@@ -35,6 +35,8 @@ class MainWindow : public QMainWindow {
 
   ScenarioPanel* scenarioPanel() const { return panel_; }
   PlotPanels* plots() const { return plots_; }
+  /// Shown over the plots while the live run no longer matches the editor (auto re-run).
+  QLabel* staleBanner() const { return stale_banner_; }
   MetricsTable* metricsTable() const { return metrics_; }
   CursorPanel* cursorPanel() const { return cursors_; }
   TargetPanel* targetPanel() const { return target_; }
@@ -92,6 +94,8 @@ class MainWindow : public QMainWindow {
   void on_samples(const std::vector<model::Sample>& batch);
   void on_finished(const RunResult& r);
   void on_scenario_changed();
+  void on_scenario_committed();
+  void refresh_stale();  ///< the banner over the plots and the live run's state
   void on_debounce();
   void update_actions();
   void update_status();
@@ -104,6 +108,7 @@ class MainWindow : public QMainWindow {
   bool use_settings_;
   ScenarioPanel* panel_;
   PlotPanels* plots_;
+  QLabel* stale_banner_ = nullptr;
   RunListModel runs_;
   QTableView* run_view_ = nullptr;
   MetricsTable* metrics_ = nullptr;

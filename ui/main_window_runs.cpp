@@ -124,6 +124,30 @@ void MainWindow::on_finished(const RunResult& result) {
 
 void MainWindow::on_scenario_changed() {
   update_actions();
+  refresh_stale();
+}
+
+void MainWindow::refresh_stale() {
+  // The live run (the latest one auto re-run made) against what the editor holds now.
+  const Run* live = nullptr;
+  for (const auto& r : runs_.runs())
+    if (r->live && !r->baseline) live = r.get();
+  bool stale = false;
+  if (live && auto_rerun_->isChecked()) {
+    stale = !panel_->valid() ||
+            model::scenario_to_json(panel_->scenario()) != model::scenario_to_json(live->scenario);
+    runs_.set_stale(live->id, stale);
+  }
+  if (stale)
+    stale_banner_->setText(panel_->valid()
+                               ? tr("Stale: the plot shows %1, not the edited values. Press Return or leave the "
+                                    "field to simulate them.").arg(live->name)
+                               : tr("Stale: the plot shows %1; the editor has an invalid value, which is never "
+                                    "simulated: %2").arg(live->name, panel_->errors().value(0)));
+  stale_banner_->setVisible(stale);
+}
+
+void MainWindow::on_scenario_committed() {
   if (!auto_rerun_->isChecked() || !panel_->valid()) return;
   // Leading edge: when nothing runs, the edit is simulated at once (a paper run takes a few ms, so
   // waiting out the debounce would be most of the latency). Edits arriving while a run is in

@@ -1,6 +1,8 @@
 #include "ui/param_rows.h"
 
 #include <QLocale>
+#include <QStringList>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -19,13 +21,27 @@ bool gain_applies(const char* key, control::ControllerKind kind) {
   if (std::strcmp(key, "i_q_limit_A") == 0) return true;
   const char* prefix = "";
   switch (kind) {
-    case control::ControllerKind::hosm: prefix = "hosm_"; break;
-    case control::ControllerKind::sgn: prefix = "sgn_"; break;
-    case control::ControllerKind::slotine: prefix = "slot_"; break;
-    case control::ControllerKind::ppi: prefix = "ppi_"; break;
-    case control::ControllerKind::sigmoid: prefix = "sigmoid_"; break;
-    case control::ControllerKind::lpf_sgn: prefix = "lpf_"; break;
-    case control::ControllerKind::reaching_law: prefix = "rl_"; break;
+    case control::ControllerKind::hosm:
+      prefix = "hosm_";
+      break;
+    case control::ControllerKind::sgn:
+      prefix = "sgn_";
+      break;
+    case control::ControllerKind::slotine:
+      prefix = "slot_";
+      break;
+    case control::ControllerKind::ppi:
+      prefix = "ppi_";
+      break;
+    case control::ControllerKind::sigmoid:
+      prefix = "sigmoid_";
+      break;
+    case control::ControllerKind::lpf_sgn:
+      prefix = "lpf_";
+      break;
+    case control::ControllerKind::reaching_law:
+      prefix = "rl_";
+      break;
   }
   return std::strncmp(key, prefix, std::strlen(prefix)) == 0;
 }
@@ -35,11 +51,16 @@ bool reference_field_applies(const char* key, control::ReferenceKind kind) {
   auto starts = [key](const char* p) { return std::strncmp(key, p, std::strlen(p)) == 0; };
   switch (kind) {
     case K::cos1:
-    case K::smooth: return starts("cos_");
-    case K::step: return starts("step_");
-    case K::trapezoid: return starts("trap_");
-    case K::sinusoid: return starts("sin_");
-    case K::table: return false;
+    case K::smooth:
+      return starts("cos_");
+    case K::step:
+      return starts("step_");
+    case K::trapezoid:
+      return starts("trap_");
+    case K::sinusoid:
+      return starts("sin_");
+    case K::table:
+      return false;
   }
   return false;
 }
@@ -76,7 +97,41 @@ double parse_value(const QString& text) {
   if (t.compare("-inf", Qt::CaseInsensitive) == 0) return -std::numeric_limits<double>::infinity();
   bool ok = false;
   const double v = QLocale::c().toDouble(t, &ok);
+  if (!ok && std::isinf(v)) return v;  // a number, beyond double: the range check names it
   return ok ? v : std::numeric_limits<double>::quiet_NaN();
+}
+
+QString decimal_comma_hint(const QString& text) {
+  const QString t = text.trimmed();
+  if (!t.contains(',') || t.count(',') > 1 || t.contains('.')) return {};
+  QString point = t;
+  point.replace(',', '.');
+  if (std::isnan(parse_value(point))) return {};
+  return QStringLiteral("use a point as the decimal separator: %1").arg(point);
+}
+
+std::vector<ParamChoice> param_choices(const control::ParamSpec& spec) {
+  if (!spec.integer || !std::isfinite(spec.min_value) || !std::isfinite(spec.max_value) ||
+      spec.max_value - spec.min_value > 8 || !spec.min_inclusive || !spec.max_inclusive)
+    return {};
+  std::vector<ParamChoice> out;
+  // "0: first meaning; 1: second meaning" - in any order; each value of the range exactly once.
+  for (const QString& part : QString::fromUtf8(spec.help).split(';')) {
+    const QString p = part.trimmed();
+    const auto colon = p.indexOf(':');
+    if (colon <= 0) return {};
+    bool ok = false;
+    const int v = p.left(colon).toInt(&ok);
+    if (!ok) return {};
+    out.push_back({v, p.mid(colon + 1).trimmed()});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const ParamChoice& a, const ParamChoice& b) { return a.value < b.value; });
+  const int lo = static_cast<int>(spec.min_value), hi = static_cast<int>(spec.max_value);
+  if (static_cast<int>(out.size()) != hi - lo + 1) return {};
+  for (int k = 0; k < static_cast<int>(out.size()); ++k)
+    if (out[static_cast<std::size_t>(k)].value != lo + k) return {};
+  return out;
 }
 
 QString format_value(double v) {

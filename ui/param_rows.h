@@ -25,7 +25,8 @@ std::vector<ParamRow> rows_of(std::span<const control::FieldSpec<S, V>> table, S
   std::vector<ParamRow> rows;
   for (const auto& r : table) {
     const auto field = r.field;
-    rows.push_back({&r.spec, [group, field](const model::Scenario& s) { return static_cast<double>(s.*group.*field); },
+    rows.push_back({&r.spec,
+                    [group, field](const model::Scenario& s) { return static_cast<double>(s.*group.*field); },
                     [group, field](model::Scenario& s, double v) { s.*group.*field = static_cast<V>(v); }});
   }
   return rows;
@@ -43,8 +44,22 @@ bool reference_field_applies(const char* key, control::ReferenceKind kind);
 QString pretty_symbol(const char* symbol);
 /// "help. Range (0, 1e4] 1/s. Key hosm_W."
 QString param_tooltip(const control::ParamSpec& spec);
-/// Parses a field's text ("1e-3", "inf"); NaN when it is not a number.
+/// Parses a field's text in the C locale ("1e-3", "inf"); NaN when it is not a number; +-inf when
+/// it is a number beyond the range of double ("1e400"). A decimal comma ("5,5") is refused in
+/// every locale (files and the command line use the point; "1,000" would be ambiguous):
+/// decimal_comma_hint() says what to type instead.
 double parse_value(const QString& text);
+/// For a text refused only for its decimal comma ("5,5"): "use a point as the decimal separator:
+/// 5.5". Empty otherwise.
+QString decimal_comma_hint(const QString& text);
+/// The choices of a two- or few-valued integer parameter, from its own help text
+/// ("0: eq. 7 ...; 1: eq. 12 ..."): every value of the range, in order. Empty when the parameter
+/// is not such a switch (the editor then shows a text field).
+struct ParamChoice {
+  int value;
+  QString text;  ///< "eq. 7 with the |u| > 1 clause ..." (the help's words for it)
+};
+std::vector<ParamChoice> param_choices(const control::ParamSpec& spec);
 /// The text a field shows for a value (shortest round-trip form, "inf").
 QString format_value(double v);
 

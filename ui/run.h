@@ -24,6 +24,7 @@ struct Run {
   bool visible = true;
   bool baseline = false;
   bool live = false;  ///< made by auto re-run; replaced by the next edit
+  bool stale = false;  ///< live, but the editor no longer holds its scenario (invalid or uncommitted edit)
   bool hardware = false;  ///< telemetry of a target (TargetPanel), not a simulation
   QString end_reason;     ///< hardware: how it ended if not completed ("fault: ...", "link lost: ...")
 };

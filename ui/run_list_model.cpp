@@ -46,7 +46,7 @@ QVariant RunListModel::data(const QModelIndex& index, int role) const {
         if (!r.end_reason.isEmpty()) return r.end_reason;
         if (r.end == model::RunOutcome::End::stopped) return tr("stopped");
         if (r.end == model::RunOutcome::End::diverged) return tr("diverged");
-        return r.live ? tr("live") : tr("done");
+        return r.live ? (r.stale ? tr("live (stale: editor changed)") : tr("live")) : tr("done");
       }
       break;
     default: break;
@@ -152,6 +152,12 @@ void RunListModel::set_baseline(int id, bool baseline) {
 void RunListModel::rename(int id, const QString& name) {
   if (Run* r = find(id)) {
     r->name = name;
+    changed_row(id);
+  }
+}
+void RunListModel::set_stale(int id, bool stale) {
+  if (Run* r = find(id); r && r->stale != stale) {
+    r->stale = stale;
     changed_row(id);
   }
 }

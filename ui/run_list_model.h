@@ -33,6 +33,7 @@ class RunListModel : public QAbstractTableModel {
   void set_visible(int id, bool visible);
   void set_baseline(int id, bool baseline);
   void rename(int id, const QString& name);
+  void set_stale(int id, bool stale);
   void mark_complete(int id);  ///< after the run's samples and metrics are filled in
 
  signals:

@@ -13,6 +13,7 @@
 #include "model/gain_bounds.h"
 #include "model/load.h"
 #include "ui/param_form.h"
+#include "ui/wheel_guard.h"
 
 namespace smc::ui {
 namespace {
@@ -42,6 +43,12 @@ ScenarioPanel::ScenarioPanel(QWidget* parent) : QWidget(parent), scenario_(model
   condition_->setWordWrap(true);
   condition_->setTextFormat(Qt::RichText);
   ctl->layout()->addWidget(condition_);
+  condition_help_ = new QLabel(ctl);
+  condition_help_->setObjectName("gainConditionHelp");
+  condition_help_->setWordWrap(true);
+  condition_help_->setTextFormat(Qt::RichText);
+  condition_help_->setStyleSheet("color: #505050;");
+  ctl->layout()->addWidget(condition_help_);
   top->addWidget(ctl);
 
   auto* ld = group(tr("Load"), this);
@@ -51,7 +58,8 @@ ScenarioPanel::ScenarioPanel(QWidget* parent) : QWidget(parent), scenario_(model
   load_->addItem(tr("high inertia (J doubled)"), static_cast<int>(model::LoadCondition::high_inertia));
   load_->addItem(tr("DC-motor load"), static_cast<int>(model::LoadCondition::dc_load));
   ld->layout()->addWidget(load_);
-  dc_amplitude_ = new ParamForm(pick(rows_of(model::load_param_table(), &model::Scenario::load), {"T0_N_m"}), ld);
+  dc_amplitude_ =
+      new ParamForm(pick(rows_of(model::load_param_table(), &model::Scenario::load), {"T0_N_m"}), ld);
   ld->layout()->addWidget(dc_amplitude_);
   friction_ = new QCheckBox(tr("Friction (eq. 3)"), ld);
   friction_->setObjectName("friction");
@@ -62,15 +70,19 @@ ScenarioPanel::ScenarioPanel(QWidget* parent) : QWidget(parent), scenario_(model
   reference_ = new QComboBox(ref);
   reference_->setObjectName("referenceKind");
   for (int k = 0; k < static_cast<int>(control::kReferenceKindCount) - 1; ++k)  // table: only with a table
-    reference_->addItem(QString::fromUtf8(control::reference_kind_name(static_cast<control::ReferenceKind>(k))), k);
+    reference_->addItem(
+        QString::fromUtf8(control::reference_kind_name(static_cast<control::ReferenceKind>(k))), k);
   ref->layout()->addWidget(reference_);
-  reference_form_ = new ParamForm(rows_of(control::reference_param_table(), &model::Scenario::reference), ref);
+  reference_form_ =
+      new ParamForm(rows_of(control::reference_param_table(), &model::Scenario::reference), ref);
   ref->layout()->addWidget(reference_form_);
   top->addWidget(ref);
 
   auto* rt = group(tr("Rates and run length"), this);
-  auto rate_rows = pick(rows_of(control::drive_param_table(), &model::Scenario::drive), {"f_current_Hz", "position_divider"});
-  for (auto& r : pick(rows_of(model::sim_param_table(), &model::Scenario::sim), {"output_divider", "duration_s"}))
+  auto rate_rows = pick(rows_of(control::drive_param_table(), &model::Scenario::drive),
+                        {"f_current_Hz", "position_divider"});
+  for (auto& r :
+       pick(rows_of(model::sim_param_table(), &model::Scenario::sim), {"output_divider", "duration_s"}))
     rate_rows.push_back(r);
   rates_ = new ParamForm(rate_rows, rt);
   rt->layout()->addWidget(rates_);
@@ -87,8 +99,16 @@ ScenarioPanel::ScenarioPanel(QWidget* parent) : QWidget(parent), scenario_(model
   top->addWidget(message_);
   top->addStretch(1);
 
-  for (auto* f : {gains_, dc_amplitude_, reference_form_, rates_}) connect(f, &ParamForm::edited, this, &ScenarioPanel::on_edited);
-  connect(controller_, &QComboBox::currentIndexChanged, this, &ScenarioPanel::on_edited);
+  for (auto* f : {gains_, dc_amplitude_, reference_form_, rates_}) {
+    connect(f, &ParamForm::edited, this, &ScenarioPanel::on_edited);
+    connect(f, &ParamForm::committed, this, &ScenarioPanel::committed);
+  }
+  const auto edit_and_commit = [this] {
+    if (loading_) return;
+    on_edited();
+    emit committed();
+  };
+  connect(controller_, &QComboBox::currentIndexChanged, this, edit_and_commit);
   connect(load_, &QComboBox::currentIndexChanged, this, [this] {
     if (loading_) return;
     // A new condition starts from its preset (inertia, amplitude, ramp) - as in the paper's tables.
@@ -96,10 +116,12 @@ ScenarioPanel::ScenarioPanel(QWidget* parent) : QWidget(parent), scenario_(model
     const QSignalBlocker b(dc_amplitude_);
     dc_amplitude_->load(scenario_);
     on_edited();
+    emit committed();
   });
-  connect(friction_, &QCheckBox::toggled, this, &ScenarioPanel::on_edited);
-  connect(reference_, &QComboBox::currentIndexChanged, this, &ScenarioPanel::on_edited);
+  connect(friction_, &QCheckBox::toggled, this, edit_and_commit);
+  connect(reference_, &QComboBox::currentIndexChanged, this, edit_and_commit);
   connect(reset, &QPushButton::clicked, this, &ScenarioPanel::resetToPaper);
+  WheelGuard::install(this);
   setScenario(scenario_);
 }
 
@@ -114,6 +136,7 @@ void ScenarioPanel::setScenario(const model::Scenario& s) {
   for (auto* f : {gains_, dc_amplitude_, reference_form_, rates_}) f->load(s);
   loading_ = false;
   on_edited();
+  emit committed();
 }
 
 void ScenarioPanel::refresh_reference_items() {
@@ -121,11 +144,14 @@ void ScenarioPanel::refresh_reference_items() {
   const int at = reference_->findData(table);
   const QSignalBlocker block(reference_);
   if (scenario_.reference_table && at < 0) {
-    reference_->addItem(QString::fromUtf8(control::reference_kind_name(control::ReferenceKind::table)), table);
+    reference_->addItem(QString::fromUtf8(control::reference_kind_name(control::ReferenceKind::table)),
+                        table);
     const auto& t = *scenario_.reference_table;
     reference_->setItemData(reference_->count() - 1,
-                            tr("The scenario's reference table: %1 nodes over [%2, %3] s").arg(t.t.size())
-                                .arg(t.t.front()).arg(t.t.back()),
+                            tr("The scenario's reference table: %1 nodes over [%2, %3] s")
+                                .arg(t.t.size())
+                                .arg(t.t.front())
+                                .arg(t.t.back()),
                             Qt::ToolTipRole);
   } else if (!scenario_.reference_table && at >= 0) {
     if (reference_->currentIndex() == at) reference_->setCurrentIndex(0);
@@ -142,8 +168,12 @@ void ScenarioPanel::setReferenceTable(model::OwnedReferenceTable table) {
     reference_->removeItem(at);
   }
   refresh_reference_items();
-  reference_->setCurrentIndex(reference_->findData(static_cast<int>(control::ReferenceKind::table)));
+  {
+    const QSignalBlocker block(reference_);
+    reference_->setCurrentIndex(reference_->findData(static_cast<int>(control::ReferenceKind::table)));
+  }
   on_edited();
+  emit committed();
 }
 
 void ScenarioPanel::resetToPaper() {
@@ -172,34 +202,66 @@ void ScenarioPanel::refresh_filters() {
   gains_->filter([kind](const char* key) { return gain_applies(key, kind); });
   const auto rk = static_cast<control::ReferenceKind>(static_cast<int>(scenario_.reference.ref_kind));
   reference_form_->filter([rk](const char* key) { return reference_field_applies(key, rk); });
-  dc_amplitude_->setVisible(static_cast<int>(scenario_.load.condition) == static_cast<int>(model::LoadCondition::dc_load));
+  dc_amplitude_->setVisible(static_cast<int>(scenario_.load.condition) ==
+                            static_cast<int>(model::LoadCondition::dc_load));
 }
 
 void ScenarioPanel::refresh_condition() {
-  if (scenario_.controller != control::ControllerKind::hosm || !errors_.isEmpty()) {
-    condition_->setVisible(scenario_.controller == control::ControllerKind::hosm);
+  const bool hosm = scenario_.controller == control::ControllerKind::hosm;
+  condition_->setVisible(hosm);
+  condition_help_->setVisible(hosm);
+  if (!hosm || !errors_.isEmpty()) {
     condition_->setText(tr("eq. 8: fix the parameters first"));
+    condition_help_->clear();
     return;
   }
-  condition_->setVisible(true);
   const auto gb = model::estimate_gain_bounds(scenario_);
   const auto& g = scenario_.gains;
+  bool any_fails = false, lambda_unbounded = false;
+  double Phi_worst = 0;
   auto line = [&](const char* what, double Phi) {
     const control::SuperTwistingBounds b{Phi, gb.Gamma_m, gb.Gamma_M};
     const auto c = control::check_super_twisting_gains(g.hosm_W, g.hosm_lambda, g.hosm_rho, b);
-    const QString verdict = c.ok ? "<b style='color:#007000'>holds</b>" : "<b style='color:#b00000'>fails</b>";
-    return tr("eq. 8 %1 (%2, &Phi; = %3): W<sub>min</sub> = %4 (W = %5), &lambda;<sub>min</sub> = %6 (&lambda; = %7)%8")
+    any_fails = any_fails || !c.ok;
+    if (!std::isfinite(c.lambda_min)) {
+      lambda_unbounded = true;
+      Phi_worst = std::max(Phi_worst, Phi);
+    }
+    const QString verdict =
+        c.ok ? "<b style='color:#007000'>holds</b>" : "<b style='color:#a05000'>fails</b>";
+    const QString lambda_min =
+        std::isfinite(c.lambda_min) ? QString::number(c.lambda_min, 'g', 4) : tr("&infin;");
+    return tr("eq. 8 %1 (%2, &Phi; = %3): W<sub>min</sub> = %4 (W = %5), &lambda;<sub>min</sub> = %6 "
+              "(&lambda; = %7)%8")
         .arg(verdict, QString::fromLatin1(what))
         .arg(Phi, 0, 'g', 4)
         .arg(c.W_min, 0, 'g', 4)
         .arg(g.hosm_W)
-        .arg(c.lambda_min, 0, 'g', 4)
+        .arg(lambda_min)
         .arg(g.hosm_lambda)
         .arg(c.rho_ok ? QString() : tr(", &rho; must be in (0, 0.5]"));
   };
   condition_->setText(line("with Coulomb reversal", gb.phi.total()) + "<br>" +
                       line("smooth terms only", gb.phi.without_coulomb()) +
-                      tr("<br>&Gamma;<sub>m</sub> = %1, &Gamma;<sub>M</sub> = %2").arg(gb.Gamma_m, 0, 'g', 4).arg(gb.Gamma_M, 0, 'g', 4));
+                      tr("<br>&Gamma;<sub>m</sub> = %1, &Gamma;<sub>M</sub> = %2")
+                          .arg(gb.Gamma_m, 0, 'g', 4)
+                          .arg(gb.Gamma_M, 0, 'g', 4));
+  // What a verdict means for the user: eq. 8 is sufficient, not necessary, with worst-case bounds.
+  QString help;
+  if (!any_fails) {
+    help = tr("Finite-time convergence of s to 0 is guaranteed for disturbances within these bounds.");
+  } else {
+    help =
+        tr("No guarantee, not a fault: eq. 8 is a sufficient condition against the worst-case "
+           "disturbance &Phi; estimated from the model, so the run may still track well (the paper's own "
+           "gains fail it at a friction reversal). Check the plots.");
+    if (lambda_unbounded)
+      help +=
+          tr(" &lambda;<sub>min</sub> = &infin; means that no &lambda; satisfies eq. 8 while W &le; &Phi;: "
+             "W above %1 is needed first.")
+              .arg(Phi_worst, 0, 'g', 4);
+  }
+  condition_help_->setText(help);
 }
 
 }  // namespace smc::ui

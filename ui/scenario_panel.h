@@ -2,7 +2,10 @@
 // The scenario dock: controller, generated gain editor with inline validation, the super-twisting
 // gain-condition indicator (eq. 8), load condition with the DC amplitude, friction, reference and
 // its parameters, rates, run length, "reset to paper values". The panel owns the edited Scenario;
-// changed() fires on every edit, errors() lists why the scenario cannot run (empty: it can).
+// changed() fires on every edit (a keystroke too: validation, actions); committed() when an edit is
+// complete (Return or leaving a changed field, a slider move, a choice, a loaded scenario): live
+// re-simulation listens to that one. errors() lists why the scenario cannot run (empty: it can).
+// The wheel never changes a value here unless its widget has the focus (WheelGuard).
 #include <QWidget>
 
 #include "model/scenario.h"
@@ -30,6 +33,7 @@ class ScenarioPanel : public QWidget {
   QComboBox* controllerCombo() const { return controller_; }
   QLabel* messageLabel() const { return message_; }
   QLabel* gainConditionLabel() const { return condition_; }
+  QLabel* gainConditionHelp() const { return condition_help_; }
   void resetToPaper();
   /// Puts a reference table into the scenario and selects the reference kind `table` (offered by
   /// the reference combo only while the scenario has a table).
@@ -39,6 +43,7 @@ class ScenarioPanel : public QWidget {
 
  signals:
   void changed();
+  void committed();
 
  private:
   void on_edited();
@@ -51,6 +56,7 @@ class ScenarioPanel : public QWidget {
   QComboBox* controller_;
   ParamForm* gains_;
   QLabel* condition_;
+  QLabel* condition_help_;
   QComboBox* load_;
   ParamForm* dc_amplitude_;
   QCheckBox* friction_;

@@ -40,6 +40,7 @@ void type_into(MainWindow& w, const char* key, const QString& text) {
   e->selectAll();
   QTest::keyClick(e, Qt::Key_Backspace);
   QTest::keyClicks(e, text);
+  QTest::keyClick(e, Qt::Key_Return);  // a complete entry: committed (auto re-run listens to that)
 }
 
 // Runs the panel's scenario and waits for the run to finish; returns its id.
@@ -319,7 +320,7 @@ class TestWorkbench : public QObject {
     QVERIFY(slider->isVisible());
     QVERIFY(!editor->slider("hosm_form"));  // integer switches have no slider
     QCOMPARE(field->text(), QString("8"));
-    QCOMPARE(slider->value(), smc::ui::ParamForm::kSliderSteps / 2);  // log span 0.8 .. 80 around 8
+    QCOMPARE(slider->value(), smc::ui::ParamForm::kSliderSteps / 2);  // log span 1.6 .. 40 around 8
 
     // A drag (press, moves, release) with auto re-run on: the field and the scenario follow every
     // move, the edits are re-simulated (coalesced) and the last value's live run is the one kept.
@@ -327,16 +328,16 @@ class TestWorkbench : public QObject {
     slider->setSliderDown(true);
     for (int pos : {560, 620, 680, 750}) {
       slider->setSliderPosition(pos);
-      const double W = 0.8 * std::pow(100.0, pos / double(smc::ui::ParamForm::kSliderSteps));
+      const double W = 1.6 * std::pow(25.0, pos / double(smc::ui::ParamForm::kSliderSteps));
       QVERIFY2(std::abs(field->text().toDouble() - W) <= 1e-3 * W, qPrintable(field->text()));
       QCOMPARE(w.scenarioPanel()->scenario().gains.hosm_W, field->text().toDouble());
     }
     slider->setSliderDown(false);
-    QCOMPARE(field->text(), QString("25.3"));  // 0.8 * 100^0.75 = 25.298, four digits
-    QCOMPARE(w.scenarioPanel()->scenario().gains.hosm_W, 25.3);
-    QCOMPARE(slider->value(), smc::ui::ParamForm::kSliderSteps / 2);  // re-centred on release
+    QCOMPARE(field->text(), QString("17.89"));  // 1.6 * 25^0.75 = 17.889, four digits
+    QCOMPARE(w.scenarioPanel()->scenario().gains.hosm_W, 17.89);
+    QCOMPARE(slider->value(), 750);  // the span is fixed: the knob stays
     QTRY_VERIFY_WITH_TIMEOUT(!w.running() && !w.runs()->runs().empty() && w.runs()->runs().back()->complete &&
-                                 w.runs()->runs().back()->scenario.gains.hosm_W == 25.3,
+                                 w.runs()->runs().back()->scenario.gains.hosm_W == 17.89,
                              20000);
     QCOMPARE(w.runs()->runs().size(), std::size_t{1});  // live runs replaced each other
     QVERIFY(w.runs()->runs().back()->live);
@@ -344,12 +345,12 @@ class TestWorkbench : public QObject {
     // The keyboard moves it too (Page Up: 1/20 of the span up).
     QTest::keyClick(slider, Qt::Key_PageUp);
     const double W = w.scenarioPanel()->scenario().gains.hosm_W;
-    QVERIFY2(W > 25.3 && W < 40.0, qPrintable(QString::number(W)));
+    QVERIFY2(W > 17.89 && W < 40.0, qPrintable(QString::number(W)));
     QCOMPARE(field->text().toDouble(), W);
 
-    // Typing moves the slider (span re-centred on the typed value).
+    // Typing moves the slider (the span re-centred only for a value outside it).
     type_into(w, "hosm_W", "2.53");
-    QCOMPARE(slider->value(), smc::ui::ParamForm::kSliderSteps / 2);
+    QCOMPARE(slider->value(), smc::ui::ParamForm::slider_position({1.6, 40.0, true}, 2.53));
     // Invalid text: the slider is disabled until the field is valid again.
     type_into(w, "hosm_W", "-1");
     QVERIFY(!slider->isEnabled());

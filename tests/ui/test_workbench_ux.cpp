@@ -1,0 +1,253 @@
+// The workbench as engineers use it (issue 13): live re-runs only of complete, valid entries and a
+// stale mark otherwise; the wheel never changes a value of the Scenario dock; sliders over a fixed
+// span; validation messages in the form, not only in tooltips; switches as lists of choices.
+// Driven headless like tests/ui/test_workbench.cpp.
+#include <QAction>
+#include <QApplication>
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QScrollArea>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QTest>
+#include <QWheelEvent>
+#include <cmath>
+
+#include "model/param_table.h"
+#include "ui/main_window.h"
+#include "ui/param_form.h"
+#include "ui/param_rows.h"
+#include "ui/run_list_model.h"
+#include "ui/scenario_panel.h"
+
+using smc::ui::MainWindow;
+using smc::ui::ParamForm;
+
+namespace {
+
+// Keystrokes only: no Return, the field keeps the focus (an entry in progress).
+void type_keys(MainWindow& w, const char* key, const QString& text) {
+  QLineEdit* e = w.findChild<QLineEdit*>(QString::fromLatin1(key));
+  QVERIFY2(e, key);
+  e->selectAll();
+  QTest::keyClick(e, Qt::Key_Backspace);
+  QTest::keyClicks(e, text);
+}
+void type_and_return(MainWindow& w, const char* key, const QString& text) {
+  type_keys(w, key, text);
+  QTest::keyClick(w.findChild<QLineEdit*>(QString::fromLatin1(key)), Qt::Key_Return);
+}
+
+bool settled(MainWindow& w) {
+  const auto& rs = w.runs()->runs();
+  return !w.running() && (rs.empty() || rs.back()->complete);
+}
+
+// Sends a wheel event; true if the widget accepted it. QApplication passes an ignored wheel event
+// on to the parents only when it is spontaneous (from the window system), which a test cannot
+// make without private headers: the spy then sees it by being sent what the widget ignored.
+bool wheel(QWidget* target, int notches) {
+  const QPointF pos(target->width() / 2.0, target->height() / 2.0);
+  QWheelEvent e(pos, target->mapToGlobal(pos), QPoint(), QPoint(0, 120 * notches), Qt::NoButton,
+                Qt::NoModifier, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(target, &e);
+  return e.isAccepted();
+}
+
+}  // namespace
+
+class TestWorkbenchUx : public QObject {
+  Q_OBJECT
+ private slots:
+  // Defect 5: "1e9" typed with auto re-run on ran W = 1 (the partial "1"), "1e400" ran W = 10000.
+  void autoRerunNeverSimulatesPartialOrInvalidEntries() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_and_return(w, "duration_s", "0.2");
+    w.autoRerunAction()->setChecked(true);
+    type_and_return(w, "hosm_W", "12");
+    QTRY_VERIFY_WITH_TIMEOUT(settled(w) && !w.runs()->runs().empty(), 20000);
+    QCOMPARE(w.runs()->runs().size(), std::size_t{1});
+    QCOMPARE(w.runs()->runs().back()->scenario.gains.hosm_W, 12.0);
+    QVERIFY(!w.staleBanner()->isVisible());
+
+    auto simulated_W = [&] {
+      QList<double> out;
+      for (const auto& r : w.runs()->runs()) out << r->scenario.gains.hosm_W;
+      return out;
+    };
+    for (const char* text : {"1e9", "1e400"}) {
+      type_keys(w, "hosm_W", text);  // passes through "1" and "1e4", both valid
+      QTest::qWait(300);             // well past the 30 ms debounce: a re-run would have started
+      QTRY_VERIFY_WITH_TIMEOUT(settled(w), 20000);
+      QCOMPARE(simulated_W(), QList<double>{12.0});
+      QVERIFY(!w.runAction()->isEnabled());
+      QVERIFY(w.staleBanner()->isVisible());
+      QVERIFY2(w.staleBanner()->text().contains("invalid") && w.staleBanner()->text().contains("hosm_W"),
+               qPrintable(w.staleBanner()->text()));
+      const QModelIndex state = w.runs()->index(0, smc::ui::RunListModel::kState);
+      QVERIFY2(w.runs()->data(state, Qt::DisplayRole).toString().contains("stale"),
+               qPrintable(w.runs()->data(state, Qt::DisplayRole).toString()));
+      QTest::keyClick(w.findChild<QLineEdit*>("hosm_W"), Qt::Key_Return);  // Return on an invalid value
+      QTest::qWait(100);
+      QTRY_VERIFY_WITH_TIMEOUT(settled(w), 20000);
+      QCOMPARE(simulated_W(), QList<double>{12.0});
+    }
+    // A valid value typed but not committed: stale, not simulated; Return simulates it.
+    type_keys(w, "hosm_W", "9");
+    QTest::qWait(300);
+    QCOMPARE(simulated_W(), QList<double>{12.0});
+    QVERIFY(w.staleBanner()->isVisible());
+    QVERIFY2(w.staleBanner()->text().contains("Return"), qPrintable(w.staleBanner()->text()));
+    QTest::keyClick(w.findChild<QLineEdit*>("hosm_W"), Qt::Key_Return);
+    QTRY_VERIFY_WITH_TIMEOUT(settled(w) && simulated_W() == QList<double>{9.0}, 20000);
+    QVERIFY(!w.staleBanner()->isVisible());
+    QVERIFY(!w.runs()->runs().back()->stale);
+  }
+
+  // Defect 8: three wheel notches over a slider in the dock changed W (a silent re-run).
+  void wheelOverTheDockNeverChangesAValue() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    w.autoRerunAction()->setChecked(true);
+    auto* panel = w.scenarioPanel();
+    QSlider* slider = panel->gainEditor()->slider("hosm_W");
+    QComboBox* controller = panel->controllerCombo();
+    QVERIFY(slider && controller);
+    auto* scroll = qobject_cast<QScrollArea*>(panel->parentWidget()->parentWidget());
+    QVERIFY(scroll);
+    QSignalSpy committed(panel, &smc::ui::ScenarioPanel::committed);
+    const int pos = slider->value();
+    for (QWidget* target : {static_cast<QWidget*>(slider), static_cast<QWidget*>(controller)}) {
+      QVERIFY(!target->hasFocus());
+      QCOMPARE(target->focusPolicy(), Qt::StrongFocus);  // the wheel does not focus it either
+      QVERIFY(!wheel(target, -3));  // ignored: a real one goes on to the dock's scroll area
+      QVERIFY(!wheel(target, 2));
+    }
+    QCOMPARE(slider->value(), pos);
+    QCOMPARE(panel->scenario().gains.hosm_W, 8.0);
+    QCOMPARE(controller->currentText(), QString("hosm"));
+    QCOMPARE(committed.count(), 0);
+    QVERIFY(w.runs()->runs().empty());
+    // Once focused (clicked or tabbed to), the wheel changes the value as usual.
+    slider->setFocus();
+    if (slider->hasFocus()) {  // needs an active window, which a headless platform may not give
+      QVERIFY(wheel(slider, 1));
+      QVERIFY(slider->value() != pos);
+    }
+  }
+
+  // Defect 8: sliders re-centred after each drag, so their position said nothing; 40 px was a decade.
+  void sliderSpanIsFixedAroundTheDefault() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    auto* editor = w.scenarioPanel()->gainEditor();
+    QSlider* slider = editor->slider("hosm_W");
+    QLineEdit* field = editor->field("hosm_W");
+    const int mid = ParamForm::kSliderSteps / 2;
+    QCOMPARE(slider->value(), mid);  // the default, 8, at the centre tick
+    const auto span = ParamForm::slider_span(
+        smc::model::find_param(smc::control::controller_gain_table(), "hosm_W")->spec, 8.0);
+    QVERIFY(span.log && span.hi / span.lo <= 25.0 + 1e-9);  // at most 1.4 decades over the track
+    slider->setSliderDown(true);
+    slider->setSliderPosition(750);
+    slider->setSliderDown(false);
+    QCOMPARE(slider->value(), 750);  // not re-centred: the knob stays where it was let go
+    const double W = field->text().toDouble();
+    QVERIFY2(std::abs(W - 8.0 * std::pow(5.0, 0.5)) < 0.01, qPrintable(field->text()));
+    slider->setSliderDown(true);
+    slider->setSliderPosition(mid);
+    slider->setSliderDown(false);
+    QCOMPARE(field->text(), QString("8"));  // back at the centre: back at the default
+    // A typed value inside the span moves the knob, not the span; outside, the span follows it.
+    type_and_return(w, "hosm_W", "16");
+    QCOMPARE(slider->value(), ParamForm::slider_position(span, 16.0));
+    type_and_return(w, "hosm_W", "400");
+    QCOMPARE(slider->value(), mid);
+    type_and_return(w, "hosm_W", "4");
+    QCOMPARE(slider->value(), ParamForm::slider_position(span, 4.0));
+  }
+
+  // Defect 9: the message was only a tooltip; "5,5" was "not a number"; HOSM form a number field;
+  // "eq. 8 fails ... lambda_min = inf" unexplained.
+  void validationMessagesAreInline() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    auto* editor = w.scenarioPanel()->gainEditor();
+    QLabel* msg = editor->message("hosm_W");
+    QVERIFY(msg && msg->isHidden());
+    type_keys(w, "hosm_W", "abc");
+    QVERIFY(!msg->isHidden());
+    const QString want = "hosm_W (W): 'abc' is not a number; allowed range (0, 10000] 1/s";
+    QCOMPARE(msg->text(), want);
+    QVERIFY(editor->field("hosm_W")->toolTip().startsWith(want + "\n"));
+    QCOMPARE(w.scenarioPanel()->errors().value(0), want);
+    type_keys(w, "hosm_W", "-1");
+    QVERIFY2(msg->text().contains("below") && msg->text().contains("(0, 10000] 1/s"),
+             qPrintable(msg->text()));
+    type_keys(w, "hosm_W", "5.5");
+    QVERIFY(msg->isHidden());
+    QCOMPARE(w.scenarioPanel()->scenario().gains.hosm_W, 5.5);
+  }
+
+  void decimalCommaIsRefusedWithTheFix() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_keys(w, "hosm_W", "5,5");
+    QVERIFY(!w.runAction()->isEnabled());
+    const QString m = w.scenarioPanel()->gainEditor()->message("hosm_W")->text();
+    QVERIFY2(m.contains("use a point as the decimal separator: 5.5") && m.contains("(0, 10000]"),
+             qPrintable(m));
+    QCOMPARE(smc::ui::decimal_comma_hint("1,2,3"), QString());  // not a decimal comma: just not a number
+    QCOMPARE(smc::ui::decimal_comma_hint("abc"), QString());
+  }
+
+  void switchesAreChoicesFromTheTable() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    auto* editor = w.scenarioPanel()->gainEditor();
+    QVERIFY(!editor->field("hosm_form"));
+    QComboBox* form = editor->choice("hosm_form");
+    QVERIFY(form);
+    QCOMPARE(form->count(), 2);
+    QCOMPARE(form->itemData(0).toInt(), 0);
+    QCOMPARE(form->itemData(1).toInt(), 1);
+    QVERIFY2(form->itemText(0).contains("eq. 7") && form->itemText(1).contains("eq. 12"),
+             qPrintable(form->itemText(0) + " | " + form->itemText(1)));
+    QCOMPARE(form->currentIndex(), 0);
+    QSignalSpy committed(w.scenarioPanel(), &smc::ui::ScenarioPanel::committed);
+    form->setCurrentIndex(1);
+    QCOMPARE(w.scenarioPanel()->scenario().gains.hosm_form, 1.0);
+    QCOMPARE(committed.count(), 1);
+    // Any integer switch of the tables whose help names each value: the same list, nothing by hand.
+    const auto* ff = smc::model::find_param(smc::control::controller_gain_table(), "ppi_speed_ff");
+    const auto ff_choices = smc::ui::param_choices(ff->spec);
+    QCOMPARE(ff_choices.size(), std::size_t{2});
+    QCOMPARE(ff_choices[0].value, 0);
+    const auto* W = smc::model::find_param(smc::control::controller_gain_table(), "hosm_W");
+    QVERIFY(smc::ui::param_choices(W->spec).empty());
+  }
+
+  void gainConditionSaysWhatItMeans() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    auto* panel = w.scenarioPanel();
+    const QString verdict = panel->gainConditionLabel()->text();
+    QVERIFY2(verdict.contains("fails"), qPrintable(verdict));  // the paper's gains (the defect as filed)
+    const QString help = panel->gainConditionHelp()->text();
+    QVERIFY2(help.contains("sufficient") && help.contains("No guarantee"), qPrintable(help));
+    if (verdict.contains("&infin;")) QVERIFY2(help.contains("W above"), qPrintable(help));
+    QVERIFY(!verdict.contains("= inf"));
+  }
+};
+
+QTEST_MAIN(TestWorkbenchUx)
+#include "test_workbench_ux.moc"
