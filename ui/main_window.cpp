@@ -76,6 +76,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
     plots_->add_run(id, r->name, r->colour);
     if (!r->samples.empty()) plots_->append(id, r->samples);
     if (!r->visible) plots_->set_run_visible(id, false);
+    if (r->baseline) plots_->set_run_baseline(id, true);
     refresh_stale();
   });
   connect(&runs_, &RunListModel::runAboutToBeRemoved, this, [this](int id) {
@@ -91,6 +92,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
     const Run* r = runs_.find(id);
     plots_->set_run_visible(id, r->visible);
     plots_->rename_run(id, r->name);
+    plots_->set_run_baseline(id, r->baseline);
     metrics_->refresh(runs_);
     cursors_->refresh();
   });
@@ -131,7 +133,8 @@ void MainWindow::build_actions() {
   pause_->setToolTip(tr("Pause / resume the run (F6)"));
   run_all_ = tb->addAction(tr("Run all controllers"));
   run_all_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_F5));
-  run_all_->setToolTip(tr("The paper's comparison: HOSM, signum, Slotine and PPI on this scenario (Ctrl+F5)"));
+  run_all_->setToolTip(
+      tr("The paper's comparison: HOSM, signum, Slotine and PPI on this scenario (Ctrl+F5)"));
   tb->addSeparator();
   tb->addWidget(new QLabel(tr(" Pacing "), tb));
   pacing_ = new QComboBox(tb);
@@ -141,8 +144,9 @@ void MainWindow::build_actions() {
   tb->addSeparator();
   auto_rerun_ = tb->addAction(tr("Auto re-run"));
   auto_rerun_->setCheckable(true);
-  auto_rerun_->setToolTip(tr("Re-simulate each completed edit (Return or leaving the field, a slider move, a "
-                            "choice), replacing the previous live run; invalid values are never simulated"));
+  auto_rerun_->setToolTip(
+      tr("Re-simulate each completed edit (Return or leaving the field, a slider move, a "
+         "choice), replacing the previous live run; invalid values are never simulated"));
   freeze_ = tb->addAction(tr("Freeze view"));
   freeze_->setCheckable(true);
   freeze_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_F));
@@ -265,13 +269,15 @@ void MainWindow::build_menus() {
       if (QString e = load_scenario_file(p); !e.isEmpty()) error(tr("Open scenario"), e);
   });
   file->addAction(tr("Open session..."), QKeySequence::Open, this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("Open session"), {}, tr("Session (*.smcsession *.json)"));
+    const QString p =
+        QFileDialog::getOpenFileName(this, tr("Open session"), {}, tr("Session (*.smcsession *.json)"));
     if (!p.isEmpty())
       if (QString e = open_session(p); !e.isEmpty()) error(tr("Open session"), e);
   });
   recent_menu_ = file->addMenu(tr("Recent sessions"));
   file->addAction(tr("Save session..."), QKeySequence::Save, this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Save session"), {}, tr("Session (*.smcsession)"));
+    const QString p =
+        QFileDialog::getSaveFileName(this, tr("Save session"), {}, tr("Session (*.smcsession)"));
     if (!p.isEmpty())
       if (QString e = save_session(p, session_data_->isChecked()); !e.isEmpty()) error(tr("Save session"), e);
   });
@@ -293,11 +299,14 @@ void MainWindow::build_menus() {
         if (QString e = (this->*fn)(id, p); !e.isEmpty()) error(title, e);
     };
   };
-  file->addAction(tr("Export run as CSV..."), this, exp(tr("Export CSV"), tr("CSV (*.csv)"), &MainWindow::export_csv));
-  file->addAction(tr("Export run as MAT..."), this, exp(tr("Export MAT"), tr("MATLAB (*.mat)"), &MainWindow::export_mat));
+  file->addAction(tr("Export run as CSV..."), this,
+                  exp(tr("Export CSV"), tr("CSV (*.csv)"), &MainWindow::export_csv));
+  file->addAction(tr("Export run as MAT..."), this,
+                  exp(tr("Export MAT"), tr("MATLAB (*.mat)"), &MainWindow::export_mat));
   file->addAction(visible_range_);
   file->addAction(tr("Export plot (PNG, PDF, SVG)..."), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Export plot"), {}, tr("Image (*.png *.pdf *.svg)"));
+    const QString p =
+        QFileDialog::getSaveFileName(this, tr("Export plot"), {}, tr("Image (*.png *.pdf *.svg)"));
     if (!p.isEmpty())
       if (QString e = export_plot(p); !e.isEmpty()) error(tr("Export plot"), e);
   });
@@ -390,8 +399,12 @@ void MainWindow::error(const QString& title, const QString& message) {
   if (!quiet_) QMessageBox::warning(this, title, message);
 }
 
-void MainWindow::set_pacing(Pacing p) { pacing_->setCurrentIndex(static_cast<int>(p)); }
-Pacing MainWindow::pacing() const { return static_cast<Pacing>(pacing_->currentIndex()); }
+void MainWindow::set_pacing(Pacing p) {
+  pacing_->setCurrentIndex(static_cast<int>(p));
+}
+Pacing MainWindow::pacing() const {
+  return static_cast<Pacing>(pacing_->currentIndex());
+}
 
 void MainWindow::update_actions() {
   run_->setEnabled(panel_->valid());
@@ -406,7 +419,8 @@ void MainWindow::update_status() {
   st_state_->setText(!on ? tr("idle") : worker_.paused() ? tr("paused") : tr("running"));
   const double sim = on ? worker_.sim_time_s() - t_begin_ : 0.0;
   const Run* r = runs_.find(current_);
-  const double sim_s = on ? sim : (r && !r->samples.empty() ? r->samples.back().t_s - r->samples.front().t_s : 0.0);
+  const double sim_s =
+      on ? sim : (r && !r->samples.empty() ? r->samples.back().t_s - r->samples.front().t_s : 0.0);
   const double wall = worker_.wall_time_s();
   st_sim_->setText(tr("simulated %1 s").arg(sim_s, 0, 'f', 3));
   st_wall_->setText(tr("wall %1 s").arg(wall, 0, 'f', 3));

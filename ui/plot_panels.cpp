@@ -21,12 +21,12 @@ PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
                            {tr("s [rad/s]"), {mt[4]}}},
                           this);
   main_->setObjectName("mainFigure");
-  auto* refs = new StackedPlot({{tr("position [rad]"),
-                                 {{"theta_ref", &Sample::theta_ref_rad, Qt::DashLine}, {"theta", &Sample::theta_rad}}},
-                                {tr("speed [rad/s]"),
-                                 {{"omega_ref", &Sample::omega_ref_rad_per_s, Qt::DashLine},
-                                  {"omega", &Sample::omega_rad_per_s}}}},
-                               this);
+  auto* refs = new StackedPlot(
+      {{tr("position [rad]"),
+        {{"theta_ref", &Sample::theta_ref_rad, Qt::DashLine}, {"theta", &Sample::theta_rad}}},
+       {tr("speed [rad/s]"),
+        {{"omega_ref", &Sample::omega_ref_rad_per_s, Qt::DashLine}, {"omega", &Sample::omega_rad_per_s}}}},
+      this);
   auto* fric = new StackedPlot({{tr("friction torque [N m]"),
                                  {{"T_fric", &Sample::T_fric_N_m},
                                   {"T_visc", &Sample::T_visc_N_m, Qt::DashLine},
@@ -34,10 +34,10 @@ PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
                                   {"T_coul", &Sample::T_coul_N_m, Qt::DashDotLine},
                                   {"T_strib", &Sample::T_strib_N_m, Qt::DashDotDotLine}}}},
                                this);
-  auto* cur = new StackedPlot({{tr("stator current [A]"),
-                                {{"i_ds", &Sample::i_ds_A}, {"i_qs", &Sample::i_qs_A, Qt::DashLine}}},
-                               {tr("rotor flux [Wb]"), {{"psi_r", &Sample::psi_r_Wb}}}},
-                              this);
+  auto* cur = new StackedPlot(
+      {{tr("stator current [A]"), {{"i_ds", &Sample::i_ds_A}, {"i_qs", &Sample::i_qs_A, Qt::DashLine}}},
+       {tr("rotor flux [Wb]"), {{"psi_r", &Sample::psi_r_Wb}}}},
+      this);
   figures_ = {main_, refs, fric, cur};
   phase_ = new QCustomPlot(this);
   phase_->setObjectName("phaseFigure");
@@ -73,8 +73,10 @@ void PlotPanels::on_tab_shown() {
   const bool rescale = it->second && !frozen_;
   stale_.erase(it);
   if (rescale) {
-    if (auto* sp = qobject_cast<StackedPlot*>(p)) sp->autoscale_y();
-    else p->rescaleAxes(true);
+    if (auto* sp = qobject_cast<StackedPlot*>(p))
+      sp->autoscale_y();
+    else
+      p->rescaleAxes(true);
   }
   p->replot(QCustomPlot::rpQueuedReplot);
 }
@@ -83,8 +85,10 @@ void PlotPanels::refresh_all() {
   for (auto* p : all_plots()) {
     auto it = stale_.find(p);
     if (it != stale_.end() && it->second && !frozen_) {
-      if (auto* sp = qobject_cast<StackedPlot*>(p)) sp->autoscale_y();
-      else p->rescaleAxes(true);
+      if (auto* sp = qobject_cast<StackedPlot*>(p))
+        sp->autoscale_y();
+      else
+        p->rescaleAxes(true);
     }
     p->replot();
   }
@@ -118,7 +122,10 @@ void PlotPanels::set_run_visible(int id, bool visible) {
   for (auto* f : figures_) f->set_run_visible(id, visible);
   if (auto it = phase_runs_.find(id); it != phase_runs_.end()) {
     it->second.curve->setVisible(visible);
-    if (visible) it->second.curve->addToLegend(); else it->second.curve->removeFromLegend();
+    if (visible)
+      it->second.curve->addToLegend();
+    else
+      it->second.curve->removeFromLegend();
   }
   replot_queued();
 }
@@ -126,6 +133,17 @@ void PlotPanels::set_run_visible(int id, bool visible) {
 void PlotPanels::rename_run(int id, const QString& name) {
   for (auto* f : figures_) f->rename_run(id, name);
   if (auto it = phase_runs_.find(id); it != phase_runs_.end()) it->second.curve->setName(name);
+  replot_queued();
+}
+
+void PlotPanels::set_run_baseline(int id, bool baseline) {
+  for (auto* f : figures_) f->set_run_baseline(id, baseline);
+  if (auto it = phase_runs_.find(id); it != phase_runs_.end()) {
+    auto* c = it->second.curve;
+    c->setScatterStyle(baseline ? QCPScatterStyle(QCPScatterStyle::ssDiamond, c->pen().color(), 6)
+                                : QCPScatterStyle(QCPScatterStyle::ssNone));
+    c->setScatterSkip(baseline ? StackedPlot::kBaselineMarkerSkip : 0);
+  }
   replot_queued();
 }
 
@@ -171,8 +189,10 @@ void PlotPanels::follow(double t_lo, double t_hi) {
     QCustomPlot* shown = current_plot();
     for (auto* p : all_plots())
       if (p != shown) stale_[p] = true;
-    if (auto* sp = qobject_cast<StackedPlot*>(shown)) sp->autoscale_y();
-    else if (shown) shown->rescaleAxes(true);
+    if (auto* sp = qobject_cast<StackedPlot*>(shown))
+      sp->autoscale_y();
+    else if (shown)
+      shown->rescaleAxes(true);
   }
   replot_queued();
 }
@@ -198,11 +218,15 @@ void PlotPanels::replot_queued() {
   }
   QCustomPlot* shown = current_plot();
   for (auto* p : all_plots()) {
-    if (p == shown) p->replot(QCustomPlot::rpQueuedReplot);
-    else stale_.try_emplace(p, false);  // keeps a pending autoscale
+    if (p == shown)
+      p->replot(QCustomPlot::rpQueuedReplot);
+    else
+      stale_.try_emplace(p, false);  // keeps a pending autoscale
   }
 }
 
-QCustomPlot* PlotPanels::current_plot() const { return qobject_cast<QCustomPlot*>(currentWidget()); }
+QCustomPlot* PlotPanels::current_plot() const {
+  return qobject_cast<QCustomPlot*>(currentWidget());
+}
 
 }  // namespace smc::ui

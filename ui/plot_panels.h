@@ -26,6 +26,7 @@ class PlotPanels : public QTabWidget {
   void remove_run(int id);
   void set_run_visible(int id, bool visible);
   void rename_run(int id, const QString& name);
+  void set_run_baseline(int id, bool baseline);  ///< drawn with markers (StackedPlot::set_run_baseline)
   void append(int id, const std::vector<model::Sample>& batch);
   void clear();
 
@@ -35,7 +36,7 @@ class PlotPanels : public QTabWidget {
   bool frozen() const { return frozen_; }
   /// Follows the data unless frozen: x over [t_lo, t_hi], y autoscaled. Then one queued replot.
   void follow(double t_lo, double t_hi);
-  void autoscale();  ///< every figure, now
+  void autoscale();      ///< every figure, now
   void replot_queued();  ///< the current tab's figure; the others when shown
   /// Holds replots (they are remembered, not drawn) until release_replots(): a live re-run keeps
   /// the previous live run's picture until its own samples arrive, instead of drawing the figure

@@ -1,25 +1,36 @@
 #include "ui/run_list_model.h"
 
+#include <QFont>
+#include <limits>
+
 #include "control/controller_params.h"
 
 namespace smc::ui {
 namespace {
 
 // Distinguishable on white, in order of use (Tableau 10).
-const QColor kPalette[] = {QColor(31, 119, 180), QColor(214, 39, 40),  QColor(44, 160, 44),  QColor(255, 127, 14),
-                           QColor(148, 103, 189), QColor(140, 86, 75), QColor(227, 119, 194), QColor(127, 127, 127),
-                           QColor(188, 189, 34),  QColor(23, 190, 207)};
+const QColor kPalette[] = {QColor(31, 119, 180),  QColor(214, 39, 40),   QColor(44, 160, 44),
+                           QColor(255, 127, 14),  QColor(148, 103, 189), QColor(140, 86, 75),
+                           QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
+                           QColor(23, 190, 207)};
 
 }  // namespace
 
 int RunListModel::rowCount(const QModelIndex& parent) const {
   return parent.isValid() ? 0 : static_cast<int>(runs_.size());
 }
-int RunListModel::columnCount(const QModelIndex& parent) const { return parent.isValid() ? 0 : kColumnCount; }
+int RunListModel::columnCount(const QModelIndex& parent) const {
+  return parent.isValid() ? 0 : kColumnCount;
+}
 
 QVariant RunListModel::data(const QModelIndex& index, int role) const {
   if (!index.isValid() || index.row() >= rowCount()) return {};
   const Run& r = *runs_[static_cast<std::size_t>(index.row())];
+  if (role == Qt::FontRole && r.baseline) {  // the reference the others are compared with
+    QFont bold;
+    bold.setBold(true);
+    return bold;
+  }
   switch (index.column()) {
     case kName:
       if (role == Qt::DisplayRole || role == Qt::EditRole) return r.name;
@@ -49,7 +60,8 @@ QVariant RunListModel::data(const QModelIndex& index, int role) const {
         return r.live ? (r.stale ? tr("live (stale: editor changed)") : tr("live")) : tr("done");
       }
       break;
-    default: break;
+    default:
+      break;
   }
   return {};
 }
@@ -87,14 +99,32 @@ Qt::ItemFlags RunListModel::flags(const QModelIndex& index) const {
 
 int RunListModel::add(Run run) {
   run.id = next_id_++;
-  if (!run.colour.isValid()) run.colour = kPalette[colour_index_++ % static_cast<int>(std::size(kPalette))];
-  if (run.name.isEmpty()) run.name = QStringLiteral("#%1 %2").arg(run.id).arg(QString::fromUtf8(control::controller_name(run.scenario.controller)));
+  if (!run.colour.isValid()) run.colour = free_colour();
+  if (run.name.isEmpty())
+    run.name = QStringLiteral("#%1 %2").arg(run.id).arg(
+        QString::fromUtf8(control::controller_name(run.scenario.controller)));
   const int row = rowCount();
   beginInsertRows({}, row, row);
   runs_.push_back(std::make_unique<Run>(std::move(run)));
   endInsertRows();
   emit runAdded(runs_.back()->id);
   return runs_.back()->id;
+}
+
+QColor RunListModel::free_colour() const {
+  // The palette colour the fewest current runs use (first in palette order on a tie): a new run never
+  // takes the colour of one on screen while the palette has another, however many came and went.
+  std::size_t best = 0;
+  int best_uses = std::numeric_limits<int>::max();
+  for (std::size_t k = 0; k < std::size(kPalette); ++k) {
+    int uses = 0;
+    for (const auto& r : runs_) uses += r->colour == kPalette[k] ? 1 : 0;
+    if (uses < best_uses) {
+      best = k;
+      best_uses = uses;
+    }
+  }
+  return kPalette[best];
 }
 
 void RunListModel::remove(int id) {

@@ -22,7 +22,7 @@ class RunListModel : public QAbstractTableModel {
   QVariant headerData(int section, Qt::Orientation o, int role) const override;
   Qt::ItemFlags flags(const QModelIndex& index) const override;
 
-  /// Takes the run, gives it an id and a colour; returns the id.
+  /// Takes the run, gives it an id and (if it has none) the least used colour; returns the id.
   int add(Run run);
   void remove(int id);
   void clear();
@@ -45,8 +45,8 @@ class RunListModel : public QAbstractTableModel {
   int row_of(int id) const;
   void changed_row(int id);
   std::vector<std::unique_ptr<Run>> runs_;
+  QColor free_colour() const;
   int next_id_ = 1;
-  int colour_index_ = 0;
 };
 
 }  // namespace smc::ui

@@ -30,7 +30,8 @@ StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     auto* b = new QCPItemStraightLine(this);
     for (auto* line : {a, b}) {
       line->setClipAxisRect(r);
-      for (auto* p : {line->point1, line->point2}) p->setAxes(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
+      for (auto* p : {line->point1, line->point2})
+        p->setAxes(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
       line->setVisible(false);
       line->setSelectable(false);
     }
@@ -86,11 +87,32 @@ void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
       QPen pen(colour, 1.0, t.style);
       pen.setCosmetic(true);
       g->setPen(pen);
-      g->setName(panels_[k].traces.size() > 1 ? name + ": " + t.label : name);
       g->setAdaptiveSampling(true);
       g->addToLegend(legends_[k]);
       per_panel[k].push_back(g);
     }
+  names_[id] = name;
+  baseline_[id] = false;
+  rename_run(id, name);
+}
+
+QString StackedPlot::graph_name(int id, std::size_t panel, std::size_t trace) const {
+  QString name = names_.at(id);
+  if (baseline_.at(id)) name += tr(" (baseline)");
+  return panels_[panel].traces.size() > 1 ? name + ": " + panels_[panel].traces[trace].label : name;
+}
+
+void StackedPlot::set_run_baseline(int id, bool baseline) {
+  auto it = graphs_.find(id);
+  if (it == graphs_.end() || baseline_[id] == baseline) return;
+  baseline_[id] = baseline;
+  for (auto& panel : it->second)
+    for (auto* g : panel) {
+      g->setScatterStyle(baseline ? QCPScatterStyle(QCPScatterStyle::ssDiamond, g->pen().color(), 6)
+                                  : QCPScatterStyle(QCPScatterStyle::ssNone));
+      g->setScatterSkip(baseline ? kBaselineMarkerSkip : 0);
+    }
+  rename_run(id, names_[id]);
 }
 
 void StackedPlot::remove_run(int id) {
@@ -103,6 +125,8 @@ void StackedPlot::remove_run(int id) {
       removeGraph(g);
     }
   graphs_.erase(it);
+  names_.erase(id);
+  baseline_.erase(id);
 }
 
 void StackedPlot::set_run_visible(int id, bool visible) {
@@ -111,16 +135,20 @@ void StackedPlot::set_run_visible(int id, bool visible) {
   for (std::size_t k = 0; k < it->second.size(); ++k)
     for (auto* g : it->second[k]) {
       g->setVisible(visible);
-      if (visible) g->addToLegend(legends_[k]); else g->removeFromLegend(legends_[k]);
+      if (visible)
+        g->addToLegend(legends_[k]);
+      else
+        g->removeFromLegend(legends_[k]);
     }
 }
 
 void StackedPlot::rename_run(int id, const QString& name) {
   auto it = graphs_.find(id);
   if (it == graphs_.end()) return;
+  names_[id] = name;
   for (std::size_t k = 0; k < panels_.size(); ++k)
     for (std::size_t j = 0; j < panels_[k].traces.size(); ++j)
-      it->second[k][j]->setName(panels_[k].traces.size() > 1 ? name + ": " + panels_[k].traces[j].label : name);
+      it->second[k][j]->setName(graph_name(id, k, j));
 }
 
 void StackedPlot::append(int id, const std::vector<model::Sample>& batch) {
@@ -143,7 +171,9 @@ std::vector<QCPGraph*> StackedPlot::graphs(int id, int k) const {
   return it->second[static_cast<std::size_t>(k)];
 }
 
-void StackedPlot::set_x_range(const QCPRange& r) { rects_.front()->axis(QCPAxis::atBottom)->setRange(r); }
+void StackedPlot::set_x_range(const QCPRange& r) {
+  rects_.front()->axis(QCPAxis::atBottom)->setRange(r);
+}
 
 void StackedPlot::autoscale_y() {
   for (auto* r : rects_) {

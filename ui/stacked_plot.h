@@ -3,8 +3,8 @@
 // (a Sample field each); each run gets one graph per trace, in the run's colour, the trace's pen
 // style telling traces of one run apart. Samples are appended in bulk; the caller replots
 // (queued) once per frame. Zoom and pan by wheel and drag; with an axis selected, only along it.
-#include <map>
 #include <qcustomplot.h>
+#include <map>
 #include <vector>
 
 #include "model/sample.h"
@@ -30,6 +30,10 @@ class StackedPlot : public QCustomPlot {
   void remove_run(int id);
   void set_run_visible(int id, bool visible);
   void rename_run(int id, const QString& name);
+  /// A baseline is drawn with diamonds along its lines (a marker every kBaselineMarkerSkip samples:
+  /// cheap, unlike a wider pen, see add_run) and "(baseline)" in its legend entries.
+  void set_run_baseline(int id, bool baseline);
+  static constexpr int kBaselineMarkerSkip = 250;
   void append(int id, const std::vector<model::Sample>& batch);
 
   int panel_count() const { return static_cast<int>(panels_.size()); }
@@ -55,7 +59,10 @@ class StackedPlot : public QCustomPlot {
   std::vector<PanelDef> panels_;
   std::vector<QCPAxisRect*> rects_;
   std::vector<QCPLegend*> legends_;  ///< one per panel, inside it
+  QString graph_name(int id, std::size_t panel, std::size_t trace) const;
   std::map<int, std::vector<std::vector<QCPGraph*>>> graphs_;  ///< run -> panel -> traces
+  std::map<int, QString> names_;
+  std::map<int, bool> baseline_;
   std::vector<QCPItemStraightLine*> cursor_a_, cursor_b_;
   QCPItemRect* band_ = nullptr;
   bool syncing_ = false;

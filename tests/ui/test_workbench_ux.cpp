@@ -5,9 +5,11 @@
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
+#include <QFont>
 #include <QLabel>
 #include <QLineEdit>
 #include <QScrollArea>
+#include <QSet>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTest>
@@ -18,6 +20,7 @@
 #include "ui/main_window.h"
 #include "ui/param_form.h"
 #include "ui/param_rows.h"
+#include "ui/plot_panels.h"
 #include "ui/run_list_model.h"
 #include "ui/scenario_panel.h"
 
@@ -246,6 +249,56 @@ class TestWorkbenchUx : public QObject {
     QVERIFY2(help.contains("sufficient") && help.contains("No guarantee"), qPrintable(help));
     if (verdict.contains("&infin;")) QVERIFY2(help.contains("W above"), qPrintable(help));
     QVERIFY(!verdict.contains("= inf"));
+  }
+
+  // Defect 2: colours were handed out in turn, so after a few re-runs the live run took the
+  // baseline's colour; the baseline looked like any other run.
+  void newRunsNeverTakeAColourInUse() {
+    smc::ui::RunListModel runs;
+    smc::ui::Run base;
+    base.baseline = true;
+    const int b = runs.add(base);
+    const QColor baseline_colour = runs.find(b)->colour;
+    int live = -1;
+    for (int k = 0; k < 25; ++k) {  // auto re-runs: each replaces the previous live run
+      if (live >= 0) runs.remove(live);
+      smc::ui::Run r;
+      r.live = true;
+      live = runs.add(r);
+      QVERIFY2(runs.find(live)->colour != baseline_colour, qPrintable(QString("re-run %1").arg(k)));
+    }
+    // Up to the palette's size, every run on screen has its own colour.
+    for (int k = 0; k < 8; ++k) runs.add(smc::ui::Run{});
+    QSet<QRgb> colours;
+    for (const auto& r : runs.runs()) colours.insert(r->colour.rgb());
+    QCOMPARE(colours.size(), 10);
+  }
+
+  void baselineIsDrawnDifferently() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_and_return(w, "duration_s", "0.1");
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    w.runAction()->trigger();
+    w.runAction()->trigger();
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 2, 20000);
+    const int a = w.runs()->runs()[0]->id, b = w.runs()->runs()[1]->id;
+    w.runs()->set_baseline(a, true);
+    auto* fig = w.plots()->main_figure();
+    for (int k = 0; k < fig->panel_count(); ++k) {
+      for (auto* g : fig->graphs(a, k)) {
+        QCOMPARE(g->scatterStyle().shape(), QCPScatterStyle::ssDiamond);
+        QVERIFY2(g->name().contains("baseline"), qPrintable(g->name()));
+      }
+      for (auto* g : fig->graphs(b, k)) {
+        QCOMPARE(g->scatterStyle().shape(), QCPScatterStyle::ssNone);
+        QVERIFY(!g->name().contains("baseline"));
+      }
+    }
+    QVERIFY(w.runs()->data(w.runs()->index(0, 0), Qt::FontRole).value<QFont>().bold());
+    w.runs()->set_baseline(a, false);
+    for (auto* g : fig->graphs(a, 0)) QCOMPARE(g->scatterStyle().shape(), QCPScatterStyle::ssNone);
   }
 };
 
