@@ -91,10 +91,13 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   connect(&runs_, &RunListModel::runChanged, this, [this](int id) {
     const Run* r = runs_.find(id);
     plots_->set_run_visible(id, r->visible);
-    plots_->rename_run(id, r->name);
+    plots_->rename_run(id, runs_.legend_name(id));
     plots_->set_run_baseline(id, r->baseline);
     metrics_->refresh(runs_);
     cursors_->refresh();
+  });
+  connect(&runs_, &RunListModel::comparisonChanged, this, [this] {
+    for (const auto& r : runs_.runs()) plots_->rename_run(r->id, runs_.legend_name(r->id));
   });
   connect(cursors_, &CursorPanel::cursorsChanged, plots_, &PlotPanels::set_cursors);
   connect(plots_->main_figure(), &StackedPlot::cursorClicked, cursors_, &CursorPanel::set_cursor);
@@ -207,7 +210,15 @@ void MainWindow::build_docks() {
   connect(pin, &QAction::triggered, this, [this] {
     if (int id = selected_run(); id >= 0) runs_.set_baseline(id, !runs_.find(id)->baseline);
   });
-  run_view_->addActions({del, pin});
+  auto* load = new QAction(tr("Load its scenario into the editor"), run_view_);
+  load->setToolTip(tr("The selected run's gains and settings into the Scenario dock, to edit from there"));
+  connect(load, &QAction::triggered, this, [this] {
+    if (int id = selected_run(); id >= 0) load_run_into_editor(id);
+  });
+  run_view_->addActions({del, pin, load});
+  connect(run_view_, &QTableView::doubleClicked, this, [this](const QModelIndex& i) {
+    if (i.column() != RunListModel::kName) load_run_into_editor(runs_.id_at(i.row()));  // Name: rename
+  });
   rd->setWidget(run_view_);
   addDockWidget(Qt::BottomDockWidgetArea, rd);
 

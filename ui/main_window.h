@@ -56,9 +56,11 @@ class MainWindow : public QMainWindow {
 
   /// Starts the panel's scenario (queued if a run is in progress). False if it is invalid.
   bool start_run();
-  void stop_run();  ///< stops the current run and drops the queue
+  void stop_run();             ///< stops the current run and drops the queue
   bool run_all_controllers();  ///< false if the scenario is invalid
-  void clear_runs();  ///< removes every run except pinned baselines
+  void clear_runs();           ///< removes every run except pinned baselines
+  /// Puts the run's scenario (gains, load, reference, rates) into the editor. False: no such run.
+  bool load_run_into_editor(int id);
 
   QString load_scenario_file(const QString& path);  ///< empty on success
   /// A reference table (CSV, model::parse_reference_table_csv) into the scenario, reference kind

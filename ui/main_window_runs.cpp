@@ -2,6 +2,8 @@
 #include <QDir>
 #include <QFile>
 #include <QItemSelectionModel>
+#include <QRegularExpression>
+#include <QStatusBar>
 #include <QTableView>
 
 #include "model/scenario_io.h"
@@ -47,6 +49,14 @@ void MainWindow::clear_runs() {
   update_actions();
 }
 
+bool MainWindow::load_run_into_editor(int id) {
+  const Run* r = runs_.find(id);
+  if (!r) return false;
+  panel_->setScenario(r->scenario);
+  statusBar()->showMessage(tr("%1 loaded into the editor").arg(r->name), 5000);
+  return true;
+}
+
 void MainWindow::start(const model::Scenario& s, bool live, const QString& name, QColor colour) {
   queue_.push_back({s, live, name, colour});
   if (!worker_.running()) start_next();
@@ -66,7 +76,16 @@ void MainWindow::start_next() {
     plots_->hold_replots();  // until its first samples (on_samples) or its end (on_finished)
     std::vector<int> old;
     for (const auto& r : runs_.runs())
-      if (r->live && !r->baseline) old.push_back(r->id);
+      if (r->live && !r->baseline) {
+        old.push_back(r->id);
+        // The replacement keeps the number of the run it replaces ("#2 hosm"): re-runs of one
+        // live edit do not use up run numbers. A name the user gave is not reused.
+        static const QRegularExpression automatic(QStringLiteral("^(#\\d+) (\\S+)$"));
+        const auto m = automatic.match(r->name);
+        if (p.name.isEmpty() && m.hasMatch() &&
+            m.captured(2) == QString::fromUtf8(control::controller_name(r->scenario.controller)))
+          p.name = m.captured(1) + ' ' + QString::fromUtf8(control::controller_name(p.scenario.controller));
+      }
     for (int id : old) runs_.remove(id);
   }
   Run run;
@@ -139,11 +158,13 @@ void MainWindow::refresh_stale() {
     runs_.set_stale(live->id, stale);
   }
   if (stale)
-    stale_banner_->setText(panel_->valid()
-                               ? tr("Stale: the plot shows %1, not the edited values. Press Return or leave the "
-                                    "field to simulate them.").arg(live->name)
-                               : tr("Stale: the plot shows %1; the editor has an invalid value, which is never "
-                                    "simulated: %2").arg(live->name, panel_->errors().value(0)));
+    stale_banner_->setText(
+        panel_->valid() ? tr("Stale: the plot shows %1, not the edited values. Press Return or leave the "
+                             "field to simulate them.")
+                              .arg(live->name)
+                        : tr("Stale: the plot shows %1; the editor has an invalid value, which is never "
+                             "simulated: %2")
+                              .arg(live->name, panel_->errors().value(0)));
   stale_banner_->setVisible(stale);
 }
 

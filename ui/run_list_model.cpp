@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "control/controller_params.h"
+#include "model/scenario_io.h"
 
 namespace smc::ui {
 namespace {
@@ -45,7 +46,17 @@ QVariant RunListModel::data(const QModelIndex& index, int role) const {
       if (role == Qt::DisplayRole) return condition_label(r.scenario);
       break;
     case kGains:
-      if (role == Qt::DisplayRole) return key_gains_label(r.scenario);
+      if (role == Qt::DisplayRole) {
+        if (r.baseline && !baseline_for(r.id)) return tr("(baseline)");
+        const QString c = changes(r.id);
+        return c.isEmpty() ? tr("none") : c;
+      }
+      if (role == Qt::ToolTipRole) {
+        const Run* b = baseline_for(r.id);
+        return tr("Compared with %1.\nGains: %2")
+            .arg(b ? tr("the baseline %1").arg(b->name) : tr("the paper's values for this controller"),
+                 key_gains_label(r.scenario));
+      }
       break;
     case kBaseline:
       if (role == Qt::CheckStateRole) return r.baseline ? Qt::Checked : Qt::Unchecked;
@@ -57,8 +68,14 @@ QVariant RunListModel::data(const QModelIndex& index, int role) const {
         if (!r.end_reason.isEmpty()) return r.end_reason;
         if (r.end == model::RunOutcome::End::stopped) return tr("stopped");
         if (r.end == model::RunOutcome::End::diverged) return tr("diverged");
-        return r.live ? (r.stale ? tr("live (stale: editor changed)") : tr("live")) : tr("done");
+        const QString state =
+            r.live ? (r.stale ? tr("live (stale: editor changed)") : tr("live")) : tr("done");
+        const Run* same = duplicate_of(r.id);
+        return same ? tr("%1 (same as %2)").arg(state, same->name) : state;
       }
+      if (role == Qt::ToolTipRole && duplicate_of(r.id))
+        return tr("Its scenario is identical to that of %1: the same run twice")
+            .arg(duplicate_of(r.id)->name);
       break;
     default:
       break;
@@ -86,7 +103,7 @@ bool RunListModel::setData(const QModelIndex& index, const QVariant& value, int 
 
 QVariant RunListModel::headerData(int section, Qt::Orientation o, int role) const {
   if (o != Qt::Horizontal || role != Qt::DisplayRole) return {};
-  static const char* names[] = {"Run", "Controller", "Condition", "Key gains", "Baseline", "State"};
+  static const char* names[] = {"Run", "Controller", "Condition", "Changes", "Baseline", "State"};
   return tr(names[section]);
 }
 
@@ -101,14 +118,22 @@ int RunListModel::add(Run run) {
   run.id = next_id_++;
   if (!run.colour.isValid()) run.colour = free_colour();
   if (run.name.isEmpty())
-    run.name = QStringLiteral("#%1 %2").arg(run.id).arg(
-        QString::fromUtf8(control::controller_name(run.scenario.controller)));
+    run.name = QStringLiteral("#%1 %2")
+                   .arg(next_number_++)
+                   .arg(QString::fromUtf8(control::controller_name(run.scenario.controller)));
+  {
+    model::Scenario recipe = run.scenario;
+    recipe.name.clear();
+    recipes_[run.id] = model::scenario_to_json(recipe);
+  }
   const int row = rowCount();
   beginInsertRows({}, row, row);
   runs_.push_back(std::make_unique<Run>(std::move(run)));
   endInsertRows();
-  emit runAdded(runs_.back()->id);
-  return runs_.back()->id;
+  const int id = runs_.back()->id;
+  emit runAdded(id);
+  comparison_changed();
+  return id;
 }
 
 QColor RunListModel::free_colour() const {
@@ -133,7 +158,9 @@ void RunListModel::remove(int id) {
   emit runAboutToBeRemoved(id);
   beginRemoveRows({}, row, row);
   runs_.erase(runs_.begin() + row);
+  recipes_.erase(id);
   endRemoveRows();
+  comparison_changed();
 }
 
 void RunListModel::clear() {
@@ -177,14 +204,60 @@ void RunListModel::set_baseline(int id, bool baseline) {
     r->baseline = baseline;
     if (baseline) r->live = false;  // a pinned run is no longer replaced by auto re-run
     changed_row(id);
+    comparison_changed();
   }
 }
 void RunListModel::rename(int id, const QString& name) {
   if (Run* r = find(id)) {
     r->name = name;
     changed_row(id);
+    comparison_changed();  // "same as <name>" in the others' state
   }
 }
+const Run* RunListModel::baseline_for(int id) const {
+  for (const auto& r : runs_)
+    if (r->baseline && r->id != id) return r.get();
+  return nullptr;
+}
+
+namespace {
+model::Scenario reference_for(const Run& r, const Run* baseline) {
+  if (baseline) return baseline->scenario;
+  return model::paper_scenario(
+      r.scenario.controller, static_cast<model::LoadCondition>(static_cast<int>(r.scenario.load.condition)));
+}
+}  // namespace
+
+QString RunListModel::changes(int id) const {
+  const Run* r = find(id);
+  return r ? differences(r->scenario, reference_for(*r, baseline_for(id))) : QString();
+}
+
+const Run* RunListModel::duplicate_of(int id) const {
+  const auto it = recipes_.find(id);
+  if (it == recipes_.end()) return nullptr;
+  for (const auto& r : runs_) {
+    if (r->id == id) return nullptr;  // only earlier runs
+    if (auto o = recipes_.find(r->id); o != recipes_.end() && o->second == it->second) return r.get();
+  }
+  return nullptr;
+}
+
+QString RunListModel::legend_name(int id) const {
+  const Run* r = find(id);
+  if (!r) return {};
+  const Run* b = baseline_for(id);
+  if (r->baseline && !b) return r->name;
+  const QString v = difference_values(r->scenario, reference_for(*r, b));
+  return v.isEmpty() ? r->name : r->name + "  " + v;
+}
+
+void RunListModel::comparison_changed() {
+  if (runs_.empty()) return;
+  emit dataChanged(index(0, kGains), index(rowCount() - 1, kState));
+  emit comparisonChanged();
+}
+
 void RunListModel::set_stale(int id, bool stale) {
   if (Run* r = find(id); r && r->stale != stale) {
     r->stale = stale;

@@ -1,8 +1,13 @@
 #pragma once
 // The runs of the session as a table model: colour + name (editable: rename; check box: visible),
-// controller, load condition, key gains, baseline (check box: pinned), state. Owns the Run records.
+// controller, load condition, changes (what differs from the pinned baseline, or from the paper's
+// values when none is pinned; tooltip: every gain), baseline (check box: pinned), state (flags a
+// run whose scenario duplicates an earlier one's). Owns the Run records. Automatic names number
+// runs in the order they are made ("#3 hosm"); a name given to add() uses no number.
 #include <QAbstractTableModel>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ui/run.h"
@@ -35,18 +40,30 @@ class RunListModel : public QAbstractTableModel {
   void rename(int id, const QString& name);
   void set_stale(int id, bool stale);
   void mark_complete(int id);  ///< after the run's samples and metrics are filled in
+  /// The run `id` is compared with: the first pinned baseline other than itself, else null.
+  const Run* baseline_for(int id) const;
+  /// What differs from the baseline (or the paper's values), e.g. "W 8 -> 12". "" when nothing does.
+  QString changes(int id) const;
+  /// The earlier run with the same scenario (name aside), else null.
+  const Run* duplicate_of(int id) const;
+  /// For the plots' legends: the name and the values that differ, e.g. "#3 hosm W=12".
+  QString legend_name(int id) const;
 
  signals:
   void runAdded(int id);
   void runAboutToBeRemoved(int id);
-  void runChanged(int id);  ///< name, visibility, baseline or state
+  void runChanged(int id);   ///< name, visibility, baseline or state
+  void comparisonChanged();  ///< a run or a baseline came or went: changes and legend names move
 
  private:
   int row_of(int id) const;
   void changed_row(int id);
   std::vector<std::unique_ptr<Run>> runs_;
   QColor free_colour() const;
+  void comparison_changed();            ///< the Changes and State columns of every row
+  std::map<int, std::string> recipes_;  ///< id -> scenario JSON without its name (duplicates)
   int next_id_ = 1;
+  int next_number_ = 1;
 };
 
 }  // namespace smc::ui

@@ -300,6 +300,74 @@ class TestWorkbenchUx : public QObject {
     w.runs()->set_baseline(a, false);
     for (auto* g : fig->graphs(a, 0)) QCOMPARE(g->scatterStyle().shape(), QCPScatterStyle::ssNone);
   }
+
+  // Defect 6: the Key gains column truncated and hid the changed gain; legends said "#N hosm";
+  // duplicates were not flagged; no way back into the editor; re-runs used up run numbers.
+  void runsSayWhatDiffersFromTheBaseline() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_and_return(w, "duration_s", "0.1");
+    auto run = [&] {
+      QSignalSpy done(&w, &MainWindow::runFinished);
+      w.runAction()->trigger();
+      return done.wait(20000) ? done.takeFirst().at(0).toInt() : -1;
+    };
+    const int a = run();
+    type_and_return(w, "hosm_W", "12");
+    const int b = run();
+    const int c = run();  // the same scenario again
+    QVERIFY(a > 0 && b > 0 && c > 0);
+    auto* runs = w.runs();
+    auto cell = [&](int id, int col, int role = Qt::DisplayRole) {
+      for (int row = 0; row < runs->rowCount(); ++row)
+        if (runs->id_at(row) == id) return runs->data(runs->index(row, col), role).toString();
+      return QString();
+    };
+    using M = smc::ui::RunListModel;
+    // No baseline: against the paper's values.
+    QCOMPARE(cell(a, M::kGains), QString::fromUtf8("duration 2 s \u2192 0.1 s"));
+    QCOMPARE(cell(b, M::kGains), QString::fromUtf8("W 8 \u2192 12, duration 2 s \u2192 0.1 s"));
+    runs->set_baseline(a, true);
+    QCOMPARE(cell(a, M::kGains), QString("(baseline)"));
+    QCOMPARE(cell(b, M::kGains), QString::fromUtf8("W 8 \u2192 12"));
+    QVERIFY2(cell(b, M::kGains, Qt::ToolTipRole).contains("baseline #1 hosm") &&
+                 cell(b, M::kGains, Qt::ToolTipRole).contains("W=12") &&
+                 cell(b, M::kGains, Qt::ToolTipRole).contains("lambda=0.1"),
+             qPrintable(cell(b, M::kGains, Qt::ToolTipRole)));
+    QVERIFY2(cell(c, M::kState).contains("same as #2 hosm"), qPrintable(cell(c, M::kState)));
+    QVERIFY(!cell(b, M::kState).contains("same as"));
+    // Legends: the name and what differs.
+    for (auto* g : w.plots()->main_figure()->graphs(b, 0)) QCOMPARE(g->name(), QString("#2 hosm  W=12"));
+    for (auto* g : w.plots()->main_figure()->graphs(a, 0)) QCOMPARE(g->name(), QString("#1 hosm (baseline)"));
+    // Back into the editor.
+    type_and_return(w, "hosm_W", "30");
+    QVERIFY(w.load_run_into_editor(b));
+    QCOMPARE(w.scenarioPanel()->scenario().gains.hosm_W, 12.0);
+    QCOMPARE(w.scenarioPanel()->gainEditor()->field("hosm_W")->text(), QString("12"));
+    QVERIFY(!w.load_run_into_editor(9999));
+  }
+
+  void liveReRunsKeepTheirNumber() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_and_return(w, "duration_s", "0.1");
+    w.autoRerunAction()->setChecked(true);
+    for (const char* W : {"9", "10", "11"}) {
+      type_and_return(w, "hosm_W", W);
+      QTRY_VERIFY_WITH_TIMEOUT(settled(w) && !w.runs()->runs().empty() &&
+                                   w.runs()->runs().back()->scenario.gains.hosm_W == QString(W).toDouble(),
+                               20000);
+      QCOMPARE(w.runs()->runs().size(), std::size_t{1});
+      QCOMPARE(w.runs()->runs().back()->name, QString("#1 hosm"));
+    }
+    w.autoRerunAction()->setChecked(false);
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    w.runAction()->trigger();
+    QVERIFY(done.wait(20000));
+    QCOMPARE(w.runs()->runs().back()->name, QString("#2 hosm"));
+  }
 };
 
 QTEST_MAIN(TestWorkbenchUx)
