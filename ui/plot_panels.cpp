@@ -45,6 +45,9 @@ PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
   phase_->xAxis->setLabel(tr("s [rad/s]"));
   phase_->yAxis->setLabel(tr("ds/dt [rad/s^2]"));
   phase_->legend->setVisible(true);
+  phase_->legend->setFont(QFont(font().family(), 7));
+  phase_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  phase_->legend->setWrap(StackedPlot::kLegendColumns);
   addTab(main_, tr("Errors and control"));
   addTab(refs, tr("References"));
   addTab(phase_, tr("Phase portrait"));
@@ -132,7 +135,9 @@ void PlotPanels::set_run_visible(int id, bool visible) {
 
 void PlotPanels::rename_run(int id, const QString& name) {
   for (auto* f : figures_) f->rename_run(id, name);
-  if (auto it = phase_runs_.find(id); it != phase_runs_.end()) it->second.curve->setName(name);
+  if (auto it = phase_runs_.find(id); it != phase_runs_.end())
+    it->second.curve->setName(
+        QFontMetrics(phase_->legend->font()).elidedText(name, Qt::ElideMiddle, StackedPlot::kLegendWidth_px));
   replot_queued();
 }
 

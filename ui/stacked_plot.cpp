@@ -1,11 +1,16 @@
 #include "ui/stacked_plot.h"
 
+#include <QActionGroup>
+#include <QApplication>
+#include <QClipboard>
+#include <algorithm>
 #include <cmath>
 
 namespace smc::ui {
 
 StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     : QCustomPlot(parent), panels_(std::move(panels)) {
+  setAutoAddPlottableToLegend(false);  // the legends list what add_run() and the keys put there
   setInteractions(QCP::iRangeDrag | QCP::iRangeZoom | QCP::iSelectAxes);
   setNoAntialiasingOnDrag(true);
   auto* margins = new QCPMarginGroup(this);
@@ -47,12 +52,30 @@ StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     lg->setFont(QFont(font().family(), 7));
     lg->setBrush(QColor(255, 255, 255, 200));
     lg->setRowSpacing(-3);
+    lg->setColumnSpacing(4);
+    lg->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+    lg->setWrap(kLegendColumns);
+    if (panels_[k].traces.size() > 1)
+      for (const auto& t : panels_[k].traces) {  // the line-style key: grey, no data
+        auto* key = addGraph(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
+        QPen pen(QColor(90, 90, 90), 1.0, t.style);
+        pen.setCosmetic(true);
+        key->setPen(pen);
+        key->setName(t.label);
+        key->addToLegend(lg);
+      }
     legends_.push_back(lg);
     cursor_a_.push_back(a);
     cursor_b_.push_back(b);
     rects_.push_back(r);
   }
   setAutoAddPlottableToLegend(false);
+  setContextMenuPolicy(Qt::CustomContextMenu);
+  connect(this, &QWidget::customContextMenuRequested, this, [this](const QPoint& at) {
+    QMenu* m = make_context_menu();
+    m->setAttribute(Qt::WA_DeleteOnClose);
+    m->popup(mapToGlobal(at));  // not exec(): no nested event loop
+  });
   connect(this, &QCustomPlot::selectionChangedByUser, this, &StackedPlot::on_selection);
   connect(this, &QCustomPlot::mousePress, this, [this](QMouseEvent* e) {
     const int which = e->modifiers() & Qt::ControlModifier ? 0 : e->modifiers() & Qt::ShiftModifier ? 1 : -1;
@@ -88,7 +111,7 @@ void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
       pen.setCosmetic(true);
       g->setPen(pen);
       g->setAdaptiveSampling(true);
-      g->addToLegend(legends_[k]);
+      if (per_panel[k].empty()) g->addToLegend(legends_[k]);  // one entry per run: its colour
       per_panel[k].push_back(g);
     }
   names_[id] = name;
@@ -99,7 +122,8 @@ void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
 QString StackedPlot::graph_name(int id, std::size_t panel, std::size_t trace) const {
   QString name = names_.at(id);
   if (baseline_.at(id)) name += tr(" (baseline)");
-  return panels_[panel].traces.size() > 1 ? name + ": " + panels_[panel].traces[trace].label : name;
+  if (trace > 0) return name + ": " + panels_[panel].traces[trace].label;  // not in the legend
+  return QFontMetrics(legends_[panel]->font()).elidedText(name, Qt::ElideMiddle, kLegendWidth_px);
 }
 
 void StackedPlot::set_run_baseline(int id, bool baseline) {
@@ -132,14 +156,14 @@ void StackedPlot::remove_run(int id) {
 void StackedPlot::set_run_visible(int id, bool visible) {
   auto it = graphs_.find(id);
   if (it == graphs_.end()) return;
-  for (std::size_t k = 0; k < it->second.size(); ++k)
-    for (auto* g : it->second[k]) {
-      g->setVisible(visible);
-      if (visible)
-        g->addToLegend(legends_[k]);
-      else
-        g->removeFromLegend(legends_[k]);
-    }
+  for (std::size_t k = 0; k < it->second.size(); ++k) {
+    for (auto* g : it->second[k]) g->setVisible(visible);
+    auto* first = it->second[k].front();  // the run's one legend entry
+    if (visible)
+      first->addToLegend(legends_[k]);
+    else
+      first->removeFromLegend(legends_[k]);
+  }
 }
 
 void StackedPlot::rename_run(int id, const QString& name) {
@@ -184,6 +208,69 @@ void StackedPlot::autoscale_y() {
     const double pad = 0.05 * (range.size() > 0 ? range.size() : 1.0);
     r->axis(QCPAxis::atLeft)->setRange(range.lower - pad, range.upper + pad);
   }
+}
+
+void StackedPlot::updateLayout() {
+  QCustomPlot::updateLayout();
+  if (fit_legends()) QCustomPlot::updateLayout();
+}
+
+bool StackedPlot::fit_legends() {
+  bool changed = false;
+  for (std::size_t k = 0; k < legends_.size(); ++k) {
+    QCPLegend* lg = legends_[k];
+    if (lg->itemCount() == 0) continue;
+    int widest = 1;
+    for (int i = 0; i < lg->itemCount(); ++i)
+      if (auto* item = lg->item(i)) widest = std::max(widest, item->minimumOuterSizeHint().width());
+    const int room = rects_[k]->rect().width() - 24;  // the inset margins, the legend border and padding
+    const int columns = std::clamp(room / (widest + lg->columnSpacing()), 1, kLegendColumns);
+    if (columns != lg->wrap()) {
+      lg->setWrap(columns);
+      lg->setFillOrder(lg->fillOrder(), true);  // re-flows the entries
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+void StackedPlot::set_legend_place(LegendPlace p) {
+  legend_place_ = p;
+  Qt::Alignment a = Qt::AlignTop | Qt::AlignRight;
+  if (p == LegendPlace::top_left) a = Qt::AlignTop | Qt::AlignLeft;
+  if (p == LegendPlace::bottom_left) a = Qt::AlignBottom | Qt::AlignLeft;
+  if (p == LegendPlace::bottom_right) a = Qt::AlignBottom | Qt::AlignRight;
+  for (std::size_t k = 0; k < legends_.size(); ++k) {
+    legends_[k]->setVisible(p != LegendPlace::hidden);
+    auto* inset = rects_[k]->insetLayout();
+    for (int i = 0; i < inset->elementCount(); ++i)
+      if (inset->elementAt(i) == legends_[k]) inset->setInsetAlignment(i, a);
+  }
+  replot(rpQueuedReplot);
+}
+
+QMenu* StackedPlot::make_context_menu() {
+  auto* m = new QMenu(this);
+  const std::pair<const char*, LegendPlace> places[] = {{"Legend top right", LegendPlace::top_right},
+                                                        {"Legend top left", LegendPlace::top_left},
+                                                        {"Legend bottom left", LegendPlace::bottom_left},
+                                                        {"Legend bottom right", LegendPlace::bottom_right},
+                                                        {"Hide legend", LegendPlace::hidden}};
+  auto* group = new QActionGroup(m);
+  for (const auto& [text, place] : places) {
+    QAction* a = m->addAction(tr(text));
+    a->setCheckable(true);
+    a->setChecked(place == legend_place_);
+    group->addAction(a);
+    connect(a, &QAction::triggered, this, [this, place] { set_legend_place(place); });
+  }
+  m->addSeparator();
+  m->addAction(tr("Autoscale"), this, [this] {
+    autoscale_y();
+    replot(rpQueuedReplot);
+  });
+  m->addAction(tr("Copy image"), this, [this] { QApplication::clipboard()->setPixmap(toPixmap()); });
+  return m;
 }
 
 void StackedPlot::set_band(int k, double half_width) {

@@ -3,7 +3,13 @@
 // (a Sample field each); each run gets one graph per trace, in the run's colour, the trace's pen
 // style telling traces of one run apart. Samples are appended in bulk; the caller replots
 // (queued) once per frame. Zoom and pan by wheel and drag; with an axis selected, only along it.
+// Legends: one per panel, one entry per run (its colour; names elided to kLegendWidth_px) and, in
+// a panel with several traces, one grey entry per trace for its line style - not one per run and
+// trace. Entries fill rows of up to kLegendColumns, as many as the panel's width holds, so a
+// legend grows sideways before it grows down into the data.
+// The right-click menu moves the legends to a corner or hides them, autoscales, copies the image.
 #include <qcustomplot.h>
+#include <QMenu>
 #include <map>
 #include <vector>
 
@@ -34,6 +40,15 @@ class StackedPlot : public QCustomPlot {
   /// cheap, unlike a wider pen, see add_run) and "(baseline)" in its legend entries.
   void set_run_baseline(int id, bool baseline);
   static constexpr int kBaselineMarkerSkip = 250;
+  static constexpr int kLegendColumns = 4;
+  static constexpr int kLegendWidth_px = 170;
+
+  enum class LegendPlace { top_right, top_left, bottom_left, bottom_right, hidden };
+  void set_legend_place(LegendPlace p);
+  LegendPlace legend_place() const { return legend_place_; }
+  QCPLegend* panel_legend(int k) const { return legends_[static_cast<std::size_t>(k)]; }
+  /// The right-click menu (the caller owns it): legend places, autoscale, copy image.
+  QMenu* make_context_menu();
   void append(int id, const std::vector<model::Sample>& batch);
 
   int panel_count() const { return static_cast<int>(panels_.size()); }
@@ -54,7 +69,11 @@ class StackedPlot : public QCustomPlot {
   void xRangeChanged(const QCPRange& r);
   void cursorClicked(int which, double t);  ///< Ctrl+click: A (0), Shift+click: B (1)
 
+ protected:
+  void updateLayout() override;  ///< then fits the legends' columns to the panels' widths
+
  private:
+  bool fit_legends();
   void on_selection();
   std::vector<PanelDef> panels_;
   std::vector<QCPAxisRect*> rects_;
@@ -63,6 +82,7 @@ class StackedPlot : public QCustomPlot {
   std::map<int, std::vector<std::vector<QCPGraph*>>> graphs_;  ///< run -> panel -> traces
   std::map<int, QString> names_;
   std::map<int, bool> baseline_;
+  LegendPlace legend_place_ = LegendPlace::top_right;
   std::vector<QCPItemStraightLine*> cursor_a_, cursor_b_;
   QCPItemRect* band_ = nullptr;
   bool syncing_ = false;

@@ -8,6 +8,7 @@
 #include <QFont>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
 #include <QScrollArea>
 #include <QSet>
 #include <QSignalSpy>
@@ -367,6 +368,68 @@ class TestWorkbenchUx : public QObject {
     w.runAction()->trigger();
     QVERIFY(done.wait(20000));
     QCOMPARE(w.runs()->runs().back()->name, QString("#2 hosm"));
+  }
+
+  // Defect 4: two legend entries per run spilled into the s panel; ~70-character hardware names;
+  // 15 Friction entries for three runs; legends could not be moved or hidden; no context menu.
+  void legendsStayInsideTheirPanels() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    const QString long_name = "HW hosm 127.0.0.1:5556 firmware smc-target 0.2.0 tick 5000 Hz run 12 of 12";
+    for (int k = 0; k < 8; ++k) {
+      smc::ui::Run r;
+      r.name = long_name + QString::number(k);
+      r.complete = true;
+      w.runs()->add(std::move(r));
+    }
+    for (auto* fig : w.plots()->time_figures()) {
+      w.plots()->setCurrentWidget(fig);  // a hidden tab has no size to lay out in
+      fig->replot();
+      for (int k = 0; k < fig->panel_count(); ++k) {
+        QCPLegend* lg = fig->panel_legend(k);
+        const std::size_t traces = fig->panel_defs()[static_cast<std::size_t>(k)].traces.size();
+        // One entry per run, plus one per line style where a panel has several traces.
+        std::size_t entries = 0;  // cells of the legend's grid may be empty
+        for (int i = 0; i < lg->itemCount(); ++i) entries += lg->item(i) ? 1 : 0;
+        QCOMPARE(entries, 8 + (traces > 1 ? traces : 0));
+        const QRect panel =
+            fig->panel(k)->rect().adjusted(-1, -1, 1, 1);  // the inset is flush with the frame
+        const QRect box = lg->outerRect();
+        QVERIFY2(panel.contains(box),
+                 qPrintable(QString("panel %1 of %2: legend %3x%4 at %5,%6 in %7x%8 at %9,%10")
+                                .arg(k)
+                                .arg(fig->objectName())
+                                .arg(box.width())
+                                .arg(box.height())
+                                .arg(box.x())
+                                .arg(box.y())
+                                .arg(panel.width())
+                                .arg(panel.height())
+                                .arg(panel.x())
+                                .arg(panel.y())));
+        for (int i = 0; i < lg->itemCount(); ++i)
+          if (auto* item = lg->item(i) ? qobject_cast<QCPPlottableLegendItem*>(lg->item(i)) : nullptr)
+            QVERIFY(QFontMetrics(lg->font()).horizontalAdvance(item->plottable()->name()) <=
+                    smc::ui::StackedPlot::kLegendWidth_px + 2);
+      }
+    }
+    // The menu moves and hides them (popup(), not exec(): driven through its actions).
+    auto* fig = w.plots()->main_figure();
+    QMenu* menu = fig->make_context_menu();
+    QStringList texts;
+    for (auto* a : menu->actions()) texts << a->text();
+    QVERIFY2(texts.contains("Hide legend") && texts.contains("Legend top left") &&
+                 texts.contains("Autoscale") && texts.contains("Copy image"),
+             qPrintable(texts.join(", ")));
+    for (auto* a : menu->actions())
+      if (a->text() == "Hide legend") a->trigger();
+    for (int k = 0; k < fig->panel_count(); ++k) QVERIFY(!fig->panel_legend(k)->visible());
+    fig->set_legend_place(smc::ui::StackedPlot::LegendPlace::bottom_left);
+    fig->replot();
+    QVERIFY(fig->panel_legend(2)->visible());
+    QCOMPARE(fig->panel_legend(2)->outerRect().left(), fig->panel(2)->rect().left());
+    delete menu;
   }
 };
 
