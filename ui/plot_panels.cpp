@@ -122,6 +122,8 @@ void PlotPanels::clear() {
 }
 
 void PlotPanels::set_run_visible(int id, bool visible) {
+  const auto shown_graphs = main_->graphs(id, 0);
+  const bool changed = !shown_graphs.empty() && shown_graphs.front()->visible() != visible;
   for (auto* f : figures_) f->set_run_visible(id, visible);
   if (auto it = phase_runs_.find(id); it != phase_runs_.end()) {
     it->second.curve->setVisible(visible);
@@ -129,6 +131,17 @@ void PlotPanels::set_run_visible(int id, bool visible) {
       it->second.curve->addToLegend();
     else
       it->second.curve->removeFromLegend();
+  }
+  if (changed && !frozen_) {
+    // The y axes fit what is shown: hiding a chattering run (sgn's +-9 A) gives the others the
+    // whole current axis. The figure on screen now, the others when their tab is shown.
+    QCustomPlot* shown = current_plot();
+    for (auto* p : all_plots())
+      if (p != shown) stale_[p] = true;
+    if (auto* sp = qobject_cast<StackedPlot*>(shown))
+      sp->autoscale_y();
+    else if (shown)
+      shown->rescaleAxes(true);
   }
   replot_queued();
 }

@@ -24,7 +24,7 @@ class PlotPanels : public QTabWidget {
 
   void add_run(int id, const QString& name, const QColor& colour);
   void remove_run(int id);
-  void set_run_visible(int id, bool visible);
+  void set_run_visible(int id, bool visible);  ///< a change rescales y (unless frozen)
   void rename_run(int id, const QString& name);
   void set_run_baseline(int id, bool baseline);  ///< drawn with markers (StackedPlot::set_run_baseline)
   void append(int id, const std::vector<model::Sample>& batch);

@@ -431,6 +431,41 @@ class TestWorkbenchUx : public QObject {
     QCOMPARE(fig->panel_legend(2)->outerRect().left(), fig->panel(2)->rect().left());
     delete menu;
   }
+
+  // Defect 3: after "Run all controllers" sgn's +-9 A band swamped the current axis, and hiding sgn
+  // did not rescale it.
+  void hidingARunRescalesTheAxes() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_and_return(w, "duration_s", "0.5");
+    QSignalSpy idle(&w, &MainWindow::idle);
+    QVERIFY(w.run_all_controllers());
+    QVERIFY(idle.wait(60000));
+    auto* fig = w.plots()->main_figure();
+    QCPAxis* current = fig->panel(2)->axis(QCPAxis::atLeft);
+    const double all = current->range().size();
+    double hi = 0;  // |i*_qse|, |i_qse| of the runs other than sgn
+    int sgn = -1;
+    for (const auto& r : w.runs()->runs()) {
+      if (r->scenario.controller == smc::control::ControllerKind::sgn) {
+        sgn = r->id;
+        continue;
+      }
+      for (const auto& x : r->samples) hi = std::max({hi, std::abs(x.i_qse_ref_A), std::abs(x.i_qse_A)});
+    }
+    QVERIFY(sgn > 0);
+    w.runs()->set_visible(sgn, false);
+    const QCPRange r = current->range();
+    QVERIFY2(r.size() < all && r.upper < 1.2 * hi + 0.1 && r.lower > -1.2 * hi - 0.1,
+             qPrintable(QString("%1 .. %2 (was %3 wide; others within +-%4)")
+                            .arg(r.lower)
+                            .arg(r.upper)
+                            .arg(all)
+                            .arg(hi)));
+    w.runs()->set_visible(sgn, true);
+    QCOMPARE(current->range().size(), all);
+  }
 };
 
 QTEST_MAIN(TestWorkbenchUx)
