@@ -17,6 +17,7 @@ add_library(smc_ui STATIC
   presets.cpp
   main_window.cpp
   main_window_runs.cpp
+  main_window_edit.cpp
   telemetry_samples.cpp
   target_panel.cpp
   target_stats_view.cpp

@@ -51,6 +51,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   build_docks();
   build_target();
   build_menus();
+  build_edit_menu();
 
   st_state_ = new QLabel(tr("idle"), this);
   st_sim_ = new QLabel(this);
@@ -68,6 +69,8 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   connect(&debounce_, &QTimer::timeout, this, &MainWindow::on_debounce);
   connect(panel_, &ScenarioPanel::changed, this, &MainWindow::on_scenario_changed);
   connect(panel_, &ScenarioPanel::committed, this, &MainWindow::on_scenario_committed);
+  connect(panel_, &ScenarioPanel::committed, this, &MainWindow::record_edit);
+  last_committed_ = panel_->scenario();
   connect(&worker_, &SimWorker::samplesArrived, this, &MainWindow::on_samples);
   connect(&worker_, &SimWorker::finished, this, &MainWindow::on_finished);
 
@@ -157,7 +160,8 @@ void MainWindow::build_actions() {
   autoscale_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
   clear_ = tb->addAction(QIcon::fromTheme("edit-clear"), tr("Clear"));
   clear_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
-  clear_->setToolTip(tr("Remove every run except the pinned baselines (Ctrl+L)"));
+  clear_->setToolTip(
+      tr("Remove every run except the pinned baselines (Ctrl+L; Edit > Undo brings them back)"));
   visible_range_ = new QAction(tr("Export visible time range only"), this);
   visible_range_->setCheckable(true);
   session_data_ = new QAction(tr("Save sessions with run data"), this);
@@ -293,6 +297,11 @@ void MainWindow::build_menus() {
       if (QString e = save_session(p, session_data_->isChecked()); !e.isEmpty()) error(tr("Save session"), e);
   });
   file->addAction(session_data_);
+  file->addAction(tr("Save scenario..."), this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Save scenario"), {}, tr("Scenario (*.json)"));
+    if (!p.isEmpty())
+      if (QString e = save_scenario_file(p); !e.isEmpty()) error(tr("Save scenario"), e);
+  });
   file->addSeparator();
   file->addAction(tr("Import reference CSV..."), this, [this] {
     const QString p = QFileDialog::getOpenFileName(this, tr("Import reference table"), {},

@@ -17,6 +17,7 @@ class QAction;
 class QComboBox;
 class QLabel;
 class QTableView;
+class QUndoStack;
 
 namespace smc::ui {
 
@@ -58,7 +59,11 @@ class MainWindow : public QMainWindow {
   bool start_run();
   void stop_run();             ///< stops the current run and drops the queue
   bool run_all_controllers();  ///< false if the scenario is invalid
-  void clear_runs();           ///< removes every run except pinned baselines
+  /// Removes every run except pinned baselines; undoable (Edit > Undo), the status bar says how.
+  void clear_runs();
+  QUndoStack* undoStack() const { return undo_; }
+  /// The editor's scenario as a scenario file (JSON, model::scenario_to_json). Empty on success.
+  QString save_scenario_file(const QString& path);
   /// Puts the run's scenario (gains, load, reference, rates) into the editor. False: no such run.
   bool load_run_into_editor(int id);
 
@@ -90,7 +95,9 @@ class MainWindow : public QMainWindow {
   void build_actions();
   void build_docks();
   void build_menus();
-  void build_target();  ///< the Target dock, its menu and its wiring to the run list and plots
+  void build_edit_menu();  ///< main_window_edit.cpp: undo / redo of gain edits and Clear
+  void record_edit();      ///< a committed editor change -> an undo command
+  void build_target();     ///< the Target dock, its menu and its wiring to the run list and plots
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
   void start_next();
   void on_samples(const std::vector<model::Sample>& batch);
@@ -149,6 +156,9 @@ class MainWindow : public QMainWindow {
 
  private:
   QString last_error_;
+  QUndoStack* undo_ = nullptr;
+  model::Scenario last_committed_;  ///< the editor's scenario at the last commit (undo's "before")
+  bool applying_undo_ = false;
 };
 
 }  // namespace smc::ui

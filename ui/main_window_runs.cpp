@@ -40,15 +40,6 @@ void MainWindow::stop_run() {
   update_actions();
 }
 
-void MainWindow::clear_runs() {
-  std::vector<int> ids;
-  for (const auto& r : runs_.runs())
-    if (!r->baseline) ids.push_back(r->id);
-  queue_.clear();
-  for (int id : ids) runs_.remove(id);
-  update_actions();
-}
-
 bool MainWindow::load_run_into_editor(int id) {
   const Run* r = runs_.find(id);
   if (!r) return false;

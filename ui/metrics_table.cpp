@@ -2,6 +2,7 @@
 
 #include <QApplication>
 #include <QClipboard>
+#include <QFont>
 #include <QHeaderView>
 #include <QKeyEvent>
 #include <optional>
@@ -48,6 +49,21 @@ void MetricsTable::refresh(const RunListModel& runs) {
     insertRow(row);
     auto* name = new QTableWidgetItem(r->name);
     name->setForeground(r->colour);
+    if (r->end != model::RunOutcome::End::completed || !r->end_reason.isEmpty()) {
+      // Metrics over part of a run do not compare with those of complete runs: say so.
+      const double t_end = r->samples.empty() ? 0.0 : r->samples.back().t_s;
+      name->setText(tr("%1 [partial: %2 at %3 s of %4 s]")
+                        .arg(r->name, r->end == model::RunOutcome::End::diverged ? tr("diverged")
+                                      : r->end_reason.isEmpty()                  ? tr("stopped")
+                                                                                 : r->end_reason)
+                        .arg(t_end, 0, 'g', 4)
+                        .arg(r->scenario.sim.duration_s, 0, 'g', 4));
+      name->setData(Qt::UserRole + 1, r->name);
+      QFont italic = name->font();
+      italic.setItalic(true);
+      name->setFont(italic);
+      name->setToolTip(tr("This run did not complete: its metrics cover only the part that ran"));
+    }
     setItem(row, 0, name);
     for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c)
       setItem(row, c + 1, new NumberItem(r->metrics.*(model::kMetricFields[c].field)));
@@ -58,7 +74,9 @@ void MetricsTable::refresh(const RunListModel& runs) {
 
 std::optional<double> MetricsTable::value(const QString& run, int field) const {
   for (int row = 0; row < rowCount(); ++row)
-    if (item(row, 0) && item(row, 0)->text() == run) return item(row, field + 1)->data(Qt::UserRole).toDouble();
+    if (item(row, 0) &&
+        (item(row, 0)->text() == run || item(row, 0)->data(Qt::UserRole + 1).toString() == run))
+      return item(row, field + 1)->data(Qt::UserRole).toDouble();
   return std::nullopt;
 }
 
@@ -67,7 +85,8 @@ QString MetricsTable::to_tsv() const {
   auto selected = [&](int row, int col) {
     if (ranges.isEmpty()) return true;
     for (const auto& r : ranges)
-      if (row >= r.topRow() && row <= r.bottomRow() && col >= r.leftColumn() && col <= r.rightColumn()) return true;
+      if (row >= r.topRow() && row <= r.bottomRow() && col >= r.leftColumn() && col <= r.rightColumn())
+        return true;
     return false;
   };
   QStringList lines;
@@ -81,14 +100,18 @@ QString MetricsTable::to_tsv() const {
       const bool s = selected(row, c);
       any = any || s;
       const auto* it = item(row, c);
-      cells << (!it ? QString() : c == 0 ? it->text() : QString::number(it->data(Qt::UserRole).toDouble(), 'g', 17));
+      cells << (!it      ? QString()
+                : c == 0 ? it->text()
+                         : QString::number(it->data(Qt::UserRole).toDouble(), 'g', 17));
     }
     if (any) lines << cells.join('\t');
   }
   return lines.join('\n') + '\n';
 }
 
-void MetricsTable::copy() const { QApplication::clipboard()->setText(to_tsv()); }
+void MetricsTable::copy() const {
+  QApplication::clipboard()->setText(to_tsv());
+}
 
 void MetricsTable::keyPressEvent(QKeyEvent* e) {
   if (e->matches(QKeySequence::Copy)) {

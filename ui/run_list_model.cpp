@@ -153,14 +153,20 @@ QColor RunListModel::free_colour() const {
 }
 
 void RunListModel::remove(int id) {
+  take(id);
+}
+
+std::optional<Run> RunListModel::take(int id) {
   const int row = row_of(id);
-  if (row < 0) return;
+  if (row < 0) return std::nullopt;
   emit runAboutToBeRemoved(id);
   beginRemoveRows({}, row, row);
+  Run out = std::move(*runs_[static_cast<std::size_t>(row)]);
   runs_.erase(runs_.begin() + row);
   recipes_.erase(id);
   endRemoveRows();
   comparison_changed();
+  return out;
 }
 
 void RunListModel::clear() {

@@ -7,6 +7,7 @@
 #include <QAbstractTableModel>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ class RunListModel : public QAbstractTableModel {
   /// Takes the run, gives it an id and (if it has none) the least used colour; returns the id.
   int add(Run run);
   void remove(int id);
+  /// Removes the run and hands it back (for undo); nullopt if there is no such run.
+  std::optional<Run> take(int id);
   void clear();
   Run* find(int id);
   const Run* find(int id) const;

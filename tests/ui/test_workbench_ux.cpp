@@ -13,12 +13,16 @@
 #include <QSet>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QTemporaryDir>
 #include <QTest>
+#include <QUndoStack>
 #include <QWheelEvent>
 #include <cmath>
 
 #include "model/param_table.h"
+#include "model/scenario_io.h"
 #include "ui/main_window.h"
+#include "ui/metrics_table.h"
 #include "ui/param_form.h"
 #include "ui/param_rows.h"
 #include "ui/plot_panels.h"
@@ -465,6 +469,86 @@ class TestWorkbenchUx : public QObject {
                             .arg(hi)));
     w.runs()->set_visible(sgn, true);
     QCOMPARE(current->range().size(), all);
+  }
+
+  // Defect 11: Clear removed 7 runs at once, no undo; no undo for gain edits; no "Save scenario";
+  // the metrics of a stopped partial run sat beside complete runs unflagged.
+  void clearAndGainEditsAreUndoable() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_and_return(w, "duration_s", "0.1");
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    for (int k = 0; k < 3; ++k) w.runAction()->trigger();
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 3, 20000);
+    w.runs()->set_baseline(w.runs()->runs().front()->id, true);
+    QStringList names;
+    for (const auto& r : w.runs()->runs()) names << r->name;
+    const std::size_t samples = w.runs()->runs().back()->samples.size();
+    w.clear_runs();
+    QCOMPARE(w.runs()->runs().size(), std::size_t{1});
+    QVERIFY(w.undoStack()->canUndo());
+    w.undoStack()->undo();
+    QStringList back;
+    for (const auto& r : w.runs()->runs()) back << r->name;
+    QCOMPARE(back, names);
+    QCOMPARE(w.runs()->runs().back()->samples.size(), samples);
+    QVERIFY(w.runs()->runs().back()->complete);
+    QCOMPARE(w.plots()->main_figure()->graphs(w.runs()->runs().back()->id, 0).front()->dataCount(),
+             static_cast<int>(samples));
+    w.undoStack()->redo();
+    QCOMPARE(w.runs()->runs().size(), std::size_t{1});
+    w.undoStack()->undo();
+
+    // Gain edits, one undo step per committed value.
+    type_and_return(w, "hosm_W", "12");
+    type_and_return(w, "hosm_W", "20");
+    auto W = [&] { return w.scenarioPanel()->scenario().gains.hosm_W; };
+    QCOMPARE(W(), 20.0);
+    w.undoStack()->undo();
+    QCOMPARE(W(), 12.0);
+    QCOMPARE(w.scenarioPanel()->gainEditor()->field("hosm_W")->text(), QString("12"));
+    w.undoStack()->undo();
+    QCOMPARE(W(), 8.0);
+    w.undoStack()->redo();
+    QCOMPARE(W(), 12.0);
+    QCOMPARE(w.runs()->runs().size(), std::size_t{3});  // edits do not touch the runs
+  }
+
+  void saveScenarioRoundTrips() {
+    QTemporaryDir dir;
+    MainWindow w(false);
+    w.set_quiet(true);
+    type_and_return(w, "hosm_W", "13.5");
+    w.scenarioPanel()->gainEditor()->choice("hosm_form")->setCurrentIndex(1);
+    const QString path = dir.filePath("s.json");
+    QCOMPARE(w.save_scenario_file(path), QString());
+    MainWindow v(false);
+    v.set_quiet(true);
+    QCOMPARE(v.load_scenario_file(path), QString());
+    QCOMPARE(smc::model::scenario_to_json(v.scenarioPanel()->scenario()),
+             smc::model::scenario_to_json(w.scenarioPanel()->scenario()));
+    type_keys(w, "hosm_W", "-1");
+    QVERIFY(w.save_scenario_file(dir.filePath("bad.json")).contains("hosm_W"));
+  }
+
+  void partialRunMetricsAreFlagged() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    type_and_return(w, "duration_s", "60");
+    w.set_pacing(smc::ui::Pacing::real_time);
+    QSignalSpy done(&w, &MainWindow::runFinished);
+    w.runAction()->trigger();
+    QTRY_VERIFY_WITH_TIMEOUT(!w.runs()->runs().empty() && w.runs()->runs().back()->samples.size() > 100,
+                             10000);
+    w.stopAction()->trigger();
+    QVERIFY(done.wait(10000));
+    auto* t = w.metricsTable();
+    QCOMPARE(t->rowCount(), 1);
+    QVERIFY2(t->item(0, 0)->text().contains("partial: stopped") && t->item(0, 0)->text().contains("of 60 s"),
+             qPrintable(t->item(0, 0)->text()));
+    QVERIFY(t->value(w.runs()->runs().back()->name, 0).has_value());
   }
 };
 
