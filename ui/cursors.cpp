@@ -3,6 +3,7 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHeaderView>
+#include <QLabel>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -36,10 +37,13 @@ CursorPanel::CursorPanel(const RunListModel& runs, std::vector<TraceDef> traces,
   auto* form = new QFormLayout;
   table_ = new QTableWidget(0, 5, this);
   table_->setObjectName("cursorTable");
-  table_->setHorizontalHeaderLabels({tr("Run"), tr("Trace"), tr("at A"), tr("at B"), tr("B - A")});
+  // Short headers and 4-digit cells (full precision in the tooltip): all five columns fit the dock.
+  table_->setHorizontalHeaderLabels({tr("Run"), tr("Trace"), tr("A"), tr("B"), tr("B - A")});
   table_->horizontalHeader()->setStretchLastSection(true);
   table_->verticalHeader()->hide();
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  delta_ = new QLabel(this);  // before the spin boxes: setting their values refreshes it
+  delta_->setObjectName("cursorDelta");
   a_ = new QDoubleSpinBox(this);
   b_ = new QDoubleSpinBox(this);
   for (auto* s : {a_, b_}) {
@@ -59,28 +63,45 @@ CursorPanel::CursorPanel(const RunListModel& runs, std::vector<TraceDef> traces,
   b_->setValue(0.65);
   form->addRow(tr("Cursor A (Ctrl+click)"), a_);
   form->addRow(tr("Cursor B (Shift+click)"), b_);
+  form->addRow(delta_);
   lay->addLayout(form);
   lay->addWidget(table_);
 }
 
-double CursorPanel::t_a() const { return a_->value(); }
-double CursorPanel::t_b() const { return b_->value(); }
+double CursorPanel::t_a() const {
+  return a_->value();
+}
+double CursorPanel::t_b() const {
+  return b_->value();
+}
 
-void CursorPanel::set_cursor(int which, double t) { (which == 0 ? a_ : b_)->setValue(t); }
+void CursorPanel::set_cursor(int which, double t) {
+  (which == 0 ? a_ : b_)->setValue(t);
+}
 
 void CursorPanel::refresh() {
+  const double dt = t_b() - t_a();
+  delta_->setText(
+      dt == 0.0
+          ? tr("\u0394t = B - A = 0 s")
+          : tr("\u0394t = B - A = %1 s, 1/\u0394t = %2 Hz").arg(dt, 0, 'g', 4).arg(1.0 / dt, 0, 'g', 4));
   const auto rows = cursor_rows(runs_, traces_, t_a(), t_b());
   table_->setRowCount(static_cast<int>(rows.size()));
   for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
     const auto& r = rows[static_cast<std::size_t>(i)];
-    const QString cells[] = {r.run, r.trace, QString::number(r.a, 'g', 6), QString::number(r.b, 'g', 6),
-                             QString::number(r.delta, 'g', 6)};
+    const QString cells[] = {r.run, r.trace, QString::number(r.a, 'g', 4), QString::number(r.b, 'g', 4),
+                             QString::number(r.delta, 'g', 4)};
     for (int c = 0; c < 5; ++c) {
       auto* item = new QTableWidgetItem(cells[c]);
-      if (c >= 2) item->setData(Qt::UserRole, c == 2 ? r.a : c == 3 ? r.b : r.delta);
+      if (c >= 2) {
+        const double v = c == 2 ? r.a : c == 3 ? r.b : r.delta;
+        item->setData(Qt::UserRole, v);
+        item->setToolTip(QString::number(v, 'g', 17));
+      }
       table_->setItem(i, c, item);
     }
   }
+  table_->resizeColumnsToContents();
 }
 
 }  // namespace smc::ui

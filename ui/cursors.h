@@ -1,6 +1,7 @@
 #pragma once
 // Measurement cursors A and B: for every visible run and trace, the sampled value at each cursor
-// (the last sample at or before the cursor time, no interpolation) and the delta B - A.
+// (the last sample at or before the cursor time, no interpolation) and the delta B - A; the time
+// between the cursors and its inverse (a period and its frequency) under the two times.
 #include <QString>
 #include <QWidget>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "ui/stacked_plot.h"
 
 class QDoubleSpinBox;
+class QLabel;
 class QTableWidget;
 
 namespace smc::ui {
@@ -36,6 +38,7 @@ class CursorPanel : public QWidget {
   void set_cursor(int which, double t);
   void refresh();
   QTableWidget* table() const { return table_; }
+  QLabel* deltaLabel() const { return delta_; }  ///< "Δt = B - A = 0.325 s, 1/Δt = 3.077 Hz"
 
  signals:
   void cursorsChanged(double t_a, double t_b);
@@ -46,6 +49,7 @@ class CursorPanel : public QWidget {
   QDoubleSpinBox* a_;
   QDoubleSpinBox* b_;
   QTableWidget* table_;
+  QLabel* delta_;
 };
 
 }  // namespace smc::ui

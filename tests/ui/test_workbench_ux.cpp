@@ -21,6 +21,7 @@
 
 #include "model/param_table.h"
 #include "model/scenario_io.h"
+#include "ui/cursors.h"
 #include "ui/main_window.h"
 #include "ui/metrics_table.h"
 #include "ui/param_form.h"
@@ -549,6 +550,20 @@ class TestWorkbenchUx : public QObject {
     QVERIFY2(t->item(0, 0)->text().contains("partial: stopped") && t->item(0, 0)->text().contains("of 60 s"),
              qPrintable(t->item(0, 0)->text()));
     QVERIFY(t->value(w.runs()->runs().back()->name, 0).has_value());
+  }
+
+  // Defect 10 (in part): the cursor readout had no delta t nor 1/delta t.
+  void cursorsShowTheirTimeDifference() {
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    w.cursorPanel()->set_cursor(0, 0.1);
+    w.cursorPanel()->set_cursor(1, 0.35);
+    const QString t = w.cursorPanel()->deltaLabel()->text();
+    QVERIFY2(t.contains(QString::fromUtf8("\u0394t = B - A = 0.25 s")) && t.contains("= 4 Hz"),
+             qPrintable(t));
+    w.cursorPanel()->set_cursor(1, 0.1);
+    QVERIFY(!w.cursorPanel()->deltaLabel()->text().contains("Hz"));  // no 1/0
   }
 };
 
