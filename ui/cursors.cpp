@@ -101,7 +101,10 @@ void CursorPanel::refresh() {
       table_->setItem(i, c, item);
     }
   }
-  table_->resizeColumnsToContents();
+  if (rows.size() != sized_rows_) {  // measuring every cell costs: only when the rows change
+    sized_rows_ = rows.size();
+    table_->resizeColumnsToContents();
+  }
 }
 
 }  // namespace smc::ui

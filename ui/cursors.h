@@ -50,6 +50,7 @@ class CursorPanel : public QWidget {
   QDoubleSpinBox* b_;
   QTableWidget* table_;
   QLabel* delta_;
+  std::size_t sized_rows_ = 0;
 };
 
 }  // namespace smc::ui

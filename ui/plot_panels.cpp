@@ -107,6 +107,7 @@ void PlotPanels::add_run(int id, const QString& name, const QColor& colour) {
 }
 
 void PlotPanels::remove_run(int id) {
+  names_.erase(id);
   for (auto* f : figures_) f->remove_run(id);
   if (auto it = phase_runs_.find(id); it != phase_runs_.end()) {
     phase_->removePlottable(it->second.curve);
@@ -147,6 +148,9 @@ void PlotPanels::set_run_visible(int id, bool visible) {
 }
 
 void PlotPanels::rename_run(int id, const QString& name) {
+  // Called for every run whenever a run or a baseline comes or goes: only a new name costs.
+  if (auto it = names_.find(id); it != names_.end() && it->second == name) return;
+  names_[id] = name;
   for (auto* f : figures_) f->rename_run(id, name);
   if (auto it = phase_runs_.find(id); it != phase_runs_.end())
     it->second.curve->setName(

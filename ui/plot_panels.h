@@ -65,6 +65,7 @@ class PlotPanels : public QTabWidget {
     bool has_prev;
   };
   std::map<int, PhaseRun> phase_runs_;
+  std::map<int, QString> names_;  ///< the legend name each run was last given
   void on_tab_shown();
   std::vector<QCustomPlot*> all_plots() const;
   std::map<QCustomPlot*, bool> stale_;  ///< hidden figure -> needs a replot (true: and a y autoscale)

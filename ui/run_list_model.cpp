@@ -267,7 +267,10 @@ void RunListModel::comparison_changed() {
 void RunListModel::set_stale(int id, bool stale) {
   if (Run* r = find(id); r && r->stale != stale) {
     r->stale = stale;
-    changed_row(id);
+    // The State cell only: not runChanged(), which redraws plots and rebuilds the metrics table
+    // (this runs on every keystroke of an edit).
+    const int row = row_of(id);
+    emit dataChanged(index(row, kState), index(row, kState));
   }
 }
 void RunListModel::mark_complete(int id) {
