@@ -3,6 +3,7 @@ set(CMAKE_AUTOMOC ON)
 add_library(smc_ui STATIC
   param_rows.cpp
   param_form.cpp
+  wheel_guard.cpp
   scenario_panel.cpp
   run.cpp
   sim_worker.cpp
@@ -16,6 +17,7 @@ add_library(smc_ui STATIC
   presets.cpp
   main_window.cpp
   main_window_runs.cpp
+  main_window_edit.cpp
   telemetry_samples.cpp
   target_panel.cpp
   target_stats_view.cpp

@@ -18,6 +18,7 @@
 #include <QStatusBar>
 #include <QTableView>
 #include <QToolBar>
+#include <QVBoxLayout>
 
 #include "ui/cursors.h"
 #include "ui/metrics_table.h"
@@ -34,11 +35,23 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   setWindowIcon(QIcon::fromTheme("smc-workbench"));
   panel_ = new ScenarioPanel(this);
   plots_ = new PlotPanels(this);
-  setCentralWidget(plots_);
+  auto* centre = new QWidget(this);
+  auto* centre_layout = new QVBoxLayout(centre);
+  centre_layout->setContentsMargins(0, 0, 0, 0);
+  centre_layout->setSpacing(0);
+  stale_banner_ = new QLabel(centre);
+  stale_banner_->setObjectName("staleBanner");
+  stale_banner_->setWordWrap(true);
+  stale_banner_->setStyleSheet("background: #fff0c0; color: #603000; padding: 3px;");
+  stale_banner_->setVisible(false);
+  centre_layout->addWidget(stale_banner_);
+  centre_layout->addWidget(plots_, 1);
+  setCentralWidget(centre);
   build_actions();
   build_docks();
   build_target();
   build_menus();
+  build_edit_menu();
 
   st_state_ = new QLabel(tr("idle"), this);
   st_sim_ = new QLabel(this);
@@ -55,6 +68,9 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   debounce_.setInterval(30);
   connect(&debounce_, &QTimer::timeout, this, &MainWindow::on_debounce);
   connect(panel_, &ScenarioPanel::changed, this, &MainWindow::on_scenario_changed);
+  connect(panel_, &ScenarioPanel::committed, this, &MainWindow::on_scenario_committed);
+  connect(panel_, &ScenarioPanel::committed, this, &MainWindow::record_edit);
+  last_committed_ = panel_->scenario();
   connect(&worker_, &SimWorker::samplesArrived, this, &MainWindow::on_samples);
   connect(&worker_, &SimWorker::finished, this, &MainWindow::on_finished);
 
@@ -63,6 +79,8 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
     plots_->add_run(id, r->name, r->colour);
     if (!r->samples.empty()) plots_->append(id, r->samples);
     if (!r->visible) plots_->set_run_visible(id, false);
+    if (r->baseline) plots_->set_run_baseline(id, true);
+    refresh_stale();
   });
   connect(&runs_, &RunListModel::runAboutToBeRemoved, this, [this](int id) {
     if (id == current_) worker_.stop();
@@ -71,13 +89,18 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   connect(&runs_, &RunListModel::rowsRemoved, this, [this] {
     metrics_->refresh(runs_);
     cursors_->refresh();
+    refresh_stale();
   });
   connect(&runs_, &RunListModel::runChanged, this, [this](int id) {
     const Run* r = runs_.find(id);
     plots_->set_run_visible(id, r->visible);
-    plots_->rename_run(id, r->name);
+    plots_->rename_run(id, runs_.legend_name(id));
+    plots_->set_run_baseline(id, r->baseline);
     metrics_->refresh(runs_);
     cursors_->refresh();
+  });
+  connect(&runs_, &RunListModel::comparisonChanged, this, [this] {
+    for (const auto& r : runs_.runs()) plots_->rename_run(r->id, runs_.legend_name(r->id));
   });
   connect(cursors_, &CursorPanel::cursorsChanged, plots_, &PlotPanels::set_cursors);
   connect(plots_->main_figure(), &StackedPlot::cursorClicked, cursors_, &CursorPanel::set_cursor);
@@ -116,7 +139,8 @@ void MainWindow::build_actions() {
   pause_->setToolTip(tr("Pause / resume the run (F6)"));
   run_all_ = tb->addAction(tr("Run all controllers"));
   run_all_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_F5));
-  run_all_->setToolTip(tr("The paper's comparison: HOSM, signum, Slotine and PPI on this scenario (Ctrl+F5)"));
+  run_all_->setToolTip(
+      tr("The paper's comparison: HOSM, signum, Slotine and PPI on this scenario (Ctrl+F5)"));
   tb->addSeparator();
   tb->addWidget(new QLabel(tr(" Pacing "), tb));
   pacing_ = new QComboBox(tb);
@@ -126,7 +150,9 @@ void MainWindow::build_actions() {
   tb->addSeparator();
   auto_rerun_ = tb->addAction(tr("Auto re-run"));
   auto_rerun_->setCheckable(true);
-  auto_rerun_->setToolTip(tr("Re-simulate on every gain edit, replacing the previous live run"));
+  auto_rerun_->setToolTip(
+      tr("Re-simulate each completed edit (Return or leaving the field, a slider move, a "
+         "choice), replacing the previous live run; invalid values are never simulated"));
   freeze_ = tb->addAction(tr("Freeze view"));
   freeze_->setCheckable(true);
   freeze_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_F));
@@ -134,7 +160,8 @@ void MainWindow::build_actions() {
   autoscale_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
   clear_ = tb->addAction(QIcon::fromTheme("edit-clear"), tr("Clear"));
   clear_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
-  clear_->setToolTip(tr("Remove every run except the pinned baselines (Ctrl+L)"));
+  clear_->setToolTip(
+      tr("Remove every run except the pinned baselines (Ctrl+L; Edit > Undo brings them back)"));
   visible_range_ = new QAction(tr("Export visible time range only"), this);
   visible_range_->setCheckable(true);
   session_data_ = new QAction(tr("Save sessions with run data"), this);
@@ -150,6 +177,7 @@ void MainWindow::build_actions() {
   });
   connect(run_all_, &QAction::triggered, this, &MainWindow::run_all_controllers);
   connect(clear_, &QAction::triggered, this, &MainWindow::clear_runs);
+  connect(auto_rerun_, &QAction::toggled, this, &MainWindow::refresh_stale);
   connect(freeze_, &QAction::toggled, plots_, &PlotPanels::set_frozen);
   connect(autoscale_, &QAction::triggered, this, [this] {
     plots_->autoscale();
@@ -186,7 +214,15 @@ void MainWindow::build_docks() {
   connect(pin, &QAction::triggered, this, [this] {
     if (int id = selected_run(); id >= 0) runs_.set_baseline(id, !runs_.find(id)->baseline);
   });
-  run_view_->addActions({del, pin});
+  auto* load = new QAction(tr("Load its scenario into the editor"), run_view_);
+  load->setToolTip(tr("The selected run's gains and settings into the Scenario dock, to edit from there"));
+  connect(load, &QAction::triggered, this, [this] {
+    if (int id = selected_run(); id >= 0) load_run_into_editor(id);
+  });
+  run_view_->addActions({del, pin, load});
+  connect(run_view_, &QTableView::doubleClicked, this, [this](const QModelIndex& i) {
+    if (i.column() != RunListModel::kName) load_run_into_editor(runs_.id_at(i.row()));  // Name: rename
+  });
   rd->setWidget(run_view_);
   addDockWidget(Qt::BottomDockWidgetArea, rd);
 
@@ -248,17 +284,24 @@ void MainWindow::build_menus() {
       if (QString e = load_scenario_file(p); !e.isEmpty()) error(tr("Open scenario"), e);
   });
   file->addAction(tr("Open session..."), QKeySequence::Open, this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("Open session"), {}, tr("Session (*.smcsession *.json)"));
+    const QString p =
+        QFileDialog::getOpenFileName(this, tr("Open session"), {}, tr("Session (*.smcsession *.json)"));
     if (!p.isEmpty())
       if (QString e = open_session(p); !e.isEmpty()) error(tr("Open session"), e);
   });
   recent_menu_ = file->addMenu(tr("Recent sessions"));
   file->addAction(tr("Save session..."), QKeySequence::Save, this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Save session"), {}, tr("Session (*.smcsession)"));
+    const QString p =
+        QFileDialog::getSaveFileName(this, tr("Save session"), {}, tr("Session (*.smcsession)"));
     if (!p.isEmpty())
       if (QString e = save_session(p, session_data_->isChecked()); !e.isEmpty()) error(tr("Save session"), e);
   });
   file->addAction(session_data_);
+  file->addAction(tr("Save scenario..."), this, [this] {
+    const QString p = QFileDialog::getSaveFileName(this, tr("Save scenario"), {}, tr("Scenario (*.json)"));
+    if (!p.isEmpty())
+      if (QString e = save_scenario_file(p); !e.isEmpty()) error(tr("Save scenario"), e);
+  });
   file->addSeparator();
   file->addAction(tr("Import reference CSV..."), this, [this] {
     const QString p = QFileDialog::getOpenFileName(this, tr("Import reference table"), {},
@@ -276,11 +319,14 @@ void MainWindow::build_menus() {
         if (QString e = (this->*fn)(id, p); !e.isEmpty()) error(title, e);
     };
   };
-  file->addAction(tr("Export run as CSV..."), this, exp(tr("Export CSV"), tr("CSV (*.csv)"), &MainWindow::export_csv));
-  file->addAction(tr("Export run as MAT..."), this, exp(tr("Export MAT"), tr("MATLAB (*.mat)"), &MainWindow::export_mat));
+  file->addAction(tr("Export run as CSV..."), this,
+                  exp(tr("Export CSV"), tr("CSV (*.csv)"), &MainWindow::export_csv));
+  file->addAction(tr("Export run as MAT..."), this,
+                  exp(tr("Export MAT"), tr("MATLAB (*.mat)"), &MainWindow::export_mat));
   file->addAction(visible_range_);
   file->addAction(tr("Export plot (PNG, PDF, SVG)..."), this, [this] {
-    const QString p = QFileDialog::getSaveFileName(this, tr("Export plot"), {}, tr("Image (*.png *.pdf *.svg)"));
+    const QString p =
+        QFileDialog::getSaveFileName(this, tr("Export plot"), {}, tr("Image (*.png *.pdf *.svg)"));
     if (!p.isEmpty())
       if (QString e = export_plot(p); !e.isEmpty()) error(tr("Export plot"), e);
   });
@@ -373,8 +419,12 @@ void MainWindow::error(const QString& title, const QString& message) {
   if (!quiet_) QMessageBox::warning(this, title, message);
 }
 
-void MainWindow::set_pacing(Pacing p) { pacing_->setCurrentIndex(static_cast<int>(p)); }
-Pacing MainWindow::pacing() const { return static_cast<Pacing>(pacing_->currentIndex()); }
+void MainWindow::set_pacing(Pacing p) {
+  pacing_->setCurrentIndex(static_cast<int>(p));
+}
+Pacing MainWindow::pacing() const {
+  return static_cast<Pacing>(pacing_->currentIndex());
+}
 
 void MainWindow::update_actions() {
   run_->setEnabled(panel_->valid());
@@ -389,7 +439,8 @@ void MainWindow::update_status() {
   st_state_->setText(!on ? tr("idle") : worker_.paused() ? tr("paused") : tr("running"));
   const double sim = on ? worker_.sim_time_s() - t_begin_ : 0.0;
   const Run* r = runs_.find(current_);
-  const double sim_s = on ? sim : (r && !r->samples.empty() ? r->samples.back().t_s - r->samples.front().t_s : 0.0);
+  const double sim_s =
+      on ? sim : (r && !r->samples.empty() ? r->samples.back().t_s - r->samples.front().t_s : 0.0);
   const double wall = worker_.wall_time_s();
   st_sim_->setText(tr("simulated %1 s").arg(sim_s, 0, 'f', 3));
   st_wall_->setText(tr("wall %1 s").arg(wall, 0, 'f', 3));

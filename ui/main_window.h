@@ -17,6 +17,7 @@ class QAction;
 class QComboBox;
 class QLabel;
 class QTableView;
+class QUndoStack;
 
 namespace smc::ui {
 
@@ -35,6 +36,8 @@ class MainWindow : public QMainWindow {
 
   ScenarioPanel* scenarioPanel() const { return panel_; }
   PlotPanels* plots() const { return plots_; }
+  /// Shown over the plots while the live run no longer matches the editor (auto re-run).
+  QLabel* staleBanner() const { return stale_banner_; }
   MetricsTable* metricsTable() const { return metrics_; }
   CursorPanel* cursorPanel() const { return cursors_; }
   TargetPanel* targetPanel() const { return target_; }
@@ -54,9 +57,15 @@ class MainWindow : public QMainWindow {
 
   /// Starts the panel's scenario (queued if a run is in progress). False if it is invalid.
   bool start_run();
-  void stop_run();  ///< stops the current run and drops the queue
+  void stop_run();             ///< stops the current run and drops the queue
   bool run_all_controllers();  ///< false if the scenario is invalid
-  void clear_runs();  ///< removes every run except pinned baselines
+  /// Removes every run except pinned baselines; undoable (Edit > Undo), the status bar says how.
+  void clear_runs();
+  QUndoStack* undoStack() const { return undo_; }
+  /// The editor's scenario as a scenario file (JSON, model::scenario_to_json). Empty on success.
+  QString save_scenario_file(const QString& path);
+  /// Puts the run's scenario (gains, load, reference, rates) into the editor. False: no such run.
+  bool load_run_into_editor(int id);
 
   QString load_scenario_file(const QString& path);  ///< empty on success
   /// A reference table (CSV, model::parse_reference_table_csv) into the scenario, reference kind
@@ -86,12 +95,16 @@ class MainWindow : public QMainWindow {
   void build_actions();
   void build_docks();
   void build_menus();
-  void build_target();  ///< the Target dock, its menu and its wiring to the run list and plots
+  void build_edit_menu();  ///< main_window_edit.cpp: undo / redo of gain edits and Clear
+  void record_edit();      ///< a committed editor change -> an undo command
+  void build_target();     ///< the Target dock, its menu and its wiring to the run list and plots
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
   void start_next();
   void on_samples(const std::vector<model::Sample>& batch);
   void on_finished(const RunResult& r);
   void on_scenario_changed();
+  void on_scenario_committed();
+  void refresh_stale();  ///< the banner over the plots and the live run's state
   void on_debounce();
   void update_actions();
   void update_status();
@@ -104,6 +117,7 @@ class MainWindow : public QMainWindow {
   bool use_settings_;
   ScenarioPanel* panel_;
   PlotPanels* plots_;
+  QLabel* stale_banner_ = nullptr;
   RunListModel runs_;
   QTableView* run_view_ = nullptr;
   MetricsTable* metrics_ = nullptr;
@@ -142,6 +156,9 @@ class MainWindow : public QMainWindow {
 
  private:
   QString last_error_;
+  QUndoStack* undo_ = nullptr;
+  model::Scenario last_committed_;  ///< the editor's scenario at the last commit (undo's "before")
+  bool applying_undo_ = false;
 };
 
 }  // namespace smc::ui

@@ -2,6 +2,8 @@
 #include <QDir>
 #include <QFile>
 #include <QItemSelectionModel>
+#include <QRegularExpression>
+#include <QStatusBar>
 #include <QTableView>
 
 #include "model/scenario_io.h"
@@ -38,13 +40,12 @@ void MainWindow::stop_run() {
   update_actions();
 }
 
-void MainWindow::clear_runs() {
-  std::vector<int> ids;
-  for (const auto& r : runs_.runs())
-    if (!r->baseline) ids.push_back(r->id);
-  queue_.clear();
-  for (int id : ids) runs_.remove(id);
-  update_actions();
+bool MainWindow::load_run_into_editor(int id) {
+  const Run* r = runs_.find(id);
+  if (!r) return false;
+  panel_->setScenario(r->scenario);
+  statusBar()->showMessage(tr("%1 loaded into the editor").arg(r->name), 5000);
+  return true;
 }
 
 void MainWindow::start(const model::Scenario& s, bool live, const QString& name, QColor colour) {
@@ -66,7 +67,16 @@ void MainWindow::start_next() {
     plots_->hold_replots();  // until its first samples (on_samples) or its end (on_finished)
     std::vector<int> old;
     for (const auto& r : runs_.runs())
-      if (r->live && !r->baseline) old.push_back(r->id);
+      if (r->live && !r->baseline) {
+        old.push_back(r->id);
+        // The replacement keeps the number of the run it replaces ("#2 hosm"): re-runs of one
+        // live edit do not use up run numbers. A name the user gave is not reused.
+        static const QRegularExpression automatic(QStringLiteral("^(#\\d+) (\\S+)$"));
+        const auto m = automatic.match(r->name);
+        if (p.name.isEmpty() && m.hasMatch() &&
+            m.captured(2) == QString::fromUtf8(control::controller_name(r->scenario.controller)))
+          p.name = m.captured(1) + ' ' + QString::fromUtf8(control::controller_name(p.scenario.controller));
+      }
     for (int id : old) runs_.remove(id);
   }
   Run run;
@@ -124,6 +134,32 @@ void MainWindow::on_finished(const RunResult& result) {
 
 void MainWindow::on_scenario_changed() {
   update_actions();
+  refresh_stale();
+}
+
+void MainWindow::refresh_stale() {
+  // The live run (the latest one auto re-run made) against what the editor holds now.
+  const Run* live = nullptr;
+  for (const auto& r : runs_.runs())
+    if (r->live && !r->baseline) live = r.get();
+  bool stale = false;
+  if (live && auto_rerun_->isChecked()) {
+    stale = !panel_->valid() ||
+            model::scenario_to_json(panel_->scenario()) != model::scenario_to_json(live->scenario);
+    runs_.set_stale(live->id, stale);
+  }
+  if (stale)
+    stale_banner_->setText(
+        panel_->valid() ? tr("Stale: the plot shows %1, not the edited values. Press Return or leave the "
+                             "field to simulate them.")
+                              .arg(live->name)
+                        : tr("Stale: the plot shows %1; the editor has an invalid value, which is never "
+                             "simulated: %2")
+                              .arg(live->name, panel_->errors().value(0)));
+  stale_banner_->setVisible(stale);
+}
+
+void MainWindow::on_scenario_committed() {
   if (!auto_rerun_->isChecked() || !panel_->valid()) return;
   // Leading edge: when nothing runs, the edit is simulated at once (a paper run takes a few ms, so
   // waiting out the debounce would be most of the latency). Edits arriving while a run is in

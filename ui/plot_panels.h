@@ -24,8 +24,9 @@ class PlotPanels : public QTabWidget {
 
   void add_run(int id, const QString& name, const QColor& colour);
   void remove_run(int id);
-  void set_run_visible(int id, bool visible);
+  void set_run_visible(int id, bool visible);  ///< a change rescales y (unless frozen)
   void rename_run(int id, const QString& name);
+  void set_run_baseline(int id, bool baseline);  ///< drawn with markers (StackedPlot::set_run_baseline)
   void append(int id, const std::vector<model::Sample>& batch);
   void clear();
 
@@ -35,7 +36,7 @@ class PlotPanels : public QTabWidget {
   bool frozen() const { return frozen_; }
   /// Follows the data unless frozen: x over [t_lo, t_hi], y autoscaled. Then one queued replot.
   void follow(double t_lo, double t_hi);
-  void autoscale();  ///< every figure, now
+  void autoscale();      ///< every figure, now
   void replot_queued();  ///< the current tab's figure; the others when shown
   /// Holds replots (they are remembered, not drawn) until release_replots(): a live re-run keeps
   /// the previous live run's picture until its own samples arrive, instead of drawing the figure
@@ -64,6 +65,7 @@ class PlotPanels : public QTabWidget {
     bool has_prev;
   };
   std::map<int, PhaseRun> phase_runs_;
+  std::map<int, QString> names_;  ///< the legend name each run was last given
   void on_tab_shown();
   std::vector<QCustomPlot*> all_plots() const;
   std::map<QCustomPlot*, bool> stale_;  ///< hidden figure -> needs a replot (true: and a y autoscale)
