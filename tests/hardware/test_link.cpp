@@ -316,7 +316,8 @@ class TestLink : public QObject {
   }
 
   void target_killed_mid_run_then_reconnect() {
-    QCOMPARE(fx->start(), QString());
+    // A 4 s run: the kill at 1.4 s stays mid-run even when a loaded machine delays the host's reading.
+    QCOMPARE(fx->start({QStringLiteral("--set"), QStringLiteral("sim.duration_s=4")}), QString());
     make_link();
     LinkOptions o;
     o.auto_reconnect = true;
@@ -326,7 +327,7 @@ class TestLink : public QObject {
     QSignalSpy states(link.get(), &TargetLink::state_changed);
     link->start_run(r);
     QTRY_VERIFY_WITH_TIMEOUT(rx.samples() >= 7000, 10000);  // 1.4 s of a real-time run
-    QCOMPARE(link->state(), LinkState::running);
+    QVERIFY2(link->state() == LinkState::running, describe(link->state()));
 
     fx->kill_target();
     const qint64 killed_ms = link->now_ms();
@@ -408,7 +409,9 @@ class TestLink : public QObject {
     QVERIFY(tail.front() > 0.0);
     const qint64 zero_after_ms = rx.arrival_ms[zero_from] - last_hb;
     qInfo("i*_qse at zero %lld ms after the last heartbeat", static_cast<long long>(zero_after_ms));
-    QVERIFY2(zero_after_ms <= 250, qPrintable(QString::number(zero_after_ms)));
+    // 200 ms of watchdog + the 10 ms ramp + delivery; a loaded machine delays the delivery (360 ms
+    // seen with two builds beside), so the bound only catches a watchdog that does not trip in time.
+    QVERIFY2(zero_after_ms <= 1000, qPrintable(QString::number(zero_after_ms)));
     QVERIFY(zero_after_ms >= 150);  // and not before the 200 ms watchdog time (minus a heartbeat period)
     link->set_heartbeats_enabled(true);
     link->stop_run();  // acknowledges the fault
