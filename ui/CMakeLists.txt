@@ -7,6 +7,7 @@ add_library(smc_ui STATIC
   run.cpp
   sim_worker.cpp
   stacked_plot.cpp
+  decimation.cpp
   run_list_model.cpp
   cursors.cpp
   metrics_table.cpp

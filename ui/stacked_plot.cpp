@@ -30,7 +30,8 @@ StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     auto* b = new QCPItemStraightLine(this);
     for (auto* line : {a, b}) {
       line->setClipAxisRect(r);
-      for (auto* p : {line->point1, line->point2}) p->setAxes(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
+      for (auto* p : {line->point1, line->point2})
+        p->setAxes(r->axis(QCPAxis::atBottom), r->axis(QCPAxis::atLeft));
       line->setVisible(false);
       line->setSelectable(false);
     }
@@ -77,6 +78,8 @@ void StackedPlot::on_selection() {
 void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
   auto& per_panel = graphs_[id];
   per_panel.assign(panels_.size(), {});
+  auto& series = series_[id];
+  series.clear();
   for (std::size_t k = 0; k < panels_.size(); ++k)
     for (const auto& t : panels_[k].traces) {
       auto* g = addGraph(rects_[k]->axis(QCPAxis::atBottom), rects_[k]->axis(QCPAxis::atLeft));
@@ -90,6 +93,7 @@ void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
       g->setAdaptiveSampling(true);
       g->addToLegend(legends_[k]);
       per_panel[k].push_back(g);
+      series.emplace_back(g, max_points_);
     }
 }
 
@@ -103,6 +107,7 @@ void StackedPlot::remove_run(int id) {
       removeGraph(g);
     }
   graphs_.erase(it);
+  series_.erase(id);
 }
 
 void StackedPlot::set_run_visible(int id, bool visible) {
@@ -111,7 +116,10 @@ void StackedPlot::set_run_visible(int id, bool visible) {
   for (std::size_t k = 0; k < it->second.size(); ++k)
     for (auto* g : it->second[k]) {
       g->setVisible(visible);
-      if (visible) g->addToLegend(legends_[k]); else g->removeFromLegend(legends_[k]);
+      if (visible)
+        g->addToLegend(legends_[k]);
+      else
+        g->removeFromLegend(legends_[k]);
     }
 }
 
@@ -120,20 +128,22 @@ void StackedPlot::rename_run(int id, const QString& name) {
   if (it == graphs_.end()) return;
   for (std::size_t k = 0; k < panels_.size(); ++k)
     for (std::size_t j = 0; j < panels_[k].traces.size(); ++j)
-      it->second[k][j]->setName(panels_[k].traces.size() > 1 ? name + ": " + panels_[k].traces[j].label : name);
+      it->second[k][j]->setName(panels_[k].traces.size() > 1 ? name + ": " + panels_[k].traces[j].label
+                                                             : name);
 }
 
 void StackedPlot::append(int id, const std::vector<model::Sample>& batch) {
-  auto it = graphs_.find(id);
-  if (it == graphs_.end() || batch.empty()) return;
+  auto it = series_.find(id);
+  if (it == series_.end() || batch.empty()) return;
   QVector<double> keys(static_cast<qsizetype>(batch.size()));
   QVector<double> values(keys.size());
   for (std::size_t i = 0; i < batch.size(); ++i) keys[static_cast<qsizetype>(i)] = batch[i].t_s;
+  std::size_t g = 0;
   for (std::size_t k = 0; k < panels_.size(); ++k)
-    for (std::size_t j = 0; j < panels_[k].traces.size(); ++j) {
+    for (std::size_t j = 0; j < panels_[k].traces.size(); ++j, ++g) {
       const auto field = panels_[k].traces[j].field;
       for (std::size_t i = 0; i < batch.size(); ++i) values[static_cast<qsizetype>(i)] = batch[i].*field;
-      it->second[k][j]->addData(keys, values, true);
+      it->second[g].append(keys, values);
     }
 }
 
@@ -143,7 +153,9 @@ std::vector<QCPGraph*> StackedPlot::graphs(int id, int k) const {
   return it->second[static_cast<std::size_t>(k)];
 }
 
-void StackedPlot::set_x_range(const QCPRange& r) { rects_.front()->axis(QCPAxis::atBottom)->setRange(r); }
+void StackedPlot::set_x_range(const QCPRange& r) {
+  rects_.front()->axis(QCPAxis::atBottom)->setRange(r);
+}
 
 void StackedPlot::autoscale_y() {
   for (auto* r : rects_) {

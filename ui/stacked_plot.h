@@ -2,12 +2,15 @@
 // A QCustomPlot with panels stacked vertically over one time axis. Each panel holds traces
 // (a Sample field each); each run gets one graph per trace, in the run's colour, the trace's pen
 // style telling traces of one run apart. Samples are appended in bulk; the caller replots
-// (queued) once per frame. Zoom and pan by wheel and drag; with an axis selected, only along it.
-#include <map>
+// (queued) once per frame. A graph holds at most max_points_per_graph() points: every sample of a
+// short run, a min/max envelope of a long one (ui/decimation.h). Zoom and pan by wheel and drag; with an axis
+// selected, only along it.
 #include <qcustomplot.h>
+#include <map>
 #include <vector>
 
 #include "model/sample.h"
+#include "ui/decimation.h"
 
 namespace smc::ui {
 
@@ -37,6 +40,9 @@ class StackedPlot : public QCustomPlot {
   /// The graphs of a run in panel k (one per trace), empty if the run is unknown.
   std::vector<QCPGraph*> graphs(int id, int k) const;
   const std::vector<PanelDef>& panel_defs() const { return panels_; }
+  /// For runs added after the call (tests use small bounds); at least MinMaxSeries::kMinMaxPoints.
+  void set_max_points_per_graph(std::size_t n) { max_points_ = n; }
+  std::size_t max_points_per_graph() const { return max_points_; }
 
   void set_x_range(const QCPRange& r);
   QCPRange x_range() const { return rects_.front()->axis(QCPAxis::atBottom)->range(); }
@@ -54,8 +60,10 @@ class StackedPlot : public QCustomPlot {
   void on_selection();
   std::vector<PanelDef> panels_;
   std::vector<QCPAxisRect*> rects_;
-  std::vector<QCPLegend*> legends_;  ///< one per panel, inside it
+  std::vector<QCPLegend*> legends_;                            ///< one per panel, inside it
   std::map<int, std::vector<std::vector<QCPGraph*>>> graphs_;  ///< run -> panel -> traces
+  std::map<int, std::vector<MinMaxSeries>> series_;            ///< run -> the graphs' series, panel-major
+  std::size_t max_points_ = MinMaxSeries::kMaxPoints;
   std::vector<QCPItemStraightLine*> cursor_a_, cursor_b_;
   QCPItemRect* band_ = nullptr;
   bool syncing_ = false;

@@ -2,6 +2,7 @@
 set(SMC_UI_TEST_LIBS smc_ui Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control PkgConfig::MATIO)
 smc_add_test(test_ui_spsc_ring SOURCES test_spsc_ring.cpp LIBS smc_ui)
 smc_add_test(test_ui_workbench SOURCES test_workbench.cpp LIBS ${SMC_UI_TEST_LIBS})
+smc_add_test(test_ui_decimation SOURCES test_decimation.cpp LIBS ${SMC_UI_TEST_LIBS})
 # LABEL threaded: the tests whose code runs on more than one thread (the SPSC ring, the simulation
 # worker, the panel's link thread); scripts/test runs them under ThreadSanitizer (preset tsan).
 set_tests_properties(test_ui_spsc_ring test_ui_workbench PROPERTIES LABELS threaded)
