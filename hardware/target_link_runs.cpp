@@ -79,7 +79,10 @@ void TargetLink::begin_running(std::uint64_t first_tick) {
   if (!run_req_.recording_path.isEmpty()) {
     std::vector<RecordedChannel> chans;
     for (const auto& c : channels_) chans.push_back({c.name, c.unit});
-    if (!recorder_.open(run_req_.recording_path, chans, info_.tick_Hz, info_.firmware_id, first_tick))
+    // A run of known length: its samples; else (until stop) the recorder's reserve.
+    const std::uint64_t expected = run_req_.duration_ticks / std::max<std::uint32_t>(run_req_.decimation, 1);
+    if (!recorder_.open(run_req_.recording_path, chans, info_.tick_Hz, info_.firmware_id, first_tick,
+                        expected))
       run_.recording_error = recorder_.error();
     run_.recording_path = run_req_.recording_path;
   }

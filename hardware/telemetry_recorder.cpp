@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <optional>
 
@@ -63,10 +64,37 @@ QString recorded_unit(const QString& unit) {
 }
 
 bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChannel>& channels,
-                             std::uint32_t tick_Hz, const QString& firmware_id, std::uint64_t first_tick) {
+                             std::uint32_t tick_Hz, const QString& firmware_id, std::uint64_t first_tick,
+                             std::uint64_t expected_samples) {
   close();
   error_.clear();
   path_ = path;
+  {
+    // Before truncating anything: a recording that cannot fit is refused rather than cut short.
+    std::error_code ec;
+    const auto dir = std::filesystem::absolute(std::filesystem::path(QFile::encodeName(path).constData()), ec)
+                         .parent_path();
+    const auto info = std::filesystem::space(dir, ec);
+    const std::uint64_t need =
+        expected_samples > 0 ? expected_samples * bytes_per_row(channels.size()) + 4096 : kMinFreeReserve;
+    if (!ec && info.available < need) {
+      error_ = expected_samples > 0
+                   ? QStringLiteral(
+                         "not enough free space for %1: %2 bytes free, %3 needed (%4 samples x %5 bytes)")
+                         .arg(path)
+                         .arg(qulonglong{info.available})
+                         .arg(qulonglong{need})
+                         .arg(qulonglong{expected_samples})
+                         .arg(qulonglong{bytes_per_row(channels.size())})
+                   : QStringLiteral(
+                         "not enough free space for %1: %2 bytes free, %3 needed (the reserve for a "
+                         "run of unknown length)")
+                         .arg(path)
+                         .arg(qulonglong{info.available})
+                         .arg(qulonglong{need});
+      return false;
+    }
+  }
   f_ = std::fopen(QFile::encodeName(path).constData(), "w");
   if (!f_) {
     error_ = QStringLiteral("cannot write %1: %2").arg(path, QString::fromLocal8Bit(std::strerror(errno)));
@@ -117,8 +145,19 @@ void TelemetryRecorder::append(std::uint64_t first_tick, std::uint32_t decimatio
     std::fwrite(line, 1, static_cast<std::size_t>(p - line), f_);
   }
   rows_ += sample_count;
-  if (std::ferror(f_) && error_.isEmpty())
-    error_ = QStringLiteral("write error on %1: %2").arg(path_, QString::fromLocal8Bit(std::strerror(errno)));
+  check_write_error();
+}
+
+void TelemetryRecorder::check_write_error() {
+  if (!f_ || !std::ferror(f_)) return;
+  // Disk full (or the like): stop here; what reached the file is a readable, cut-short recording.
+  const int err = errno;
+  if (error_.isEmpty())
+    error_ =
+        QStringLiteral("write error on %1: %2; the recording stopped, the rows written before stay readable")
+            .arg(path_, QString::fromLocal8Bit(std::strerror(err)));
+  std::fclose(f_);
+  f_ = nullptr;
 }
 
 void TelemetryRecorder::write_end(const RecordingEnd& e) {
@@ -130,6 +169,7 @@ void TelemetryRecorder::write_end(const RecordingEnd& e) {
                           n(e.samples_missing) + ", frames_expected " + n(e.frames_expected) +
                           ", frames_lost " + n(e.frames_lost) + ", last_tick " + n(e.last_tick) + "\n";
   std::fwrite(line.constData(), 1, static_cast<std::size_t>(line.size()), f_);
+  check_write_error();
 }
 
 void TelemetryRecorder::flush_if_due(qint64 now_ms) {
@@ -143,6 +183,8 @@ void TelemetryRecorder::flush_if_due(qint64 now_ms) {
 void TelemetryRecorder::flush() {
   if (!f_) return;
   std::fflush(f_);
+  check_write_error();
+  if (!f_) return;
   // To the kernel is enough for a host crash; fdatasync also covers a power cut, once a second.
   ::fdatasync(fileno(f_));
 }
@@ -150,7 +192,9 @@ void TelemetryRecorder::flush() {
 void TelemetryRecorder::close() {
   if (!f_) return;
   flush();
-  std::fclose(f_);
+  if (!f_) return;
+  if (std::fclose(f_) != 0 && error_.isEmpty())
+    error_ = QStringLiteral("write error on %1: %2").arg(path_, QString::fromLocal8Bit(std::strerror(errno)));
   f_ = nullptr;
 }
 

@@ -19,6 +19,9 @@
 // unit is what follows the header's last " [", so " [" in a unit is written " (" (recorded_unit()).
 // Values: the shortest decimal text that reads back to the same float32 (scale 1) or double.
 // read_recording() parses such a file; a last line cut short by a crash is ignored (and reported).
+// Space: open() refuses when the file system has less free space than the recording needs
+// (bytes_per_row() x the expected samples when known, else kMinFreeReserve); a write error during
+// the recording (disk full) closes it with error() set, and the rows written before stay readable.
 #include <QByteArray>
 #include <QString>
 #include <QStringList>
@@ -48,18 +51,25 @@ struct RecordingEnd {
 
 class TelemetryRecorder {
  public:
+  /// Free space required when the number of samples is not known (a run until stop).
+  static constexpr std::uint64_t kMinFreeReserve = 64ull << 20;
+  /// Upper estimate of one row: tick and t, then up to 16 characters per channel.
+  static constexpr std::uint64_t bytes_per_row(std::size_t channels) { return 40 + 16 * channels; }
+
   TelemetryRecorder() = default;
   ~TelemetryRecorder() { close(); }
   TelemetryRecorder(const TelemetryRecorder&) = delete;
   TelemetryRecorder& operator=(const TelemetryRecorder&) = delete;
 
   /// Creates (truncates) the file and writes the header; false with error() set on failure.
-  /// `first_tick`: the run's first sample, t = 0.
+  /// `first_tick`: the run's first sample, t = 0. `expected_samples`: 0 when unknown. Refuses (false,
+  /// error() naming the free and the needed bytes) when the file system has too little free space.
   bool open(const QString& path, const std::vector<RecordedChannel>& channels, std::uint32_t tick_Hz,
-            const QString& firmware_id, std::uint64_t first_tick);
+            const QString& firmware_id, std::uint64_t first_tick, std::uint64_t expected_samples = 0);
   /// Writes the end line (call once, before close()).
   void write_end(const RecordingEnd& end);
-  /// Appends samples: sample i at tick first_tick + i * decimation, values sample-major.
+  /// Appends samples: sample i at tick first_tick + i * decimation, values sample-major. A write
+  /// error closes the recording (is_open() false, error() says why and how many rows it holds).
   void append(std::uint64_t first_tick, std::uint32_t decimation, std::size_t channel_count,
               std::size_t sample_count, const float* values, const float* scales);
   /// Flushes if a second has passed since the last flush (now_ms: a monotonic clock).
@@ -72,6 +82,7 @@ class TelemetryRecorder {
   std::uint64_t rows() const { return rows_; }
 
  private:
+  void check_write_error();
   std::FILE* f_ = nullptr;
   QString path_;
   QString error_;

@@ -2,7 +2,9 @@
 // made the file unreadable. What the recorder writes is escaped and the reader gives it back exactly:
 // quotes, commas, line breaks, backslashes, control and non-ASCII characters, in the firmware id and
 // in channel names and units. Older recordings (nothing escaped) still read.
+#include <QDir>
 #include <QFile>
+#include <QProcess>
 #include <QTemporaryDir>
 #include <QTest>
 #include <cmath>
@@ -129,6 +131,52 @@ class TestRecording : public QObject {
         "# smc-workbench hardware recording, firmware \"x\", tick_Hz 10\ntick,t [s],novalue\n",
     };
     for (const auto& c : cases) QVERIFY2(!parse_recording(c, QStringLiteral("f"), r, err), c.constData());
+  }
+
+  void aRecordingThatCannotFitIsRefusedAndADiskFullEndsIt() {
+    QTemporaryDir dir;
+    const QString mnt = dir.filePath(QStringLiteral("small"));
+    QVERIFY(QDir().mkpath(mnt));
+    QProcess mount;
+    mount.start(QStringLiteral("mount"), {"-t", "tmpfs", "-o", "size=1m", "tmpfs", mnt});
+    if (!mount.waitForFinished(10000) || mount.exitStatus() != QProcess::NormalExit || mount.exitCode() != 0)
+      QSKIP("cannot mount a small tmpfs here (needs root)");
+    struct Unmount {
+      QString m;
+      ~Unmount() { QProcess::execute(QStringLiteral("umount"), {m}); }
+    } unmount{mnt};
+    const QString path = mnt + QStringLiteral("/r.csv");
+    const std::vector<RecordedChannel> channels = {{"a", "rad"}, {"b", "A"}, {"c", "V"}, {"d", "s"}};
+    TelemetryRecorder rec;
+    // Unknown length: the 64 MiB reserve; 1e6 samples: 1e6 x 104 bytes. Both above 1 MiB.
+    QVERIFY(!rec.open(path, channels, 5000, "fw", 0));
+    QVERIFY2(rec.error().contains("not enough free space") && rec.error().contains("67108864 needed"),
+             qPrintable(rec.error()));
+    QVERIFY(!rec.open(path, channels, 5000, "fw", 0, 1000000));
+    QVERIFY2(rec.error().contains("bytes free") && rec.error().contains("1000000 samples x 104 bytes"),
+             qPrintable(rec.error()));
+    QVERIFY(!QFile::exists(path));  // refused before anything was truncated
+    // A target that sends more than announced fills the disk: the recording ends with an error.
+    QVERIFY2(rec.open(path, channels, 5000, "fw", 0, 100), qPrintable(rec.error()));
+    std::vector<float> values(4 * 100);
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = 1.0f / static_cast<float>(i + 3);
+    const float scales[] = {1.0f, 1.0f, 1.0f, 1.0f};
+    std::uint64_t appended = 0;
+    for (int block = 0; block < 2000 && rec.is_open(); ++block) {
+      rec.append(appended, 1, 4, 100, values.data(), scales);
+      appended += 100;
+      rec.flush();
+    }
+    QVERIFY2(!rec.is_open(), "the 1 MiB file system never filled");
+    QVERIFY2(rec.error().contains("write error") && rec.error().contains(path), qPrintable(rec.error()));
+    rec.close();
+    Recording r;
+    QString err;
+    QVERIFY2(read_recording(path, r, err), qPrintable(err));
+    QVERIFY(!r.ticks.empty());
+    QVERIFY(r.ticks.size() < appended);
+    QCOMPARE(r.columns.size(), std::size_t{4});
+    QCOMPARE(static_cast<float>(r.columns[0][1]), values[4]);  // row 1, channel 0
   }
 };
 
