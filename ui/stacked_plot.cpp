@@ -101,6 +101,8 @@ void StackedPlot::on_selection() {
 void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
   auto& per_panel = graphs_[id];
   per_panel.assign(panels_.size(), {});
+  auto& series = series_[id];
+  series.clear();
   for (std::size_t k = 0; k < panels_.size(); ++k)
     for (const auto& t : panels_[k].traces) {
       auto* g = addGraph(rects_[k]->axis(QCPAxis::atBottom), rects_[k]->axis(QCPAxis::atLeft));
@@ -113,6 +115,7 @@ void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
       g->setAdaptiveSampling(true);
       if (per_panel[k].empty()) g->addToLegend(legends_[k]);  // one entry per run: its colour
       per_panel[k].push_back(g);
+      series.emplace_back(g, max_points_);
     }
   names_[id] = name;
   baseline_[id] = false;
@@ -151,6 +154,7 @@ void StackedPlot::remove_run(int id) {
   graphs_.erase(it);
   names_.erase(id);
   baseline_.erase(id);
+  series_.erase(id);
 }
 
 void StackedPlot::set_run_visible(int id, bool visible) {
@@ -176,16 +180,17 @@ void StackedPlot::rename_run(int id, const QString& name) {
 }
 
 void StackedPlot::append(int id, const std::vector<model::Sample>& batch) {
-  auto it = graphs_.find(id);
-  if (it == graphs_.end() || batch.empty()) return;
+  auto it = series_.find(id);
+  if (it == series_.end() || batch.empty()) return;
   QVector<double> keys(static_cast<qsizetype>(batch.size()));
   QVector<double> values(keys.size());
   for (std::size_t i = 0; i < batch.size(); ++i) keys[static_cast<qsizetype>(i)] = batch[i].t_s;
+  std::size_t g = 0;
   for (std::size_t k = 0; k < panels_.size(); ++k)
-    for (std::size_t j = 0; j < panels_[k].traces.size(); ++j) {
+    for (std::size_t j = 0; j < panels_[k].traces.size(); ++j, ++g) {
       const auto field = panels_[k].traces[j].field;
       for (std::size_t i = 0; i < batch.size(); ++i) values[static_cast<qsizetype>(i)] = batch[i].*field;
-      it->second[k][j]->addData(keys, values, true);
+      it->second[g].append(keys, values);
     }
 }
 

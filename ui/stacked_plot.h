@@ -2,7 +2,9 @@
 // A QCustomPlot with panels stacked vertically over one time axis. Each panel holds traces
 // (a Sample field each); each run gets one graph per trace, in the run's colour, the trace's pen
 // style telling traces of one run apart. Samples are appended in bulk; the caller replots
-// (queued) once per frame. Zoom and pan by wheel and drag; with an axis selected, only along it.
+// (queued) once per frame. A graph holds at most max_points_per_graph() points: every sample of a
+// short run, a min/max envelope of a long one (ui/decimation.h). Zoom and pan by wheel and drag;
+// with an axis selected, only along it.
 // Legends: one per panel, one entry per run (its colour; names elided to kLegendWidth_px) and, in
 // a panel with several traces, one grey entry per trace for its line style - not one per run and
 // trace. Entries fill rows of up to kLegendColumns, as many as the panel's width holds, so a
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "model/sample.h"
+#include "ui/decimation.h"
 
 namespace smc::ui {
 
@@ -56,6 +59,9 @@ class StackedPlot : public QCustomPlot {
   /// The graphs of a run in panel k (one per trace), empty if the run is unknown.
   std::vector<QCPGraph*> graphs(int id, int k) const;
   const std::vector<PanelDef>& panel_defs() const { return panels_; }
+  /// For runs added after the call (tests use small bounds); at least MinMaxSeries::kMinMaxPoints.
+  void set_max_points_per_graph(std::size_t n) { max_points_ = n; }
+  std::size_t max_points_per_graph() const { return max_points_; }
 
   void set_x_range(const QCPRange& r);
   QCPRange x_range() const { return rects_.front()->axis(QCPAxis::atBottom)->range(); }
@@ -83,6 +89,8 @@ class StackedPlot : public QCustomPlot {
   std::map<int, QString> names_;
   std::map<int, bool> baseline_;
   LegendPlace legend_place_ = LegendPlace::top_right;
+  std::map<int, std::vector<MinMaxSeries>> series_;  ///< run -> the graphs' series, panel-major
+  std::size_t max_points_ = MinMaxSeries::kMaxPoints;
   std::vector<QCPItemStraightLine*> cursor_a_, cursor_b_;
   QCPItemRect* band_ = nullptr;
   bool syncing_ = false;

@@ -5,6 +5,7 @@ smc_add_test(test_ui_workbench SOURCES test_workbench.cpp LIBS ${SMC_UI_TEST_LIB
 smc_add_xvfb_test(test_ui_workbench)
 smc_add_test(test_ui_workbench_ux SOURCES test_workbench_ux.cpp LIBS ${SMC_UI_TEST_LIBS})
 smc_add_xvfb_test(test_ui_workbench_ux)
+smc_add_test(test_ui_decimation SOURCES test_decimation.cpp LIBS ${SMC_UI_TEST_LIBS})
 # LABEL threaded: the tests whose code runs on more than one thread (the SPSC ring, the simulation
 # worker, the panel's link thread); scripts/test runs them under ThreadSanitizer (preset tsan).
 set_tests_properties(test_ui_spsc_ring test_ui_workbench test_ui_workbench_ux PROPERTIES LABELS threaded)
