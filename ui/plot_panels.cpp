@@ -133,18 +133,20 @@ void PlotPanels::set_run_visible(int id, bool visible) {
     else
       it->second.curve->removeFromLegend();
   }
-  if (changed && !frozen_) {
-    // The y axes fit what is shown: hiding a chattering run (sgn's +-9 A) gives the others the
-    // whole current axis. The figure on screen now, the others when their tab is shown.
-    QCustomPlot* shown = current_plot();
-    for (auto* p : all_plots())
-      if (p != shown) stale_[p] = true;
-    if (auto* sp = qobject_cast<StackedPlot*>(shown))
-      sp->autoscale_y();
-    else if (shown)
-      shown->rescaleAxes(true);
-  }
+  // The y axes fit what is shown: hiding a chattering run (sgn's +-9 A) gives the others the whole
+  // current axis.
+  if (changed && !frozen_) fit_y_shown_mark_others();
   replot_queued();
+}
+
+void PlotPanels::fit_y_shown_mark_others() {
+  QCustomPlot* shown = current_plot();
+  for (auto* p : all_plots())
+    if (p != shown) stale_[p] = true;
+  if (auto* sp = qobject_cast<StackedPlot*>(shown))
+    sp->autoscale_y();
+  else if (shown)
+    shown->rescaleAxes(true);
 }
 
 void PlotPanels::rename_run(int id, const QString& name) {
@@ -208,13 +210,7 @@ void PlotPanels::follow(double t_lo, double t_hi) {
   if (!frozen_) {
     // x for all (cheap); y only for the figure on screen: the others when their tab is shown.
     if (t_hi_ > t_lo_) main_->set_x_range(QCPRange(t_lo_, t_hi_));
-    QCustomPlot* shown = current_plot();
-    for (auto* p : all_plots())
-      if (p != shown) stale_[p] = true;
-    if (auto* sp = qobject_cast<StackedPlot*>(shown))
-      sp->autoscale_y();
-    else if (shown)
-      shown->rescaleAxes(true);
+    fit_y_shown_mark_others();
   }
   replot_queued();
 }

@@ -67,6 +67,8 @@ class PlotPanels : public QTabWidget {
   std::map<int, PhaseRun> phase_runs_;
   std::map<int, QString> names_;  ///< the legend name each run was last given
   void on_tab_shown();
+  /// y autoscale of the figure on screen now; the others are marked to autoscale when shown.
+  void fit_y_shown_mark_others();
   std::vector<QCustomPlot*> all_plots() const;
   std::map<QCustomPlot*, bool> stale_;  ///< hidden figure -> needs a replot (true: and a y autoscale)
   bool frozen_ = false;
