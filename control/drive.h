@@ -152,7 +152,7 @@ class DriveSupervisor {
 
 class Drive {
  public:
-  /// Resets every state for a new run (the configuration must be valid).
+  /// Resets every state for the next run (the configuration must be valid).
   void configure(const DriveConfig& config) noexcept;
 
   /// The next tick() is a position tick (it reads theta_rad and omega_rad_per_s).

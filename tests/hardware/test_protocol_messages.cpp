@@ -9,20 +9,15 @@
 
 #include "hardware/protocol/frame.h"
 #include "hardware/protocol/messages.h"
+#include "tests/support/encode_frame.h"
 
 using namespace smc::protocol;
 using smc::control::ControllerKind;
 
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
-template <typename M>
-Bytes encode(const M& m) {
-  Bytes out(kMaxFrameSize);
-  out.resize(encode_message(m, out));
-  return out;
-}
+using smc::test::Bytes;
+using smc::test::encode;
 
 // Runs the frame through a decoder (byte by byte) and decodes the one frame it yields.
 template <typename M>

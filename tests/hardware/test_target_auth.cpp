@@ -8,20 +8,15 @@
 #include "hardware/key_auth.h"
 #include "hardware/protocol/auth.h"
 #include "target_rig.h"
+#include "tests/support/encode_frame.h"
 
 using smc::hardware::is_loopback_address;
 using smc::hardware::KeyAuth;
 
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
-template <typename M>
-Bytes encode(const M& m) {
-  Bytes out(kMaxFrameSize);
-  out.resize(encode_message(m, out));
-  return out;
-}
+using smc::test::Bytes;
+using smc::test::encode;
 
 template <std::size_t N>
 std::array<std::uint8_t, N> counting(std::uint8_t from) {
