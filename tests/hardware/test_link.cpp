@@ -190,7 +190,7 @@ class TestLink : public QObject {
     QSignalSpy started(link.get(), &TargetLink::run_started);
     QSignalSpy finished(link.get(), &TargetLink::run_finished);
     link->start_run(run_request(s));
-    QVERIFY(finished.wait(20000));
+    QTRY_VERIFY_WITH_TIMEOUT(!finished.isEmpty(), 20000);
     QCOMPARE(started.size(), 1);
     const auto summary = finished.takeFirst().at(0).value<RunSummary>();
     QCOMPARE(summary.end, QStringLiteral("completed"));
@@ -239,7 +239,7 @@ class TestLink : public QObject {
     QVERIFY(connect_link(LinkOptions{}));
     QSignalSpy finished(link.get(), &TargetLink::run_finished);
     link->start_run(run_request(paper()));
-    QVERIFY(finished.wait(20000));
+    QTRY_VERIFY_WITH_TIMEOUT(!finished.isEmpty(), 20000);
     const auto summary = finished.takeFirst().at(0).value<RunSummary>();
     QCOMPARE(summary.end, QStringLiteral("completed"));
     QVERIFY(summary.complete());
@@ -426,7 +426,7 @@ class TestLink : public QObject {
     const auto lambda = id_of("hosm_lambda");
     QSignalSpy reads(link.get(), &TargetLink::params_read);
     link->read_params({W, lambda});
-    QVERIFY(reads.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!reads.isEmpty(), 5000);
     const auto before = reads.takeFirst().at(0).value<QVector<ParamAssignment>>();
     QCOMPARE(before.size(), 2);
 
@@ -448,7 +448,7 @@ class TestLink : public QObject {
              qPrintable(r.message));
     QVERIFY(r.rolled_back);
     link->read_params({W, lambda});
-    QVERIFY(reads.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!reads.isEmpty(), 5000);
     const auto after = reads.takeFirst().at(0).value<QVector<ParamAssignment>>();
     QCOMPARE(after.size(), 2);
     QCOMPARE(after[0].value, before[0].value);

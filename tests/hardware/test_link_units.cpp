@@ -201,7 +201,7 @@ class TestLinkUnits : public QObject {
     QCOMPARE(link.target().firmware_id, QStringLiteral("fake"));
     QSignalSpy done(&link, &TargetLink::upload_finished);
     link.apply_params({{lambda, 0.2}, {W, 6.0}, {rho, 0.6}});
-    QVERIFY(done.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!done.isEmpty(), 5000);
     const auto r = done.takeFirst().at(0).value<UploadResult>();
     QVERIFY(!r.ok);
     QVERIFY2(r.message.contains(QStringLiteral("mismatch")) && r.message.contains(QStringLiteral("hosm_W")),
@@ -218,7 +218,7 @@ class TestLinkUnits : public QObject {
     fake.values[FakeTarget::key(W)] = 5.0;
     const int writes_before = fake.writes;
     link.apply_params({{lambda, 0.2}, {W, 6.0}});
-    QVERIFY(done.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!done.isEmpty(), 5000);
     const auto r2 = done.takeFirst().at(0).value<UploadResult>();
     QVERIFY(!r2.ok);
     QCOMPARE(fake.writes - writes_before, 2);  // the write and its restore
@@ -227,7 +227,7 @@ class TestLinkUnits : public QObject {
     // A clean upload.
     fake.skew_id = ParamId{ParamTable::controller_gains, 0xFFFF};
     link.apply_params({{lambda, 0.2}, {W, 6.0}});
-    QVERIFY(done.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!done.isEmpty(), 5000);
     const auto ok = done.takeFirst().at(0).value<UploadResult>();
     QVERIFY2(ok.ok, qPrintable(ok.message));
     QCOMPARE(ok.written, 2);
@@ -254,7 +254,7 @@ class TestLinkUnits : public QObject {
     // Uploads while the poll goes on: neither answer is taken for the other's.
     for (int k = 0; k < 5; ++k) {
       link.apply_params({{lambda, 0.2 + 0.01 * k}});
-      QVERIFY(done.wait(5000));
+      QTRY_VERIFY_WITH_TIMEOUT(!done.isEmpty(), 5000);
       const auto r = done.takeFirst().at(0).value<UploadResult>();
       QVERIFY2(r.ok, qPrintable(r.message));
     }
@@ -284,7 +284,7 @@ class TestLinkUnits : public QObject {
     QSignalSpy unavailable(&link, &TargetLink::stats_unavailable);
     link.connect_to(LinkEndpoint::tcp(QStringLiteral("127.0.0.1"), fake.server.serverPort()), o);
     QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::ready, 5000);
-    QVERIFY(unavailable.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!unavailable.isEmpty(), 5000);
     QVERIFY2(unavailable.first().at(0).toString().contains(QStringLiteral("unknown")),
              qPrintable(unavailable.first().at(0).toString()));
     QVERIFY(!link.stats_supported());
@@ -301,7 +301,7 @@ class TestLinkUnits : public QObject {
     // The parameter requests are unaffected.
     QSignalSpy reads(&link, &TargetLink::params_read);
     link.read_params({W});
-    QVERIFY(reads.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!reads.isEmpty(), 5000);
     QVERIFY2(reads.first().at(1).toString().isEmpty(), qPrintable(reads.first().at(1).toString()));
     QCOMPARE(reads.first().at(0).value<QVector<ParamAssignment>>().front().value, 5.0);
 
@@ -310,7 +310,7 @@ class TestLinkUnits : public QObject {
     fake.stats_mode = FakeTarget::StatsMode::answer;
     fake.stats.clock_Hz = 1000000000;
     link.connect_to(LinkEndpoint::tcp(QStringLiteral("127.0.0.1"), fake.server.serverPort()), o);
-    QVERIFY(stats.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!stats.isEmpty(), 5000);
     QVERIFY(link.stats_supported());
   }
 
@@ -322,7 +322,7 @@ class TestLinkUnits : public QObject {
     QSignalSpy unavailable(&link, &TargetLink::stats_unavailable);
     link.connect_to(LinkEndpoint::tcp(QStringLiteral("127.0.0.1"), fake.server.serverPort()), o);
     QTRY_COMPARE_WITH_TIMEOUT(link.state(), LinkState::ready, 5000);
-    QVERIFY(unavailable.wait(5000));
+    QTRY_VERIFY_WITH_TIMEOUT(!unavailable.isEmpty(), 5000);
     QVERIFY2(unavailable.first().at(0).toString().contains(QStringLiteral("no answer")),
              qPrintable(unavailable.first().at(0).toString()));
     QTest::qWait(200);

@@ -133,7 +133,7 @@ class TestTargetPanel : public QObject {
     {
       QSignalSpy spy(p, &TargetPanel::uploadFinished);
       p->apply_params({{w_id, -1.0}});
-      QVERIFY(spy.wait(10000));
+      QTRY_VERIFY_WITH_TIMEOUT(!spy.isEmpty(), 10000);
       r = spy.takeFirst().at(0).value<UploadResult>();
       QVERIFY2(!r.ok && r.message.contains("nothing sent"), qPrintable(r.message));
       QCOMPARE(r.written, 0);
@@ -166,7 +166,7 @@ class TestTargetPanel : public QObject {
     QCOMPARE(p->decimationSpin()->value(), 1);
     QVERIFY(p->recordBox()->isChecked());
     QTest::mouseClick(p->startButton(), Qt::LeftButton);
-    QVERIFY(started.wait(10000));
+    QTRY_VERIFY_WITH_TIMEOUT(!started.isEmpty(), 10000);
     const int id = started.at(0).at(0).toInt();
     const smc::ui::Run* hw = w.runs()->find(id);
     QVERIFY(hw);
@@ -176,7 +176,7 @@ class TestTargetPanel : public QObject {
     QCOMPARE(w.runs()->data(w.runs()->index(row, smc::ui::RunListModel::kState), Qt::DisplayRole).toString(),
              QStringLiteral("running on target"));
     QVERIFY(!hw->complete);
-    QVERIFY(finished.wait(30000));
+    QTRY_VERIFY_WITH_TIMEOUT(!finished.isEmpty(), 30000);
     // Samples reached the run and its graphs in several batches while the run was going.
     QVERIFY2(live.size() >= 2, qPrintable(QString::number(live.size())));
     QVERIFY2(live.front().first > 0 && live.front().first < 10000,
@@ -212,7 +212,7 @@ class TestTargetPanel : public QObject {
     // The same scenario simulated from the GUI: the same samples (float tolerance: the link is f32).
     QSignalSpy sim_done(&w, &MainWindow::runFinished);
     w.runAction()->trigger();
-    QVERIFY(sim_done.wait(60000));
+    QTRY_VERIFY_WITH_TIMEOUT(!sim_done.isEmpty(), 60000);
     const smc::ui::Run* sim = w.runs()->find(sim_done.at(0).at(0).toInt());
     QVERIFY(sim && sim->complete && !sim->hardware);
     QCOMPARE(sim->samples.size(), hw->samples.size());
@@ -259,11 +259,11 @@ class TestTargetPanel : public QObject {
     QSignalSpy started(p, &TargetPanel::hardwareRunStarted);
     QSignalSpy finished(p, &TargetPanel::hardwareRunFinished);
     QVERIFY(p->start_hardware_run());
-    QVERIFY(started.wait(10000));
+    QTRY_VERIFY_WITH_TIMEOUT(!started.isEmpty(), 10000);
     const int id = started.at(0).at(0).toInt();
     QTRY_VERIFY_WITH_TIMEOUT(w.runs()->find(id)->samples.size() > 500, 10000);
     fx.kill_target();
-    QVERIFY(finished.wait(10000));
+    QTRY_VERIFY_WITH_TIMEOUT(!finished.isEmpty(), 10000);
     const smc::ui::Run* hw = w.runs()->find(id);
     QVERIFY(hw && hw->complete);
     QVERIFY2(hw->end_reason.startsWith("link lost"), qPrintable(hw->end_reason));

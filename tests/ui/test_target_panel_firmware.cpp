@@ -63,7 +63,7 @@ class TestTargetPanelFirmware : public QObject {
     QVERIFY(w.scenarioPanel()->valid());
     QSignalSpy uploaded(p, &TargetPanel::uploadFinished);
     QTest::mouseClick(p->applyButton(), Qt::LeftButton);
-    QVERIFY(uploaded.wait(20000));
+    QTRY_VERIFY_WITH_TIMEOUT(!uploaded.isEmpty(), 20000);
     const UploadResult r = uploaded.takeFirst().at(0).value<UploadResult>();
     QVERIFY2(r.ok, qPrintable(r.message));
 
@@ -75,9 +75,9 @@ class TestTargetPanelFirmware : public QObject {
     connect(p, &TargetPanel::hardwareSamples, this,
             [&batches](int, const std::vector<smc::model::Sample>&) { ++batches; });
     QTest::mouseClick(p->startButton(), Qt::LeftButton);
-    QVERIFY(started.wait(10000));
+    QTRY_VERIFY_WITH_TIMEOUT(!started.isEmpty(), 10000);
     const int id = started.at(0).at(0).toInt();
-    QVERIFY(finished.wait(30000));
+    QTRY_VERIFY_WITH_TIMEOUT(!finished.isEmpty(), 30000);
     const smc::ui::Run* hw = w.runs()->find(id);
     QVERIFY(hw && hw->hardware && hw->complete);
     QVERIFY2(hw->end_reason.isEmpty(), qPrintable(hw->end_reason));
@@ -89,7 +89,7 @@ class TestTargetPanelFirmware : public QObject {
     // The same scenario simulated on the desktop, next to it: max |theta_err| within 2 %.
     QSignalSpy sim_done(&w, &MainWindow::runFinished);
     w.runAction()->trigger();
-    QVERIFY(sim_done.wait(60000));
+    QTRY_VERIFY_WITH_TIMEOUT(!sim_done.isEmpty(), 60000);
     const smc::ui::Run* sim = w.runs()->find(sim_done.at(0).at(0).toInt());
     QVERIFY(sim && sim->complete && !sim->hardware);
     qInfo("max |theta_err|: MCU %.7f rad, desktop %.7f rad", hw->metrics.theta_err_max_rad,

@@ -132,7 +132,7 @@ class TestWorkbench : public QObject {
     QElapsedTimer clock;
     clock.start();
     w.stopAction()->trigger();
-    QVERIFY(done.wait(5000));
+    QVERIFY(done.wait(5000));  // a 60 s real-time run: nothing came before the stop
     const auto ms = clock.elapsed();
     QVERIFY2(ms < 100, qPrintable(QString("stop took %1 ms").arg(ms)));
     QCOMPARE(last_run(w).end, smc::model::RunOutcome::End::stopped);
@@ -198,7 +198,8 @@ class TestWorkbench : public QObject {
       v.show();
       QSignalSpy idle(&v, &MainWindow::idle);
       QCOMPARE(v.open_session(p), QString());
-      if (p == recipe) QVERIFY(idle.wait(60000));  // runs without data are re-simulated
+      if (p == recipe)
+        QTRY_VERIFY_WITH_TIMEOUT(!idle.isEmpty(), 60000);  // runs without data are re-simulated
       QCOMPARE(smc::model::scenario_to_json(v.scenarioPanel()->scenario()),
                smc::model::scenario_to_json(w.scenarioPanel()->scenario()));
       QCOMPARE(v.runs()->runs().size(), w.runs()->runs().size());
@@ -479,7 +480,7 @@ class TestWorkbench : public QObject {
     w.show();
     w.runAllAction()->trigger();
     QSignalSpy idle(&w, &MainWindow::idle);
-    QVERIFY(idle.wait(60000));
+    QTRY_VERIFY_WITH_TIMEOUT(!idle.isEmpty(), 60000);
     QCOMPARE(w.runs()->runs().size(), std::size_t{4});
     const QImage img = w.screenshot().convertToFormat(QImage::Format_RGB32);
     QVERIFY(!img.isNull());

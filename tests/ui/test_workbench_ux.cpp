@@ -371,7 +371,7 @@ class TestWorkbenchUx : public QObject {
     w.autoRerunAction()->setChecked(false);
     QSignalSpy done(&w, &MainWindow::runFinished);
     w.runAction()->trigger();
-    QVERIFY(done.wait(20000));
+    QTRY_VERIFY_WITH_TIMEOUT(!done.isEmpty(), 20000);
     QCOMPARE(w.runs()->runs().back()->name, QString("#2 hosm"));
   }
 
@@ -446,7 +446,7 @@ class TestWorkbenchUx : public QObject {
     type_and_return(w, "duration_s", "0.5");
     QSignalSpy idle(&w, &MainWindow::idle);
     QVERIFY(w.run_all_controllers());
-    QVERIFY(idle.wait(60000));
+    QTRY_VERIFY_WITH_TIMEOUT(!idle.isEmpty(), 60000);
     auto* fig = w.plots()->main_figure();
     QCPAxis* current = fig->panel(2)->axis(QCPAxis::atLeft);
     const double all = current->range().size();
@@ -544,7 +544,7 @@ class TestWorkbenchUx : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!w.runs()->runs().empty() && w.runs()->runs().back()->samples.size() > 100,
                              10000);
     w.stopAction()->trigger();
-    QVERIFY(done.wait(10000));
+    QTRY_VERIFY_WITH_TIMEOUT(!done.isEmpty(), 10000);
     auto* t = w.metricsTable();
     QCOMPARE(t->rowCount(), 1);
     QVERIFY2(t->item(0, 0)->text().contains("partial: stopped") && t->item(0, 0)->text().contains("of 60 s"),
