@@ -43,3 +43,9 @@ add_executable(smc-link link_main.cpp link_pil.cpp pil_client.cpp scenario_args.
 target_link_libraries(smc-link PRIVATE smc_hardware smc_model smc_protocol smc_control Qt6::Core Qt6::Network Qt6::SerialPort
                       CLI11::CLI11 smc_warnings)
 install(TARGETS smc-link RUNTIME DESTINATION bin)
+
+# smc-protocol-doc: the generated tables of docs/protocol.md (messages, enums, parameter tables,
+# controller and reference kinds) from the protocol's interface description; the ctest protocol_doc
+# runs it with --check.
+add_executable(smc-protocol-doc protocol_doc_main.cpp)
+target_link_libraries(smc-protocol-doc PRIVATE smc_protocol smc_control smc_warnings)

@@ -2,8 +2,10 @@
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "hardware/key_auth.h"
+#include "hardware/protocol/idl.h"
 #include "hardware/protocol/params.h"
 #include "hardware/protocol/schema.h"
 #include "hardware/target_link_internal.h"
@@ -227,105 +229,57 @@ void TargetLink::update_decoder_counters() {
 
 void TargetLink::on_frame(const Frame& frame) {
   if (!transport_ || state_ == LinkState::disconnected || state_ == LinkState::connecting) return;
-  const auto bad = [this] { ++counters_.undecodable; };
-  switch (static_cast<MsgType>(frame.type)) {
-    case MsgType::hello: {
-      Hello h;
-      if (decode_message(frame, h) == DecodeStatus::ok)
-        on_hello(h);
-      else
-        bad();
-      return;
+  const auto deliver = [&](auto& m) {
+    if (decode_message(frame, m) == DecodeStatus::ok)
+      on_message(m);
+    else
+      ++counters_.undecodable;
+  };
+  // Every type a host receives needs an on_message() overload (message_list.h; checked by the
+  // compiler); an H->T type or a byte that is no type is undecodable here.
+  const bool known = protocol::visit_message(frame.type, [&](auto tag) {
+    using M = typename decltype(tag)::type;
+    if constexpr (!protocol::kHostReceives<M>) {
+      ++counters_.undecodable;
+    } else if constexpr (std::is_same_v<M, Telemetry>) {
+      deliver(rx_header_->telemetry);  // the two large ones decode into buffers allocated once
+    } else if constexpr (std::is_same_v<M, TelemetryHeader>) {
+      deliver(rx_header_->header);
+    } else {
+      M m;
+      deliver(m);
     }
-    case MsgType::auth_challenge: {
-      AuthChallenge c;
-      if (decode_message(frame, c) == DecodeStatus::ok)
-        on_auth_challenge(c);
-      else
-        bad();
-      return;
-    }
-    case MsgType::auth_result: {
-      AuthResult r;
-      if (decode_message(frame, r) == DecodeStatus::ok)
-        on_auth_result(r);
-      else
-        bad();
-      return;
-    }
-    case MsgType::heartbeat: {
-      Heartbeat hb;
-      if (decode_message(frame, hb) != DecodeStatus::ok) return bad();
-      for (qsizetype i = 0; i < hb_in_flight_.size(); ++i)
-        if (hb_in_flight_[i].first == hb.counter) {
-          counters_.rtt_ms = 1e-6 * static_cast<double>(clock_.nsecsElapsed() - hb_in_flight_[i].second);
-          counters_.rtt_max_ms = std::max(counters_.rtt_max_ms, counters_.rtt_ms);
-          hb_in_flight_.remove(0, i + 1);
-          break;
-        }
-      return;
-    }
-    case MsgType::param_value: {
-      ParamValue pv;
-      if (decode_message(frame, pv) == DecodeStatus::ok)
-        on_param_value(pv);
-      else
-        bad();
-      return;
-    }
-    case MsgType::status: {
-      Status st;
-      if (decode_message(frame, st) == DecodeStatus::ok)
-        on_status(st);
-      else
-        bad();
-      return;
-    }
-    case MsgType::telemetry_header: {
-      TelemetryHeader* th = &rx_header_->header;
-      if (decode_message(frame, *th) != DecodeStatus::ok) return bad();
-      channels_.clear();
-      scales_.clear();
-      for (std::size_t c = 0; c < th->channel_count; ++c) {
-        const auto& ch = th->channels[c];
-        channels_.push_back(
-            {QString::fromUtf8(ch.name.c_str()), QString::fromUtf8(ch.unit.c_str()), ch.scale});
-        scales_.push_back(ch.scale);
-      }
-      got_header_ = true;
-      maybe_finish_handshake();
-      return;
-    }
-    case MsgType::run_end: {
-      RunEnd e;
-      if (decode_message(frame, e) == DecodeStatus::ok)
-        on_run_end(e);
-      else
-        bad();
-      return;
-    }
-    case MsgType::stats: {
-      TargetStats st;
-      if (decode_message(frame, st) == DecodeStatus::ok)
-        on_stats(st);
-      else
-        bad();
-      return;
-    }
-    case MsgType::telemetry: {
-      Telemetry& t = rx_header_->telemetry;
-      if (decode_message(frame, t) == DecodeStatus::ok)
-        on_telemetry(t);
-      else
-        bad();
-      return;
-    }
-    default:
-      bad();
-  }
+  });
+  if (!known) ++counters_.undecodable;
 }
 
-void TargetLink::on_hello(const Hello& theirs) {
+void TargetLink::on_message(const Heartbeat& hb) {
+  for (qsizetype i = 0; i < hb_in_flight_.size(); ++i)
+    if (hb_in_flight_[i].first == hb.counter) {
+      counters_.rtt_ms = 1e-6 * static_cast<double>(clock_.nsecsElapsed() - hb_in_flight_[i].second);
+      counters_.rtt_max_ms = std::max(counters_.rtt_max_ms, counters_.rtt_ms);
+      hb_in_flight_.remove(0, i + 1);
+      break;
+    }
+}
+
+void TargetLink::on_message(const TelemetryHeader& th) {
+  channels_.clear();
+  scales_.clear();
+  for (std::size_t c = 0; c < th.channel_count; ++c) {
+    const auto& ch = th.channels[c];
+    channels_.push_back({QString::fromUtf8(ch.name.c_str()), QString::fromUtf8(ch.unit.c_str()), ch.scale});
+    scales_.push_back(ch.scale);
+  }
+  got_header_ = true;
+  maybe_finish_handshake();
+}
+
+void TargetLink::on_message(const PilCommand&) {
+  ++counters_.undecodable;  // TargetLink runs no PIL (smc-link's PilClient does): not for it
+}
+
+void TargetLink::on_message(const Hello& theirs) {
   if (state_ != LinkState::handshaking) return;
   Hello mine;
   mine.role = Role::host;
@@ -384,7 +338,7 @@ void TargetLink::poll_stats(qint64 now_ms) {
   send_frame(frame_of(GetStats{}));
 }
 
-void TargetLink::on_stats(const TargetStats& st) {
+void TargetLink::on_message(const TargetStats& st) {
   stats_in_flight_ = false;
   stats_unanswered_ = 0;
   emit stats_received(st);

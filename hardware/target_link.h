@@ -244,18 +244,22 @@ class TargetLink : public QObject {
   void on_bytes(const QByteArray& bytes);
   void update_decoder_counters();
   void on_frame(const protocol::Frame& frame);
-  void on_hello(const protocol::Hello& hello);
+  // One on_message() per message a host receives (message_list.h), called after it decoded.
+  void on_message(const protocol::Hello& hello);
+  void on_message(const protocol::Heartbeat& hb);
+  void on_message(const protocol::TelemetryHeader& th);
+  void on_message(const protocol::PilCommand& pc);
   void maybe_finish_handshake();
-  void on_auth_challenge(const protocol::AuthChallenge& c);
-  void on_auth_result(const protocol::AuthResult& r);
+  void on_message(const protocol::AuthChallenge& c);
+  void on_message(const protocol::AuthResult& r);
   /// Reads options_.key_file into key_; false (and the reason) when it cannot be used.
   bool load_key(QString& error);
-  void on_status(const protocol::Status& st);
-  void on_param_value(const protocol::ParamValue& pv);
-  void on_telemetry(const protocol::Telemetry& t);
-  void on_stats(const protocol::TargetStats& st);
+  void on_message(const protocol::Status& st);
+  void on_message(const protocol::ParamValue& pv);
+  void on_message(const protocol::Telemetry& t);
+  void on_message(const protocol::TargetStats& st);
   void on_stats_refused(const protocol::Status& st);
-  void on_run_end(const protocol::RunEnd& e);
+  void on_message(const protocol::RunEnd& e);
   void end_of_run_seen(const QString& end, LinkState next);
   void check_run_end_deadline(qint64 now_ms);
   std::uint32_t frame_samples() const;  ///< samples per TELEMETRY frame of the run requested

@@ -17,7 +17,7 @@ bool TargetLink::load_key(QString& error) {
   return false;
 }
 
-void TargetLink::on_auth_challenge(const AuthChallenge& c) {
+void TargetLink::on_message(const AuthChallenge& c) {
   if (state_ != LinkState::handshaking || !got_hello_) return;
   const bool i_have_key = key_ && key_->has_key();
   if ((c.flags & kAuthKey) == 0) {
@@ -54,7 +54,7 @@ void TargetLink::on_auth_challenge(const AuthChallenge& c) {
   send_frame(frame_of(r));
 }
 
-void TargetLink::on_auth_result(const AuthResult& r) {
+void TargetLink::on_message(const AuthResult& r) {
   if (state_ != LinkState::handshaking || auth_pending_.isEmpty()) return;
   const auto [target_nonce, host_nonce] = auth_pending_.takeFirst();  // answers come in order
   if (r.verdict != AuthVerdict::ok) {

@@ -144,7 +144,7 @@ void TargetLink::upload_next() {
   send_request(req);
 }
 
-void TargetLink::on_param_value(const ParamValue& pv) {
+void TargetLink::on_message(const ParamValue& pv) {
   const bool expected = outstanding_ && outstanding_->id == pv.id &&
                         (outstanding_->type == static_cast<std::uint8_t>(MsgType::param_read) ||
                          outstanding_->type == static_cast<std::uint8_t>(MsgType::param_write));

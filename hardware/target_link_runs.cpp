@@ -158,7 +158,7 @@ void TargetLink::check_run_end_deadline(qint64 now_ms) {
   if (state_ == LinkState::running) set_state(next);
 }
 
-void TargetLink::on_run_end(const RunEnd& e) {
+void TargetLink::on_message(const RunEnd& e) {
   if (e.run == last_run_end_) return;  // a repeat of one already taken
   // Every answer to START_RUN lost, and no telemetry: the run is already over, and this is its end
   // (an older run's began before SET_REFERENCE was answered).
@@ -178,7 +178,7 @@ void TargetLink::on_run_end(const RunEnd& e) {
     set_state(LinkState::ready);
 }
 
-void TargetLink::on_status(const Status& st) {
+void TargetLink::on_message(const Status& st) {
   emit status_received(st);
   if (st.answers == static_cast<std::uint8_t>(MsgType::get_stats)) return on_stats_refused(st);
   if (outstanding_ && st.answers == outstanding_->type && st.answers != 0) {
@@ -227,7 +227,7 @@ void TargetLink::on_status(const Status& st) {
   }
 }
 
-void TargetLink::on_telemetry(const Telemetry& t) {
+void TargetLink::on_message(const Telemetry& t) {
   if (!run_active_) {
     // The answer to START_RUN was lost but the run is on: its telemetry proves it, and its sequence
     // number says where the run began (frame k starts k * samples-per-frame samples in).

@@ -11,11 +11,6 @@ void write_bytes(Writer& w, const std::array<std::uint8_t, N>& b) noexcept {
   for (const std::uint8_t x : b) w.u8(x);
 }
 
-template <std::size_t N>
-void read_bytes(Reader& r, std::array<std::uint8_t, N>& b) noexcept {
-  for (std::uint8_t& x : b) x = r.u8();
-}
-
 constexpr char kHostLabel[kAuthLabelBytes + 1] = "smc-auth v3 host";
 constexpr char kTargetLabel[kAuthLabelBytes + 1] = "smc-auth v3 trgt";
 
@@ -46,39 +41,6 @@ const char* describe(AuthVerdict verdict) noexcept {
       return "the target has no key";
   }
   return "?";
-}
-
-void write_payload(Writer& w, const AuthChallenge& m) noexcept {
-  if ((m.flags & ~kAuthFlagsMask) != 0) w.fail();
-  w.u8(m.flags);
-  write_bytes(w, m.nonce);
-}
-void read_payload(Reader& r, AuthChallenge& m) noexcept {
-  m.flags = r.u8();
-  if ((m.flags & ~kAuthFlagsMask) != 0) r.fail();
-  read_bytes(r, m.nonce);
-}
-
-void write_payload(Writer& w, const AuthResponse& m) noexcept {
-  write_bytes(w, m.host_nonce);
-  write_bytes(w, m.mac);
-}
-void read_payload(Reader& r, AuthResponse& m) noexcept {
-  read_bytes(r, m.host_nonce);
-  read_bytes(r, m.mac);
-}
-
-void write_payload(Writer& w, const AuthResult& m) noexcept {
-  const auto v = static_cast<std::uint8_t>(m.verdict);
-  if (v >= kAuthVerdictCount) w.fail();
-  w.u8(v);
-  write_bytes(w, m.mac);
-}
-void read_payload(Reader& r, AuthResult& m) noexcept {
-  const std::uint8_t v = r.u8();
-  if (v >= kAuthVerdictCount) r.fail();
-  m.verdict = v < kAuthVerdictCount ? static_cast<AuthVerdict>(v) : AuthVerdict::refused;
-  read_bytes(r, m.mac);
 }
 
 std::size_t auth_transcript(AuthProver prover, const Nonce& target_nonce, const Nonce& host_nonce,

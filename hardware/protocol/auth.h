@@ -61,12 +61,7 @@ struct AuthResult {
   friend bool operator==(const AuthResult&, const AuthResult&) = default;
 };
 
-void write_payload(Writer& w, const AuthChallenge& m) noexcept;
-void write_payload(Writer& w, const AuthResponse& m) noexcept;
-void write_payload(Writer& w, const AuthResult& m) noexcept;
-void read_payload(Reader& r, AuthChallenge& m) noexcept;
-void read_payload(Reader& r, AuthResponse& m) noexcept;
-void read_payload(Reader& r, AuthResult& m) noexcept;
+// Their codecs are declared with every message's (messages.h) and defined in messages.cpp.
 
 /// The key, the randomness and the MAC, provided by the program. The key never leaves it.
 class AuthCrypto {

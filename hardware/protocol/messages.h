@@ -15,6 +15,7 @@
 #include "control/controller_params.h"
 #include "control/reference.h"
 #include "hardware/protocol/frame.h"
+#include "hardware/protocol/message_list.h"
 #include "hardware/protocol/params.h"
 #include "hardware/protocol/wire.h"
 
@@ -41,28 +42,11 @@ constexpr std::size_t max_samples_per_frame(std::size_t channels) noexcept {
              : std::min<std::size_t>(255, kMaxTelemetryValues / channels);
 }
 
+// The message types, from the message list (message_list.h).
 enum class MsgType : std::uint8_t {
-  hello = 0x01,              ///< both: handshake
-  heartbeat = 0x02,          ///< H->T, echoed T->H
-  auth_challenge = 0x03,     ///< T->H after a matching HELLO: the target's nonce (auth.h)
-  auth_response = 0x04,      ///< H->T: the host's nonce and proof, answered by auth_result
-  auth_result = 0x05,        ///< T->H: the verdict and the target's proof
-  param_read = 0x10,         ///< H->T, answered by param_value
-  param_write = 0x11,        ///< H->T, answered by param_value (read-back)
-  param_value = 0x12,        ///< T->H
-  select_controller = 0x20,  ///< H->T, answered by status
-  set_reference = 0x21,      ///< H->T, answered by status
-  start_run = 0x22,          ///< H->T, answered by status
-  stop = 0x23,               ///< H->T, answered by status
-  pil_sensors = 0x24,  ///< H->T during a PIL run: one drive tick's sensor readings, answered by pil_command
-  get_stats = 0x25,    ///< H->T, answered by stats
-  clear_fault = 0x26,  ///< H->T, answered by status: faulted -> idle
-  status = 0x30,       ///< T->H: answer to a command, or unsolicited on a state change / fault
-  stats = 0x31,        ///< T->H: the target's execution profile
-  run_end = 0x32,      ///< T->H: a run's end and its accounting (unsolicited, repeated)
-  telemetry_header = 0x40,  ///< T->H: the channel list
-  telemetry = 0x41,         ///< T->H: a batch of samples
-  pil_command = 0x42,       ///< T->H: the drive's command for one PIL step
+#define SMC_X(id, enumerator, S, name, sender, answer) enumerator = id,
+  SMC_PROTOCOL_MESSAGES(SMC_X)
+#undef SMC_X
 };
 
 /// "HELLO", "HEARTBEAT", ... ("?" for a byte that is no message type).
@@ -303,44 +287,15 @@ struct Telemetry {
   friend bool operator==(const Telemetry& a, const Telemetry& b) noexcept;
 };
 
-// The payload codecs, one overload per message (messages.cpp). write_payload fails the writer for a
-// struct the protocol does not allow; read_payload fails the reader for a payload it does not allow.
-void write_payload(Writer& w, const Hello& m) noexcept;
-void write_payload(Writer& w, const Heartbeat& m) noexcept;
-void write_payload(Writer& w, const ParamRead& m) noexcept;
-void write_payload(Writer& w, const ParamWrite& m) noexcept;
-void write_payload(Writer& w, const ParamValue& m) noexcept;
-void write_payload(Writer& w, const SelectController& m) noexcept;
-void write_payload(Writer& w, const SetReference& m) noexcept;
-void write_payload(Writer& w, const StartRun& m) noexcept;
-void write_payload(Writer& w, const Stop& m) noexcept;
-void write_payload(Writer& w, const ClearFault& m) noexcept;
-void write_payload(Writer& w, const Status& m) noexcept;
-void write_payload(Writer& w, const TelemetryHeader& m) noexcept;
-void write_payload(Writer& w, const Telemetry& m) noexcept;
-void write_payload(Writer& w, const PilSensors& m) noexcept;
-void write_payload(Writer& w, const PilCommand& m) noexcept;
-void write_payload(Writer& w, const GetStats& m) noexcept;
-void write_payload(Writer& w, const TargetStats& m) noexcept;
-void write_payload(Writer& w, const RunEnd& m) noexcept;
-void read_payload(Reader& r, Hello& m) noexcept;
-void read_payload(Reader& r, Heartbeat& m) noexcept;
-void read_payload(Reader& r, ParamRead& m) noexcept;
-void read_payload(Reader& r, ParamWrite& m) noexcept;
-void read_payload(Reader& r, ParamValue& m) noexcept;
-void read_payload(Reader& r, SelectController& m) noexcept;
-void read_payload(Reader& r, SetReference& m) noexcept;
-void read_payload(Reader& r, StartRun& m) noexcept;
-void read_payload(Reader& r, Stop& m) noexcept;
-void read_payload(Reader& r, ClearFault& m) noexcept;
-void read_payload(Reader& r, Status& m) noexcept;
-void read_payload(Reader& r, TelemetryHeader& m) noexcept;
-void read_payload(Reader& r, Telemetry& m) noexcept;
-void read_payload(Reader& r, PilSensors& m) noexcept;
-void read_payload(Reader& r, PilCommand& m) noexcept;
-void read_payload(Reader& r, GetStats& m) noexcept;
-void read_payload(Reader& r, TargetStats& m) noexcept;
-void read_payload(Reader& r, RunEnd& m) noexcept;
+// The payload codecs, one overload per message of the list (defined in messages.cpp from the field
+// lists of idl.h). write_payload fails the writer for a struct the protocol does not allow;
+// read_payload fails the reader for a payload it does not allow.
+#define SMC_X(id, enumerator, S, name, sender, answer) \
+  struct S;                                            \
+  void write_payload(Writer& w, const S& m) noexcept;  \
+  void read_payload(Reader& r, S& m) noexcept;
+SMC_PROTOCOL_MESSAGES(SMC_X)
+#undef SMC_X
 
 /// Writes the complete frame of `m` into `out`; returns its size, 0 if `m` is invalid or `out` is
 /// too small (kMaxFrameSize always suffices).

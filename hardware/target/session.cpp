@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "control/reference.h"
+#include "hardware/protocol/idl.h"
 #include "hardware/protocol/schema.h"
 
 namespace smc::target {
@@ -20,36 +21,6 @@ namespace {
 
 constexpr std::uint8_t type_byte(MsgType t) noexcept {
   return static_cast<std::uint8_t>(t);
-}
-
-// Message types the host may send; the T->H types are as unknown to a target as any other byte.
-constexpr bool is_host_command(std::uint8_t type) noexcept {
-  switch (static_cast<MsgType>(type)) {
-    case MsgType::hello:
-    case MsgType::heartbeat:
-    case MsgType::param_read:
-    case MsgType::param_write:
-    case MsgType::select_controller:
-    case MsgType::set_reference:
-    case MsgType::start_run:
-    case MsgType::stop:
-    case MsgType::pil_sensors:
-    case MsgType::get_stats:
-    case MsgType::auth_response:
-    case MsgType::clear_fault:
-      return true;
-    case MsgType::param_value:
-    case MsgType::status:
-    case MsgType::stats:
-    case MsgType::run_end:
-    case MsgType::telemetry_header:
-    case MsgType::telemetry:
-    case MsgType::pil_command:
-    case MsgType::auth_challenge:
-    case MsgType::auth_result:
-      return false;
-  }
-  return false;
 }
 
 // The firmware id, cut to what fits the field (assign() refuses a longer text whole).
@@ -107,151 +78,136 @@ void TargetSession::on_bytes(std::span<const std::uint8_t> bytes, std::uint64_t 
 
 void TargetSession::handle(const protocol::Frame& frame) noexcept {
   ++counters_.frames_received;
-  if (!is_host_command(frame.type)) {
+  // The T->H types are as unknown to a target as any other byte. Every type it receives must have a
+  // command() overload: a message added to the list without one does not compile.
+  bool known = false;
+  protocol::visit_message(frame.type, [&](auto tag) {
+    using M = typename decltype(tag)::type;
+    if constexpr (protocol::kTargetReceives<M>) {
+      known = true;
+      // Decode first, whatever the state: a frame that does not decode is malformed in every state.
+      M m;
+      if (protocol::decode_message(frame, m) != DecodeStatus::ok) {
+        ++counters_.malformed;
+        send_status(frame.type, CommandResult::malformed);
+        return;
+      }
+      command(m);
+    }
+  });
+  if (!known) {
     ++counters_.unknown;
     send_status(frame.type, CommandResult::unknown_message);
+  }
+}
+
+bool TargetSession::gate(MsgType type, bool allowed_when_faulted) noexcept {
+  if (!handshaken_) {
+    send_status(type_byte(type), CommandResult::not_ready);
+    return false;
+  }
+  if (config_.auth_required && !authenticated_) {
+    ++counters_.unauthenticated;
+    send_status(type_byte(type), CommandResult::unauthenticated);
+    return false;
+  }
+  if (state_ == TargetState::faulted && !allowed_when_faulted) {
+    send_status(type_byte(type), CommandResult::faulted);
+    return false;
+  }
+  return true;
+}
+
+void TargetSession::command(const protocol::Hello& m) noexcept {
+  on_hello(m);
+}
+
+void TargetSession::command(const protocol::Heartbeat& m) noexcept {
+  // Every heartbeat feeds the drive's watchdog (also before a handshake: liveness is about the
+  // link). Between runs there is nothing to feed: a run starts with a fed watchdog.
+  if (state_ == TargetState::running) backend_.feed_watchdog();
+  send(m);
+  // The end of the last run again, after the echo (which keeps its round-trip time): a host that
+  // lost the first copy learns within a heartbeat period that the run is over.
+  if (run_end_repeats_left_ > 0 && state_ != TargetState::running && send(run_end_)) {
+    --run_end_repeats_left_;
+    ++counters_.run_end_repeats;
+  }
+}
+
+void TargetSession::command(const protocol::ParamRead& m) noexcept {
+  if (gate(MsgType::param_read, true)) on_param_read(m);
+}
+
+void TargetSession::command(const protocol::ParamWrite& m) noexcept {
+  if (gate(MsgType::param_write, false)) on_param_write(m);
+}
+
+void TargetSession::command(const protocol::SelectController& m) noexcept {
+  if (gate(MsgType::select_controller, false))
+    send_status(type_byte(MsgType::select_controller), on_select(m));
+}
+
+void TargetSession::command(const protocol::SetReference& m) noexcept {
+  if (gate(MsgType::set_reference, false))
+    send_status(type_byte(MsgType::set_reference), on_set_reference(m));
+}
+
+void TargetSession::command(const protocol::StartRun& m) noexcept {
+  if (!gate(MsgType::start_run, false)) return;
+  const CommandResult r = on_start(m);
+  if (r == CommandResult::busy && state_ == TargetState::running) {
+    // A retried START_RUN whose first answer was lost: the host anchors t = 0 on this tick.
+    protocol::Status st;
+    st.state = state_;
+    st.answers = type_byte(MsgType::start_run);
+    st.result = r;
+    st.controller = kind_;
+    st.tick = first_tick_;
+    send(st);
     return;
   }
-  // Decode first, whatever the state: a frame that does not decode is malformed in every state.
-  const auto type = static_cast<MsgType>(frame.type);
-  const auto malformed = [&] {
-    ++counters_.malformed;
-    send_status(frame.type, CommandResult::malformed);
-  };
-  const auto gate = [&](bool allowed_when_faulted) {
-    if (!handshaken_) {
-      send_status(frame.type, CommandResult::not_ready);
-      return false;
-    }
-    if (config_.auth_required && !authenticated_) {
-      ++counters_.unauthenticated;
-      send_status(frame.type, CommandResult::unauthenticated);
-      return false;
-    }
-    if (state_ == TargetState::faulted && !allowed_when_faulted) {
-      send_status(frame.type, CommandResult::faulted);
-      return false;
-    }
-    return true;
-  };
-  switch (type) {
-    case MsgType::hello: {
-      protocol::Hello m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      on_hello(m);
-      return;
-    }
-    case MsgType::heartbeat: {
-      protocol::Heartbeat m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      // Every heartbeat feeds the drive's watchdog (also before a handshake: liveness is about the
-      // link). Between runs there is nothing to feed: a run starts with a fed watchdog.
-      if (state_ == TargetState::running) backend_.feed_watchdog();
-      send(m);
-      // The end of the last run again, after the echo (which keeps its round-trip time): a host that
-      // lost the first copy learns within a heartbeat period that the run is over.
-      if (run_end_repeats_left_ > 0 && state_ != TargetState::running && send(run_end_)) {
-        --run_end_repeats_left_;
-        ++counters_.run_end_repeats;
-      }
-      return;
-    }
-    case MsgType::param_read: {
-      protocol::ParamRead m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (gate(true)) on_param_read(m);
-      return;
-    }
-    case MsgType::param_write: {
-      protocol::ParamWrite m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (gate(false)) on_param_write(m);
-      return;
-    }
-    case MsgType::select_controller: {
-      protocol::SelectController m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (gate(false)) send_status(frame.type, on_select(m));
-      return;
-    }
-    case MsgType::set_reference: {
-      protocol::SetReference m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (gate(false)) send_status(frame.type, on_set_reference(m));
-      return;
-    }
-    case MsgType::start_run: {
-      protocol::StartRun m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (!gate(false)) return;
-      const CommandResult r = on_start(m);
-      if (r == CommandResult::busy && state_ == TargetState::running) {
-        // A retried START_RUN whose first answer was lost: the host anchors t = 0 on this tick.
-        protocol::Status st;
-        st.state = state_;
-        st.answers = frame.type;
-        st.result = r;
-        st.controller = kind_;
-        st.tick = first_tick_;
-        send(st);
-        return;
-      }
-      send_status(frame.type, r);
-      return;
-    }
-    case MsgType::stop: {
-      protocol::Stop m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      // STOP always wins: in every state, before a handshake and without authentication.
-      on_stop();
-      send_status(frame.type, CommandResult::ok);
-      return;
-    }
-    case MsgType::clear_fault: {
-      protocol::ClearFault m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (!gate(true)) return;
-      if (state_ == TargetState::faulted) {  // the only way out of a latched fault
-        state_ = TargetState::idle;
-        fault_ = FaultCode::none;
-      }
-      send_status(frame.type, CommandResult::ok);
-      return;
-    }
-    case MsgType::auth_response: {
-      protocol::AuthResponse m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (!handshaken_) {
-        send_status(frame.type, CommandResult::not_ready);
-        return;
-      }
-      on_auth_response(m);
-      return;
-    }
-    case MsgType::pil_sensors: {
-      protocol::PilSensors m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (!gate(false)) return;
-      if (state_ != TargetState::running || mode_ != protocol::RunMode::pil) {
-        send_status(frame.type, CommandResult::busy);  // not in a PIL run
-        return;
-      }
-      on_pil_sensors(m);
-      return;
-    }
-    case MsgType::get_stats: {
-      protocol::GetStats m;
-      if (protocol::decode_message(frame, m) != DecodeStatus::ok) return malformed();
-      if (!gate(true)) return;
-      protocol::TargetStats st;
-      backend_.stats(st);
-      st.telemetry_dropped = static_cast<std::uint32_t>(counters_.telemetry_dropped);
-      send(st);
-      return;
-    }
-    default:
-      return;  // not reached: is_host_command() filtered the other types
+  send_status(type_byte(MsgType::start_run), r);
+}
+
+void TargetSession::command(const protocol::Stop&) noexcept {
+  // STOP always wins: in every state, before a handshake and without authentication.
+  on_stop();
+  send_status(type_byte(MsgType::stop), CommandResult::ok);
+}
+
+void TargetSession::command(const protocol::ClearFault&) noexcept {
+  if (!gate(MsgType::clear_fault, true)) return;
+  if (state_ == TargetState::faulted) {  // the only way out of a latched fault
+    state_ = TargetState::idle;
+    fault_ = FaultCode::none;
   }
+  send_status(type_byte(MsgType::clear_fault), CommandResult::ok);
+}
+
+void TargetSession::command(const protocol::AuthResponse& m) noexcept {
+  if (!handshaken_) {
+    send_status(type_byte(MsgType::auth_response), CommandResult::not_ready);
+    return;
+  }
+  on_auth_response(m);
+}
+
+void TargetSession::command(const protocol::PilSensors& m) noexcept {
+  if (!gate(MsgType::pil_sensors, false)) return;
+  if (state_ != TargetState::running || mode_ != protocol::RunMode::pil) {
+    send_status(type_byte(MsgType::pil_sensors), CommandResult::busy);  // not in a PIL run
+    return;
+  }
+  on_pil_sensors(m);
+}
+
+void TargetSession::command(const protocol::GetStats&) noexcept {
+  if (!gate(MsgType::get_stats, true)) return;
+  protocol::TargetStats st;
+  backend_.stats(st);
+  st.telemetry_dropped = static_cast<std::uint32_t>(counters_.telemetry_dropped);
+  send(st);
 }
 
 void TargetSession::on_hello(const protocol::Hello& theirs) noexcept {

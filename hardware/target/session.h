@@ -158,6 +158,21 @@ class TargetSession {
 
  private:
   void handle(const protocol::Frame& frame) noexcept;
+  /// Whether a command of `type` may run now (handshake, authentication, fault); answers it if not.
+  bool gate(protocol::MsgType type, bool allowed_when_faulted) noexcept;
+  // One overload per message a target receives (message_list.h), called after it decoded.
+  void command(const protocol::Hello& m) noexcept;
+  void command(const protocol::Heartbeat& m) noexcept;
+  void command(const protocol::ParamRead& m) noexcept;
+  void command(const protocol::ParamWrite& m) noexcept;
+  void command(const protocol::SelectController& m) noexcept;
+  void command(const protocol::SetReference& m) noexcept;
+  void command(const protocol::StartRun& m) noexcept;
+  void command(const protocol::Stop& m) noexcept;
+  void command(const protocol::ClearFault& m) noexcept;
+  void command(const protocol::AuthResponse& m) noexcept;
+  void command(const protocol::PilSensors& m) noexcept;
+  void command(const protocol::GetStats& m) noexcept;
   void on_hello(const protocol::Hello& theirs) noexcept;
   void on_auth_response(const protocol::AuthResponse& m) noexcept;
   bool has_key() const noexcept { return config_.auth != nullptr && config_.auth->has_key(); }

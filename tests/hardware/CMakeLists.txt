@@ -4,6 +4,11 @@ smc_add_test(test_protocol_sequence SOURCES test_protocol_sequence.cpp LIBS smc_
 smc_add_test(test_protocol_messages SOURCES test_protocol_messages.cpp LIBS smc_protocol)
 smc_add_test(test_protocol_schema SOURCES test_protocol_schema.cpp LIBS smc_protocol)
 smc_add_test(test_protocol_no_alloc SOURCES test_protocol_no_alloc.cpp LIBS smc_protocol)
+# docs/protocol.md against the code: its generated tables (smc-protocol-doc --check), and the schema
+# hash computed from those tables alone.
+smc_add_test(test_protocol_doc SOURCES test_protocol_doc.cpp LIBS smc_protocol Qt6::Core)
+target_compile_definitions(test_protocol_doc PRIVATE SMC_PROTOCOL_DOC="${PROJECT_SOURCE_DIR}/docs/protocol.md")
+add_test(NAME protocol_doc COMMAND smc-protocol-doc --check ${PROJECT_SOURCE_DIR}/docs/protocol.md)
 # Recordings: hostile header text round-trips (issue 10).
 smc_add_test(test_recording SOURCES test_recording.cpp LIBS smc_hardware Qt6::Core)
 

@@ -14,10 +14,10 @@
 #include <cstdint>
 #include <cstring>
 #include <span>
+#include <type_traits>
 
-#include "hardware/protocol/auth.h"
 #include "hardware/protocol/frame.h"
-#include "hardware/protocol/messages.h"
+#include "hardware/protocol/idl.h"
 #include "hardware/protocol/sequence.h"
 
 using namespace smc::protocol;
@@ -53,78 +53,19 @@ void check_frame(const Frame& f) {
     check(std::memcmp(g.payload.data(), f.payload.data(), f.payload.size()) == 0);
   });
   check(frames == 1 && again.counters().bytes_skipped == 0);
-  switch (static_cast<MsgType>(f.type)) {
-    case MsgType::hello:
-      check_typed<Hello>(f);
-      break;
-    case MsgType::heartbeat:
-      check_typed<Heartbeat>(f);
-      break;
-    case MsgType::param_read:
-      check_typed<ParamRead>(f);
-      break;
-    case MsgType::param_write:
-      check_typed<ParamWrite>(f);
-      break;
-    case MsgType::param_value:
-      check_typed<ParamValue>(f);
-      break;
-    case MsgType::select_controller:
-      check_typed<SelectController>(f);
-      break;
-    case MsgType::set_reference:
-      check_typed<SetReference>(f);
-      break;
-    case MsgType::start_run:
-      check_typed<StartRun>(f);
-      break;
-    case MsgType::stop:
-      check_typed<Stop>(f);
-      break;
-    case MsgType::status:
-      check_typed<Status>(f);
-      break;
-    case MsgType::telemetry_header:
-      check_typed<TelemetryHeader>(f);
-      break;
-    case MsgType::pil_sensors:
-      check_typed<PilSensors>(f);
-      break;
-    case MsgType::pil_command:
-      check_typed<PilCommand>(f);
-      break;
-    case MsgType::get_stats:
-      check_typed<GetStats>(f);
-      break;
-    case MsgType::clear_fault:
-      check_typed<ClearFault>(f);
-      break;
-    case MsgType::auth_challenge:
-      check_typed<AuthChallenge>(f);
-      break;
-    case MsgType::auth_response:
-      check_typed<AuthResponse>(f);
-      break;
-    case MsgType::auth_result:
-      check_typed<AuthResult>(f);
-      break;
-    case MsgType::stats:
-      check_typed<TargetStats>(f);
-      break;
-    case MsgType::run_end:
-      check_typed<RunEnd>(f);
-      break;
-    case MsgType::telemetry: {
-      check_typed<Telemetry>(f);
+  // The message list of the interface description (message_list.h): every type, none forgotten.
+  visit_message(f.type, [&](auto tag) {
+    using M = typename decltype(tag)::type;
+    check_typed<M>(f);
+    if constexpr (std::is_same_v<M, Telemetry>) {
       Telemetry t;
       if (decode_message(f, t) == DecodeStatus::ok) {
         SequenceTracker s;
         s.on_sequence(t.sequence - 1u);
         check(s.on_sequence(t.sequence) == 0 && s.lost() == 0);
       }
-      break;
     }
-  }
+  });
 }
 
 // Feeds `bytes` in chunks of `chunk`, checking every frame; returns the bytes in frames. With
