@@ -1,6 +1,7 @@
 #pragma once
 // The typed messages of the link protocol (docs/protocol.md, "Messages"): fixed-size structs, each
-// with its type id (M::kType), serialised field by field in little-endian order (wire.h).
+// with its type id (M::kType), serialised field by field in little-endian order (wire.h). The list of
+// messages is message_list.h, the fields each puts on the wire in order are its Layout in idl.h.
 //
 //   encode_message(m, out) -> frame size (0 if m is not a valid message or out is too small)
 //   decode_message(frame, m) -> ok | wrong_type | malformed (short, trailing bytes, bad field)

@@ -9,6 +9,18 @@ smc_add_test(test_protocol_no_alloc SOURCES test_protocol_no_alloc.cpp LIBS smc_
 smc_add_test(test_protocol_doc SOURCES test_protocol_doc.cpp LIBS smc_protocol Qt6::Core)
 target_compile_definitions(test_protocol_doc PRIVATE SMC_PROTOCOL_DOC="${PROJECT_SOURCE_DIR}/docs/protocol.md")
 add_test(NAME protocol_doc COMMAND smc-protocol-doc --check ${PROJECT_SOURCE_DIR}/docs/protocol.md)
+# The dispatch's compile-time check: a receiver without a handler for one of its messages does not
+# compile (dispatch_probe.cpp; the complete variant must compile, so the failure is that one).
+foreach(variant complete incomplete)
+  set(probe_define "")
+  if(variant STREQUAL "complete")
+    set(probe_define "-DSMC_PROBE_COMPLETE")
+  endif()
+  add_test(NAME protocol_dispatch_${variant}
+           COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -Wall -Werror -I${PROJECT_SOURCE_DIR}
+                   ${probe_define} ${CMAKE_CURRENT_SOURCE_DIR}/dispatch_probe.cpp)
+endforeach()
+set_tests_properties(protocol_dispatch_incomplete PROPERTIES WILL_FAIL TRUE)
 # Recordings: hostile header text round-trips (issue 10).
 smc_add_test(test_recording SOURCES test_recording.cpp LIBS smc_hardware Qt6::Core)
 

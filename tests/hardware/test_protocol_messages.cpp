@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hardware/protocol/frame.h"
+#include "hardware/protocol/idl.h"
 #include "hardware/protocol/messages.h"
 #include "tests/support/encode_frame.h"
 
@@ -323,6 +324,34 @@ class TestProtocolMessages : public QObject {
     check_exact_length(example_run_end());
     check_exact_length(example_header());
     check_exact_length(example_telemetry());
+  }
+
+  // The dispatch of the interface description: every byte that is a message type visits exactly its
+  // struct, every other byte none, and the target accepts exactly the H->T and two-way types.
+  void dispatchCoversEveryType() {
+    int visited = 0;
+    for (int b = 0; b < 256; ++b) {
+      const auto type = static_cast<std::uint8_t>(b);
+      int calls = 0;
+      bool right_type = false;
+      bool to_target = false;
+      const bool known = visit_message(type, [&](auto tag) {
+        using M = typename decltype(tag)::type;
+        ++calls;
+        right_type = static_cast<std::uint8_t>(M::kType) == type;
+        to_target = kTargetReceives<M>;
+      });
+      QCOMPARE(known, QByteArray(message_name(type)) != "?");
+      QCOMPARE(calls, known ? 1 : 0);
+      if (!known) continue;
+      ++visited;
+      QVERIFY2(right_type, message_name(type));
+      const bool documented_h_to_t =  // docs/protocol.md, "Order of checks", 1.
+          type <= 0x02 || type == 0x04 || type == 0x10 || type == 0x11 || (type >= 0x20 && type <= 0x26);
+      QCOMPARE(to_target, documented_h_to_t);
+    }
+    QCOMPARE(visited, static_cast<int>(kMessageCount));
+    QCOMPARE(kMessageCount, std::size_t{21});
   }
 
   void malformedPayloadsAreRefused() {
