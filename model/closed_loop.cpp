@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 #include "control/transforms.h"
 #include "model/metrics.h"
@@ -115,8 +116,10 @@ ClosedLoop::DriveView ClosedLoop::drive_view() const {
 // flatten: the helpers of this file and the drive's tick (friction, the exact step, the sample) are
 // inlined here, so no call in the middle of the tick spills its live values (3 % fewer instructions).
 // kRemote (processor-in-the-loop) is a template argument so the usual path pays nothing for it.
-template <bool kRemote>
-[[gnu::flatten]] void ClosedLoop::tick(SampleSink& sink) {
+// Sink: SampleSink (whole samples) or MetricsSink (final: only the fields it reads, no Sample built).
+template <bool kRemote, class Sink>
+[[gnu::flatten]] void ClosedLoop::tick(Sink& sink) {
+  constexpr bool kMetrics = std::is_same_v<Sink, MetricsSink>;
   const double t = time_s();
   // The state at t: every step below but 4 reads it. With the one-tick computation delay the
   // plant's input is known at the start of the tick, so the plant moves on first: its dependency
@@ -126,7 +129,7 @@ template <bool kRemote>
   const bool sample_now = out_phase_ == 0;
   const bool inverter_saturated = inverter_saturated_;  // of the command applied since t
   // Friction at t, once: the sample reports it and the exact stepper integrates with it.
-  const FrictionTerms<double> fr = (sample_now && !metrics_only_) || exp_
+  const FrictionTerms<double> fr = (sample_now && !kMetrics) || exp_
                                        ? friction_terms(fric_, x0.omega_r_rad_per_s)
                                        : FrictionTerms<double>{};
   const double T_load =
@@ -165,12 +168,12 @@ template <bool kRemote>
   if (sample_now) {
     const DriveView dv = drive_view<kRemote>();
     const auto& ref = drive_.reference();
-    if (metrics_only_) {
+    if constexpr (kMetrics) {
       const double e_theta = drive_.theta_meas_rad() - ref.theta_rad;
       const double e_omega = drive_.omega_meas_rad_per_s() - ref.omega_rad_per_s;
       if (std::isfinite(e_theta) && std::isfinite(e_omega) && std::isfinite(dv.i_qse_ref_A) &&
           std::isfinite(dv.s_rad_per_s)) [[likely]]
-        metrics_only_->add(t, e_theta, e_omega, dv.i_qse_ref_A, dv.s_rad_per_s,
+        sink.add(t, e_theta, e_omega, dv.i_qse_ref_A, dv.s_rad_per_s,
                            sample_flags(dv, inverter_saturated, t));
       else
         note_nonfinite(t, {{"theta_err", e_theta},
@@ -280,8 +283,8 @@ std::uint32_t ClosedLoop::sample_flags(const DriveView& dv, bool inverter_satura
          (inverter_saturated ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
 }
 
-template <bool kRemote>
-bool ClosedLoop::run_ticks(long end, SampleSink& sink) {
+template <bool kRemote, class Sink>
+bool ClosedLoop::run_ticks(long end, Sink& sink) {
   while (tick_ < end) {
     tick<kRemote>(sink);
     if constexpr (kRemote)
@@ -310,10 +313,9 @@ bool ClosedLoop::run_ticks(long end, SampleSink& sink) {
   return true;
 }
 
-bool ClosedLoop::advance(long n, SampleSink& sink) {
+template <class Sink>
+bool ClosedLoop::advance_with(long n, Sink& sink) {
   if (done_) return false;
-  // A plain MetricsSink reads five fields of each sample; it gets them without the rest being built.
-  metrics_only_ = sink.metrics_only();
   const long end = tick_ + std::min(n * n_pos_, ticks_total_ - tick_);
   const bool going = remote_ ? run_ticks<true>(end, sink) : run_ticks<false>(end, sink);
   if (!going) done_ = true;
@@ -323,12 +325,16 @@ bool ClosedLoop::advance(long n, SampleSink& sink) {
   return !done_;
 }
 
-RunOutcome ClosedLoop::run(SampleSink& sink, const std::atomic<bool>* stop) {
+bool ClosedLoop::advance(long n, SampleSink& sink) { return advance_with(n, sink); }
+bool ClosedLoop::advance(long n, MetricsSink& metrics) { return advance_with(n, metrics); }
+
+template <class Sink>
+RunOutcome ClosedLoop::run_with(Sink& sink, const std::atomic<bool>* stop) {
   if (!stop) {
-    while (advance(1024, sink)) {
+    while (advance_with(1024, sink)) {
     }
   } else {
-    while (advance(1, sink)) {
+    while (advance_with(1, sink)) {
       if (stop->load(std::memory_order_relaxed)) {
         outcome_.end = RunOutcome::End::stopped;
         done_ = true;
@@ -338,6 +344,11 @@ RunOutcome ClosedLoop::run(SampleSink& sink, const std::atomic<bool>* stop) {
   }
   sink.finish();
   return outcome_;
+}
+
+RunOutcome ClosedLoop::run(SampleSink& sink, const std::atomic<bool>* stop) { return run_with(sink, stop); }
+RunOutcome ClosedLoop::run(MetricsSink& metrics, const std::atomic<bool>* stop) {
+  return run_with(metrics, stop);
 }
 
 }  // namespace smc::model

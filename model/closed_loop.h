@@ -7,8 +7,8 @@
 //   2. control::Drive::tick: position controller every N_pos ticks, current loops -> v* (stationary)
 //   3. inverter: the command of the previous tick (one-sample computation delay) -> applied voltage
 //   4. plant integration over Tc (exact discretisation, or RK4 / PWM segments)
-//   5. one Sample per output tick, describing the instant the tick started (a plain MetricsSink as
-//      the sink gets only the fields it reads: MetricsSink::add)
+//   5. one Sample per output tick, describing the instant the tick started (given a MetricsSink -
+//      the run(MetricsSink&) / advance(MetricsSink&) overloads - only the fields it reads: MetricsSink::add)
 //
 // Inputs: a valid Scenario. Outputs: samples to a SampleSink, every field finite; a RunOutcome with
 // the time and cause if the run stopped early (divergence: a plant state beyond its bounds, or a
@@ -73,9 +73,13 @@ class ClosedLoop {
 
   /// Runs to the end of the scenario, or until *stop becomes true (checked every position tick).
   RunOutcome run(SampleSink& sink, const std::atomic<bool>* stop = nullptr);
+  /// The same for metrics alone: no Sample is built, MetricsSink::add() gets the fields it reads
+  /// (the same metrics as run() with a MetricsSink as a SampleSink, in fewer instructions).
+  RunOutcome run(MetricsSink& metrics, const std::atomic<bool>* stop = nullptr);
 
   /// Advances up to n position-controller ticks; returns false when the run is over.
   bool advance(long n, SampleSink& sink);
+  bool advance(long n, MetricsSink& metrics);  ///< as run(MetricsSink&)
 
   /// The drive: a target posts gains and feeds its watchdog through it (Drive::post_gains,
   /// Drive::feed_watchdog); a tripped watchdog ends the run (RunOutcome::End::tripped).
@@ -96,11 +100,15 @@ class ClosedLoop {
   const Scenario& scenario() const { return sc_; }
 
  private:
-  template <bool kRemote>
-  void tick(SampleSink& sink);
+  template <class Sink>
+  bool advance_with(long n, Sink& sink);
+  template <class Sink>
+  RunOutcome run_with(Sink& sink, const std::atomic<bool>* stop);
+  template <bool kRemote, class Sink>
+  void tick(Sink& sink);
   /// Ticks up to `end`; false when a divergence, a trip or a remote failure ended the run.
-  template <bool kRemote>
-  bool run_ticks(long end, SampleSink& sink);
+  template <bool kRemote, class Sink>
+  bool run_ticks(long end, Sink& sink);
   /// What the samples report of the drive this tick (the local drive's, or the remote's).
   struct DriveView {
     double i_qse_ref_A, s_rad_per_s, i_qse_A, i_dse_A, v_dse_V, v_qse_V;
@@ -152,7 +160,6 @@ class ClosedLoop {
   RemoteDrive::Out remote_out_{};    ///< the remote drive's last answer (its command is applied next)
   const char* bad_field_ = nullptr;  ///< the first non-finite sample field (null: none so far)
   double bad_value_ = 0.0, bad_t_s_ = 0.0;
-  MetricsSink* metrics_only_ = nullptr;  ///< the sink of this advance() when it is a plain MetricsSink
 };
 
 }  // namespace smc::model

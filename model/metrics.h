@@ -47,11 +47,11 @@ class MetricsSink final : public SampleSink {
     add(s.t_s, s.theta_err_rad, s.omega_err_rad_per_s, s.i_qse_ref_A, s.s_rad_per_s, s.flags);
   }
   /// on_sample() given only the fields the metrics read: a source that knows its sink is a plain
-  /// MetricsSink (nothing else receives the samples) need not build the rest of each sample.
+  /// MetricsSink (nothing else receives the samples: ClosedLoop::run(MetricsSink&)) need not build
+  /// the rest of each sample.
   void add(double t_s, double theta_err_rad, double omega_err_rad_per_s, double i_qse_ref_A,
            double s_rad_per_s, std::uint32_t flags);
   void finish() override;
-  MetricsSink* metrics_only() override { return this; }
   const Metrics& metrics() const { return m_; }
 
  private:

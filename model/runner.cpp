@@ -14,10 +14,10 @@ RunReport run_scenario(const Scenario& s, SampleSink* extra, const std::atomic<b
   RunReport r;
   MetricsSink metrics(static_cast<double>(s.gains.slot_phi_rad_per_s));
   FanOutSink fan(extra ? std::vector<SampleSink*>{&metrics, extra} : std::vector<SampleSink*>{});
-  SampleSink& sink = extra ? static_cast<SampleSink&>(fan) : metrics;  // no fan-out for one sink
   const auto t0 = std::chrono::steady_clock::now();
   ClosedLoop loop(s);
-  r.outcome = loop.run(sink, stop);
+  // Metrics alone: the closed loop's metrics path (no samples built, no fan-out).
+  r.outcome = extra ? loop.run(fan, stop) : loop.run(metrics, stop);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.metrics = metrics.metrics();
   r.simulated_s = r.outcome.t_end_s - start_time_s(s);

@@ -65,17 +65,12 @@ inline constexpr SampleColumn kSampleColumns[] = {
     {"omega_true", "rad/s", &Sample::omega_true_rad_per_s},
 };
 
-class MetricsSink;
-
 /// Receives samples as they are produced. finish() is called once at the end of a run.
 class SampleSink {
  public:
   virtual ~SampleSink() = default;
   virtual void on_sample(const Sample& s) = 0;
   virtual void finish() {}
-  /// Non-null when this sink is exactly a MetricsSink and nothing else: a source may then feed it
-  /// MetricsSink::add() with the five fields it reads instead of building whole samples.
-  virtual MetricsSink* metrics_only() { return nullptr; }
 };
 
 }  // namespace smc::model
