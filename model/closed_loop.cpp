@@ -174,7 +174,7 @@ template <bool kRemote, class Sink>
       if (std::isfinite(e_theta) && std::isfinite(e_omega) && std::isfinite(dv.i_qse_ref_A) &&
           std::isfinite(dv.s_rad_per_s)) [[likely]]
         sink.add(t, e_theta, e_omega, dv.i_qse_ref_A, dv.s_rad_per_s,
-                           sample_flags(dv, inverter_saturated, t));
+                 sample_flags(dv, inverter_saturated, t));
       else
         note_nonfinite(t, {{"theta_err", e_theta},
                            {"omega_err", e_omega},
@@ -325,8 +325,12 @@ bool ClosedLoop::advance_with(long n, Sink& sink) {
   return !done_;
 }
 
-bool ClosedLoop::advance(long n, SampleSink& sink) { return advance_with(n, sink); }
-bool ClosedLoop::advance(long n, MetricsSink& metrics) { return advance_with(n, metrics); }
+bool ClosedLoop::advance(long n, SampleSink& sink) {
+  return advance_with(n, sink);
+}
+bool ClosedLoop::advance(long n, MetricsSink& metrics) {
+  return advance_with(n, metrics);
+}
 
 template <class Sink>
 RunOutcome ClosedLoop::run_with(Sink& sink, const std::atomic<bool>* stop) {
@@ -346,7 +350,9 @@ RunOutcome ClosedLoop::run_with(Sink& sink, const std::atomic<bool>* stop) {
   return outcome_;
 }
 
-RunOutcome ClosedLoop::run(SampleSink& sink, const std::atomic<bool>* stop) { return run_with(sink, stop); }
+RunOutcome ClosedLoop::run(SampleSink& sink, const std::atomic<bool>* stop) {
+  return run_with(sink, stop);
+}
 RunOutcome ClosedLoop::run(MetricsSink& metrics, const std::atomic<bool>* stop) {
   return run_with(metrics, stop);
 }

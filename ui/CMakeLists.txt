@@ -6,7 +6,10 @@ add_library(smc_ui STATIC
   wheel_guard.cpp
   scenario_panel.cpp
   run.cpp
+  sample_source.h
+  run_feed.cpp
   sim_worker.cpp
+  recording_source.cpp
   stacked_plot.cpp
   decimation.cpp
   run_list_model.cpp
@@ -20,6 +23,7 @@ add_library(smc_ui STATIC
   main_window_runs.cpp
   main_window_edit.cpp
   telemetry_samples.cpp
+  target_run_source.cpp
   target_panel.cpp
   target_stats_view.cpp
 )

@@ -6,12 +6,15 @@
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
 #include <QFileDialog>
 #include <QHeaderView>
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
@@ -24,6 +27,8 @@
 #include "ui/metrics_table.h"
 #include "ui/plot_panels.h"
 #include "ui/presets.h"
+#include "ui/recording_source.h"
+#include "ui/run_feed.h"
 #include "ui/scenario_panel.h"
 #include "ui/target_panel.h"
 
@@ -35,6 +40,11 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   setWindowIcon(QIcon::fromTheme("smc-workbench"));
   panel_ = new ScenarioPanel(this);
   plots_ = new PlotPanels(this);
+  feed_ = new RunFeed(runs_, plots_, this);
+  feed_->add_source(&worker_);  // first: the slots below see the run list already updated
+  recordings_ = new RecordingSource(this);
+  feed_->add_source(recordings_);
+  setAcceptDrops(true);
   auto* centre = new QWidget(this);
   auto* centre_layout = new QVBoxLayout(centre);
   centre_layout->setContentsMargins(0, 0, 0, 0);
@@ -71,8 +81,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   connect(panel_, &ScenarioPanel::committed, this, &MainWindow::on_scenario_committed);
   connect(panel_, &ScenarioPanel::committed, this, &MainWindow::record_edit);
   last_committed_ = panel_->scenario();
-  connect(&worker_, &SimWorker::samplesArrived, this, &MainWindow::on_samples);
-  connect(&worker_, &SimWorker::finished, this, &MainWindow::on_finished);
+  connect(&worker_, &SampleSource::runEnded, this, &MainWindow::on_finished);
 
   connect(&runs_, &RunListModel::runAdded, this, [this](int id) {
     const Run* r = runs_.find(id);
@@ -82,10 +91,8 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
     if (r->baseline) plots_->set_run_baseline(id, true);
     refresh_stale();
   });
-  connect(&runs_, &RunListModel::runAboutToBeRemoved, this, [this](int id) {
-    if (id == current_) worker_.stop();
-    plots_->remove_run(id);
-  });
+  // A run in progress that is deleted is stopped by the feed (RunFeed).
+  connect(&runs_, &RunListModel::runAboutToBeRemoved, plots_, &PlotPanels::remove_run);
   connect(&runs_, &RunListModel::rowsRemoved, this, [this] {
     metrics_->refresh(runs_);
     cursors_->refresh();
@@ -242,7 +249,7 @@ void MainWindow::build_docks() {
 void MainWindow::build_target() {
   auto* td = new QDockWidget(tr("Target"), this);
   td->setObjectName("targetDock");
-  target_ = new TargetPanel(panel_, runs_, use_settings_, td);
+  target_ = new TargetPanel(panel_, *feed_, use_settings_, td);
   auto* scroll = new QScrollArea(td);
   scroll->setWidget(target_);
   scroll->setWidgetResizable(true);
@@ -261,19 +268,6 @@ void MainWindow::build_target() {
     tb->addAction(target_action_);
   }
   connect(target_, &TargetPanel::message, statusBar(), &QStatusBar::showMessage);
-  connect(target_, &TargetPanel::hardwareRunStarted, this, [this](int id) {
-    if (const Run* r = runs_.find(id)) {
-      plots_->set_phi(r->scenario.gains.slot_phi_rad_per_s);
-      plots_->follow(std::min(0.0, model::start_time_s(r->scenario)), r->scenario.sim.duration_s);
-    }
-  });
-  connect(target_, &TargetPanel::hardwareSamples, this,
-          [this](int id, const std::vector<model::Sample>& batch) {
-            const Run* r = runs_.find(id);
-            if (!r) return;
-            plots_->append(id, batch);
-            plots_->follow(std::min(0.0, model::start_time_s(r->scenario)), r->scenario.sim.duration_s);
-          });
 }
 
 void MainWindow::build_menus() {
@@ -290,6 +284,12 @@ void MainWindow::build_menus() {
       if (QString e = open_session(p); !e.isEmpty()) error(tr("Open session"), e);
   });
   recent_menu_ = file->addMenu(tr("Recent sessions"));
+  file->addAction(tr("Open recording..."), this, [this] {
+    const QString p = QFileDialog::getOpenFileName(this, tr("Open recording"), target_->recordings_dir(),
+                                                   tr("Hardware recording (*.csv);;All files (*)"));
+    if (!p.isEmpty())
+      if (QString e = open_recording(p); !e.isEmpty()) error(tr("Open recording"), e);
+  });
   file->addAction(tr("Save session..."), QKeySequence::Save, this, [this] {
     const QString p =
         QFileDialog::getSaveFileName(this, tr("Save session"), {}, tr("Session (*.smcsession)"));
@@ -361,6 +361,21 @@ void MainWindow::closeEvent(QCloseEvent* e) {
   worker_.stop();
   save_settings();
   e->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
+  for (const QUrl& u : e->mimeData()->urls())
+    if (u.isLocalFile() && u.toLocalFile().endsWith(QLatin1String(".csv"), Qt::CaseInsensitive)) {
+      e->acceptProposedAction();
+      return;
+    }
+}
+
+void MainWindow::dropEvent(QDropEvent* e) {
+  for (const QUrl& u : e->mimeData()->urls())
+    if (u.isLocalFile() && u.toLocalFile().endsWith(QLatin1String(".csv"), Qt::CaseInsensitive))
+      if (QString err = open_recording(u.toLocalFile()); !err.isEmpty()) error(tr("Open recording"), err);
+  e->acceptProposedAction();
 }
 
 void MainWindow::save_settings() {

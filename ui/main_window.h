@@ -2,9 +2,10 @@
 // The workbench main window: the scenario dock, the plots, the run list, the metrics table, the
 // cursor readout; the toolbar (Run F5, Stop Esc / Shift+F5, Pause/Resume F6, Run all Ctrl+F5,
 // pacing, Clear, auto re-run, freeze, autoscale); exports and sessions; the status bar.
-// Runs are simulated by SimWorker (a worker thread); this window only appends what arrives.
-// The Target dock (TargetPanel) adds hardware runs to the same run list; their samples reach the
-// plots through build_target(), as the simulated ones do through on_samples().
+// Every run comes from a SampleSource (ui/sample_source.h) through the one RunFeed (ui/run_feed.h):
+// the simulation (SimWorker, a worker thread), the Target dock's hardware runs (TargetPanel), and
+// recordings opened with File > Open recording... or dropped on the window (RecordingSource). This
+// window queues the simulations (auto re-run, Run all) and wires the rest.
 #include <QMainWindow>
 #include <deque>
 
@@ -26,6 +27,8 @@ class PlotPanels;
 class MetricsTable;
 class CursorPanel;
 class TargetPanel;
+class RunFeed;
+class RecordingSource;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -43,6 +46,8 @@ class MainWindow : public QMainWindow {
   TargetPanel* targetPanel() const { return target_; }
   QAction* targetAction() const { return target_action_; }  ///< shows / hides the Target dock
   RunListModel* runs() { return &runs_; }
+  RunFeed* runFeed() const { return feed_; }  ///< the one path of every source into the run list
+  SimWorker* simulation() { return &worker_; }
   QAction* runAction() const { return run_; }
   QAction* stopAction() const { return stop_; }
   QAction* pauseAction() const { return pause_; }
@@ -68,6 +73,9 @@ class MainWindow : public QMainWindow {
   bool load_run_into_editor(int id);
 
   QString load_scenario_file(const QString& path);  ///< empty on success
+  /// A hardware recording (CSV, hardware/telemetry_recorder.h) as a run, shown with the editor's
+  /// scenario (ui/recording_source.h). Empty on success, else the reason.
+  QString open_recording(const QString& path);
   /// A reference table (CSV, model::parse_reference_table_csv) into the scenario, reference kind
   /// `table` selected. Empty on success, else the reason (with the line).
   QString import_reference_csv(const QString& path);
@@ -90,6 +98,8 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* e) override;
+  void dragEnterEvent(QDragEnterEvent* e) override;  ///< accepts .csv files (recordings)
+  void dropEvent(QDropEvent* e) override;
 
  private:
   void build_actions();
@@ -100,8 +110,7 @@ class MainWindow : public QMainWindow {
   void build_target();     ///< the Target dock, its menu and its wiring to the run list and plots
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
   void start_next();
-  void on_samples(const std::vector<model::Sample>& batch);
-  void on_finished(const RunResult& r);
+  void on_finished(const RunEnd& end);
   void on_scenario_changed();
   void on_scenario_committed();
   void refresh_stale();  ///< the banner over the plots and the live run's state
@@ -125,6 +134,8 @@ class MainWindow : public QMainWindow {
   TargetPanel* target_ = nullptr;
   QAction* target_action_ = nullptr;
   SimWorker worker_;
+  RunFeed* feed_ = nullptr;
+  RecordingSource* recordings_ = nullptr;
   QAction *run_, *stop_, *pause_, *run_all_, *clear_, *auto_rerun_, *freeze_, *autoscale_, *visible_range_;
   QAction* session_data_;
   QComboBox* pacing_;

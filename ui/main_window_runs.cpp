@@ -11,6 +11,8 @@
 #include "ui/main_window.h"
 #include "ui/metrics_table.h"
 #include "ui/plot_panels.h"
+#include "ui/recording_source.h"
+#include "ui/run_feed.h"
 #include "ui/scenario_panel.h"
 
 namespace smc::ui {
@@ -79,48 +81,34 @@ void MainWindow::start_next() {
       }
     for (int id : old) runs_.remove(id);
   }
-  Run run;
+  RunStart st;
+  Run& run = st.run;
   run.scenario = p.scenario;
   run.live = p.live;
   run.name = p.name;
   run.colour = p.colour;
   run.baseline = p.baseline;
   run.visible = p.visible;
-  const double duration = p.scenario.sim.duration_s;
   run.samples.reserve(
-      static_cast<std::size_t>(duration * p.scenario.drive.f_current_Hz /
+      static_cast<std::size_t>(p.scenario.sim.duration_s * p.scenario.drive.f_current_Hz /
                                (p.scenario.drive.position_divider * p.scenario.sim.output_divider)) +
       16);
-  current_ = runs_.add(std::move(run));
+  st.channels = all_sample_channels();
   t_begin_ = model::start_time_s(p.scenario);
-  plots_->set_phi(p.scenario.gains.slot_phi_rad_per_s);
-  plots_->follow(std::min(0.0, t_begin_), duration);
   worker_.set_paused(pause_->isChecked());
-  worker_.start(p.scenario, pacing());
+  worker_.start(st, pacing());  // runBegun: the feed adds the run
+  current_ = feed_->run_of(&worker_);
   status_timer_.start();
   update_actions();
   update_status();
   emit runStarted(current_);
 }
 
-void MainWindow::on_samples(const std::vector<model::Sample>& batch) {
-  Run* r = runs_.find(current_);
-  if (!r) return;  // deleted while running: the worker is being stopped
-  r->samples.insert(r->samples.end(), batch.begin(), batch.end());
-  plots_->append(current_, batch);
-  plots_->release_replots();
-  plots_->follow(std::min(0.0, t_begin_), r->scenario.sim.duration_s);
-}
-
-void MainWindow::on_finished(const RunResult& result) {
-  const int id = current_;
+void MainWindow::on_finished(const RunEnd& end) {
+  const int id = current_;  // the feed has completed it (or it was deleted while running)
   status_timer_.stop();
-  plots_->release_replots();
   if (Run* r = runs_.find(id)) {
-    r->metrics = result.metrics;
-    r->end = result.outcome.end;
-    if (result.outcome.fault) error(tr("Run"), QString::fromStdString(result.outcome.fault->message));
-    runs_.mark_complete(id);  // refreshes the metrics table and cursors
+    if (!end.message.isEmpty()) error(tr("Run"), end.message);
     if (rerun_pending_ && r->live && r->end == model::RunOutcome::End::stopped) runs_.remove(id);
   }
   if (rerun_pending_) {
@@ -192,6 +180,13 @@ QString MainWindow::load_scenario_file(const QString& path) {
   if (auto* e = std::get_if<std::string>(&r)) return QString::fromStdString(*e);
   panel_->setScenario(std::get<model::Scenario>(r));
   if (!panel_->valid()) return panel_->errors().join('\n');
+  return {};
+}
+
+QString MainWindow::open_recording(const QString& path) {
+  if (QString e = recordings_->open(path, panel_->scenario()); !e.isEmpty()) return e;
+  if (!recordings_->ignored().isEmpty())
+    statusBar()->showMessage(tr("%1: not plotted: %2").arg(path, recordings_->ignored().join("; ")), 10000);
   return {};
 }
 

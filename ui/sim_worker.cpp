@@ -37,7 +37,7 @@ void sleep_until(Clock::time_point until, const std::atomic<bool>& stop) {
 
 }  // namespace
 
-SimWorker::SimWorker(QObject* parent) : QObject(parent) {
+SimWorker::SimWorker(QObject* parent) : SampleSource(parent) {
   drain_timer_.setInterval(30);
   connect(&drain_timer_, &QTimer::timeout, this, &SimWorker::drain);
   batch_.reserve(ring_.capacity());
@@ -49,7 +49,14 @@ SimWorker::~SimWorker() {
 }
 
 bool SimWorker::start(const model::Scenario& s, Pacing pacing) {
+  RunStart st;
+  st.run.scenario = s;
+  return start(st, pacing);
+}
+
+bool SimWorker::start(const RunStart& run, Pacing pacing) {
   if (active_) return false;
+  const model::Scenario& s = run.run.scenario;
   if (thread_.joinable()) thread_.join();
   stop_.store(false);
   done_.store(false);
@@ -57,12 +64,15 @@ bool SimWorker::start(const model::Scenario& s, Pacing pacing) {
   wall_s_.store(0.0);
   active_ = true;
   t0_ = Clock::now();
+  emit runBegun(run);
   thread_ = std::thread(&SimWorker::thread_main, this, s, pacing);
   drain_timer_.start();
   return true;
 }
 
-void SimWorker::stop() { stop_.store(true, std::memory_order_relaxed); }
+void SimWorker::stop() {
+  stop_.store(true, std::memory_order_relaxed);
+}
 
 double SimWorker::wall_time_s() const {
   if (!active_) return wall_s_.load(std::memory_order_relaxed);
@@ -123,6 +133,11 @@ void SimWorker::drain() {
     thread_.join();  // the thread has returned from its work: this does not block
     active_ = false;
     drain_timer_.stop();
+    RunEnd end;
+    end.end = result_.outcome.end;
+    if (result_.outcome.fault) end.message = QString::fromStdString(result_.outcome.fault->message);
+    end.metrics = result_.metrics;
+    emit runEnded(end);
     emit finished(result_);
   }
 }

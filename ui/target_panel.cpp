@@ -21,9 +21,11 @@
 
 #include "hardware/link_thread.h"
 #include "hardware/transport.h"
-#include "ui/run_list_model.h"
+#include "ui/run_feed.h"
 #include "ui/scenario_panel.h"
+#include "ui/target_run_source.h"
 #include "ui/target_stats_view.h"
+#include "ui/telemetry_samples.h"
 
 namespace smc::ui {
 
@@ -32,7 +34,6 @@ using hardware::LinkState;
 namespace {
 
 constexpr int kMaxRecent = 8;
-constexpr int kFlushIntervalMs = 30;  // as SimWorker's drain: one plot update per frame at most
 constexpr int kInspectorIntervalMs = 500;
 // The driver's default (LinkOptions is the one place for it), measured to survive a loaded desktop.
 const int kLinkTimeoutMs = hardware::LinkOptions{}.silence_timeout_ms;
@@ -48,44 +49,50 @@ QString rtt_text(double ms) {
 
 }  // namespace
 
-TargetPanel::TargetPanel(ScenarioPanel* scenario, RunListModel& runs, bool use_settings, QWidget* parent)
+TargetPanel::TargetPanel(ScenarioPanel* scenario, RunFeed& feed, bool use_settings, QWidget* parent)
     : QWidget(parent),
       scenario_(scenario),
-      runs_(runs),
+      feed_(feed),
       use_settings_(use_settings),
       link_(std::make_unique<hardware::LinkThread>()) {
   setObjectName("targetPanel");
   build_ui();
 
-  // Every signal of the link comes from its thread: these connections are queued.
+  // Every signal of the link comes from its thread: these connections are queued. The run source
+  // connects first, so this panel's slots see the run list already updated.
   const hardware::TargetLink* l = link_->link();
+  source_ = new TargetRunSource(
+      l, [this] { link_->call([](hardware::TargetLink& t) { t.stop_run(); }); }, this);
+  feed_.add_source(source_);
+  connect(&feed_, &RunFeed::runBegun, this, [this](SampleSource* src, int id) {
+    if (src == source_) emit hardwareRunStarted(id);
+  });
+  connect(&feed_, &RunFeed::samplesAdded, this,
+          [this](SampleSource* src, int id, const std::vector<model::Sample>& batch) {
+            if (src == source_) emit hardwareSamples(id, batch);
+          });
+  connect(&feed_, &RunFeed::runEnded, this, [this](SampleSource* src, int id, const RunEnd&) {
+    if (src != source_) return;
+    update_buttons();
+    emit hardwareRunFinished(id);
+  });
   connect(l, &hardware::TargetLink::state_changed, this, &TargetPanel::on_state);
   connect(l, &hardware::TargetLink::handshake_done, this, &TargetPanel::on_handshake);
   connect(l, &hardware::TargetLink::counters_changed, this, &TargetPanel::on_counters);
   connect(l, &hardware::TargetLink::upload_finished, this, &TargetPanel::on_upload);
   connect(l, &hardware::TargetLink::run_started, this, &TargetPanel::on_run_started);
-  connect(l, &hardware::TargetLink::telemetry_received, this, &TargetPanel::on_telemetry);
   connect(l, &hardware::TargetLink::run_finished, this, &TargetPanel::on_run_finished);
   connect(l, &hardware::TargetLink::command_failed, this, &TargetPanel::on_command_failed);
   connect(l, &hardware::TargetLink::inspector_dump_ready, inspector_, &QPlainTextEdit::setPlainText);
   connect(l, &hardware::TargetLink::stats_received, stats_, &TargetStatsView::show_stats);
   connect(l, &hardware::TargetLink::stats_unavailable, stats_, &TargetStatsView::show_unavailable);
 
-  flush_timer_.setInterval(kFlushIntervalMs);
-  connect(&flush_timer_, &QTimer::timeout, this, &TargetPanel::flush_samples);
   inspector_timer_.setInterval(kInspectorIntervalMs);
   connect(&inspector_timer_, &QTimer::timeout, this, [this] {
     if (inspector_->isVisible()) refresh_inspector();  // a hidden dock costs nothing
   });
   inspector_timer_.start();
-
-  // Deleting the run in progress (Delete, Clear) stops it on the target, as it stops a simulation.
-  connect(&runs_, &RunListModel::runAboutToBeRemoved, this, [this](int id) {
-    if (id != run_id_) return;
-    run_id_ = -1;
-    pending_.clear();
-    link_->call([](hardware::TargetLink& t) { t.stop_run(); });
-  });
+  // Deleting the run in progress (Delete, Clear) stops it on the target: RunFeed calls source_->stop().
   update_buttons();
 }
 
@@ -376,15 +383,15 @@ void TargetPanel::on_handshake(const hardware::TargetInfo& info,
                                const QVector<hardware::ChannelInfo>& channels) {
   info_ = info;
   stats_->clear();  // a new connection: the last target's profile no longer applies
-  mapping_ = map_channels(channels);
+  const ChannelMapping& mapping = source_->mapping();  // set by source_, whose slot runs first
   identity_->setText(tr("%1, %2 Hz tick, %3 channels (%4 plotted)")
                          .arg(info.firmware_id.toHtmlEscaped())
                          .arg(info.tick_Hz)
                          .arg(channels.size())
-                         .arg(mapping_.mapped()));
+                         .arg(mapping.mapped()));
   QStringList tip;
   for (const auto& c : channels) tip << QStringLiteral("%1 [%2] x %3").arg(c.name, c.unit).arg(c.scale);
-  if (!mapping_.ignored.isEmpty()) tip << QString() << tr("Not plotted:") << mapping_.ignored;
+  if (!mapping.ignored.isEmpty()) tip << QString() << tr("Not plotted:") << mapping.ignored;
   identity_->setToolTip(tip.join('\n'));
 }
 
@@ -449,7 +456,7 @@ bool TargetPanel::start_hardware_run() {
   const model::Scenario s = scenario_->scenario();
   if (state_ != LinkState::ready)
     why = tr("the link is %1").arg(QString::fromUtf8(hardware::describe(state_)));
-  else if (run_id_ >= 0 || start_pending_)
+  else if (hardware_run() >= 0 || start_pending_)
     why = tr("a hardware run is in progress");
   else if (!scenario_->valid())
     why = tr("the scenario is invalid: %1").arg(scenario_->errors().join("; "));
@@ -467,9 +474,8 @@ bool TargetPanel::start_hardware_run() {
   req.decimation = static_cast<std::uint16_t>(decimation_->value());
   // The scenario's length (with its pre-roll) in target ticks: a real drive has no "end of scenario",
   // and the simulated run to compare with has exactly this length.
-  run_t0_s_ = model::start_time_s(s);
   req.duration_ticks = static_cast<std::uint32_t>(
-      std::lround((s.sim.duration_s - run_t0_s_) * static_cast<double>(info_.tick_Hz)));
+      std::lround((s.sim.duration_s - model::start_time_s(s)) * static_cast<double>(info_.tick_Hz)));
   run_recording_.clear();
   if (record_->isChecked()) {
     const QString dir = recordings_dir();
@@ -482,7 +488,7 @@ bool TargetPanel::start_hardware_run() {
     req.recording_path = run_recording_;
   }
   recording_label_->setText(run_recording_.isEmpty() ? tr("(not recorded)") : run_recording_);
-  run_scenario_ = s;
+  source_->expect(s, decimation_->value());
   start_pending_ = true;
   update_buttons();
   show_run_message(tr("starting..."), true);
@@ -498,44 +504,18 @@ void TargetPanel::stop_hardware_run() {
   link_->call([](hardware::TargetLink& t) { t.stop_run(); });
 }
 
-void TargetPanel::on_run_started(std::uint64_t tick) {
+int TargetPanel::hardware_run() const {
+  return feed_.run_of(source_);
+}
+
+void TargetPanel::on_run_started() {
   start_pending_ = false;
-  const model::Scenario& s = run_scenario_;
-  Run run;
-  run.scenario = s;
-  run.hardware = true;
-  run.name = QStringLiteral("HW %1 %2")
-                 .arg(QString::fromUtf8(control::controller_name(s.controller)), key_gains_label(s));
-  run.samples.reserve(static_cast<std::size_t>(s.sim.duration_s * info_.tick_Hz / decimation_->value()) + 64);
-  run_tick0_ = tick;  // the tick of the run's first sample (the START_RUN answer is sent before it)
-  pending_.clear();
-  run_id_ = runs_.add(std::move(run));
-  flush_timer_.start();
   show_run_message(tr("running on the target"), true);
   update_buttons();
-  emit hardwareRunStarted(run_id_);
-}
-
-void TargetPanel::on_telemetry(const hardware::TelemetryBlock& block) {
-  if (run_id_ < 0) return;  // a late frame of a run that was deleted or already finished
-  append_samples(mapping_, block, run_tick0_, static_cast<double>(info_.tick_Hz), run_t0_s_, pending_);
-}
-
-void TargetPanel::flush_samples() {
-  if (pending_.empty() || run_id_ < 0) return;
-  Run* r = runs_.find(run_id_);
-  if (!r) return;
-  r->samples.insert(r->samples.end(), pending_.begin(), pending_.end());
-  emit hardwareSamples(run_id_, pending_);
-  pending_.clear();
 }
 
 void TargetPanel::on_run_finished(const hardware::RunSummary& summary) {
-  flush_samples();
-  flush_timer_.stop();
-  start_pending_ = false;
-  const int id = run_id_;
-  run_id_ = -1;
+  start_pending_ = false;  // the run itself ended in source_ (connected first)
   QString text =
       tr("%1: %2 samples, %3 lost frames").arg(summary.end).arg(summary.samples).arg(summary.lost_frames);
   if (summary.samples_missing > 0)
@@ -546,18 +526,7 @@ void TargetPanel::on_run_finished(const hardware::RunSummary& summary) {
     text += summary.recording_error.isEmpty() ? tr("; recorded to %1").arg(summary.recording_path)
                                               : tr("; recording failed: %1").arg(summary.recording_error);
   show_run_message(text, summary.complete() && summary.recording_error.isEmpty());
-  if (Run* r = runs_.find(id)) {
-    r->metrics = metrics_of(r->scenario, r->samples);
-    if (summary.end == QLatin1String("completed")) {
-      r->end = model::RunOutcome::End::completed;
-    } else {
-      r->end = model::RunOutcome::End::stopped;  // kept, with what ended it
-      r->end_reason = summary.end;
-    }
-    runs_.mark_complete(id);
-  }
   update_buttons();
-  if (id >= 0) emit hardwareRunFinished(id);
 }
 
 void TargetPanel::on_command_failed(const QString& why) {
@@ -577,7 +546,7 @@ void TargetPanel::update_buttons() {
   disconnect_->setEnabled(!down);
   endpoint_->setEnabled(down);
   apply_->setEnabled(!upload_busy_ && (state_ == LinkState::ready || state_ == LinkState::running));
-  start_->setEnabled(state_ == LinkState::ready && !start_pending_ && run_id_ < 0 && !upload_busy_);
+  start_->setEnabled(state_ == LinkState::ready && !start_pending_ && hardware_run() < 0 && !upload_busy_);
   stop_->setEnabled(state_ == LinkState::running || state_ == LinkState::faulted);
 }
 

@@ -9,11 +9,10 @@
 //   written with read-back; the driver rolls back on a refusal); Start / Stop a hardware run
 //   (the scenario's controller and reference, a decimation, a per-run CSV recording).
 //
-// A hardware run becomes a ui::Run in the shared RunListModel (hardware = true) whose samples are the
-// telemetry mapped to model::Sample fields (ui/telemetry_samples.h); batches are handed on every
-// 30 ms through hardwareSamples() so that the window feeds the same plots as a simulated run. At the
-// end the metrics are computed as for a simulated run; a run ended by a fault or a lost link is
-// kept, its reason in Run::end_reason.
+// A hardware run's bookkeeping is TargetRunSource's (ui/target_run_source.h), a SampleSource given
+// to the window's RunFeed: the run reaches the run list, plots and metrics as a simulated one does.
+// This panel builds the widgets, drives the link and re-emits the feed's events for its own run
+// (hardwareRunStarted / hardwareSamples / hardwareRunFinished).
 //
 // The TargetLink runs in a LinkThread: every request is queued to it, every answer arrives as a
 // queued signal. Nothing here waits for the link (the only blocking call is LinkThread's
@@ -24,8 +23,8 @@
 #include <vector>
 
 #include "hardware/target_link.h"
+#include "model/sample.h"
 #include "model/scenario.h"
-#include "ui/telemetry_samples.h"
 
 class QCheckBox;
 class QComboBox;
@@ -40,8 +39,9 @@ class LinkThread;
 
 namespace smc::ui {
 
-class RunListModel;
+class RunFeed;
 class ScenarioPanel;
+class TargetRunSource;
 
 class TargetStatsView;
 
@@ -49,7 +49,8 @@ class TargetPanel : public QWidget {
   Q_OBJECT
  public:
   /// use_settings: remember the recent endpoints and the baud rate in QSettings.
-  TargetPanel(ScenarioPanel* scenario, RunListModel& runs, bool use_settings, QWidget* parent = nullptr);
+  /// Hardware runs go into `feed` (its run list and plots).
+  TargetPanel(ScenarioPanel* scenario, RunFeed& feed, bool use_settings, QWidget* parent = nullptr);
   ~TargetPanel() override;
 
   /// Parses the endpoint field and starts connecting; false (and the reason shown) if it does not parse.
@@ -70,7 +71,8 @@ class TargetPanel : public QWidget {
   const hardware::LinkCounters& counters() const { return counters_; }
   const hardware::TargetInfo& target_info() const { return info_; }
   const hardware::UploadResult& last_upload() const { return last_upload_; }
-  int hardware_run() const { return run_id_; }  ///< id of the run in progress, -1 if none
+  int hardware_run() const;  ///< id of the run in progress, -1 if none
+  TargetRunSource* runSource() const { return source_; }
   QString recordings_dir() const;
 
   QComboBox* endpointCombo() const { return endpoint_; }
@@ -110,39 +112,30 @@ class TargetPanel : public QWidget {
   void on_handshake(const hardware::TargetInfo& info, const QVector<hardware::ChannelInfo>& channels);
   void on_counters(const hardware::LinkCounters& c);
   void on_upload(const hardware::UploadResult& r);
-  void on_run_started(std::uint64_t tick);
-  void on_telemetry(const hardware::TelemetryBlock& block);
+  void on_run_started();
   void on_run_finished(const hardware::RunSummary& summary);
   void on_command_failed(const QString& why);
   void on_endpoint_edited(const QString& text);
-  void flush_samples();
   void update_buttons();
   void remember_endpoint(const QString& text);
   void show_run_message(const QString& text, bool ok);
 
   ScenarioPanel* scenario_;
-  RunListModel& runs_;
+  RunFeed& feed_;
   bool use_settings_;
   std::unique_ptr<hardware::LinkThread> link_;
+  TargetRunSource* source_;
 
   hardware::LinkState state_ = hardware::LinkState::disconnected;
   QString reason_;
   hardware::LinkCounters counters_;
   hardware::TargetInfo info_;
-  ChannelMapping mapping_;
   hardware::UploadResult last_upload_;
   bool upload_busy_ = false;
   bool start_pending_ = false;
   QString connected_text_;  ///< the endpoint text of the current connection (for the recent list)
 
-  // The hardware run in progress.
-  model::Scenario run_scenario_;  ///< as it was when the run was started
-  QString run_recording_;
-  int run_id_ = -1;
-  std::uint64_t run_tick0_ = 0;
-  double run_t0_s_ = 0.0;
-  std::vector<model::Sample> pending_;
-  QTimer flush_timer_;
+  QString run_recording_;  ///< of the hardware run in progress
   QTimer inspector_timer_;
 
   QComboBox *endpoint_, *baud_;

@@ -73,27 +73,33 @@ ChannelMapping map_channels(const QVector<hardware::ChannelInfo>& channels) {
   return m;
 }
 
+model::Sample sample_of(const ChannelMapping& mapping, const double* values, double t_s) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  model::Sample s;
+  for (const auto& c : model::kSampleColumns) s.*c.field = nan;
+  s.flags = 0;
+  s.t_s = t_s;
+  for (std::size_t c = 0; c < mapping.channels.size(); ++c) {
+    const auto& e = mapping.channels[c];
+    if (e.field) s.*e.field = values[c] * e.factor;
+  }
+  if (mapping.derive_theta_err) s.theta_err_rad = s.theta_rad - s.theta_ref_rad;
+  if (mapping.derive_omega_err) s.omega_err_rad_per_s = s.omega_rad_per_s - s.omega_ref_rad_per_s;
+  return s;
+}
+
 bool append_samples(const ChannelMapping& mapping, const hardware::TelemetryBlock& block,
                     std::uint64_t run_tick0, double tick_Hz, double t0_s, std::vector<model::Sample>& out) {
-  if (block.channel_count != static_cast<int>(mapping.channels.size()) || !(tick_Hz > 0.0)) return false;
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  model::Sample blank{};
-  for (const auto& c : model::kSampleColumns) blank.*c.field = nan;
-  blank.flags = 0;
+  if (block.channel_count != static_cast<int>(mapping.channels.size()) || !(tick_Hz > 0.0) ||
+      block.values.size() < static_cast<qsizetype>(block.sample_count) * block.channel_count)
+    return false;
   out.reserve(out.size() + static_cast<std::size_t>(block.sample_count));
   for (int i = 0; i < block.sample_count; ++i) {
-    model::Sample s = blank;
     const std::uint64_t tick = block.first_tick + static_cast<std::uint64_t>(i) * block.decimation;
     // Signed: a sample before the run's first tick (not expected) still gets a meaningful time.
     const auto dtick = static_cast<std::int64_t>(tick - run_tick0);
-    s.t_s = t0_s + static_cast<double>(dtick) / tick_Hz;
-    for (int c = 0; c < block.channel_count; ++c) {
-      const auto& e = mapping.channels[static_cast<std::size_t>(c)];
-      if (e.field) s.*e.field = block.value(i, c) * e.factor;
-    }
-    if (mapping.derive_theta_err) s.theta_err_rad = s.theta_rad - s.theta_ref_rad;
-    if (mapping.derive_omega_err) s.omega_err_rad_per_s = s.omega_rad_per_s - s.omega_ref_rad_per_s;
-    out.push_back(s);
+    const double* row = block.values.constData() + static_cast<qsizetype>(i) * block.channel_count;
+    out.push_back(sample_of(mapping, row, t0_s + static_cast<double>(dtick) / tick_Hz));
   }
   return true;
 }

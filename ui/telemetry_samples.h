@@ -38,6 +38,10 @@ struct ChannelMapping {
 /// The mapping of a target's channel list (TargetLink::handshake_done).
 ChannelMapping map_channels(const QVector<hardware::ChannelInfo>& channels);
 
+/// One sample at t_s from one value per telemetry channel (physical units, in channel order; `values`
+/// holds mapping.channels.size() of them): unmapped fields NaN, flags 0, errors derived as above.
+model::Sample sample_of(const ChannelMapping& mapping, const double* values, double t_s);
+
 /// Appends the samples of `block` to `out`. A block whose channel count differs from the mapping's
 /// is not interpreted (returns false).
 bool append_samples(const ChannelMapping& mapping, const hardware::TelemetryBlock& block,

@@ -5,6 +5,8 @@ smc_add_test(test_ui_workbench SOURCES test_workbench.cpp LIBS ${SMC_UI_TEST_LIB
 smc_add_xvfb_test(test_ui_workbench)
 smc_add_test(test_ui_workbench_ux SOURCES test_workbench_ux.cpp LIBS ${SMC_UI_TEST_LIBS})
 smc_add_xvfb_test(test_ui_workbench_ux)
+# One sample path (issue 14): sources through the RunFeed; recordings opened as runs.
+smc_add_test(test_ui_run_feed SOURCES test_run_feed.cpp LIBS ${SMC_UI_TEST_LIBS} smc_hardware)
 smc_add_test(test_ui_decimation SOURCES test_decimation.cpp LIBS ${SMC_UI_TEST_LIBS})
 # LABEL threaded: the tests whose code runs on more than one thread (the SPSC ring, the simulation
 # worker, the panel's link thread); scripts/test runs them under ThreadSanitizer (preset tsan).

@@ -23,9 +23,11 @@
 #include "hardware/protocol/params.h"
 #include "ui/main_window.h"
 #include "ui/plot_panels.h"
+#include "ui/run_feed.h"
 #include "ui/run_list_model.h"
 #include "ui/scenario_panel.h"
 #include "ui/target_panel.h"
+#include "ui/target_run_source.h"
 #include "ui/target_stats_view.h"
 
 using smc::hardware::LinkState;
@@ -154,6 +156,7 @@ class TestTargetPanel : public QObject {
 
     // A hardware run: into the run list, live into the plots, complete at the end.
     QSignalSpy started(p, &TargetPanel::hardwareRunStarted);
+    QSignalSpy fed(w.runFeed(), &smc::ui::RunFeed::runBegun);  // the one path of every source
     // Live: after each batch, the run's sample count and its points in the first panel.
     std::vector<std::pair<std::size_t, int>> live;
     connect(p, &TargetPanel::hardwareSamples, this,
@@ -168,6 +171,10 @@ class TestTargetPanel : public QObject {
     QTest::mouseClick(p->startButton(), Qt::LeftButton);
     QTRY_VERIFY_WITH_TIMEOUT(!started.isEmpty(), 10000);
     const int id = started.at(0).at(0).toInt();
+    QCOMPARE(fed.size(), 1);
+    QCOMPARE(fed.at(0).at(0).value<smc::ui::SampleSource*>(),
+             static_cast<smc::ui::SampleSource*>(p->runSource()));
+    QCOMPARE(fed.at(0).at(1).toInt(), id);
     const smc::ui::Run* hw = w.runs()->find(id);
     QVERIFY(hw);
     QVERIFY(hw->hardware);
@@ -199,6 +206,28 @@ class TestTargetPanel : public QObject {
       QVERIFY2(f.open(QIODevice::ReadOnly), qPrintable(csv));
       const auto lines = f.readAll().count('\n');
       QVERIFY2(lines >= 10000, qPrintable(QString::number(lines)));  // a header and one line per sample
+    }
+    // The recording opened as a run (File > Open recording): the live run's samples and metrics exactly.
+    {
+      QSignalSpy begun(w.runFeed(), &smc::ui::RunFeed::runBegun);
+      QCOMPARE(w.open_recording(csv), QString());
+      QCOMPARE(begun.size(), 1);
+      const smc::ui::Run* rec = w.runs()->find(begun.at(0).at(1).toInt());
+      QVERIFY(rec && rec->complete && rec->hardware && rec != hw);
+      QCOMPARE(rec->samples.size(), hw->samples.size());
+      for (std::size_t k = 0; k < hw->samples.size(); ++k)
+        for (const auto& c : smc::model::kSampleColumns) {
+          const double a = rec->samples[k].*c.field, b = hw->samples[k].*c.field;
+          QVERIFY2((std::isnan(a) && std::isnan(b)) || a == b, qPrintable(QString("sample %1 %2: %3 vs %4")
+                                                                              .arg(k)
+                                                                              .arg(c.name)
+                                                                              .arg(a, 0, 'g', 17)
+                                                                              .arg(b, 0, 'g', 17)));
+        }
+      for (const auto& f : smc::model::kMetricFields)
+        QVERIFY2(rec->metrics.*f.field == hw->metrics.*f.field, f.key);
+      QCOMPARE(rec->end_reason, hw->end_reason);
+      w.runs()->remove(rec->id);
     }
     QVERIFY2(p->runLabel()->text().contains("completed"), qPrintable(p->runLabel()->text()));
     // The Execution group: smc-target's cost per tick (wall ns) and load after the run.
