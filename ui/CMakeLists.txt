@@ -9,6 +9,7 @@ add_library(smc_ui STATIC
   sample_source.h
   run_feed.cpp
   sim_worker.cpp
+  sim_queue.cpp
   recording_source.cpp
   stacked_plot.cpp
   decimation.cpp

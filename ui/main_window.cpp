@@ -41,7 +41,13 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   panel_ = new ScenarioPanel(this);
   plots_ = new PlotPanels(this);
   feed_ = new RunFeed(runs_, plots_, this);
-  feed_->add_source(&worker_);  // first: the slots below see the run list already updated
+  sims_ = new SimQueue(
+      *feed_, plots_,
+      [this]() -> std::optional<model::Scenario> {
+        if (!panel_->valid()) return std::nullopt;
+        return panel_->scenario();
+      },
+      this);
   recordings_ = new RecordingSource(this);
   feed_->add_source(recordings_);
   setAcceptDrops(true);
@@ -81,7 +87,20 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   connect(panel_, &ScenarioPanel::committed, this, &MainWindow::on_scenario_committed);
   connect(panel_, &ScenarioPanel::committed, this, &MainWindow::record_edit);
   last_committed_ = panel_->scenario();
-  connect(&worker_, &SampleSource::runEnded, this, &MainWindow::on_finished);
+  connect(sims_, &SimQueue::runStarted, this, [this](int id) {
+    status_timer_.start();
+    update_actions();
+    update_status();
+    emit runStarted(id);
+  });
+  connect(sims_, &SimQueue::runFinished, this, &MainWindow::on_finished);
+  connect(sims_, &SimQueue::idle, this, [this] {
+    update_actions();
+    update_status();
+    emit idle();
+  });
+  sims_->set_pacing(pacing());
+  connect(pacing_, &QComboBox::currentIndexChanged, this, [this] { sims_->set_pacing(pacing()); });
 
   connect(&runs_, &RunListModel::runAdded, this, [this](int id) {
     const Run* r = runs_.find(id);
@@ -178,7 +197,7 @@ void MainWindow::build_actions() {
   connect(run_, &QAction::triggered, this, &MainWindow::start_run);
   connect(stop_, &QAction::triggered, this, &MainWindow::stop_run);
   connect(pause_, &QAction::toggled, this, [this](bool p) {
-    worker_.set_paused(p);
+    sims_->set_paused(p);
     pause_->setText(p ? tr("Resume") : tr("Pause"));
     update_status();
   });
@@ -358,7 +377,7 @@ void MainWindow::build_menus() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
-  worker_.stop();
+  sims_->worker().stop();
   save_settings();
   e->accept();
 }
@@ -445,18 +464,19 @@ void MainWindow::update_actions() {
   run_->setEnabled(panel_->valid());
   run_->setToolTip(panel_->valid() ? tr("Run the scenario (F5)") : panel_->errors().join('\n'));
   run_all_->setEnabled(panel_->valid());
-  stop_->setEnabled(worker_.running() || !queue_.empty());
-  pause_->setEnabled(worker_.running());
+  stop_->setEnabled(sims_->running() || sims_->queued());
+  pause_->setEnabled(sims_->running());
 }
 
 void MainWindow::update_status() {
-  const bool on = worker_.running();
-  st_state_->setText(!on ? tr("idle") : worker_.paused() ? tr("paused") : tr("running"));
-  const double sim = on ? worker_.sim_time_s() - t_begin_ : 0.0;
-  const Run* r = runs_.find(current_);
+  const SimWorker& worker = sims_->worker();
+  const bool on = worker.running();
+  st_state_->setText(!on ? tr("idle") : worker.paused() ? tr("paused") : tr("running"));
+  const double sim = on ? worker.sim_time_s() - sims_->t_begin_s() : 0.0;
+  const Run* r = runs_.find(sims_->current());
   const double sim_s =
       on ? sim : (r && !r->samples.empty() ? r->samples.back().t_s - r->samples.front().t_s : 0.0);
-  const double wall = worker_.wall_time_s();
+  const double wall = worker.wall_time_s();
   st_sim_->setText(tr("simulated %1 s").arg(sim_s, 0, 'f', 3));
   st_wall_->setText(tr("wall %1 s").arg(wall, 0, 'f', 3));
   st_rtf_->setText(wall > 0 ? tr("real-time factor %1").arg(sim_s / wall, 0, 'f', 1) : QString());

@@ -4,15 +4,15 @@
 // pacing, Clear, auto re-run, freeze, autoscale); exports and sessions; the status bar.
 // Every run comes from a SampleSource (ui/sample_source.h) through the one RunFeed (ui/run_feed.h):
 // the simulation (SimWorker, a worker thread), the Target dock's hardware runs (TargetPanel), and
-// recordings opened with File > Open recording... or dropped on the window (RecordingSource). This
-// window queues the simulations (auto re-run, Run all) and wires the rest.
+// recordings opened with File > Open recording... or dropped on the window (RecordingSource). The
+// simulations are queued by SimQueue (ui/sim_queue.h); this window wires them to the editor, the
+// toolbar and the status bar.
 #include <QMainWindow>
-#include <deque>
 
 #include "ui/exporter.h"
 #include "ui/run_list_model.h"
 #include "ui/session_io.h"
-#include "ui/sim_worker.h"
+#include "ui/sim_queue.h"
 
 class QAction;
 class QComboBox;
@@ -47,7 +47,7 @@ class MainWindow : public QMainWindow {
   QAction* targetAction() const { return target_action_; }  ///< shows / hides the Target dock
   RunListModel* runs() { return &runs_; }
   RunFeed* runFeed() const { return feed_; }  ///< the one path of every source into the run list
-  SimWorker* simulation() { return &worker_; }
+  SimWorker* simulation() { return &sims_->worker(); }
   QAction* runAction() const { return run_; }
   QAction* stopAction() const { return stop_; }
   QAction* pauseAction() const { return pause_; }
@@ -56,7 +56,7 @@ class MainWindow : public QMainWindow {
   QAction* visibleRangeAction() const { return visible_range_; }
   QMenu* presetsMenu() const { return presets_menu_; }
   void rebuild_presets_menu();  ///< lists resources/scenarios (ui/presets.h); one action per file
-  bool running() const { return worker_.running(); }
+  bool running() const { return sims_->running(); }
   void set_pacing(Pacing p);
   Pacing pacing() const;
 
@@ -109,8 +109,7 @@ class MainWindow : public QMainWindow {
   void record_edit();      ///< a committed editor change -> an undo command
   void build_target();     ///< the Target dock, its menu and its wiring to the run list and plots
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
-  void start_next();
-  void on_finished(const RunEnd& end);
+  void on_finished(int id, const RunEnd& end);
   void on_scenario_changed();
   void on_scenario_committed();
   void refresh_stale();  ///< the banner over the plots and the live run's state
@@ -133,8 +132,8 @@ class MainWindow : public QMainWindow {
   CursorPanel* cursors_ = nullptr;
   TargetPanel* target_ = nullptr;
   QAction* target_action_ = nullptr;
-  SimWorker worker_;
   RunFeed* feed_ = nullptr;
+  SimQueue* sims_ = nullptr;
   RecordingSource* recordings_ = nullptr;
   QAction *run_, *stop_, *pause_, *run_all_, *clear_, *auto_rerun_, *freeze_, *autoscale_, *visible_range_;
   QAction* session_data_;
@@ -145,18 +144,6 @@ class MainWindow : public QMainWindow {
   QLabel *st_state_, *st_sim_, *st_wall_, *st_rtf_;
   QTimer status_timer_;
   QTimer debounce_;
-  struct Pending {
-    model::Scenario scenario;
-    bool live;
-    QString name;
-    QColor colour;
-    bool baseline = false;
-    bool visible = true;
-  };
-  std::deque<Pending> queue_;
-  int current_ = -1;
-  double t_begin_ = 0.0;
-  bool rerun_pending_ = false;
   bool quiet_ = false;  ///< no message boxes (automation / tests)
 
   friend class MainWindowTest;

@@ -101,11 +101,12 @@ void MainWindow::clear_runs() {
   std::vector<int> ids;
   for (const auto& r : runs_.runs())
     if (!r->baseline) ids.push_back(r->id);
-  queue_.clear();
+  sims_->drop_queued();
   // The run in progress is stopped and dropped, not kept for undo: its data would be partial.
-  if (const Run* r = runs_.find(current_); r && !r->complete && !r->baseline) {
-    runs_.remove(current_);
-    std::erase(ids, current_);
+  const int current = sims_->current();
+  if (const Run* r = runs_.find(current); r && !r->complete && !r->baseline) {
+    runs_.remove(current);
+    std::erase(ids, current);
   }
   if (ids.empty()) return update_actions();
   undo_->push(new ClearCommand(runs_, ids, [this] {

@@ -36,9 +36,7 @@ bool MainWindow::run_all_controllers() {
 }
 
 void MainWindow::stop_run() {
-  queue_.clear();
-  rerun_pending_ = false;
-  worker_.stop();
+  sims_->stop_all();
   update_actions();
 }
 
@@ -51,73 +49,15 @@ bool MainWindow::load_run_into_editor(int id) {
 }
 
 void MainWindow::start(const model::Scenario& s, bool live, const QString& name, QColor colour) {
-  queue_.push_back({s, live, name, colour});
-  if (!worker_.running()) start_next();
+  sims_->push({s, live, name, colour});
   update_actions();
 }
 
-void MainWindow::start_next() {
-  if (queue_.empty()) {
-    update_actions();
-    update_status();
-    emit idle();
-    return;
-  }
-  Pending p = std::move(queue_.front());
-  queue_.pop_front();
-  if (p.live) {              // a live run replaces the previous live run; baselines stay
-    plots_->hold_replots();  // until its first samples (on_samples) or its end (on_finished)
-    std::vector<int> old;
-    for (const auto& r : runs_.runs())
-      if (r->live && !r->baseline) {
-        old.push_back(r->id);
-        // The replacement keeps the number of the run it replaces ("#2 hosm"): re-runs of one
-        // live edit do not use up run numbers. A name the user gave is not reused.
-        static const QRegularExpression automatic(QStringLiteral("^(#\\d+) (\\S+)$"));
-        const auto m = automatic.match(r->name);
-        if (p.name.isEmpty() && m.hasMatch() &&
-            m.captured(2) == QString::fromUtf8(control::controller_name(r->scenario.controller)))
-          p.name = m.captured(1) + ' ' + QString::fromUtf8(control::controller_name(p.scenario.controller));
-      }
-    for (int id : old) runs_.remove(id);
-  }
-  RunStart st;
-  Run& run = st.run;
-  run.scenario = p.scenario;
-  run.live = p.live;
-  run.name = p.name;
-  run.colour = p.colour;
-  run.baseline = p.baseline;
-  run.visible = p.visible;
-  run.samples.reserve(
-      static_cast<std::size_t>(p.scenario.sim.duration_s * p.scenario.drive.f_current_Hz /
-                               (p.scenario.drive.position_divider * p.scenario.sim.output_divider)) +
-      16);
-  st.channels = all_sample_channels();
-  t_begin_ = model::start_time_s(p.scenario);
-  worker_.set_paused(pause_->isChecked());
-  worker_.start(st, pacing());  // runBegun: the feed adds the run
-  current_ = feed_->run_of(&worker_);
-  status_timer_.start();
-  update_actions();
-  update_status();
-  emit runStarted(current_);
-}
-
-void MainWindow::on_finished(const RunEnd& end) {
-  const int id = current_;  // the feed has completed it (or it was deleted while running)
+void MainWindow::on_finished(int id, const RunEnd& end) {
   status_timer_.stop();
-  if (Run* r = runs_.find(id)) {
-    if (!end.message.isEmpty()) error(tr("Run"), end.message);
-    if (rerun_pending_ && r->live && r->end == model::RunOutcome::End::stopped) runs_.remove(id);
-  }
-  if (rerun_pending_) {
-    rerun_pending_ = false;
-    if (panel_->valid()) queue_.push_front({panel_->scenario(), true, {}, {}});
-  }
+  if (runs_.find(id) && !end.message.isEmpty()) error(tr("Run"), end.message);
   update_status();
   emit runFinished(id);
-  start_next();
 }
 
 void MainWindow::on_scenario_changed() {
@@ -152,7 +92,7 @@ void MainWindow::on_scenario_committed() {
   // Leading edge: when nothing runs, the edit is simulated at once (a paper run takes a few ms, so
   // waiting out the debounce would be most of the latency). Edits arriving while a run is in
   // flight are coalesced by the debounce timer (restarted by each): the last one wins.
-  if (!worker_.running() && queue_.empty() && !debounce_.isActive()) {
+  if (!sims_->running() && !sims_->queued() && !debounce_.isActive()) {
     on_debounce();
     return;
   }
@@ -161,18 +101,8 @@ void MainWindow::on_scenario_committed() {
 
 void MainWindow::on_debounce() {
   if (!panel_->valid()) return;
-  const Run* r = runs_.find(current_);
-  if (worker_.running() && r && r->live) {  // replace the live run in progress
-    rerun_pending_ = true;
-    worker_.stop();
-    return;
-  }
-  for (auto& p : queue_)
-    if (p.live) {  // a live run already waits behind another run: it takes the latest scenario
-      p.scenario = panel_->scenario();
-      return;
-    }
-  start(panel_->scenario(), true);
+  sims_->rerun_live(panel_->scenario());
+  update_actions();
 }
 
 QString MainWindow::load_scenario_file(const QString& path) {
@@ -294,10 +224,9 @@ QString MainWindow::open_session(const QString& path) {
       const int id = runs_.add(std::move(r));
       runs_.set_visible(id, sr.visible);
     } else if (!sr.hardware) {  // a hardware run without its data cannot be regenerated: dropped
-      queue_.push_back({sr.scenario, false, sr.name, sr.colour, sr.baseline, sr.visible});  // re-simulated
+      sims_->push({sr.scenario, false, sr.name, sr.colour, sr.baseline, sr.visible});  // re-simulated
     }
   }
-  if (!worker_.running()) start_next();
   metrics_->refresh(runs_);
   freeze_->setChecked(s.view.frozen);
   plots_->setCurrentIndex(s.view.tab);
