@@ -53,7 +53,9 @@ std::variant<RecordedRun, QString> recorded_run(const hardware::Recording& rec, 
     out.end.end = model::RunOutcome::End::completed;
   } else {
     out.end.end = model::RunOutcome::End::stopped;  // kept, with what ended it, as a live run
-    out.end.reason = rec.end ? rec.end->end : QStringLiteral("cut short (no end line)");
+    out.end.reason = rec.end           ? rec.end->end
+                     : rec.format == 1 ? QStringLiteral("end not recorded (format 1)")
+                                       : QStringLiteral("cut short (no end line)");
   }
   return out;
 }

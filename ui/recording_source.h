@@ -6,7 +6,8 @@
 // recording holds no scenario, so the caller gives the editor's: its phi bounds the metrics, and its
 // start time (model::start_time_s: 0, or the pre-roll) is t = 0 of the recording, as for the live run.
 // Outputs: runBegun (a hardware run named "REC <file>"), one batch of samples, runEnded (completed,
-// or the end line's reason; "cut short" when the file has no end line). The channels are mapped to
+// or the end line's reason; "cut short" when a format-2 file has no end line, "end not recorded" for
+// format 1, which has none). The channels are mapped to
 // Sample fields as the telemetry is (ui/telemetry_samples.h), and t is computed from the ticks as for
 // the live run, so the samples and metrics equal the live run's that wrote the file.
 #include <QString>

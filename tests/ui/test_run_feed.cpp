@@ -266,6 +266,31 @@ class TestRunFeed : public QObject {
              qPrintable(w.runs()->runs().back()->end_reason));
   }
 
+  void a_format_1_recording_still_opens() {
+    QTemporaryDir dir;
+    MainWindow w(false);
+    w.set_quiet(true);
+    const QString path = dir.filePath("old.csv");
+    {
+      QFile f(path);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(
+          "# smc-workbench hardware recording, firmware \"smc-target 0.2.0\", tick_Hz 5000\n"
+          "tick,t [s],theta_ref [rad],theta [rad],i_qse_ref [A]\n"
+          "7,0.0000000,0.5,0.25,-1.25\n9,0.0004000,0.25,0.5,nan\n");
+    }
+    QCOMPARE(w.open_recording(path), QString());
+    const smc::ui::Run& r = *w.runs()->runs().back();
+    QCOMPARE(r.samples.size(), std::size_t{2});
+    const double t0 = smc::model::start_time_s(w.scenarioPanel()->scenario());
+    QCOMPARE(r.samples[0].t_s, t0);  // format 1: t = 0 at the first row
+    QCOMPARE(r.samples[1].t_s, t0 + 2.0 / 5000.0);
+    QCOMPARE(r.samples[0].theta_err_rad, -0.25);  // derived: measured - reference
+    QVERIFY(std::isnan(r.samples[1].i_qse_ref_A));
+    QVERIFY(std::isnan(r.samples[0].omega_rad_per_s));  // not recorded: not measured
+    QVERIFY2(r.end_reason.startsWith("end not recorded"), qPrintable(r.end_reason));  // format 1: no end line
+  }
+
   void a_bad_recording_is_refused_by_name() {
     QTemporaryDir dir;
     MainWindow w(false);
