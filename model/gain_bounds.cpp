@@ -3,13 +3,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "model/machine.h"
+
 namespace smc::model {
 
 GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
   GainBounds b;
   const auto& p = s.plant;
-  const double Lr = p.L_lr_H + p.L_m_H;
-  b.Kt_N_m_per_A = 1.5 * p.pole_pairs * p.L_m_H * p.L_m_H / Lr * static_cast<double>(s.drive.i_dse_ref_A);
+  b.Kt_N_m_per_A = torque_constant_N_m_per_A(p, static_cast<double>(s.drive.i_dse_ref_A));
   const double J = p.J_kg_m2 + s.load.J_added_kg_m2;
   b.gamma_nominal = b.Kt_N_m_per_A * static_cast<double>(s.gains.hosm_u_max_A) / J;
   b.Gamma_m = b.gamma_nominal * (1.0 - gamma_uncertainty);

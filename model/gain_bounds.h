@@ -2,7 +2,8 @@
 // Bounds Phi, Gamma_m, Gamma_M of eq. 8 estimated from a scenario, for the super-twisting law on
 // s = omega_err + beta*theta_err with i*_qse = u_max*u and an ideal current loop (Te = Kt i*_qse):
 //
-//   s'' = gamma u' + phi,   gamma = Kt u_max / J,   Kt = (3/2) p (Lm^2/Lr) i*_dse
+//   s'' = gamma u' + phi,   gamma = Kt u_max / J,   Kt = (3/2) p (Lm^2/Lr) i*_dse (p: 1 with
+//   torque_includes_p = 0, as the plant; model/machine.h torque_constant_N_m_per_A)
 //   phi = -alpha_ref' + beta (omega' - alpha_ref) - (T_fric' + T_load')/J
 //
 // |phi| is bounded term by term over the reference: its jerk, beta*max|alpha_ref|, the load's rate

@@ -21,6 +21,12 @@
 
 namespace smc::model {
 
+/// The pole-pair factor of eq. 2 as the plant applies it: p, or 1 for the paper's literal eq. 2
+/// (torque_includes_p = 0, judgement 1).
+inline double torque_pole_factor(const PlantParams& p) {
+  return p.torque_includes_p != 0.0 ? p.pole_pairs : 1.0;
+}
+
 template <typename T>
 struct MachineConstants {
   T R_s_Ohm, L_ls_H, L_m_H, L_lr_H, R_r_Ohm, R_c_Ohm;
@@ -40,8 +46,17 @@ MachineConstants<T> machine_constants(const PlantParams& p) {
   c.core_loss = std::isfinite(p.R_c_Ohm);
   c.R_c_Ohm = c.core_loss ? T(p.R_c_Ohm) : T(0);
   c.pole_pairs = T(p.pole_pairs);
-  c.torque_factor = T(1.5) * (p.torque_includes_p != 0.0 ? T(p.pole_pairs) : T(1)) * T(p.L_m_H);
+  c.torque_factor = T(1.5) * T(torque_pole_factor(p)) * T(p.L_m_H);
   return c;
+}
+
+/// Te per ampere of i*_qse at rotor-flux orientation with i*_dse = i_dse_A, an ideal current loop
+/// and the flux built up: Kt = (3/2) p' (Lm^2/Lr) i_dse, p' as torque_pole_factor(). The one place
+/// the model's torque constant is written (gain bounds, the DC-load note): it follows eq. 2 as
+/// air_gap_torque_N_m() computes it.
+inline double torque_constant_N_m_per_A(const PlantParams& p, double i_dse_A) {
+  const double Lr = p.L_lr_H + p.L_m_H;
+  return 1.5 * torque_pole_factor(p) * p.L_m_H * p.L_m_H / Lr * i_dse_A;
 }
 
 template <typename T>

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "model/machine.h"
 #include "model/scenario_io.h"
 #include "model/sinks.h"
 
@@ -29,8 +30,7 @@ RunReport run_scenario(const Scenario& s, SampleSink* extra, const std::atomic<b
 std::string load_capacity_note(const Scenario& s) {
   const auto cond = static_cast<LoadCondition>(static_cast<int>(s.load.condition));
   if (cond != LoadCondition::dc_load) return {};
-  const double Lr = s.plant.L_lr_H + s.plant.L_m_H;
-  const double Kt = 1.5 * s.plant.pole_pairs * s.plant.L_m_H * s.plant.L_m_H / Lr * s.drive.i_dse_ref_A;
+  const double Kt = torque_constant_N_m_per_A(s.plant, static_cast<double>(s.drive.i_dse_ref_A));
   const double needed_A = std::abs(s.load.T0_N_m) * (1.0 + s.load.ripple_ratio) / Kt;
   const auto& g = s.gains;
   double bound_A = g.i_q_limit_A;
