@@ -35,11 +35,11 @@ int run_paper_bench(const BenchOptions& o) {
   };
   model::Scenario exact = model::paper_scenario();
   model::Scenario pwm = exact;
-  pwm.inverter.mode = 1;
+  pwm.inverter.mode = static_cast<double>(model::InverterMode::pwm);
   pwm.inverter.dead_time_s = 0;
   pwm.sim.rk4_step_s = 2e-6;
   model::Scenario rk4 = exact;
-  rk4.sim.integration = 1;
+  rk4.sim.integration = static_cast<double>(model::PlantIntegration::rk4);
   rk4.sim.rk4_step_s = 1e-6;
   Mode modes[] = {{"default (exact discretisation)", exact, o.runs},
                   {"high fidelity (SVPWM, RK4 <= 2 us)", pwm, std::max(1, o.runs / 5)},

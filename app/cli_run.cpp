@@ -130,7 +130,7 @@ int run_run(const RunOptions& o) {
                        : !completed             ? "stopped"
                        : report.verdict.empty() ? "completed"
                                                 : "completed, TRACKING LOST";
-  const auto condition = static_cast<model::LoadCondition>(static_cast<int>(s->load.condition));
+  const auto condition = model::load_condition(s->load);
   std::printf(
       "%s (%s, %s): %s, max |theta_err| %.4g rad, max |omega_err| %.4g rad/s, max |i*_qse| %.3g A, "
       "%.3g s simulated in %.3g s\n",

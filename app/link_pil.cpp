@@ -92,9 +92,8 @@ Result compare(PilClient& client, const model::Scenario& s, const std::string& c
 int run_pil(const PilArgs& a) {
   std::vector<model::Scenario> runs;
   if (a.paper) {
-    for (auto k : {control::ControllerKind::hosm, control::ControllerKind::sgn,
-                   control::ControllerKind::slotine, control::ControllerKind::ppi})
-      runs.push_back(model::paper_scenario(k));
+    for (const auto& c : control::kControllers)
+      if (c.paper) runs.push_back(model::paper_scenario(c.kind));
   } else {
     auto s = resolve_scenario(a.scenario);
     if (!s) return 2;

@@ -12,7 +12,13 @@ void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool positional) {
     cmd->add_option("scenario", a.scenario, help)->capture_default_str();
   else
     cmd->add_option("--scenario", a.scenario, help)->capture_default_str();
-  cmd->add_option("--controller", a.controller, "hosm, sgn, slotine, ppi, sigmoid, lpf-sgn or reaching-law");
+  static const std::string controllers = [] {
+    std::string names;
+    for (const auto k : control::kAllControllerKinds)
+      names += (names.empty() ? "" : ", ") + std::string(control::controller_name(k));
+    return names;
+  }();
+  cmd->add_option("--controller", a.controller, controllers);
   cmd->add_option("--condition", a.condition,
                   "Load condition: nominal, inertia, dcload or profile (its preset)");
   cmd->add_option("--set", a.sets,

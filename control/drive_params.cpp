@@ -3,7 +3,7 @@
 namespace smc::control {
 
 #define SMC_DRIVE_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
-  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &DriveParams::name},
+  {SMC_PARAM_SPEC(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help), &DriveParams::name},
 
 namespace {
 const FieldSpec<DriveParams, real_t> kDriveTable[] = {SMC_DRIVE_PARAMS(SMC_DRIVE_ROW)};

@@ -3,6 +3,7 @@
 // this file out; see control/sources.cmake).
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "control/param_spec.h"
 
@@ -19,6 +20,13 @@ char* format_range(const ParamSpec& spec, char* buf, std::size_t size) noexcept 
     std::snprintf(hi, sizeof hi, "%g", spec.max_value);
   std::snprintf(buf, size, "%c%s, %s%c %s%s", spec.min_inclusive ? '[' : '(', lo, hi,
                 spec.max_inclusive ? ']' : ')', spec.unit, spec.integer ? ", whole numbers" : "");
+  if (spec.names != nullptr) {  // an enumeration: "[0, 1] -, whole numbers: 0 average, 1 pwm"
+    std::size_t used = std::strlen(buf);
+    for (std::size_t i = 0; i < spec.names->count && used + 1 < size; ++i) {
+      std::snprintf(buf + used, size - used, "%s%zu %s", i == 0 ? ": " : ", ", i, spec.names->names[i]);
+      used = std::strlen(buf);
+    }
+  }
   return buf;
 }
 

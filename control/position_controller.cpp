@@ -11,31 +11,15 @@ namespace smc::control {
 
 namespace {
 
+// The registry's law expressions (SMC_CONTROLLERS), each over g, st, in, s and dt_s.
 real_t raw_command_A(ControllerKind kind, const ControllerGains& g, PositionControllerState& st,
                      const PositionControllerIn& in, real_t s, real_t dt_s) noexcept {
-  switch (kind) {
-    case ControllerKind::hosm: {
-      const SuperTwistingGains stg{g.hosm_W, g.hosm_lambda, g.hosm_rho, g.hosm_s0_rad_per_s,
-                                   g.hosm_form != real_t(0)};
-      return g.hosm_u_max_A * super_twisting_step(stg, st.hosm_u1, s, dt_s);
-    }
-    case ControllerKind::sgn:
-      return signum_law(s, g.sgn_k_A);
-    case ControllerKind::slotine:
-      return slotine_law(s, g.slot_k_A, g.slot_phi_rad_per_s);
-    case ControllerKind::ppi: {
-      const PpiGains pg{g.ppi_KPP_per_s, g.ppi_KPS_A_s_per_rad, g.ppi_KIS_A_per_rad,
-                        g.ppi_speed_ff != real_t(0)};
-      return ppi_step(pg, st.ppi_integral_rad, in.theta_ref_rad, in.omega_ref_rad_per_s, in.theta_rad,
-                      in.omega_rad_per_s, g.i_q_limit_A, dt_s);
-    }
-    case ControllerKind::sigmoid:
-      return sigmoid_law(s, g.sigmoid_k_A, g.sigmoid_delta_rad_per_s);
-    case ControllerKind::lpf_sgn:
-      return lpf_switching_step(st.lpf_y_A, s, g.lpf_k_A, g.lpf_cutoff_Hz, dt_s);
-    case ControllerKind::reaching_law:
-      return reaching_law(s, g.rl_KL_A_s_per_rad, g.rl_U_A);
-  }
+#define SMC_CONTROLLER_CASE(id, name, beta, bound, paper, law) \
+  case ControllerKind::id:                                     \
+    return law;
+  switch (kind) { SMC_CONTROLLERS(SMC_CONTROLLER_CASE) }
+#undef SMC_CONTROLLER_CASE
+  static_cast<void>(in);  // used only by some laws
   return real_t(0);
 }
 

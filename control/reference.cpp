@@ -9,12 +9,11 @@ namespace smc::control {
 namespace {
 
 #define SMC_REFERENCE_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
-  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &ReferenceParams::name},
+  {SMC_PARAM_SPEC(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help), &ReferenceParams::name},
 constexpr FieldSpec<ReferenceParams, real_t> kReferenceTable[] = {SMC_REFERENCE_PARAMS(SMC_REFERENCE_ROW)};
 #undef SMC_REFERENCE_ROW
 
-constexpr const char* kKindNames[kReferenceKindCount] = {"cos1",      "smooth",   "step",
-                                                         "trapezoid", "sinusoid", "table"};
+constexpr const auto& kKindNames = kReferenceKindNameList;
 
 constexpr real_t kTwoPi = static_cast<real_t>(2.0 * std::numbers::pi);
 constexpr ReferenceSample kZero{real_t(0), real_t(0), real_t(0)};

@@ -37,6 +37,11 @@ namespace smc::control {
 enum class ReferenceKind : unsigned char { cos1, smooth, step, trapezoid, sinusoid, table };
 inline constexpr std::size_t kReferenceKindCount = 6;
 
+/// The kinds' names, indexed by the enum: row ref_kind is an enumeration of these.
+inline constexpr const char* kReferenceKindNameList[kReferenceKindCount] = {"cos1",      "smooth",   "step",
+                                                                            "trapezoid", "sinusoid", "table"};
+inline constexpr ParamNames kReferenceKindNames{kReferenceKindNameList, kReferenceKindCount};
+
 /// "cos1", "smooth", "step", "trapezoid", "sinusoid", "table" ("?" for an invalid value).
 const char* reference_kind_name(ReferenceKind kind) noexcept;
 /// The kind of that name (exact, lower case); nullopt if none.
@@ -44,7 +49,7 @@ std::optional<ReferenceKind> parse_reference_kind(std::string_view name) noexcep
 
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
 #define SMC_REFERENCE_PARAMS(X)                                                                           \
-  X(ref_kind, "ref", "-", 0.0, 0.0, 5.0, true, true, true,                                                \
+  X(ref_kind, "ref", "-", 0.0, 0.0, 5.0, true, true, kReferenceKindNames,                                 \
     "Reference kind: 0 cos1, 1 smooth, 2 step, 3 trapezoid, 4 sinusoid, 5 table")                         \
   X(cos_A_rad, "A", "rad", 2.5, -1e3, 1e3, true, true, false,                                             \
     "cos1/smooth half travel: theta goes 0 -> 2A -> 0 (spec section 6)")                                  \

@@ -29,28 +29,9 @@ constexpr real_t sliding_variable(const TrackingErrors& e, real_t beta_per_s) no
   return e.omega_err_rad_per_s + beta_per_s * e.theta_err_rad;
 }
 
-/// The beta each controller's s uses. PPI has no surface of its own; it reports s with beta = KPP
-/// because with speed feed-forward its speed-loop error is exactly -s:
-///   omega* - omega = KPP*(theta_ref - theta) + omega_ref - omega = -(omega_err + KPP*theta_err).
-/// So PPI and the sliding-mode laws can be compared on the same plot of s.
+/// The beta of each controller's s: its registry entry's (control/controller_params.h; PPI's is KPP).
 constexpr real_t sliding_beta_per_s(ControllerKind kind, const ControllerGains& g) noexcept {
-  switch (kind) {
-    case ControllerKind::hosm:
-      return g.hosm_beta_per_s;
-    case ControllerKind::sgn:
-      return g.sgn_beta_per_s;
-    case ControllerKind::slotine:
-      return g.slot_beta_per_s;
-    case ControllerKind::ppi:
-      return g.ppi_KPP_per_s;
-    case ControllerKind::sigmoid:
-      return g.sigmoid_beta_per_s;
-    case ControllerKind::lpf_sgn:
-      return g.lpf_beta_per_s;
-    case ControllerKind::reaching_law:
-      return g.rl_beta_per_s;
-  }
-  return g.hosm_beta_per_s;
+  return g.*controller_info(kind).beta;
 }
 
 /// sgn(0) = 0 (eq. 13); also 0 for NaN, so a NaN s never drives a switching term.

@@ -5,10 +5,12 @@
 //   Slotine, eq. (14):           i = -k*sat(s/phi)              boundary layer of width phi
 //   sigmoid:                     i = -k*s/(|s| + delta)
 //   reaching law:                i = -(K_L*s + U*sgn(s))
+//   tanh:                        i = -k*tanh(s/phi)             smooth sgn, slope k/phi at s = 0
 //   low-pass-filtered switching: y += a*(-k*sgn(s) - y),  a = 1 - exp(-2*pi*f_c*dt),  i = y
 //
-// The last three are the chattering remedies named in the paper's introduction. Minus signs because
-// the errors are measured minus reference (judgement 6). Only the filtered law has state (y [A]).
+// Sigmoid, reaching law, filtered switching and tanh are the chattering remedies named in the paper's
+// introduction. Minus signs because the errors are measured minus reference (judgement 6). Only the filtered
+// law has state (y [A]).
 #include <cmath>
 #include <numbers>
 
@@ -27,6 +29,10 @@ constexpr real_t slotine_law(real_t s_rad_per_s, real_t k_A, real_t phi_rad_per_
 
 inline real_t sigmoid_law(real_t s_rad_per_s, real_t k_A, real_t delta_rad_per_s) noexcept {
   return -k_A * s_rad_per_s / (std::abs(s_rad_per_s) + delta_rad_per_s);
+}
+
+inline real_t tanh_law(real_t s_rad_per_s, real_t k_A, real_t phi_rad_per_s) noexcept {
+  return -k_A * std::tanh(s_rad_per_s / phi_rad_per_s);
 }
 
 constexpr real_t reaching_law(real_t s_rad_per_s, real_t K_L_A_s_per_rad, real_t U_A) noexcept {

@@ -47,7 +47,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   // that); the paper scenario's case, taken without the call.
   ideal_encoder_ = sc_.sensors.encoder_lines == 0.0 && sc_.sensors.speed_filter_Hz == 0.0;
   ticks_total_ = std::lround((sc_.sim.duration_s - t_start_s_) / Tc_s_);
-  if (sc_.sim.integration == 0.0 && sc_.inverter.mode == 0.0)
+  if (plant_integration(sc_.sim) == PlantIntegration::exact &&
+      inverter_mode(sc_.inverter) == InverterMode::average)
     exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
@@ -66,7 +67,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
   const double V_dc = sc_.inverter.V_dc_V;
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
-  if (sc_.inverter.mode == 0.0) {
+  if (inverter_mode(sc_.inverter) == InverterMode::average) {
     const auto avg = average_inverter(v_cmd, V_dc);
     inverter_saturated_ = avg.saturated;
     u.v_ds_V = avg.v_V.d;

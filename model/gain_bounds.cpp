@@ -48,7 +48,7 @@ GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
   b.phi.smooth_friction = fr_max / J;
   if (p.friction_enabled != 0.0)
     b.phi.coulomb_reversal = (p.F_c_N_m + p.F_s_N_m) / p.delta_fric_rad_per_s * a_max / J;
-  const auto cond = static_cast<LoadCondition>(static_cast<int>(s.load.condition));
+  const auto cond = load_condition(s.load);
   if (cond == LoadCondition::dc_load) {
     const double ripple =
         std::abs(s.load.T0_N_m) * s.load.ripple_ratio * 2.0 * std::numbers::pi * s.load.ripple_Hz;

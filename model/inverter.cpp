@@ -7,7 +7,7 @@
 namespace smc::model {
 
 #define SMC_INVERTER_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
-  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &InverterParams::name},
+  {SMC_PARAM_SPEC(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help), &InverterParams::name},
 
 namespace {
 const FieldSpec<InverterParams> kInverterTable[] = {SMC_INVERTER_PARAMS(SMC_INVERTER_ROW)};
@@ -74,7 +74,7 @@ PwmPeriod pwm_period(const InverterParams& p, const control::DQ<double>& v_ref_V
 
   const auto ref = control::inverse_clarke(v_ref_V);
   std::array<double, 3> v_x{ref.a, ref.b, ref.c};
-  if (static_cast<int>(p.modulation) == static_cast<int>(Modulation::space_vector)) {
+  if (modulation(p) == Modulation::space_vector) {
     // Min-max injection centres the three references in the carrier, which is what makes the
     // linear range reach V_dc/sqrt(3) and reproduces the symmetric space-vector sequence.
     const auto [lo, hi] = std::minmax({v_x[0], v_x[1], v_x[2]});

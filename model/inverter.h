@@ -22,13 +22,20 @@
 
 namespace smc::model {
 
+enum class InverterMode { average = 0, pwm = 1 };
+enum class Modulation { sinusoidal = 0, space_vector = 1 };
+inline constexpr const char* kInverterModeNameList[] = {"average", "pwm"};
+inline constexpr control::ParamNames kInverterModeNames{kInverterModeNameList, 2};
+inline constexpr const char* kModulationNameList[] = {"sinusoidal", "space-vector"};
+inline constexpr control::ParamNames kModulationNames{kModulationNameList, 2};
+
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
 #define SMC_INVERTER_PARAMS(X)                                                                        \
   X(V_dc_V, "Vdc", "V", 300.0, 0.0, 1e4, false, true, false,                                          \
     "DC-link voltage (spec 6, judgement 10); the linear range ends at Vdc/sqrt(3)")                   \
-  X(mode, "inverter mode", "-", 0.0, 0.0, 1.0, true, true, true,                                      \
+  X(mode, "inverter mode", "-", 0.0, 0.0, 1.0, true, true, kInverterModeNames,                        \
     "0: average model (the paper scenario), 1: switching PWM with dead time")                         \
-  X(modulation, "modulation", "-", 1.0, 0.0, 1.0, true, true, true,                                   \
+  X(modulation, "modulation", "-", 1.0, 0.0, 1.0, true, true, kModulationNames,                       \
     "PWM only. 0: sinusoidal (linear to Vdc/2), 1: space vector by min-max injection (to Vdc/sqrt3)") \
   X(f_pwm_Hz, "fpwm", "Hz", 10000.0, 100.0, 1e6, true, true, false,                                   \
     "Carrier frequency; one regular-sampled period per current-loop tick at the 10 kHz default")      \
@@ -45,8 +52,12 @@ std::span<const FieldSpec<InverterParams>> inverter_param_table();
 /// Checks across fields (single-field ranges come from the table): dead time below T/2.
 std::vector<std::string> validate_inverter(const InverterParams& p);
 
-enum class InverterMode { average = 0, pwm = 1 };
-enum class Modulation { sinusoidal = 0, space_vector = 1 };
+inline InverterMode inverter_mode(const InverterParams& p) {
+  return control::param_enum(p.mode, InverterMode::average);
+}
+inline Modulation modulation(const InverterParams& p) {
+  return control::param_enum(p.modulation, Modulation::space_vector);
+}
 
 /// Largest reference magnitude the modulation reproduces without clipping [V].
 double linear_limit_V(Modulation m, double V_dc_V) noexcept;

@@ -11,7 +11,7 @@
 namespace smc::model {
 
 #define SMC_LOAD_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
-  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &LoadParams::name},
+  {SMC_PARAM_SPEC(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help), &LoadParams::name},
 
 namespace {
 const FieldSpec<LoadParams> kLoadTable[] = {SMC_LOAD_PARAMS(SMC_LOAD_ROW)};

@@ -21,9 +21,14 @@ namespace smc::model {
 
 inline constexpr double kRatedTorque_N_m = 14.96;  ///< 3 hp at 1430 rpm (spec section 4)
 
+enum class LoadCondition { nominal = 0, high_inertia = 1, dc_load = 2, user_profile = 3 };
+/// The conditions' names in files and on the command line, indexed by the enum.
+inline constexpr const char* kLoadConditionNameList[] = {"nominal", "inertia", "dcload", "profile"};
+inline constexpr control::ParamNames kLoadConditionNames{kLoadConditionNameList, 4};
+
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
 #define SMC_LOAD_PARAMS(X)                                                                     \
-  X(condition, "condition", "-", 0.0, 0.0, 3.0, true, true, true,                              \
+  X(condition, "condition", "-", 0.0, 0.0, 3.0, true, true, kLoadConditionNames,               \
     "0: nominal, 1: high inertia, 2: DC-motor load, 3: user torque profile (paper section 6)") \
   X(J_added_kg_m2, "J_added", "kg m^2", 0.0, 0.0, 100.0, true, true, false,                    \
     "Inertia coupled to the shaft; the high-inertia preset adds 0.06 so J doubles to 0.12")    \
@@ -43,7 +48,9 @@ struct LoadParams {
 /// The load table, in declaration order.
 std::span<const FieldSpec<LoadParams>> load_param_table();
 
-enum class LoadCondition { nominal = 0, high_inertia = 1, dc_load = 2, user_profile = 3 };
+inline LoadCondition load_condition(const LoadParams& p) {
+  return control::param_enum(p.condition, LoadCondition::nominal);
+}
 
 /// The paper's values for each condition (other fields at their table defaults).
 LoadParams load_preset(LoadCondition c);

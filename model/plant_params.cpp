@@ -3,7 +3,7 @@
 namespace smc::model {
 
 #define SMC_TABLE_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
-  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &PlantParams::name},
+  {SMC_PARAM_SPEC(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help), &PlantParams::name},
 
 namespace {
 const FieldSpec<PlantParams> kPlantTable[] = {SMC_PLANT_PARAMS(SMC_TABLE_ROW)};

@@ -28,26 +28,19 @@ RunReport run_scenario(const Scenario& s, SampleSink* extra, const std::atomic<b
 }
 
 std::string load_capacity_note(const Scenario& s) {
-  const auto cond = static_cast<LoadCondition>(static_cast<int>(s.load.condition));
+  const auto cond = load_condition(s.load);
   if (cond != LoadCondition::dc_load) return {};
   const double Kt = torque_constant_N_m_per_A(s.plant, static_cast<double>(s.drive.i_dse_ref_A));
   const double needed_A = std::abs(s.load.T0_N_m) * (1.0 + s.load.ripple_ratio) / Kt;
   const auto& g = s.gains;
+  // The controller's own output bound (its registry entry), when it is below the shared limit.
+  const auto& info = control::controller_info(s.controller);
   double bound_A = g.i_q_limit_A;
   const char* which = "i_q_limit_A";
-  using control::ControllerKind;
-  switch (s.controller) {
-    case ControllerKind::hosm:
-      bound_A = std::min(bound_A, g.hosm_u_max_A), which = "hosm_u_max_A";
-      break;
-    case ControllerKind::sgn:
-      bound_A = std::min(bound_A, g.sgn_k_A), which = "sgn_k_A";
-      break;
-    case ControllerKind::slotine:
-      bound_A = std::min(bound_A, g.slot_k_A), which = "slot_k_A";
-      break;
-    default:
-      break;
+  if (static_cast<double>(g.*info.bound) < bound_A) {
+    bound_A = g.*info.bound;
+    for (const auto& row : control::controller_gain_table())
+      if (row.field == info.bound) which = row.spec.key;
   }
   if (needed_A <= bound_A) return {};
   char buf[240];

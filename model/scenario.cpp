@@ -8,7 +8,7 @@
 namespace smc::model {
 
 #define SMC_SIM_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
-  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &SimParams::name},
+  {SMC_PARAM_SPEC(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help), &SimParams::name},
 namespace {
 const FieldSpec<SimParams> kSimTable[] = {SMC_SIM_PARAMS(SMC_SIM_ROW)};
 
@@ -41,16 +41,14 @@ std::vector<std::string> validate_scenario(const Scenario& s) {
   append(e, "gains", control::controller_gain_table(), s.gains);
   append(e, "reference", control::reference_param_table(), s.reference);
   append(e, "sim", sim_param_table(), s.sim);
-  if (static_cast<control::ReferenceKind>(static_cast<int>(s.reference.ref_kind)) ==
-          control::ReferenceKind::table &&
-      !s.reference_table)
+  if (control::reference_kind(s.reference) == control::ReferenceKind::table && !s.reference_table)
     e.push_back("reference.ref_kind = table needs a reference table");
   // The exact stepper integrates one current-loop period; RK4 must divide it.
   const double Tc = 1.0 / static_cast<double>(s.drive.f_current_Hz);
-  if (s.inverter.mode != 0.0 &&
+  if (inverter_mode(s.inverter) == InverterMode::pwm &&
       std::abs(s.inverter.f_pwm_Hz - static_cast<double>(s.drive.f_current_Hz)) > 1e-9)
     e.push_back("inverter.f_pwm_Hz must equal drive.f_current_Hz (one regular-sampled PWM period per tick)");
-  if (s.sim.integration != 0.0 && s.sim.rk4_step_s > Tc)
+  if (plant_integration(s.sim) == PlantIntegration::rk4 && s.sim.rk4_step_s > Tc)
     e.push_back("sim.rk4_step_s must not exceed the current-loop period");
   // Judged only when the rates and the duration are themselves valid (else they are reported above).
   const double rate = output_rate_Hz(s);
@@ -107,7 +105,7 @@ control::DriveParams effective_drive(const Scenario& s) {
 }
 
 double start_time_s(const Scenario& s) {
-  const bool dc = static_cast<LoadCondition>(static_cast<int>(s.load.condition)) == LoadCondition::dc_load;
+  const bool dc = load_condition(s.load) == LoadCondition::dc_load;
   return dc ? std::min(0.0, s.load.ramp_start_s) : 0.0;
 }
 

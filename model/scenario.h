@@ -18,11 +18,13 @@
 namespace smc::model {
 
 enum class PlantIntegration { exact = 0, rk4 = 1 };
+inline constexpr const char* kPlantIntegrationNameList[] = {"exact", "rk4"};
+inline constexpr control::ParamNames kPlantIntegrationNames{kPlantIntegrationNameList, 2};
 
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
 #define SMC_SIM_PARAMS(X)                                                                                 \
   X(duration_s, "T_run", "s", 2.0, 0.0, 600.0, false, true, false, "Run length from t = 0 (spec 6: 2 s)") \
-  X(integration, "integration", "-", 0.0, 0.0, 1.0, true, true, true,                                     \
+  X(integration, "integration", "-", 0.0, 0.0, 1.0, true, true, kPlantIntegrationNames,                   \
     "0: exact discretisation per current-loop period (fast, default); 1: RK4 with rk4_step_s")            \
   X(rk4_step_s, "h_rk4", "s", 1e-6, 1e-8, 20e-6, true, true, false,                                       \
     "RK4 step for integration = 1 and for the PWM inverter; RK4 is stable below ~21 us")                  \
@@ -41,6 +43,10 @@ struct SimParams {
   SMC_SIM_PARAMS(SMC_DECLARE_FIELD)
 };
 std::span<const FieldSpec<SimParams>> sim_param_table();
+
+inline PlantIntegration plant_integration(const SimParams& p) {
+  return control::param_enum(p.integration, PlantIntegration::exact);
+}
 
 struct Scenario {
   std::string name = "paper";

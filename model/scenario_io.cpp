@@ -18,11 +18,19 @@ namespace {
 
 constexpr const char* kFormat = "smc-workbench-scenario";
 
-const char* const kConditionNames[] = {"nominal", "inertia", "dcload", "profile"};
+const auto& kConditionNames = kLoadConditionNameList;
 
 json number_to_json(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   return v;
+}
+
+// "average or pwm", "cos1, smooth, ... or table": an enumeration row's names for a message.
+std::string names_text(const control::ParamNames& n) {
+  std::string out;
+  for (std::size_t i = 0; i < n.count; ++i)
+    out += (i == 0 ? "" : i + 1 == n.count ? " or " : ", ") + std::string(n.names[i]);
+  return out;
 }
 
 std::optional<double> json_to_number(const json& j) {
@@ -38,7 +46,11 @@ std::optional<double> json_to_number(const json& j) {
 template <typename S, typename V>
 json group_to_json(std::span<const FieldSpec<S, V>> table, const S& s) {
   json g = json::object();
-  for (const auto& row : table) g[row.spec.key] = number_to_json(static_cast<double>(s.*row.field));
+  for (const auto& row : table) {
+    const double v = static_cast<double>(s.*row.field);
+    const char* name = control::param_value_name(row.spec, v);
+    g[row.spec.key] = name != nullptr ? json(name) : number_to_json(v);
+  }
   return g;
 }
 
@@ -52,24 +64,19 @@ std::optional<std::string> group_from_json(const char* group, std::span<const Fi
     for (const auto& r : table)
       if (key == r.spec.key || (by_symbol && key == r.spec.symbol)) row = &r;
     if (row == nullptr) return "unknown key " + std::string(group) + "." + key;
-    // Named values of the two enumerations, looked up by the row so that a version-1 symbol
-    // ("ref") takes names too; a string that is no name is refused with the names it could be.
+    // An enumeration row takes its names (looked up by the row, so that a version-1 symbol such
+    // as "ref" takes them too) and, as files before names did, its numbers; a string that is no
+    // name is refused with the names it could be.
     json v = value;
-    const std::string_view field = row->spec.key;
-    const std::string where = std::string(group) + "." + std::string(field);
-    if (value.is_string() && std::string(group) == "load" && field == "condition") {
+    if (value.is_string() && row->spec.names != nullptr) {
       const auto& name = value.template get_ref<const std::string&>();
-      const auto c = parse_load_condition(name);
-      if (!c) return where + ": unknown condition '" + name + "' (nominal, inertia, dcload or profile)";
-      v = static_cast<int>(*c);
-    }
-    if (value.is_string() && std::string(group) == "reference" && field == "ref_kind") {
-      const auto& name = value.template get_ref<const std::string&>();
-      const auto k = control::parse_reference_kind(name);
-      if (!k)
-        return where + ": unknown reference kind '" + name +
-               "' (cos1, smooth, step, trapezoid, sinusoid or table)";
-      v = static_cast<int>(*k);
+      double index = 0;
+      const bool alias = std::string_view(row->spec.key) == "condition" && name == "high-inertia";
+      if (alias) index = static_cast<double>(LoadCondition::high_inertia);
+      if (!alias && !control::parse_param_name(row->spec, name.c_str(), index))
+        return std::string(group) + "." + row->spec.key + ": unknown value '" + name + "' (" +
+               names_text(*row->spec.names) + ")";
+      v = index;
     }
     const auto num = json_to_number(v);
     if (!num)
@@ -186,9 +193,12 @@ std::variant<Scenario, std::string> from_doc(json doc) {
       (key == "name" ? s.name : s.description) = text;
     } else if (key == "controller") {
       control::ControllerKind k{};
-      if (!value.is_string() || !control::parse_controller(value.get<std::string>().c_str(), k))
-        return std::string(
-            "controller must be one of hosm, sgn, slotine, ppi, sigmoid, lpf-sgn, reaching-law");
+      if (!value.is_string() || !control::parse_controller(value.get<std::string>().c_str(), k)) {
+        std::string names;
+        for (const auto c : control::kAllControllerKinds)
+          names += (names.empty() ? "" : ", ") + std::string(control::controller_name(c));
+        return "controller must be one of " + names;
+      }
       s.controller = k;
     } else if (key == "plant") {
       err = group_from_json("plant", plant_param_table(), value, s.plant, by_symbol);
@@ -203,7 +213,7 @@ std::variant<Scenario, std::string> from_doc(json doc) {
         if (auto e = group_from_json("load", load_param_table(), json{{"condition", value["condition"]}}, tmp,
                                      false))
           return *e;
-        s.load = load_preset(static_cast<LoadCondition>(static_cast<int>(tmp.condition)));
+        s.load = load_preset(load_condition(tmp));
       }
       err = group_from_json("load", load_param_table(), value, s.load, by_symbol);
     } else if (key == "drive") {

@@ -19,6 +19,11 @@ json number_schema(const control::ParamSpec& p) {
   if (std::isfinite(p.max_value)) n[p.max_inclusive ? "maximum" : "exclusiveMaximum"] = p.max_value;
   json any = json::array({n});
   if (std::isinf(p.max_value) && p.max_inclusive) any.push_back({{"const", "inf"}});
+  if (p.names != nullptr) {  // an enumeration: its names, or (older files) the number
+    json names = json::array();
+    for (std::size_t i = 0; i < p.names->count; ++i) names.push_back(p.names->names[i]);
+    any.insert(any.begin(), json{{"enum", names}});
+  }
   json row = any.size() == 1 ? n : json{{"anyOf", any}};
   row["description"] = std::string(p.symbol) + " [" + p.unit + "]: " + p.help;
   row["default"] = p.default_value;
@@ -51,26 +56,19 @@ std::string scenario_json_schema() {
       {"reference", group_schema(control::reference_param_table())},
       {"sim", group_schema(sim_param_table())},
       {"load_profile",
-       {{"type", "array"}, {"items", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 2}}}}},
+       {{"type", "array"},
+        {"items", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 2}}}}},
       {"reference_table",
-       {{"type", "array"}, {"items", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 4}}}}},
+       {{"type", "array"},
+        {"items", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 4}}}}},
   };
-  // The two enumerations also take their names.
-  json cond_names = json::array();
-  for (int c = 0; c < 4; ++c) cond_names.push_back(load_condition_name(static_cast<LoadCondition>(c)));
-  json& cond = props["load"]["properties"]["condition"];
-  cond = {{"anyOf", json::array({cond, {{"enum", cond_names}}})}};
-  json kind_names = json::array();
-  for (std::size_t k = 0; k < control::kReferenceKindCount; ++k)
-    kind_names.push_back(control::reference_kind_name(static_cast<control::ReferenceKind>(k)));
-  json& kind = props["reference"]["properties"]["ref_kind"];
-  kind = {{"anyOf", json::array({kind, {{"enum", kind_names}}})}};
-  const json schema = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
-                       {"title", "SMC Workbench scenario (format version " + std::to_string(kScenarioFormatVersion) + ")"},
-                       {"type", "object"},
-                       {"required", {"format", "version"}},
-                       {"additionalProperties", false},
-                       {"properties", props}};
+  const json schema = {
+      {"$schema", "https://json-schema.org/draft/2020-12/schema"},
+      {"title", "SMC Workbench scenario (format version " + std::to_string(kScenarioFormatVersion) + ")"},
+      {"type", "object"},
+      {"required", {"format", "version"}},
+      {"additionalProperties", false},
+      {"properties", props}};
   return schema.dump(2) + "\n";
 }
 

@@ -7,7 +7,7 @@
 namespace smc::model {
 
 #define SMC_SENSOR_ROW(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) \
-  {{#name, sym, unit, def, lo, hi, loinc, hiinc, integ, help}, &SensorParams::name},
+  {SMC_PARAM_SPEC(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help), &SensorParams::name},
 
 namespace {
 const FieldSpec<SensorParams> kSensorTable[] = {SMC_SENSOR_PARAMS(SMC_SENSOR_ROW)};

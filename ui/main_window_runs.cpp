@@ -23,8 +23,9 @@ bool MainWindow::start_run() {
 
 bool MainWindow::run_all_controllers() {
   if (!panel_->valid()) return false;
-  for (auto k : {control::ControllerKind::hosm, control::ControllerKind::sgn,
-                 control::ControllerKind::slotine, control::ControllerKind::ppi}) {
+  for (const auto& c : control::kControllers) {
+    if (!c.paper) continue;
+    const auto k = c.kind;
     model::Scenario s = panel_->scenario();
     s.controller = k;
     s.name = std::string("paper-") + control::controller_name(k);

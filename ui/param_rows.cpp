@@ -17,35 +17,6 @@ std::vector<ParamRow> pick(const std::vector<ParamRow>& rows, std::initializer_l
   return out;
 }
 
-bool gain_applies(const char* key, control::ControllerKind kind) {
-  if (std::strcmp(key, "i_q_limit_A") == 0) return true;
-  const char* prefix = "";
-  switch (kind) {
-    case control::ControllerKind::hosm:
-      prefix = "hosm_";
-      break;
-    case control::ControllerKind::sgn:
-      prefix = "sgn_";
-      break;
-    case control::ControllerKind::slotine:
-      prefix = "slot_";
-      break;
-    case control::ControllerKind::ppi:
-      prefix = "ppi_";
-      break;
-    case control::ControllerKind::sigmoid:
-      prefix = "sigmoid_";
-      break;
-    case control::ControllerKind::lpf_sgn:
-      prefix = "lpf_";
-      break;
-    case control::ControllerKind::reaching_law:
-      prefix = "rl_";
-      break;
-  }
-  return std::strncmp(key, prefix, std::strlen(prefix)) == 0;
-}
-
 bool reference_field_applies(const char* key, control::ReferenceKind kind) {
   using K = control::ReferenceKind;
   auto starts = [key](const char* p) { return std::strncmp(key, p, std::strlen(p)) == 0; };
@@ -110,7 +81,10 @@ QString decimal_comma_hint(const QString& text) {
   return QStringLiteral("use a point as the decimal separator: %1").arg(point);
 }
 
-std::vector<ParamChoice> param_choices(const control::ParamSpec& spec) {
+namespace {
+
+// "0: first meaning; 1: second meaning" in the help: every value of the range, in order.
+std::vector<ParamChoice> help_choices(const control::ParamSpec& spec) {
   if (!spec.integer || !std::isfinite(spec.min_value) || !std::isfinite(spec.max_value) ||
       spec.max_value - spec.min_value > 8 || !spec.min_inclusive || !spec.max_inclusive)
     return {};
@@ -131,6 +105,21 @@ std::vector<ParamChoice> param_choices(const control::ParamSpec& spec) {
   if (static_cast<int>(out.size()) != hi - lo + 1) return {};
   for (int k = 0; k < static_cast<int>(out.size()); ++k)
     if (out[static_cast<std::size_t>(k)].value != lo + k) return {};
+  return out;
+}
+
+}  // namespace
+
+std::vector<ParamChoice> param_choices(const control::ParamSpec& spec) {
+  std::vector<ParamChoice> words = help_choices(spec);
+  if (spec.names == nullptr) return words;
+  // An enumeration: its names, each with the help's words for it where the help has them.
+  std::vector<ParamChoice> out;
+  for (std::size_t i = 0; i < spec.names->count; ++i) {
+    QString text = QString::fromUtf8(spec.names->names[i]);
+    if (words.size() == spec.names->count) text += QStringLiteral(" - ") + words[i].text;
+    out.push_back({static_cast<int>(i), text});
+  }
   return out;
 }
 

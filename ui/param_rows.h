@@ -35,8 +35,6 @@ std::vector<ParamRow> rows_of(std::span<const control::FieldSpec<S, V>> table, S
 /// The rows of `rows` whose key is in `keys`, in that order.
 std::vector<ParamRow> pick(const std::vector<ParamRow>& rows, std::initializer_list<const char*> keys);
 
-/// Whether a gain of the table belongs to the controller (the key's prefix; i_q_limit_A: all).
-bool gain_applies(const char* key, control::ControllerKind kind);
 /// Whether a reference parameter is used by the reference kind (ref_kind itself: no).
 bool reference_field_applies(const char* key, control::ReferenceKind kind);
 
@@ -52,9 +50,9 @@ double parse_value(const QString& text);
 /// For a text refused only for its decimal comma ("5,5"): "use a point as the decimal separator:
 /// 5.5". Empty otherwise.
 QString decimal_comma_hint(const QString& text);
-/// The choices of a two- or few-valued integer parameter, from its own help text
-/// ("0: eq. 7 ...; 1: eq. 12 ..."): every value of the range, in order. Empty when the parameter
-/// is not such a switch (the editor then shows a text field).
+/// The choices of an enumeration row (its names, with the help's words for each where the help has
+/// "0: ...; 1: ...") or of a few-valued integer switch (from its help text alone): every value of
+/// the range, in order. Empty when the parameter is neither (the editor then shows a text field).
 struct ParamChoice {
   int value;
   QString text;  ///< "eq. 7 with the |u| > 1 clause ..." (the help's words for it)

@@ -11,7 +11,7 @@
 namespace smc::ui {
 
 QString condition_label(const model::Scenario& s) {
-  switch (static_cast<model::LoadCondition>(static_cast<int>(s.load.condition))) {
+  switch (model::load_condition(s.load)) {
     case model::LoadCondition::nominal:
       return QStringLiteral("nominal");
     case model::LoadCondition::high_inertia:
@@ -27,8 +27,8 @@ QString condition_label(const model::Scenario& s) {
 QString key_gains_label(const model::Scenario& s) {
   QStringList parts;
   for (const auto& row : control::controller_gain_table())
-    if (gain_applies(row.spec.key, s.controller) && std::strcmp(row.spec.key, "i_q_limit_A") != 0 &&
-        std::strcmp(row.spec.key, "hosm_form") != 0 && std::strcmp(row.spec.key, "ppi_speed_ff") != 0)
+    if (control::controller_uses_gain(s.controller, row.spec.key) && !row.spec.integer &&
+        std::strcmp(row.spec.key, "i_q_limit_A") != 0)
       parts << QStringLiteral("%1=%2").arg(QString::fromUtf8(row.spec.symbol)).arg(s.gains.*row.field);
   return parts.join(' ');
 }
@@ -46,7 +46,8 @@ std::vector<Difference> diff(const model::Scenario& s, const model::Scenario& re
     out.push_back({QStringLiteral("controller"), QString::fromUtf8(control::controller_name(ref.controller)),
                    QString::fromUtf8(control::controller_name(s.controller))});
   for (const auto& row : control::controller_gain_table())
-    if (gain_applies(row.spec.key, s.controller) && s.gains.*row.field != ref.gains.*row.field)
+    if (control::controller_uses_gain(s.controller, row.spec.key) &&
+        s.gains.*row.field != ref.gains.*row.field)
       out.push_back({QString::fromUtf8(row.spec.symbol), num(ref.gains.*row.field), num(s.gains.*row.field)});
   if (condition_label(s) != condition_label(ref))
     out.push_back({QStringLiteral("load"), condition_label(ref), condition_label(s)});
@@ -55,10 +56,8 @@ std::vector<Difference> diff(const model::Scenario& s, const model::Scenario& re
                    s.plant.friction_enabled != 0 ? "on" : "off"});
   if (s.reference.ref_kind != ref.reference.ref_kind)
     out.push_back({QStringLiteral("reference"),
-                   QString::fromUtf8(control::reference_kind_name(
-                       static_cast<control::ReferenceKind>(static_cast<int>(ref.reference.ref_kind)))),
-                   QString::fromUtf8(control::reference_kind_name(
-                       static_cast<control::ReferenceKind>(static_cast<int>(s.reference.ref_kind))))});
+                   QString::fromUtf8(control::reference_kind_name(control::reference_kind(ref.reference))),
+                   QString::fromUtf8(control::reference_kind_name(control::reference_kind(s.reference)))});
   if (s.sim.duration_s != ref.sim.duration_s)
     out.push_back({QStringLiteral("duration"), num(ref.sim.duration_s) + " s", num(s.sim.duration_s) + " s"});
   return out;

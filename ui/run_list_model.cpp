@@ -229,8 +229,7 @@ const Run* RunListModel::baseline_for(int id) const {
 namespace {
 model::Scenario reference_for(const Run& r, const Run* baseline) {
   if (baseline) return baseline->scenario;
-  return model::paper_scenario(
-      r.scenario.controller, static_cast<model::LoadCondition>(static_cast<int>(r.scenario.load.condition)));
+  return model::paper_scenario(r.scenario.controller, model::load_condition(r.scenario.load));
 }
 }  // namespace
 

@@ -199,8 +199,8 @@ void ScenarioPanel::on_edited() {
 
 void ScenarioPanel::refresh_filters() {
   const auto kind = scenario_.controller;
-  gains_->filter([kind](const char* key) { return gain_applies(key, kind); });
-  const auto rk = static_cast<control::ReferenceKind>(static_cast<int>(scenario_.reference.ref_kind));
+  gains_->filter([kind](const char* key) { return control::controller_uses_gain(kind, key); });
+  const auto rk = control::reference_kind(scenario_.reference);
   reference_form_->filter([rk](const char* key) { return reference_field_applies(key, rk); });
   dc_amplitude_->setVisible(static_cast<int>(scenario_.load.condition) ==
                             static_cast<int>(model::LoadCondition::dc_load));

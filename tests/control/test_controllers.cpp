@@ -106,12 +106,22 @@ class TestControllers : public QObject {
     // theta_err = 0.3 - 0.1 = 0.2, omega_err = 2 - 0.5 = 1.5.
     const PositionControllerIn in{0.1, 0.5, 0.3, 2.0};
     const ControllerGains g{};
-    const double expected_s[] = {1.5 + 1.0 * 0.2, 1.5 + 5.0 * 0.2, 1.5 + 10.0 * 0.2, 1.5 + 100.0 * 0.2,
-                                 1.5 + 5.0 * 0.2, 1.5 + 5.0 * 0.2, 1.5 + 5.0 * 0.2};
-    for (std::size_t i = 0; i < kControllerCount; ++i) {
+    // Each controller's s uses the beta of its registry entry, a gain the controller itself owns.
+    for (const auto& c : kControllers) {
       PositionControllerState st;
-      const auto out = position_controller_step(kAllControllerKinds[i], g, st, in, 1e-3);
-      QVERIFY2(near(out.s_rad_per_s, expected_s[i]), controller_name(kAllControllerKinds[i]));
+      const auto out = position_controller_step(c.kind, g, st, in, 1e-3);
+      QVERIFY2(near(out.s_rad_per_s, 1.5 + static_cast<double>(g.*c.beta) * 0.2), c.name);
+      for (std::size_t row = 0; row < controller_gain_table().size(); ++row) {
+        const auto& r = controller_gain_table()[row];
+        if (r.field == c.beta || r.field == c.bound) QVERIFY2(controller_uses_gain(c.kind, row), r.spec.key);
+      }
+    }
+    {
+      PositionControllerState st;  // and the paper's: beta_hosm = 1, beta_slot = 10, PPI's KPP = 100
+      QVERIFY(near(position_controller_step(ControllerKind::hosm, g, st, in, 1e-3).s_rad_per_s, 1.5 + 0.2));
+      QVERIFY(
+          near(position_controller_step(ControllerKind::slotine, g, st, in, 1e-3).s_rad_per_s, 1.5 + 2.0));
+      QVERIFY(near(position_controller_step(ControllerKind::ppi, g, st, in, 1e-3).s_rad_per_s, 1.5 + 20.0));
     }
     // Ahead of the reference: every first-order law pushes back with negative current.
     PositionControllerState st;
@@ -155,6 +165,19 @@ class TestControllers : public QObject {
     QCOMPARE(step_at_s(ControllerKind::slotine, g, st, 2.0).i_qse_ref_A, -9.0);        // sat = 1
     QCOMPARE(step_at_s(ControllerKind::slotine, g, st, -50.0).i_qse_ref_A, 9.0);
     QCOMPARE(step_at_s(ControllerKind::slotine, g, st, 0.0).i_qse_ref_A, 0.0);
+  }
+
+  void tanhLaw() {
+    ControllerGains g{};  // k = 9 A, phi = 0.1 rad/s
+    PositionControllerState st;
+    QVERIFY(near(step_at_s(ControllerKind::tanh_sgn, g, st, 0.1).i_qse_ref_A, -9.0 * std::tanh(1.0)));
+    QVERIFY(near(step_at_s(ControllerKind::tanh_sgn, g, st, -0.05).i_qse_ref_A, 9.0 * std::tanh(0.5)));
+    QCOMPARE(step_at_s(ControllerKind::tanh_sgn, g, st, 0.0).i_qse_ref_A, 0.0);
+    // Smooth: the slope at s = 0 is k/phi = 90 A per rad/s, and far out it is the signum law's -k.
+    QVERIFY(near(step_at_s(ControllerKind::tanh_sgn, g, st, 1e-6).i_qse_ref_A, -90.0 * 1e-6));
+    const auto far = step_at_s(ControllerKind::tanh_sgn, g, st, 50.0);
+    QVERIFY(near(far.i_qse_ref_A, -9.0) && !far.saturated);
+    QCOMPARE(QString(controller_name(ControllerKind::tanh_sgn)), QString("tanh"));
   }
 
   void sigmoidLaw() {

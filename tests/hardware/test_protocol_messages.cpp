@@ -326,8 +326,10 @@ class TestProtocolMessages : public QObject {
   }
 
   void malformedPayloadsAreRefused() {
-    QCOMPARE(decode_payload<SelectController>({7}), DecodeStatus::malformed);  // kControllerCount = 7
-    QCOMPARE(decode_payload<SelectController>({6}), DecodeStatus::ok);
+    // One past the registry's last controller is refused, the last one taken.
+    constexpr auto n = static_cast<std::uint8_t>(smc::control::kControllerCount);
+    QCOMPARE(decode_payload<SelectController>({n}), DecodeStatus::malformed);
+    QCOMPARE(decode_payload<SelectController>({static_cast<std::uint8_t>(n - 1)}), DecodeStatus::ok);
     QCOMPARE(decode_payload<StartRun>({0, 0, 0, 0, 0, 0, 0, 0}), DecodeStatus::malformed);  // decimation 0
     QCOMPARE(decode_payload<StartRun>({1, 0, 0, 0, 0, 0, 0, 1}), DecodeStatus::ok);         // PIL
     QCOMPARE(decode_payload<StartRun>({1, 0, 0, 0, 0, 0, 0, 2}), DecodeStatus::malformed);  // no mode 2

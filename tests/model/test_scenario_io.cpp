@@ -348,6 +348,69 @@ class TestScenarioIo : public QObject {
         << QStringList{"not valid JSON", "line "};
     QTest::addRow("empty file") << "" << QStringList{"not valid JSON"};
   }
+  // Enumeration rows (control::ParamSpec::names): files hold their names; a file of before the names
+  // (numbers) still reads; a name that is none is refused with the names allowed.
+  void enumerationRowsUseNames_data() {
+    QTest::addColumn<QString>("group");
+    QTest::addColumn<QString>("key");
+    QTest::addColumn<QString>("name");
+    QTest::addColumn<double>("value");
+    QTest::newRow("inverter mode") << "inverter"
+                                   << "mode"
+                                   << "pwm" << 1.0;
+    QTest::newRow("modulation") << "inverter"
+                                << "modulation"
+                                << "sinusoidal" << 0.0;
+    QTest::newRow("plant integration") << "sim"
+                                       << "integration"
+                                       << "rk4" << 1.0;
+    QTest::newRow("HOSM form") << "gains"
+                               << "hosm_form"
+                               << "eq12" << 1.0;
+    QTest::newRow("reference kind") << "reference"
+                                    << "ref_kind"
+                                    << "step" << 2.0;
+  }
+  void enumerationRowsUseNames() {
+    QFETCH(QString, group);
+    QFETCH(QString, key);
+    QFETCH(QString, name);
+    QFETCH(double, value);
+    const auto value_of = [&](const Scenario& sc) {
+      double v = std::nan("");
+      for_each_group(sc, [&](const char* g, auto table, auto& params) {
+        for (const auto& row : table)
+          if (group == g && key == row.spec.key) v = static_cast<double>(params.*row.field);
+      });
+      return v;
+    };
+    const std::string head = R"({"format": "smc-workbench-scenario", "version": 2, ")" + group.toStdString() +
+                             R"(": {")" + key.toStdString() + R"(": )";
+    const auto by_name = scenario_from_json(head +
+                                            ""
+                                            " + name.toStdString() + "
+                                            "}}");
+    QVERIFY2(std::holds_alternative<Scenario>(by_name), qPrintable(error_of(by_name)));
+    QCOMPARE(value_of(std::get<Scenario>(by_name)), value);
+    const auto by_number = scenario_from_json(head + QString::number(value).toStdString() + "}}");
+    QVERIFY2(std::holds_alternative<Scenario>(by_number), qPrintable(error_of(by_number)));
+    QCOMPARE(value_of(std::get<Scenario>(by_number)), value);
+    // Written as the name, and read back.
+    const QJsonObject doc =
+        QJsonDocument::fromJson(QByteArray::fromStdString(scenario_to_json(std::get<Scenario>(by_name))))
+            .object();
+    QCOMPARE(doc[group].toObject()[key].toString(), name);
+    // A wrong name lists the allowed ones.
+    const auto bad = scenario_from_json(head + "\"zigzag\"}}");
+    QVERIFY(std::holds_alternative<std::string>(bad));
+    const QString e = error_of(bad);
+    QVERIFY2(e.contains(group + "." + key) && e.contains("zigzag") && e.contains(name), qPrintable(e));
+    // And an override by name, as on the command line.
+    Scenario s;
+    QVERIFY(!apply_scenario_override(s, (group + "." + key + "=" + name).toStdString()));
+    QCOMPARE(value_of(s), value);
+  }
+
   void refusalsNameTheirKey() {
     QFETCH(QString, doc);
     QFETCH(QStringList, expected);
