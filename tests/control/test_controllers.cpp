@@ -36,8 +36,8 @@ class TestControllers : public QObject {
   Q_OBJECT
  private slots:
   void namesRoundTrip() {
-    QCOMPARE(kControllerCount, std::size_t{7});
-    const char* expected[] = {"hosm", "sgn", "slotine", "ppi", "sigmoid", "lpf-sgn", "reaching-law"};
+    QCOMPARE(kControllerCount, std::size_t{8});
+    const char* expected[] = {"hosm", "sgn", "slotine", "ppi", "sigmoid", "lpf-sgn", "reaching-law", "tanh"};
     for (std::size_t i = 0; i < kControllerCount; ++i) {
       const auto kind = static_cast<ControllerKind>(i);
       QCOMPARE(QString(controller_name(kind)), QString(expected[i]));
@@ -70,7 +70,7 @@ class TestControllers : public QObject {
       {"ppi_speed_ff", 0.0}, {"sigmoid_beta_per_s", 5.0}, {"sigmoid_k_A", 9.0},
       {"sigmoid_delta_rad_per_s", 0.05}, {"lpf_beta_per_s", 5.0}, {"lpf_k_A", 9.0},
       {"lpf_cutoff_Hz", 50.0}, {"rl_beta_per_s", 5.0}, {"rl_KL_A_s_per_rad", 5.0}, {"rl_U_A", 1.0},
-      {"i_q_limit_A", 15.0}};
+      {"i_q_limit_A", 15.0}, {"tanh_beta_per_s", 5.0}, {"tanh_k_A", 9.0}, {"tanh_phi_rad_per_s", 0.1}};
     // clang-format on
     const auto table = controller_gain_table();
     QCOMPARE(table.size(), std::size(expected));

@@ -384,12 +384,9 @@ class TestScenarioIo : public QObject {
       });
       return v;
     };
-    const std::string head = R"({"format": "smc-workbench-scenario", "version": 2, ")" + group.toStdString() +
-                             R"(": {")" + key.toStdString() + R"(": )";
-    const auto by_name = scenario_from_json(head +
-                                            ""
-                                            " + name.toStdString() + "
-                                            "}}");
+    const std::string head = "{\"format\": \"smc-workbench-scenario\", \"version\": 2, \"" +
+                             group.toStdString() + "\": {\"" + key.toStdString() + "\": ";
+    const auto by_name = scenario_from_json(head + "\"" + name.toStdString() + "\"}}");
     QVERIFY2(std::holds_alternative<Scenario>(by_name), qPrintable(error_of(by_name)));
     QCOMPARE(value_of(std::get<Scenario>(by_name)), value);
     const auto by_number = scenario_from_json(head + QString::number(value).toStdString() + "}}");
@@ -409,6 +406,9 @@ class TestScenarioIo : public QObject {
     Scenario s;
     QVERIFY(!apply_scenario_override(s, (group + "." + key + "=" + name).toStdString()));
     QCOMPARE(value_of(s), value);
+    // A number out of range names the allowed names too.
+    const auto out = apply_scenario_override(s, (group + "." + key + "=7").toStdString());
+    QVERIFY2(out && QString::fromStdString(*out).contains(name), out ? out->c_str() : "accepted");
   }
 
   void refusalsNameTheirKey() {

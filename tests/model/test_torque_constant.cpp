@@ -4,11 +4,14 @@
 // ignored torque_includes_p, so with the paper's literal eq. 2 (torque_includes_p = 0) they were off
 // by the factor p.
 #include <QTest>
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "model/gain_bounds.h"
 #include "model/machine.h"
 #include "model/runner.h"
+#include "model/scenario.h"
 
 using namespace smc::model;
 using smc::control::ControllerKind;
@@ -62,6 +65,25 @@ class TestTorqueConstant : public QObject {
     QVERIFY2(note.find("needs about 12 A") != std::string::npos, note.c_str());
     s.load.T0_N_m = 8.0 * Kt / (1.0 + s.load.ripple_ratio);  // within the bound: no note
     QCOMPARE(load_capacity_note(s), std::string());
+  }
+
+  // Every controller's own output bound (its registry entry) decides the note: a load needing 1 A
+  // more than the bound is named with that gain's key. (sigmoid and lpf-sgn, bounded by k, had no
+  // note below the 15 A limit: the bounds were a switch over three controllers.)
+  void dcLoadNoteUsesEachControllersBound() {
+    for (const auto& c : smc::control::kControllers) {
+      Scenario s = paper_scenario(c.kind, LoadCondition::dc_load);
+      const double Kt = plant_torque_per_A(s.plant, static_cast<double>(s.drive.i_dse_ref_A));
+      const double bound_A =
+          std::min(static_cast<double>(s.gains.*c.bound), static_cast<double>(s.gains.i_q_limit_A));
+      s.load.T0_N_m = (bound_A + 1.0) * Kt / (1.0 + s.load.ripple_ratio);
+      const std::string note = load_capacity_note(s);
+      const char* key = "";
+      for (const auto& row : smc::control::controller_gain_table())
+        if (row.field == c.bound) key = row.spec.key;
+      QVERIFY2(note.find(std::string("(") + key + ")") != std::string::npos,
+               (std::string(c.name) + ": " + note).c_str());
+    }
   }
 };
 
