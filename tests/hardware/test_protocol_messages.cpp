@@ -395,7 +395,7 @@ class TestProtocolMessages : public QObject {
   }
 
   void invalidStructsAreNotEncoded() {
-    QVERIFY(encode(SelectController{static_cast<ControllerKind>(7)}).empty());
+    QVERIFY(encode(SelectController{static_cast<ControllerKind>(smc::control::kControllerCount)}).empty());
     QVERIFY(encode(StartRun{0, 0, 0}).empty());
     QVERIFY(encode(ParamValue{{}, static_cast<ParamStatus>(kParamStatusCount), 0.0}).empty());
     Status s;
