@@ -19,7 +19,6 @@ real_t raw_command_A(ControllerKind kind, const ControllerGains& g, PositionCont
     return law;
   switch (kind) { SMC_CONTROLLERS(SMC_CONTROLLER_CASE) }
 #undef SMC_CONTROLLER_CASE
-  static_cast<void>(in);  // used only by some laws
   return real_t(0);
 }
 

@@ -5,9 +5,9 @@
 // sample period, never a clock read). Output: i*_qse [A], limited to +-i_q_limit_A, the sliding
 // variable s = omega_err + beta*theta_err of eq. (9) with the kind's beta, and whether the limit cut.
 //
-//   hosm          eqs. (7)/(12), super_twisting.h, i* = u_max*u          (judgements 4, 5)
-//   sgn           eq. (13), slotine eq. (14), sigmoid, reaching-law, lpf-sgn: switching_laws.h
-//   ppi           nested P/PI with conditional-integration anti-windup, ppi.h (judgement 7)
+// Which law and which beta each kind uses is its registry entry (control/controller_params.h,
+// SMC_CONTROLLERS); the laws are in super_twisting.h (hosm, eqs. 7/12), switching_laws.h (the
+// first-order laws) and ppi.h (nested P/PI with anti-windup, judgement 7).
 //
 // State holds every law's memory; only the selected law's part advances. Call reset() when
 // switching kinds or after a fault. No heap, no exceptions. A non-finite input gives 0 A with
