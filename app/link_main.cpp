@@ -216,7 +216,10 @@ int cmd_set(const Args& a) {
       return 2;
     }
     bool ok = false;
-    const double v = QString::fromStdString(item.substr(eq + 1)).toDouble(&ok);
+    double v = QString::fromStdString(item.substr(eq + 1)).toDouble(&ok);
+    // An enumeration row also takes its names ("hosm_form=eq12"); the wire carries the number.
+    const control::ParamSpec* spec = protocol::param_spec(id);
+    if (!ok && spec != nullptr) ok = control::parse_param_name(*spec, item.substr(eq + 1).c_str(), v);
     if (!ok) {
       std::fprintf(stderr, "smc-link: '%s' is not a number\n", item.substr(eq + 1).c_str());
       return 2;
