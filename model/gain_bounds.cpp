@@ -3,13 +3,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "model/machine.h"
+
 namespace smc::model {
 
 GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
   GainBounds b;
   const auto& p = s.plant;
-  const double Lr = p.L_lr_H + p.L_m_H;
-  b.Kt_N_m_per_A = 1.5 * p.pole_pairs * p.L_m_H * p.L_m_H / Lr * static_cast<double>(s.drive.i_dse_ref_A);
+  b.Kt_N_m_per_A = torque_constant_N_m_per_A(p, static_cast<double>(s.drive.i_dse_ref_A));
   const double J = p.J_kg_m2 + s.load.J_added_kg_m2;
   b.gamma_nominal = b.Kt_N_m_per_A * static_cast<double>(s.gains.hosm_u_max_A) / J;
   b.Gamma_m = b.gamma_nominal * (1.0 - gamma_uncertainty);
@@ -47,7 +48,7 @@ GainBounds estimate_gain_bounds(const Scenario& s, double gamma_uncertainty) {
   b.phi.smooth_friction = fr_max / J;
   if (p.friction_enabled != 0.0)
     b.phi.coulomb_reversal = (p.F_c_N_m + p.F_s_N_m) / p.delta_fric_rad_per_s * a_max / J;
-  const auto cond = static_cast<LoadCondition>(static_cast<int>(s.load.condition));
+  const auto cond = load_condition(s.load);
   if (cond == LoadCondition::dc_load) {
     const double ripple =
         std::abs(s.load.T0_N_m) * s.load.ripple_ratio * 2.0 * std::numbers::pi * s.load.ripple_Hz;
