@@ -170,14 +170,22 @@ std::string params_section() {
     const std::size_t rows = param_table_size(table);
     o << (t ? "\n" : "") << "**Table " << t << " `" << param_table_name(table) << "`** (section byte " << t
       << ", " << rows << " rows):\n\n";
-    o << "| row | key | unit | min | max | min incl. | max incl. | integer | default |\n";
-    o << "|---:|---|---|---:|---:|---|---|---|---:|\n";
+    o << "| row | key | unit | min | max | min incl. | max incl. | integer | default | values |\n";
+    o << "|---:|---|---|---:|---:|---|---|---|---:|---|\n";
     for (std::size_t r = 0; r < rows; ++r) {
       const smc::control::ParamSpec& s = *param_spec({table, static_cast<std::uint16_t>(r)});
       const auto yn = [](bool b) { return b ? "yes" : "no"; };
       o << "| " << r << " | `" << s.key << "` | `" << s.unit << "` | " << number(s.min_value) << " | "
         << number(s.max_value) << " | " << yn(s.min_inclusive) << " | " << yn(s.max_inclusive) << " | "
-        << yn(s.integer) << " | " << number(s.default_value) << " |\n";
+        << yn(s.integer) << " | " << number(s.default_value) << " | ";
+      // An enumeration row travels as its index; the names are what files and the CLI write.
+      if (s.names) {
+        for (std::size_t k = 0; k < s.names->count; ++k)
+          o << (k ? ", " : "") << k << " `" << s.names->names[k] << "`";
+      } else {
+        o << "—";
+      }
+      o << " |\n";
     }
   }
   return o.str();

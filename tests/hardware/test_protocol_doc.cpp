@@ -86,7 +86,7 @@ class TestProtocolDoc : public QObject {
     QVERIFY2(!kinds.isEmpty(), "docs/protocol.md has no generated section \"kinds\"");
 
     // 1. The parameter tables: "**Table N `name`**", then rows | row | key | unit | min | max |
-    // min incl. | max incl. | integer | default |. Each table's section byte and row count first.
+    // min incl. | max incl. | integer | default | values |. Each table's section byte and row count first.
     struct Row {
       QString key, unit;
       double min, max, def;
@@ -101,7 +101,7 @@ class TestProtocolDoc : public QObject {
         continue;
       }
       const QStringList c = cells(line);
-      if (c.size() != 9 || c[0] == QLatin1String("row")) continue;
+      if (c.size() != 10 || c[0] == QLatin1String("row")) continue;
       QVERIFY(!tables.isEmpty());
       QCOMPARE(c[0].toInt(), tables.back().second.size());  // rows in order
       tables.back().second.append(

@@ -1,6 +1,7 @@
 // TargetSession runs against a fake backend (target_rig.h): telemetry numbering, batch sizes and the
 // end of a run, duration, STOP, dropped frames, the watchdog ramp and fault, backend faults, unknown
 // and malformed frames, the link going away, and zero heap allocations over a long run.
+#include "control/controller_params.h"
 #include "target_rig.h"
 #include "tests/support/counting_new.h"
 
@@ -258,7 +259,7 @@ class TestTargetRun : public QObject {
     s = r.sink.status();
     QCOMPARE(s.answers, std::uint8_t{0x02});
     QCOMPARE(s.result, CommandResult::malformed);
-    r.send_raw(0x20, {7});  // no such controller
+    r.send_raw(0x20, {static_cast<std::uint8_t>(smc::control::kControllerCount)});  // no such controller
     QCOMPARE(r.sink.status().result, CommandResult::malformed);
     QCOMPARE(r.session.counters().malformed, std::uint64_t{3});
     QCOMPARE(r.session.counters().unknown, std::uint64_t{2});
