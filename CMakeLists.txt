@@ -38,7 +38,9 @@ find_package(QCustomPlotQt6 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
-# Dependency direction: app -> ui -> {model, hardware} -> control
+# Dependency direction: app -> ui -> {model, hardware} -> control, one line per library in
+# cmake/layers.cmake; each library exposes only its own headers (smc_layer_library).
+include(cmake/layers.cmake)
 add_subdirectory(control)
 add_subdirectory(model)
 add_subdirectory(hardware)

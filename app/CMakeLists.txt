@@ -43,3 +43,8 @@ add_executable(smc-link link_main.cpp link_pil.cpp pil_client.cpp scenario_args.
 target_link_libraries(smc-link PRIVATE smc_hardware smc_model smc_protocol smc_control Qt6::Core Qt6::Network Qt6::SerialPort
                       CLI11::CLI11 smc_warnings)
 install(TARGETS smc-link RUNTIME DESTINATION bin)
+
+# Each executable includes app/'s own headers as "app/..." (cmake/layers.cmake: app is on top).
+foreach(exe smc-sim smc-workbench smc-workbench-bench smc-target smc-link-bench smc-link)
+  smc_top_headers(${exe} app)
+endforeach()

@@ -13,14 +13,13 @@ add_library(smc_hardware STATIC
   link_thread.cpp
 )
 set_target_properties(smc_hardware PROPERTIES AUTOMOC ON)
-target_include_directories(smc_hardware PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smc_hardware PRIVATE smc_protocol smc_control Qt6::Core Qt6::Network Qt6::SerialPort smc_warnings)
+smc_layer_library(smc_hardware)
+target_link_libraries(smc_hardware PRIVATE Qt6::Core Qt6::Network Qt6::SerialPort smc_warnings)
 
 # The pre-shared key and HMAC-SHA-256 of the link's authentication (protocol/auth.h) on the desktop:
 # libsodium (Debian libsodium-dev). No Qt: smc-target links it as well as the host library.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 add_library(smc_key_auth STATIC key_auth.cpp)
-target_include_directories(smc_key_auth PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smc_key_auth PUBLIC smc_protocol PRIVATE PkgConfig::SODIUM smc_warnings)
-target_link_libraries(smc_hardware PUBLIC smc_key_auth)
+smc_layer_library(smc_key_auth)
+target_link_libraries(smc_key_auth PRIVATE PkgConfig::SODIUM smc_warnings)

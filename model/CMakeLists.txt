@@ -18,5 +18,5 @@ add_library(smc_model STATIC
   load.cpp
   reference_table.cpp
 )
-target_include_directories(smc_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smc_model PRIVATE smc_control Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)
+smc_layer_library(smc_model)
+target_link_libraries(smc_model PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)

@@ -4,6 +4,7 @@ function(smc_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE Qt6::Test ${T_LIBS} smc_warnings)
+  smc_top_headers(${name} tests)  # "tests/support/..."; the libraries' headers come with T_LIBS
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 600)
 endfunction()
@@ -25,6 +26,9 @@ add_subdirectory(app)
 add_subdirectory(ui)
 add_subdirectory(hardware)
 add_subdirectory(fuzz)
+
+# The layering (cmake/layers.cmake) over every source file, and no OPTIONAL include of project files.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 
 # A deliberate race that the tsan preset must report (not a test: it fails by design; see the file).
 if(SMC_SANITIZE STREQUAL "thread")

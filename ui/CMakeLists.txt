@@ -23,10 +23,8 @@ add_library(smc_ui STATIC
   target_panel.cpp
   target_stats_view.cpp
 )
-target_include_directories(smc_ui PUBLIC ${PROJECT_SOURCE_DIR})
+smc_layer_library(smc_ui)
 target_link_libraries(smc_ui
-  PRIVATE Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings
-  # The Target dock (target_panel.cpp): the host side of the link, in its own thread.
-  smc_hardware)
+  PRIVATE Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings)
 # Development: the Presets menu finds the source tree's scenarios when not installed (ui/presets.h).
 target_compile_definitions(smc_ui PRIVATE SMC_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")

@@ -3,5 +3,5 @@
 # The file list is sources.cmake (shared with the fuzzer and the firmware build).
 include(sources.cmake)
 add_library(smc_protocol STATIC ${SMC_PROTOCOL_SOURCES})
-target_include_directories(smc_protocol PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smc_protocol PRIVATE smc_control smc_target_code smc_warnings)
+smc_layer_library(smc_protocol)
+target_link_libraries(smc_protocol PRIVATE smc_target_code smc_warnings)

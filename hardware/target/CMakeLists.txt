@@ -3,5 +3,5 @@
 # The file list is sources.cmake (shared with the firmware build).
 include(sources.cmake)
 add_library(smc_target_core STATIC ${SMC_TARGET_CORE_SOURCES})
-target_include_directories(smc_target_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smc_target_core PUBLIC smc_protocol smc_control PRIVATE smc_target_code smc_warnings)
+smc_layer_library(smc_target_core)
+target_link_libraries(smc_target_core PRIVATE smc_target_code smc_warnings)
