@@ -1,4 +1,4 @@
-smc_add_test(test_smc_sim_cli SOURCES test_smc_sim_cli.cpp LIBS Qt6::Core)
+smc_add_test(test_smc_sim_cli SOURCES test_smc_sim_cli.cpp LIBS Qt6::Core smc_model)
 target_compile_definitions(test_smc_sim_cli PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
 add_dependencies(test_smc_sim_cli smc-sim)
 smc_add_test(test_smc_sim_run SOURCES test_smc_sim_run.cpp LIBS Qt6::Core smc_model smc_control)

@@ -1,12 +1,17 @@
 // The smc-sim command line as a user runs it: outputs, summary, help and error handling.
 #include <QFile>
-#include <QJsonDocument>
 #include <QJsonArray>
+#include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QTest>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 
+#include "model/experiments.h"
+#include "model/friction.h"
 #include "run_smc_sim.h"
 
 namespace {
@@ -34,13 +39,40 @@ class TestSmcSimCli : public QObject {
     for (const char* k :
          {"peak_torque_N_m", "peak_current_A", "time_to_95pct_sync_s", "final_speed_rad_per_s"})
       QVERIFY2(o.contains(k), k);
-    // A 3 hp machine started DOL: several times rated torque (14.96 N m) and current (9 A rms)
-    // at the peak, up to speed within a second, a little below synchronous speed at no load.
-    QVERIFY(o["peak_torque_N_m"].toDouble() > 3 * 14.96);
-    QVERIFY(o["peak_current_A"].toDouble() > 3 * 9 * 1.414);
-    QVERIFY(o["time_to_95pct_sync_s"].toDouble() > 0.05 && o["time_to_95pct_sync_s"].toDouble() < 1.0);
+    // The figures are the model's own: run_dol with the same settings, to the 6 digits printed.
+    smc::model::DolSettings settings;
+    settings.supply = {230.0, 50.0};
+    settings.duration_s = 1.0;
+    settings.integrator = {smc::model::Method::rk4, 10e-6};  // the CLI's defaults (--method, --step-us)
+    const auto model = smc::model::run_dol(smc::model::PlantParams{}, settings, {});
+    QVERIFY(std::holds_alternative<smc::model::DolSummary>(model));
+    const auto& m = std::get<smc::model::DolSummary>(model);
+    QVERIFY(m.time_to_95pct_sync_s.has_value());
+    const auto same = [](double printed, double exact) {
+      return std::abs(printed - exact) <= 5e-6 * std::abs(exact);
+    };
     const double w_final = o["final_speed_rad_per_s"].toDouble();
-    QVERIFY(w_final > 0.97 * 157.08 && w_final < 157.08);
+    const double t95_s = o["time_to_95pct_sync_s"].toDouble();
+    QVERIFY2(same(o["peak_torque_N_m"].toDouble(), m.peak_torque_N_m), qPrintable(lines[0]));
+    QVERIFY2(same(o["peak_current_A"].toDouble(), m.peak_current_A), qPrintable(lines[0]));
+    QVERIFY2(same(t95_s, *m.time_to_95pct_sync_s), qPrintable(lines[0]));
+    QVERIFY2(same(w_final, m.final_speed_rad_per_s), qPrintable(lines[0]));
+    // ... and the physics of a 3 hp machine started DOL: several times rated torque (14.96 N m) and
+    // current (9 A rms) at the peak, up to speed within a second, a little below synchronous speed
+    // (2 pi 50 / 2 rad/s) at no load: the steady-state torque at that slip is the friction's there.
+    const double w_sync = 2 * std::numbers::pi * 50.0 / 2;
+    QVERIFY(o["peak_torque_N_m"].toDouble() > 3 * 14.96);
+    QVERIFY(o["peak_current_A"].toDouble() > 3 * 9 * std::numbers::sqrt2);
+    QVERIFY(t95_s > 0.05 && t95_s < 1.0);
+    QVERIFY(w_final > 0.97 * w_sync && w_final < w_sync);
+    const auto steady =
+        smc::model::run_locked_steady_state(smc::model::PlantParams{}, settings.supply, 1 - w_final / w_sync);
+    QVERIFY(std::holds_alternative<smc::model::SteadyStateResult>(steady));
+    const double T_final_N_m = std::get<smc::model::SteadyStateResult>(steady).torque_N_m;
+    qInfo("final speed %.6g rad/s: steady-state torque %.4g N m", w_final, T_final_N_m);
+    const double T_friction_N_m = smc::model::friction_terms(smc::model::PlantParams{}, w_final).total_N_m();
+    QVERIFY2(std::abs(T_final_N_m - T_friction_N_m) < 0.02 * T_friction_N_m,
+             qPrintable(QString("%1 vs friction %2 N m").arg(T_final_N_m).arg(T_friction_N_m)));
 
     QFile f(csv);
     QVERIFY(f.open(QIODevice::ReadOnly));
@@ -49,10 +81,26 @@ class TestSmcSimCli : public QObject {
     QVERIFY(rows[0].startsWith(
         "t [s],i_ds [A],i_qs [A],i_dr [A],i_qr [A],i_dm [A],i_qm [A],i_a [A],i_b [A],i_c [A],"
         "omega_r [rad/s],theta_r [rad],T_e [N m]"));
+    // The CSV is the same run, sampled as the summary was: its largest |T_e| and phase current are
+    // the peaks, and its speed first reaches 95 % of synchronous at t95 (to the CSV's 9 digits).
+    double T_max_N_m = 0, i_max_A = 0, t_cross_s = -1;
+    for (qsizetype k = 1; k < rows.size(); ++k) {
+      const auto c = rows[k].split(',');
+      T_max_N_m = std::max(T_max_N_m, std::abs(c[12].toDouble()));
+      for (int phase : {7, 8, 9}) i_max_A = std::max(i_max_A, std::abs(c[phase].toDouble()));
+      if (t_cross_s < 0 && c[10].toDouble() >= 0.95 * w_sync) t_cross_s = c[0].toDouble();
+    }
+    const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-8 * std::abs(b); };
+    QVERIFY2(close(T_max_N_m, m.peak_torque_N_m),
+             qPrintable(QString("%1 vs %2").arg(T_max_N_m).arg(m.peak_torque_N_m)));
+    QVERIFY2(close(i_max_A, m.peak_current_A),
+             qPrintable(QString("%1 vs %2").arg(i_max_A).arg(m.peak_current_A)));
+    QVERIFY2(std::abs(t_cross_s - *m.time_to_95pct_sync_s) < 1e-9,
+             qPrintable(QString("%1 vs %2").arg(t_cross_s).arg(*m.time_to_95pct_sync_s)));
     const auto last = rows.back().split(',');
     QCOMPARE(last.size(), 13);
     QCOMPARE(last[0].toDouble(), 1.0);
-    QVERIFY(std::abs(last[10].toDouble() - w_final) < 1e-3);
+    QVERIFY(same(last[10].toDouble(), w_final));
   }
 
   void helpDocumentsOptions() {

@@ -60,6 +60,14 @@ double csv_rounding(double v) {
   return v == 0.0 ? 0.0 : 0.5 * std::pow(10.0, std::floor(std::log10(std::abs(v))) - 8.0);
 }
 
+// A printed real-time factor (rounded to a unit) against the simulated time and the printed wall
+// time per run (rounded to ms_half_unit): |factor - sim / wall| within the two roundings.
+bool real_time_factor_consistent(double factor, double sim_s, double wall_ms, double ms_half_unit) {
+  if (!(factor >= 0 && wall_ms > 0 && std::isfinite(factor) && std::isfinite(wall_ms))) return false;
+  const double exact = 1000.0 * sim_s / wall_ms;
+  return std::abs(factor - exact) <= 0.5 + exact * ms_half_unit / wall_ms + 1e-9;
+}
+
 double max_abs_theta_err_over_positive_time(const Csv& c) {
   const int t = c.column("t [s]"), e = c.column("theta_err [rad]");
   double m = 0.0;
@@ -282,9 +290,60 @@ class TestSmcSimRun : public QObject {
   }
 
   void benchPrintsFigures() {
-    const auto r = run({"bench", "paper", "--runs", "1"});
+    // Three modes, --runs 3: the default mode 3 runs, the two RK4 modes one each (at least 1, runs / 5).
+    // Each line's figures agree with each other: real-time factor = simulated s / median wall s, to
+    // the printed rounding (the factor to a unit, the time to 1 us; a loaded machine may print 0x).
+    const auto r = run({"bench", "paper", "--runs", "3"});
     QVERIFY2(r.code == 0, qPrintable(r.err));
-    QVERIFY2(r.out.contains("real time"), qPrintable(r.out));
+    static const QRegularExpression line_re(
+        R"(^paper run, [^:]+: (\d+) runs, median ([0-9.]+) ms wall per ([0-9.e+-]+) s run, (\d+)x real time \(first run ([0-9.]+) ms\)$)",
+        QRegularExpression::MultilineOption);
+    auto it = line_re.globalMatch(r.out);
+    QList<int> runs;
+    while (it.hasNext()) {
+      const auto m = it.next();
+      runs << m.captured(1).toInt();
+      const double ms = m.captured(2).toDouble(), sim_s = m.captured(3).toDouble();
+      const double speed_up = m.captured(4).toDouble(), first_ms = m.captured(5).toDouble();
+      QVERIFY2(ms > 0 && std::isfinite(ms) && first_ms > 0 && std::isfinite(first_ms),
+               qPrintable(m.captured(0)));
+      QCOMPARE(sim_s, 2.0);  // the paper run
+      QVERIFY2(real_time_factor_consistent(speed_up, sim_s, ms, 0.0005), qPrintable(m.captured(0)));
+    }
+    QCOMPARE(runs, (QList<int>{3, 1, 1}));
+    static const QRegularExpression err_re(
+        R"(max \|theta\(default\) - theta\(RK4 1 us\)\| = ([0-9.e+-]+) rad; )"
+        R"(PWM mode differs from the average model by ([0-9.e+-]+) rad)");
+    const auto e = err_re.match(r.out);
+    QVERIFY2(e.hasMatch(), qPrintable(r.out));
+    // The same figure as test_closed_loop's defaultIntegrationMatchesRk4At1us (README "Performance").
+    const double err_rad = e.captured(1).toDouble(), pwm_rad = e.captured(2).toDouble();
+    QVERIFY2(err_rad > 0 && err_rad < 1e-5, qPrintable(e.captured(0)));
+    QVERIFY2(pwm_rad > err_rad && std::isfinite(pwm_rad), qPrintable(e.captured(0)));
+  }
+
+  void benchDolPrintsConsistentFigures() {
+    const auto r = run({"bench", "dol", "--runs", "3", "--duration", "0.05", "--step-us", "10"});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    static const QRegularExpression re(
+        R"(^dol ([0-9.e+-]+) s simulated, RK4 h = ([0-9.e+-]+) us, (\d+) runs: median ([0-9.]+) ms wall )"
+        R"(\(min ([0-9.]+), max ([0-9.]+)\), (\d+)x real time, ([0-9.]+) ns per step)");
+    const auto m = re.match(r.out);
+    QVERIFY2(m.hasMatch(), qPrintable(r.out));
+    QCOMPARE(m.captured(1).toDouble(), 0.05);
+    QCOMPARE(m.captured(2).toDouble(), 10.0);
+    QCOMPARE(m.captured(3).toInt(), 3);
+    const double median_ms = m.captured(4).toDouble(), min_ms = m.captured(5).toDouble();
+    const double max_ms = m.captured(6).toDouble(), speed_up = m.captured(7).toDouble();
+    const double ns_per_step = m.captured(8).toDouble();
+    QVERIFY2(min_ms > 0 && min_ms <= median_ms && median_ms <= max_ms && std::isfinite(max_ms),
+             qPrintable(m.captured(0)));
+    // 0.05 s / 10 us = 5000 steps; all figures to their printed rounding.
+    const double steps = 5000;
+    QVERIFY2(std::abs(ns_per_step * steps / (median_ms * 1e6) - 1.0) <=
+                 0.05 / ns_per_step + 0.005 / median_ms + 1e-9,
+             qPrintable(m.captured(0)));
+    QVERIFY2(real_time_factor_consistent(speed_up, 0.05, median_ms, 0.005), qPrintable(m.captured(0)));
   }
 };
 

@@ -134,7 +134,10 @@ class TestClosedLoop : public QObject {
     for (std::size_t k = 0; k < a.samples.size(); ++k)
       err = std::max(err, std::abs(a.samples[k].theta_true_rad - b.samples[k].theta_true_rad));
     qInfo("max |theta(default) - theta(RK4 1 us)| = %.3g rad over %zu samples", err, a.samples.size());
-    QVERIFY(err < 1e-4);
+    // The figure README "Performance" states; a factor of 3 either way fails (another machine's libm
+    // moves it by far less).
+    constexpr double kReadmeFigure_rad = 5.76e-7;
+    QVERIFY2(err > kReadmeFigure_rad / 3 && err < 3 * kReadmeFigure_rad, qPrintable(QString::number(err)));
   }
 
   void exactStepperIsExactAtFixedSpeed() {

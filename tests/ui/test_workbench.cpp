@@ -1,23 +1,23 @@
 // The workbench main window driven as a user would, headless: gains typed into the generated
 // editor, Run / Stop through their actions, exports, sessions and cursors checked against the
 // numbers of the model itself (model::run_scenario, the samples).
+#include <matio.h>
 #include <QAction>
 #include <QComboBox>
-#include <QElapsedTimer>
+#include <QDir>
 #include <QFile>
 #include <QLabel>
-#include <QDir>
 #include <QLineEdit>
 #include <QMenu>
 #include <QSet>
-#include <QSlider>
 #include <QSignalSpy>
+#include <QSlider>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <matio.h>
 
 #include "model/runner.h"
 #include "model/scenario_io.h"
@@ -51,7 +51,30 @@ int run_and_wait(MainWindow& w) {
   return done.takeFirst().at(0).toInt();
 }
 
-const smc::ui::Run& last_run(MainWindow& w) { return *w.runs()->runs().back(); }
+const smc::ui::Run& last_run(MainWindow& w) {
+  return *w.runs()->runs().back();
+}
+
+// Hue difference on the colour circle [deg].
+double hue_distance_deg(const QColor& a, const QColor& b) {
+  const double d = std::abs(a.hsvHueF() - b.hsvHueF()) * 360.0;
+  return std::min(d, 360.0 - d);
+}
+
+// Pixels of img with the hue of c (within 6 degrees), at least faintly coloured (a line in c
+// antialiased into the white or grey background keeps its hue, only its saturation drops), outside
+// the columns in skip_x (the cursor lines, drawn in hues of their own).
+int pixels_of_hue(const QImage& img, const QColor& c, const std::vector<int>& skip_x) {
+  int n = 0;
+  for (int x = 0; x < img.width(); ++x) {
+    if (std::any_of(skip_x.begin(), skip_x.end(), [x](int s) { return std::abs(x - s) <= 2; })) continue;
+    for (int y = 0; y < img.height(); ++y) {
+      const QColor p = QColor::fromRgb(img.pixel(x, y));
+      if (p.hsvSaturationF() >= 0.2 && hue_distance_deg(p, c) <= 6.0) ++n;
+    }
+  }
+  return n;
+}
 
 bool write_text(const QString& path, const QByteArray& text) {
   QFile f(path);
@@ -129,14 +152,17 @@ class TestWorkbench : public QObject {
     QSignalSpy done(&w, &MainWindow::runFinished);
     w.runAction()->trigger();
     QTRY_VERIFY_WITH_TIMEOUT(!w.runs()->runs().empty() && last_run(w).samples.size() > 100, 10000);
-    QElapsedTimer clock;
-    clock.start();
+    QCOMPARE(done.count(), 0);  // a 60 s real-time run: nothing came before the stop
+    const double t_at_stop_s = last_run(w).samples.back().t_s;
     w.stopAction()->trigger();
-    QVERIFY(done.wait(5000));  // a 60 s real-time run: nothing came before the stop
-    const auto ms = clock.elapsed();
-    QVERIFY2(ms < 100, qPrintable(QString("stop took %1 ms").arg(ms)));
+    // How quickly in simulated time, which real-time pacing ties to the wall clock but a loaded machine
+    // (sanitizers) only slows: the run ends within 2 s of where the window had it, far short of 60 s.
+    // The wall-clock bound is only against a hang.
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 10000);
     QCOMPARE(last_run(w).end, smc::model::RunOutcome::End::stopped);
-    QVERIFY(last_run(w).samples.back().t_s < 10.0);
+    const double t_end_s = last_run(w).samples.back().t_s;
+    QVERIFY2(t_end_s >= t_at_stop_s && t_end_s < t_at_stop_s + 2.0,
+             qPrintable(QString("stopped at %1 s, ended at %2 s").arg(t_at_stop_s).arg(t_end_s)));
   }
 
   void exportsParseBack() {
@@ -212,7 +238,8 @@ class TestWorkbench : public QObject {
         QCOMPARE(b.baseline, a.baseline);
         QCOMPARE(smc::model::scenario_to_json(b.scenario), smc::model::scenario_to_json(a.scenario));
         QCOMPARE(b.samples.size(), a.samples.size());
-        QVERIFY(std::memcmp(b.samples.data(), a.samples.data(), a.samples.size() * sizeof(smc::model::Sample)) == 0 ||
+        QVERIFY(std::memcmp(b.samples.data(), a.samples.data(),
+                            a.samples.size() * sizeof(smc::model::Sample)) == 0 ||
                 samples_equal(a.samples, b.samples));
         QCOMPARE(b.metrics.theta_err_rms_rad, a.metrics.theta_err_rms_rad);
         QCOMPARE(b.metrics.chattering_tv_A_per_s, a.metrics.chattering_tv_A_per_s);
@@ -474,7 +501,7 @@ class TestWorkbench : public QObject {
     QCOMPARE(refs->x_range(), w.plots()->main_figure()->x_range());
   }
 
-  void screenshotIsNotBlank() {
+  void screenshotShowsEveryRunInItsColour() {
     MainWindow w(false);
     w.set_quiet(true);
     w.show();
@@ -482,16 +509,59 @@ class TestWorkbench : public QObject {
     QSignalSpy idle(&w, &MainWindow::idle);
     QTRY_VERIFY_WITH_TIMEOUT(!idle.isEmpty(), 60000);
     QCOMPARE(w.runs()->runs().size(), std::size_t{4});
-    const QImage img = w.screenshot().convertToFormat(QImage::Format_RGB32);
-    QVERIFY(!img.isNull());
-    QSet<QRgb> colours;
-    for (int y = 0; y < img.height(); y += 2)
-      for (int x = 0; x < img.width(); x += 2) colours.insert(img.pixel(x, y));
-    QVERIFY2(colours.size() > 200, qPrintable(QString::number(colours.size())));
+    std::vector<int> ids;
+    std::vector<QColor> colours;
+    for (const auto& r : w.runs()->runs()) {
+      ids.push_back(r->id);
+      colours.push_back(r->colour);
+    }
+    // Distinct colours: hues at least 20 degrees apart, saturated enough to tell them (and a trace
+    // blended into the white background keeps its hue).
+    for (std::size_t i = 0; i < colours.size(); ++i) {
+      QVERIFY2(colours[i].hsvSaturationF() > 0.5, qPrintable(colours[i].name()));
+      for (std::size_t j = i + 1; j < colours.size(); ++j)
+        QVERIFY2(hue_distance_deg(colours[i], colours[j]) >= 20,
+                 qPrintable(colours[i].name() + " vs " + colours[j].name()));
+    }
+    // The main figure's part of the screenshot, with the runs in `shown` visible; the columns of
+    // its cursor lines (their place moves with the axes' labels).
+    auto* fig = w.plots()->main_figure();
+    const auto* cursors = w.findChild<smc::ui::CursorPanel*>();
+    QVERIFY(cursors);
+    std::vector<int> cursor_x;
+    const auto figure_pixels = [&](const std::vector<bool>& shown) {
+      for (std::size_t j = 0; j < ids.size(); ++j) w.runs()->set_visible(ids[j], shown[j]);
+      const QImage img = w.screenshot().convertToFormat(QImage::Format_RGB32);
+      cursor_x.clear();
+      for (int k = 0; k < fig->panel_count(); ++k)
+        for (const double t : {cursors->t_a(), cursors->t_b()})
+          cursor_x.push_back(
+              static_cast<int>(std::lround(fig->panel(k)->axis(QCPAxis::atBottom)->coordToPixel(t))));
+      return img.copy(QRect(fig->mapTo(&w, QPoint(0, 0)), fig->size()));
+    };
+    // A trace along the time axis leaves at least a pixel of its hue per column of the figure in
+    // some panel; a legend entry or a stray pixel is a small fraction of that.
+    const int drawn = fig->width() / 2, stray = fig->width() / 10;
+    const QImage empty = figure_pixels(std::vector<bool>(ids.size(), false));
+    for (const auto& c : colours)
+      QVERIFY2(pixels_of_hue(empty, c, cursor_x) < stray, qPrintable("no run shown, " + c.name()));
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      std::vector<bool> only(ids.size(), false);
+      only[i] = true;
+      const QImage img = figure_pixels(only);
+      for (std::size_t j = 0; j < ids.size(); ++j) {
+        const int n = pixels_of_hue(img, colours[j], cursor_x);
+        const QString what = QString("run %1 shown, %2: %3 pixels").arg(i).arg(colours[j].name()).arg(n);
+        if (j == i)
+          qInfo("%s (at least %d; other runs' colours fewer than %d)", qPrintable(what), drawn, stray);
+        QVERIFY2(j == i ? n >= drawn : n < stray, qPrintable(what));
+      }
+    }
   }
 
  private:
-  static bool samples_equal(const std::vector<smc::model::Sample>& a, const std::vector<smc::model::Sample>& b) {
+  static bool samples_equal(const std::vector<smc::model::Sample>& a,
+                            const std::vector<smc::model::Sample>& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i) {
       for (const auto& c : smc::model::kSampleColumns)
@@ -501,14 +571,16 @@ class TestWorkbench : public QObject {
     return true;
   }
 
-  static std::vector<const smc::model::Sample*> in_range(const std::vector<smc::model::Sample>& s, double lo, double hi) {
+  static std::vector<const smc::model::Sample*> in_range(const std::vector<smc::model::Sample>& s, double lo,
+                                                         double hi) {
     std::vector<const smc::model::Sample*> out;
     for (const auto& x : s)
       if (x.t_s >= lo && x.t_s <= hi) out.push_back(&x);
     return out;
   }
 
-  static void check_csv(const QString& path, const std::vector<smc::model::Sample>& samples, double lo, double hi) {
+  static void check_csv(const QString& path, const std::vector<smc::model::Sample>& samples, double lo,
+                        double hi) {
     QFile f(path);
     QVERIFY(f.open(QIODevice::ReadOnly));
     const QList<QByteArray> lines = f.readAll().split('\n');
@@ -526,7 +598,8 @@ class TestWorkbench : public QObject {
     }
   }
 
-  static void check_mat(const QString& path, const std::vector<smc::model::Sample>& samples, double lo, double hi) {
+  static void check_mat(const QString& path, const std::vector<smc::model::Sample>& samples, double lo,
+                        double hi) {
     mat_t* mat = Mat_Open(path.toLocal8Bit().constData(), MAT_ACC_RDONLY);
     QVERIFY(mat);
     const auto want = in_range(samples, lo, hi);
