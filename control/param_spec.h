@@ -1,7 +1,7 @@
 #pragma once
 // One row of a parameter table: the single definition of a parameter's key, symbol, unit,
 // default, allowed range and help text. Tables of these drive validation, the CLI `--set`
-// option, files and (later) the GUI editor and the link protocol, so nothing is listed twice.
+// option, files, the GUI editor and the link protocol, so nothing is listed twice.
 //
 // Inputs: a candidate value. Output: a ParamCheck verdict; format_range() writes the allowed
 // range as text into a caller-supplied buffer (no heap: this header is target code). format_range is

@@ -113,7 +113,7 @@ ClosedLoop::DriveView ClosedLoop::drive_view() const {
 }
 
 // flatten: the helpers of this file and the drive's tick (friction, the exact step, the sample) are
-// inlined here, so no call in the middle of the tick spills its live values (3 % fewer instructions).
+// inlined here, so no call in the middle of the tick spills its live values (fewer instructions).
 // kRemote (processor-in-the-loop) is a template argument so the usual path pays nothing for it.
 template <bool kRemote>
 [[gnu::flatten]] void ClosedLoop::tick(SampleSink& sink) {

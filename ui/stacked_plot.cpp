@@ -107,8 +107,7 @@ void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
     for (const auto& t : panels_[k].traces) {
       auto* g = addGraph(rects_[k]->axis(QCPAxis::atBottom), rects_[k]->axis(QCPAxis::atLeft));
       // Width 1: Qt's raster engine then strokes with its cosmetic line stroker. A wider pen (it was
-      // 1.2) goes through QStroker + polygon fill, ~50 ms per 10 000-point graph (a 2.5 s frame with
-      // 8 runs; docs/gui-benchmark.md).
+      // 1.2) goes through QStroker + polygon fill, many times slower (figures: docs/gui-benchmark.md).
       QPen pen(colour, 1.0, t.style);
       pen.setCosmetic(true);
       g->setPen(pen);

@@ -1,6 +1,8 @@
-// The simulation's fast paths give the results of the plain ones: the exact stepper's complex
-// form against the real 8x8 exponential, the stepper with the caller's friction, and the metrics
-// of a run with a bare MetricsSink (no samples built) against those of a run recording samples.
+// The simulation's fast paths give the results of the plain ones: the quick plausibility check of
+// the plant state against the full one, the exact stepper's complex form against the real 8x8
+// exponential (and a diverged speed seen through it), the stepper with the caller's friction, and
+// the metrics of a run with a bare MetricsSink (no samples built) against those of a run recording
+// samples.
 #include <Eigen/Dense>
 #include <QTest>
 #include <cmath>
@@ -39,8 +41,6 @@ Eigen::Matrix<double, 6, 8> real_exponential(const MachineConstants<double>& mc,
 class TestFastPaths : public QObject {
   Q_OBJECT
  private slots:
-  // Linear interpolation of the real [Phi | Gamma] between grid nodes, applied to a state: the
-  // complex 3x4 form must give the same currents to rounding, on and between nodes.
   void implausibleStateCaughtInAnyVariable() {
     // The quick divergence check must see a NaN or an excess in every variable, not only the first.
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -51,13 +51,14 @@ class TestFastPaths : public QObject {
                           &x.i.i_dm_A, &x.i.i_qm_A, &x.omega_r_rad_per_s, &x.theta_r_rad};
         QVERIFY(plant_state_plausible(x));
         *vars[k] = bad;
-        QVERIFY2(!plant_state_plausible(x),
-                 qPrintable(QStringLiteral("variable %1 = %2").arg(k).arg(bad)));
+        QVERIFY2(!plant_state_plausible(x), qPrintable(QStringLiteral("variable %1 = %2").arg(k).arg(bad)));
         QVERIFY(check_plant_state(x, 0.0).has_value());
       }
     }
   }
 
+  // Linear interpolation of the real [Phi | Gamma] between grid nodes, applied to a state: the
+  // complex 3x4 form must give the same currents to rounding, on and between nodes.
   void complexFormMatchesRealExponential() {
     const PlantParams p;
     const auto mc = machine_constants<double>(p);
