@@ -3,12 +3,14 @@ set(SMC_UI_TEST_LIBS smc_ui Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_mode
 smc_add_test(test_ui_spsc_ring SOURCES test_spsc_ring.cpp LIBS smc_ui)
 smc_add_test(test_ui_workbench SOURCES test_workbench.cpp LIBS ${SMC_UI_TEST_LIBS})
 smc_add_xvfb_test(test_ui_workbench)
+smc_add_test(test_ui_workbench_screenshot SOURCES test_workbench_screenshot.cpp LIBS ${SMC_UI_TEST_LIBS})
+smc_add_xvfb_test(test_ui_workbench_screenshot)
 smc_add_test(test_ui_workbench_ux SOURCES test_workbench_ux.cpp LIBS ${SMC_UI_TEST_LIBS})
 smc_add_xvfb_test(test_ui_workbench_ux)
 smc_add_test(test_ui_decimation SOURCES test_decimation.cpp LIBS ${SMC_UI_TEST_LIBS})
 # LABEL threaded: the tests whose code runs on more than one thread (the SPSC ring, the simulation
 # worker, the panel's link thread); scripts/test runs them under ThreadSanitizer (preset tsan).
-set_tests_properties(test_ui_spsc_ring test_ui_workbench test_ui_workbench_ux PROPERTIES LABELS threaded)
+set_tests_properties(test_ui_spsc_ring test_ui_workbench test_ui_workbench_screenshot test_ui_workbench_ux PROPERTIES LABELS threaded)
 # The Target dock: the telemetry -> Sample mapping, and the panel against smc-target over TCP.
 smc_add_test(test_ui_telemetry_samples SOURCES test_telemetry_samples.cpp LIBS smc_ui smc_hardware smc_model)
 smc_add_test(test_ui_session_hardware SOURCES test_session_hardware.cpp LIBS ${SMC_UI_TEST_LIBS})
