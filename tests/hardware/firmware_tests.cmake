@@ -44,6 +44,7 @@ set_tests_properties(test_firmware_qemu PROPERTIES LABELS "firmware;qemu" TIMEOU
 # processor-in-the-loop run (the PIL client of smc-link, compiled in).
 smc_add_test(test_firmware_runs SOURCES test_firmware_runs.cpp ${PROJECT_SOURCE_DIR}/app/pil_client.cpp
              LIBS Qt6::Core smc_protocol smc_model smc_control)
+smc_top_headers(test_firmware_runs app)  # app/pil_client.h
 target_compile_definitions(test_firmware_runs PRIVATE
   SMC_QEMU_TARGET_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/qemu-target" SMC_FIRMWARE_ELF="${SMC_FIRMWARE_ELF}")
 add_dependencies(test_firmware_runs smc_firmware)
