@@ -49,3 +49,8 @@ install(TARGETS smc-link RUNTIME DESTINATION bin)
 # runs it with --check.
 add_executable(smc-protocol-doc protocol_doc_main.cpp)
 target_link_libraries(smc-protocol-doc PRIVATE smc_protocol smc_control smc_warnings)
+
+# Each executable includes app/'s own headers as "app/..." (cmake/layers.cmake: app is on top).
+foreach(exe smc-sim smc-workbench smc-workbench-bench smc-target smc-link-bench smc-link smc-protocol-doc)
+  smc_top_headers(${exe} app)
+endforeach()

@@ -1,7 +1,7 @@
 #pragma once
 // One row of a parameter table: the single definition of a parameter's key, symbol, unit,
 // default, allowed range and help text. Tables of these drive validation, the CLI `--set`
-// option, files and (later) the GUI editor and the link protocol, so nothing is listed twice.
+// option, files, the GUI editor and the link protocol, so nothing is listed twice.
 //
 // A row may be an enumeration (`names` set): its values are 0 .. count-1 on the wire and in the
 // struct, and files, the command line and the GUI use the names.
