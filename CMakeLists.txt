@@ -38,8 +38,10 @@ find_package(QCustomPlotQt6 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
-# Dependency direction: app -> ui -> {model, hardware} -> control
+# Dependency direction: app -> ui -> {model, hardware} -> {control, io}. io (host-only file formats:
+# CSV) depends on nothing of the project; control and hardware/protocol never use it (target code).
 add_subdirectory(control)
+add_subdirectory(io)
 add_subdirectory(model)
 add_subdirectory(hardware)
 add_subdirectory(ui)

@@ -5,8 +5,11 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
 
 #include "app/cli.h"
+#include "io/csv.h"
 #include "model/experiments.h"
 
 namespace smc::app {
@@ -59,11 +62,12 @@ void add_set_option(CLI::App* cmd, std::vector<std::string>& sets) {
       "Override a plant parameter, key=value (repeatable); 'smc-sim params' lists keys, units, ranges");
 }
 
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+// 6 significant digits (the summaries' precision); a non-finite value is null.
+nlohmann::json json_number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  double rounded = v;
+  io::parse_finite(io::format_number(v, 6), rounded);
+  return rounded;
 }
 
 int run_dol_command(DolOptions& o) {
@@ -82,18 +86,26 @@ int run_dol_command(DolOptions& o) {
       std::cerr << "error: cannot write '" << o.out_csv << "': " << std::strerror(errno) << "\n";
       return 1;
     }
-    std::fputs(
-        "t [s],i_ds [A],i_qs [A],i_dr [A],i_qr [A],i_dm [A],i_qm [A],i_a [A],i_b [A],i_c [A],"
-        "omega_r [rad/s],theta_r [rad],T_e [N m]\n",
-        csv.get());
+    std::string header;
+    io::CsvWriter w(header);
+    for (const char* name :
+         {"t [s]", "i_ds [A]", "i_qs [A]", "i_dr [A]", "i_qr [A]", "i_dm [A]", "i_qm [A]", "i_a [A]",
+          "i_b [A]", "i_c [A]", "omega_r [rad/s]", "theta_r [rad]", "T_e [N m]"})
+      w.field(name);
+    w.end_row();
+    std::fputs(header.c_str(), csv.get());
   }
   model::DolSink sink;
   if (csv) {
-    sink = [f = csv.get()](const model::DolSample& s) {
+    sink = [f = csv.get(), row = std::string()](const model::DolSample& s) mutable {
       const auto& i = s.x.i;
-      std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", s.t_s, i.i_ds_A,
-                   i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, s.i_a_A, s.i_b_A, s.i_c_A,
-                   s.x.omega_r_rad_per_s, s.x.theta_r_rad, s.T_e_N_m);
+      row.clear();
+      io::CsvWriter w(row);
+      for (const double v : {s.t_s, i.i_ds_A, i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, s.i_a_A,
+                             s.i_b_A, s.i_c_A, s.x.omega_r_rad_per_s, s.x.theta_r_rad, s.T_e_N_m})
+        w.number(v, 9);
+      w.end_row();
+      std::fwrite(row.data(), 1, row.size(), f);
     };
   }
   const auto result = model::run_dol(p, o.dol, sink);
@@ -107,12 +119,14 @@ int run_dol_command(DolOptions& o) {
     return 3;
   }
   const auto& s = std::get<model::DolSummary>(result);
-  std::cout << "{\"peak_torque_N_m\":" << json_number(s.peak_torque_N_m)
-            << ",\"peak_current_A\":" << json_number(s.peak_current_A) << ",\"time_to_95pct_sync_s\":"
-            << (s.time_to_95pct_sync_s ? json_number(*s.time_to_95pct_sync_s) : "null")
-            << ",\"final_speed_rad_per_s\":" << json_number(s.final_speed_rad_per_s)
-            << ",\"synchronous_speed_rad_per_s\":" << json_number(s.synchronous_speed_rad_per_s)
-            << ",\"simulated_s\":" << json_number(s.simulated_s) << "}\n";
+  nlohmann::ordered_json out;
+  out["peak_torque_N_m"] = json_number(s.peak_torque_N_m);
+  out["peak_current_A"] = json_number(s.peak_current_A);
+  out["time_to_95pct_sync_s"] = s.time_to_95pct_sync_s ? json_number(*s.time_to_95pct_sync_s) : nullptr;
+  out["final_speed_rad_per_s"] = json_number(s.final_speed_rad_per_s);
+  out["synchronous_speed_rad_per_s"] = json_number(s.synchronous_speed_rad_per_s);
+  out["simulated_s"] = json_number(s.simulated_s);
+  std::cout << out.dump() << "\n";
   return 0;
 }
 
@@ -137,13 +151,15 @@ int run_steady_command(const SteadyOptions& o) {
       return 3;
     }
     const auto& r = std::get<model::SteadyStateResult>(result);
-    std::cout << "{\"slip\":" << json_number(r.slip)
-              << ",\"omega_r_rad_per_s\":" << json_number(r.omega_r_rad_per_s)
-              << ",\"torque_N_m\":" << json_number(r.torque_N_m)
-              << ",\"stator_current_A_rms\":" << json_number(r.stator_current_A_rms)
-              << ",\"input_power_W\":" << json_number(r.input_power_W)
-              << ",\"core_loss_W\":" << json_number(r.core_loss_W)
-              << ",\"power_factor\":" << json_number(r.power_factor) << "}\n";
+    nlohmann::ordered_json out;
+    out["slip"] = json_number(r.slip);
+    out["omega_r_rad_per_s"] = json_number(r.omega_r_rad_per_s);
+    out["torque_N_m"] = json_number(r.torque_N_m);
+    out["stator_current_A_rms"] = json_number(r.stator_current_A_rms);
+    out["input_power_W"] = json_number(r.input_power_W);
+    out["core_loss_W"] = json_number(r.core_loss_W);
+    out["power_factor"] = json_number(r.power_factor);
+    std::cout << out.dump() << "\n";
   }
   return 0;
 }

@@ -6,15 +6,14 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QRegularExpression>
-#include <QTextStream>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <limits>
 #include <optional>
+
+#include "io/csv.h"
 
 namespace smc::hardware {
 
@@ -43,17 +42,6 @@ QByteArray json_escaped(const QByteArray& in) {
     }
   }
   return out;
-}
-
-// A CSV field, quoted as RFC 4180 when it holds a comma, quote or line break ("" for a quote).
-QByteArray csv_field(const QByteArray& in) {
-  if (!in.contains(',') && !in.contains('"') && !in.contains('\n') && !in.contains('\r')) return in;
-  QByteArray out = "\"";
-  for (const char ch : in) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + "\"";
 }
 
 }  // namespace
@@ -108,7 +96,8 @@ bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChan
                       QByteArray::number(tick_Hz_) + ", first_tick " +
                       QByteArray::number(qulonglong{first_tick}) + "\ntick,t [s]";
   for (const auto& c : channels)
-    header += "," + csv_field(c.name.toUtf8() + " [" + recorded_unit(c.unit).toUtf8() + "]");
+    header += "," + QByteArray::fromStdString(io::csv_field(
+                        (c.name + QStringLiteral(" [") + recorded_unit(c.unit) + ']').toStdString()));
   header += "\n";
   std::fwrite(header.constData(), 1, static_cast<std::size_t>(header.size()), f_);
   flush();
@@ -118,32 +107,26 @@ bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChan
 void TelemetryRecorder::append(std::uint64_t first_tick, std::uint32_t decimation, std::size_t channel_count,
                                std::size_t sample_count, const float* values, const float* scales) {
   if (!f_) return;
-  // std::to_chars writes the shortest text that reads back to the same float (or double, for a
-  // scaled channel): exact, and several times faster than printf's %.9g at 20 kS/s x 12 channels.
-  char line[32 + 32 * 64];
+  // The shortest text that reads back to the same float (or double, for a scaled channel): exact,
+  // and several times faster than printf's %.9g at 20 kS/s x 12 channels.
+  row_.clear();
+  io::CsvWriter w(row_);
   for (std::size_t i = 0; i < sample_count; ++i) {
     const std::uint64_t tick = first_tick + i * decimation;
-    // Signed: a sample before first_tick (a target that disagrees) gets a negative t, not 2^64.
-    // A sample before first_tick (a target that disagrees) gets a negative t, not 2^64 ticks.
+    // Signed: a sample before first_tick (a target that disagrees) gets a negative t, not 2^64 ticks.
     const double dt =
         tick >= t0_tick_ ? static_cast<double>(tick - t0_tick_) : -static_cast<double>(t0_tick_ - tick);
-    const double t = dt / static_cast<double>(tick_Hz_);
-    char* p = line;
-    char* const end = line + sizeof line;
-    p = std::to_chars(p, end, tick).ptr;
-    *p++ = ',';
-    p = std::to_chars(p, end, t, std::chars_format::fixed, 7).ptr;
+    w.integer(tick).fixed(dt / static_cast<double>(tick_Hz_), 7);
     for (std::size_t c = 0; c < channel_count && c < 64; ++c) {
-      *p++ = ',';
-      float v = values[i * channel_count + c];
-      if (std::isnan(v)) v = std::numeric_limits<float>::quiet_NaN();  // "nan", never "-nan" (unreadable)
-      p = scales[c] == 1.0f
-              ? std::to_chars(p, end, v).ptr
-              : std::to_chars(p, end, static_cast<double>(v) * static_cast<double>(scales[c])).ptr;
+      const float v = values[i * channel_count + c];
+      if (scales[c] == 1.0f)
+        w.number(v);
+      else
+        w.number(static_cast<double>(v) * static_cast<double>(scales[c]));
     }
-    *p++ = '\n';
-    std::fwrite(line, 1, static_cast<std::size_t>(p - line), f_);
+    w.end_row();
   }
+  std::fwrite(row_.data(), 1, row_.size(), f_);
   rows_ += sample_count;
   check_write_error();
 }
@@ -251,38 +234,6 @@ std::optional<QString> read_firmware_id(const QByteArray& line, qsizetype from, 
   return QString::fromUtf8(body);
 }
 
-// The header row from `pos`: RFC 4180 fields (a quoted field may hold commas, quotes and line breaks)
-// up to the first unquoted '\n'; `pos` is left after it. False if the file ends inside the row.
-bool read_header_fields(const QByteArray& all, qsizetype& pos, QList<QByteArray>& fields) {
-  QByteArray field;
-  bool quoted = false;
-  for (qsizetype i = pos; i < all.size(); ++i) {
-    const char c = all[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < all.size() && all[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',' || c == '\n') {
-      fields.push_back(field);
-      field.clear();
-      if (c == '\n') {
-        pos = i + 1;
-        return true;
-      }
-    } else {
-      field += c;
-    }
-  }
-  return false;
-}
-
 }  // namespace
 
 bool read_recording(const QString& path, Recording& out, QString& error) {
@@ -347,70 +298,110 @@ bool parse_recording(const QByteArray& all, const QString& path, Recording& out,
   out.firmware_id = *id;
   out.tick_Hz = static_cast<std::uint32_t>(tick_Hz);
 
-  qsizetype pos = eol1 + 1;
-  QList<QByteArray> head;
-  if (!read_header_fields(all, pos, head) || head.size() < 2 || head[0] != "tick" || head[1] != "t [s]") {
+  // Line 2 on: the header row (RFC 4180 fields, a quoted one may hold commas, quotes and line
+  // breaks), then the rows, then format 2's end line.
+  io::CsvOptions opt;
+  opt.report_comments = true;
+  const std::string_view text(all.constData(), static_cast<std::size_t>(all.size()));
+  io::CsvReader reader(text.substr(static_cast<std::size_t>(eol1) + 1), opt);
+  io::CsvRecord rec;
+  const auto line_of = [](const io::CsvRecord& r) { return static_cast<qulonglong>(r.line + 1); };
+  const auto csv_error = [&] {
+    const io::CsvError& e = *reader.error();
+    error = QStringLiteral("%1:%2: column %3: %4")
+                .arg(path)
+                .arg(qulonglong{e.line + 1})
+                .arg(qulonglong{e.column})
+                .arg(QString::fromStdString(e.message));
+    return false;
+  };
+  if (!reader.next(rec) || rec.kind != io::CsvRecord::Kind::row || rec.line != 1 || !rec.terminated ||
+      rec.fields.size() < 2 || rec.fields[0] != "tick" || rec.fields[1] != "t [s]") {
     error = QStringLiteral("%1:2: the header must start with tick,t [s]").arg(path);
     return false;
   }
-  // Line numbers of rows count the line breaks inside quoted header fields.
-  const qsizetype header_lines = all.left(pos).count('\n');
+  const std::vector<std::string> head = rec.fields;
+  const qulonglong header_line = line_of(rec);
   // The unit follows the last " [" (recorded_unit() keeps " [" out of units); a name may be empty.
   static const QRegularExpression col(QStringLiteral(R"(^(.*) \[(.*)\]$)"),
                                       QRegularExpression::DotMatchesEverythingOption);
-  for (qsizetype i = 2; i < head.size(); ++i) {
-    const auto cm = col.match(QString::fromUtf8(head[i]));
+  for (std::size_t i = 2; i < head.size(); ++i) {
+    const auto cm = col.match(QString::fromStdString(head[i]));
     if (!cm.hasMatch()) {
-      error = QStringLiteral("%1:2: column %2 '%3' is not 'name [unit]'")
+      error = QStringLiteral("%1:%2: column %3 '%4' is not 'name [unit]'")
                   .arg(path)
-                  .arg(i + 1)
-                  .arg(QString::fromUtf8(head[i]));
+                  .arg(header_line)
+                  .arg(qulonglong{i + 1})
+                  .arg(QString::fromStdString(head[i]));
       return false;
     }
     out.channels.push_back({cm.captured(1), cm.captured(2)});
   }
-
-  QList<QByteArray> lines = all.mid(pos).split('\n');
-  // A file that does not end in '\n' was cut mid-line (crash): the last piece is not a row.
-  if (!lines.back().isEmpty()) out.truncated_last_line = true;
-  lines.pop_back();
-  // Format 2: the run's end line is the last one (after it nothing; without it the run was cut short).
-  if (out.format >= 2 && !out.truncated_last_line && !lines.isEmpty() && lines.back().startsWith("# end ")) {
-    const qsizetype line_no = header_lines + lines.size();
-    out.end = parse_end_line(lines.back());
-    if (!out.end) {
-      error = QStringLiteral(
-                  "%1:%2: the end line does not read as '# end \"...\", confirmed 0|1, "
-                  "samples_expected N, ...'")
-                  .arg(path)
-                  .arg(line_no);
+  out.columns.assign(out.channels.size(), {});
+  bool ended = false;  // the end line was read: nothing may follow it
+  while (reader.next(rec)) {
+    const qulonglong line_no = line_of(rec);
+    if (ended) {
+      error = QStringLiteral("%1:%2: text after the end line").arg(path).arg(line_no);
       return false;
     }
-    lines.pop_back();
-  }
-  out.columns.assign(out.channels.size(), {});
-  for (qsizetype n = 0; n < lines.size(); ++n) {
-    const qsizetype line_no = header_lines + n + 1;
-    const QList<QByteArray> f = lines[n].split(',');
-    if (f.size() != head.size()) {
+    // A record that no line break ended is the file's last: cut mid-line (a crash), not a row.
+    if (!rec.terminated) {
+      out.truncated_last_line = true;
+      break;
+    }
+    if (rec.kind == io::CsvRecord::Kind::comment) {
+      // Format 2: the run's end line is the last one (without it the run was cut short).
+      if (out.format < 2 || !rec.comment.starts_with("# end ")) {
+        error = QStringLiteral("%1:%2: a comment line among the rows (only the end line may be one)")
+                    .arg(path)
+                    .arg(line_no);
+        return false;
+      }
+      out.end = parse_end_line(QByteArray(rec.comment.data(), static_cast<qsizetype>(rec.comment.size())));
+      if (!out.end) {
+        error = QStringLiteral(
+                    "%1:%2: the end line does not read as '# end \"...\", confirmed 0|1, "
+                    "samples_expected N, ...'")
+                    .arg(path)
+                    .arg(line_no);
+        return false;
+      }
+      ended = true;
+      continue;
+    }
+    if (rec.fields.size() != head.size()) {
       error = QStringLiteral("%1:%2: %3 fields, expected %4")
                   .arg(path)
                   .arg(line_no)
-                  .arg(f.size())
-                  .arg(head.size());
+                  .arg(qulonglong{rec.fields.size()})
+                  .arg(qulonglong{head.size()});
       return false;
     }
-    bool ok = true;
-    out.ticks.push_back(f[0].toULongLong(&ok));
-    bool ok_t = true;
-    out.t_s.push_back(f[1].toDouble(&ok_t));
-    ok = ok && ok_t;
-    for (qsizetype c = 2; c < f.size() && ok; ++c) out.columns[c - 2].push_back(f[c].toDouble(&ok));
-    if (!ok) {
-      error = QStringLiteral("%1:%2: a field is not a number").arg(path).arg(line_no);
+    std::uint64_t row_tick = 0;
+    double t = 0.0;
+    std::size_t bad = 0;  // 1-based index of the first field that is not a number
+    if (!io::parse_u64(rec.fields[0], row_tick)) bad = 1;
+    if (bad == 0 && !io::parse_number(rec.fields[1], t)) bad = 2;
+    for (std::size_t c = 2; c < rec.fields.size() && bad == 0; ++c) {
+      double v = 0.0;
+      if (!io::parse_number(rec.fields[c], v))
+        bad = c + 1;
+      else
+        out.columns[c - 2].push_back(v);
+    }
+    if (bad != 0) {
+      error = QStringLiteral("%1:%2: field %3 (%4) '%5' is not a number")
+                  .arg(path)
+                  .arg(line_no)
+                  .arg(qulonglong{bad})
+                  .arg(QString::fromStdString(head[bad - 1]), QString::fromStdString(rec.fields[bad - 1]));
       return false;
     }
+    out.ticks.push_back(row_tick);
+    out.t_s.push_back(t);
   }
+  if (reader.error()) return csv_error();
   return true;
 }
 

@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace smc::hardware {
@@ -90,6 +91,7 @@ class TelemetryRecorder {
   std::uint64_t t0_tick_ = 0;
   std::uint64_t rows_ = 0;
   qint64 last_flush_ms_ = -1;
+  std::string row_;  // append()'s text, reused
 };
 
 /// The unit as a recording's header holds it: " [" becomes " (" (which the reader could not split).

@@ -19,4 +19,4 @@ add_library(smc_model STATIC
   reference_table.cpp
 )
 target_include_directories(smc_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smc_model PRIVATE smc_control Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)
+target_link_libraries(smc_model PRIVATE smc_control smc_io Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)

@@ -12,7 +12,7 @@ using nlohmann::json;
 
 class Checker : public nlohmann::json_sax<json> {
  public:
-  explicit Checker(std::size_t max_depth) : max_depth_(max_depth) {}
+  Checker(std::size_t max_depth, const char* format) : max_depth_(max_depth), format_(format) {}
 
   bool null() override { return value(); }
   bool boolean(bool) override { return value(); }
@@ -49,7 +49,7 @@ class Checker : public nlohmann::json_sax<json> {
     std::string what = ex.what();
     const auto at = what.find("parse error");
     if (at != std::string::npos) what.erase(0, at);
-    error_ = "not valid JSON (" + what + ")";
+    error_ = std::string("not valid ") + format_ + " (" + what + ")";
     return false;
   }
 
@@ -105,6 +105,7 @@ class Checker : public nlohmann::json_sax<json> {
   }
 
   std::size_t max_depth_;
+  const char* format_;  // "JSON" or "CBOR", for messages
   std::vector<Frame> frames_;
   std::string error_;
 };
@@ -112,13 +113,23 @@ class Checker : public nlohmann::json_sax<json> {
 }  // namespace
 
 std::optional<std::string> check_json_text(std::string_view text, std::size_t max_depth) {
-  Checker c(max_depth);
+  Checker c(max_depth, "JSON");
   try {
     if (json::sax_parse(text, &c, json::input_format_t::json, true)) return std::nullopt;
   } catch (const json::exception& e) {  // not expected from a SAX parse; refuse rather than abort
     return std::string("not valid JSON (") + e.what() + ")";
   }
   return c.error().empty() ? std::string("not valid JSON") : c.error();
+}
+
+std::optional<std::string> check_cbor_bytes(std::string_view bytes, std::size_t max_depth) {
+  Checker c(max_depth, "CBOR");
+  try {
+    if (json::sax_parse(bytes, &c, json::input_format_t::cbor, true)) return std::nullopt;
+  } catch (const json::exception& e) {  // not expected from a SAX parse; refuse rather than abort
+    return std::string("not valid CBOR (") + e.what() + ")";
+  }
+  return c.error().empty() ? std::string("not valid CBOR") : c.error();
 }
 
 }  // namespace smc::model

@@ -1,12 +1,13 @@
 #include "model/load.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
+
+#include "io/csv.h"
 
 namespace smc::model {
 
@@ -16,29 +17,12 @@ namespace smc::model {
 namespace {
 const FieldSpec<LoadParams> kLoadTable[] = {SMC_LOAD_PARAMS(SMC_LOAD_ROW)};
 
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(" \t\r");
-  return s.substr(first, last - first + 1);
-}
-
-// Whole field must be a finite number: "1.5x", "nan" and "inf" are errors, not silently truncated.
-bool parse_number(std::string_view field, double& out) {
-  if (field.empty()) return false;
-  if (field.front() == '+') field.remove_prefix(1);  // from_chars rejects a leading '+'
-  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), out);
-  return ec == std::errc{} && end == field.data() + field.size() && std::isfinite(out);
-}
-
 std::string at_line(std::size_t line) {
   return "load profile, line " + std::to_string(line) + ": ";
 }
 
 std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
+  return io::format_number(v);
 }
 
 }  // namespace
@@ -88,31 +72,21 @@ double LoadProfile::torque_at(double t_s) const {
 
 std::variant<LoadProfile, std::string> parse_load_profile_csv(std::string_view text) {
   LoadProfile profile;
+  io::CsvOptions opt;
+  opt.inline_comments = true;
+  io::CsvReader reader(text, opt);
+  io::CsvRecord rec;
   bool seen_content = false;
-  std::size_t line_no = 0;
-  while (!text.empty()) {
-    const auto nl = text.find('\n');
-    std::string_view line = text.substr(0, nl);
-    text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
-    ++line_no;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-    line = trim(line);
-    if (line.empty()) continue;
-
-    std::vector<std::string_view> fields;
-    for (std::size_t start = 0;;) {
-      const auto comma = line.find(',', start);
-      fields.push_back(trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
-      if (comma == std::string_view::npos) break;
-      start = comma + 1;
-    }
+  while (reader.next(rec)) {
+    const auto& fields = rec.fields;
+    const std::size_t line_no = rec.line;
     double values[2] = {0.0, 0.0};
     const bool first_content = !seen_content;
     seen_content = true;
     if (first_content) {
       // A header has no number in it; a first line with some numbers is data and is checked as such.
       bool any_number = false;
-      for (const auto f : fields) any_number = any_number || parse_number(f, values[0]);
+      for (const auto& f : fields) any_number = any_number || io::parse_finite(f, values[0]);
       if (!any_number) continue;
     }
     if (fields.size() != 2)
@@ -120,8 +94,9 @@ std::variant<LoadProfile, std::string> parse_load_profile_csv(std::string_view t
              std::to_string(fields.size());
     const char* names[2] = {"time", "torque"};
     for (std::size_t k = 0; k < 2; ++k)
-      if (!parse_number(fields[k], values[k]))
-        return at_line(line_no) + names[k] + " '" + std::string(fields[k]) + "' is not a finite number";
+      if (!io::parse_finite(fields[k], values[k]))
+        return at_line(line_no) + names[k] + " '" + fields[k] + "' in column " +
+               std::to_string(rec.columns[k]) + " is not a finite number";
     const double bounds[2] = {kProfileMaxAbsTime_s, kProfileMaxAbsTorque_N_m};
     const char* units[2] = {"s", "N m"};
     for (std::size_t k = 0; k < 2; ++k)
@@ -133,8 +108,9 @@ std::variant<LoadProfile, std::string> parse_load_profile_csv(std::string_view t
              fmt(profile.points.back().t_s) + " s (times must increase strictly)";
     profile.points.push_back({values[0], values[1]});
   }
+  if (const auto& e = reader.error()) return "load profile, " + e->text();
   if (profile.points.empty())
-    return "load profile: no data rows in " + std::to_string(line_no) +
+    return "load profile: no data rows in " + std::to_string(reader.lines()) +
            " line(s); expected lines 'time [s], torque [N m]'";
   return profile;
 }

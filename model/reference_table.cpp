@@ -1,12 +1,12 @@
 #include "model/reference_table.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <optional>
 #include <type_traits>
+
+#include "io/csv.h"
 
 namespace smc::model {
 
@@ -32,9 +32,7 @@ std::string at_line(std::size_t line, const std::string& what) {
 }
 
 std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+  return io::format_number(v);
 }
 
 // 'text' (built by appending: GCC 12 warns falsely (-Wrestrict) on "'" + std::string).
@@ -45,45 +43,9 @@ std::string quoted(std::string_view text) {
   return q;
 }
 
-std::string_view trim(std::string_view s) {
-  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
-  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> split_fields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  const char sep = line.find(',') != std::string_view::npos   ? ','
-                   : line.find(';') != std::string_view::npos ? ';'
-                                                              : ' ';
-  if (sep == ' ') {  // runs of blanks separate
-    std::size_t i = 0;
-    while (i < line.size()) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-      std::size_t j = i;
-      while (j < line.size() && line[j] != ' ' && line[j] != '\t') ++j;
-      if (j > i) fields.push_back(line.substr(i, j - i));
-      i = j;
-    }
-    return fields;
-  }
-  std::size_t start = 0;
-  for (;;) {
-    const std::size_t end = line.find(sep, start);
-    fields.push_back(
-        trim(line.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start)));
-    if (end == std::string_view::npos) break;
-    start = end + 1;
-  }
-  return fields;
-}
-
 std::optional<double> parse_number(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  if (!io::parse_finite(s, v)) return std::nullopt;
   return v;
 }
 
@@ -187,19 +149,15 @@ std::variant<OwnedReferenceTable, std::string> parse(std::string_view text) {
   std::vector<std::size_t> lines;  // source line of each row
   std::size_t columns = 0;         // 0: not yet known
   std::size_t header_line = 0;
-  std::size_t line_no = 0;
   bool first_content = true;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t eol = text.find('\n', pos);
-    std::string_view line =
-        text.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos);
-    pos = eol == std::string_view::npos ? text.size() + 1 : eol + 1;
-    ++line_no;
-    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-    line = trim(line);
-    if (line.empty()) continue;
-    const auto fields = split_fields(line);
+  io::CsvOptions opt;
+  opt.separator = io::Separator::detect;
+  opt.inline_comments = true;
+  io::CsvReader reader(text, opt);
+  io::CsvRecord rec;
+  while (reader.next(rec)) {
+    const std::size_t line_no = rec.line;
+    const auto& fields = rec.fields;
     const bool is_header = first_content && !parse_number(fields.front());
     first_content = false;
     if (columns == 0 && (fields.size() < 2 || fields.size() > 4))
@@ -223,7 +181,8 @@ std::variant<OwnedReferenceTable, std::string> parse(std::string_view text) {
       const auto x = parse_number(fields[c]);
       if (!x)
         return at_line(line_no, quoted(fields[c]) + " in column " + std::to_string(c + 1) + " (" +
-                                    kColumnNames[c] + ") is not a finite number");
+                                    kColumnNames[c] + ", character " + std::to_string(rec.columns[c]) +
+                                    ") is not a finite number");
       if (!(std::abs(*x) <= kColumnBounds[c]))
         return at_line(line_no, std::string(kColumnNames[c]) + " " + fmt(*x) + " is outside the allowed " +
                                     bound_text(c));
@@ -243,6 +202,9 @@ std::variant<OwnedReferenceTable, std::string> parse(std::string_view text) {
     if (columns == 4) tb.alpha.push_back(v[3]);
     lines.push_back(line_no);
   }
+  if (const auto& e = reader.error()) return e->text();
+  // The line after the last line break: where the rows would have gone.
+  const std::size_t line_no = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
   if (tb.t.size() < 2)
     return tb.t.empty() ? at_line(line_no, "no data rows; a table needs at least 2")
                         : at_line(lines.front(), "only one data row; a table needs at least 2");

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "io/csv.h"
 #include "model/json_check.h"
 
 namespace smc::model {
@@ -111,8 +112,8 @@ std::string rows_to_csv(const json& rows, const char* what, std::size_t min_cols
     error = std::string(what) + " must be an array of rows";
     return {};
   }
-  std::ostringstream csv;
-  csv.precision(17);
+  std::string csv;
+  io::CsvWriter w(csv);
   std::size_t line = 0;
   for (const auto& r : rows) {
     ++line;
@@ -126,11 +127,11 @@ std::string rows_to_csv(const json& rows, const char* what, std::size_t min_cols
         error = std::string(what) + " row " + std::to_string(line) + " holds a non-number";
         return {};
       }
-      csv << (k ? "," : "") << r[k].get<double>();
+      w.number(r[k].get<double>());
     }
-    csv << "\n";
+    w.end_row();
   }
-  return csv.str();
+  return csv;
 }
 
 // Version 1 -> 2: "condition" moved into the load group (which must then be an object or absent:
@@ -272,7 +273,20 @@ std::variant<Scenario, std::string> scenario_from_json(std::string_view text) {
   }
 }
 
+std::variant<Scenario, std::string> scenario_from_json_value(const json& doc) {
+  try {
+    return from_doc(doc);
+  } catch (const std::exception& e) {
+    return std::string("cannot read the scenario (") + e.what() + ")";
+  }
+}
+
 std::string scenario_to_json(const Scenario& s) {
+  // A name from a file was valid UTF-8; replace rather than throw should one not be.
+  return scenario_to_json_value(s).dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+}
+
+json scenario_to_json_value(const Scenario& s) {
   json doc;
   doc["format"] = kFormat;
   doc["version"] = kScenarioFormatVersion;
@@ -305,8 +319,7 @@ std::string scenario_to_json(const Scenario& s) {
     }
     doc["reference_table"] = rows;
   }
-  // A name from a file was valid UTF-8; replace rather than throw should one not be.
-  return doc.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
+  return doc;
 }
 
 std::variant<Scenario, std::string> load_scenario_file(const std::string& path) {

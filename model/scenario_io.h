@@ -13,6 +13,7 @@
 // `load.condition` and `reference.ref_kind` also accept their names ("dcload", "cos1").
 #include <cstddef>
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,6 +34,10 @@ inline constexpr std::size_t kMaxDescriptionChars = 10000;  ///< `description`
 
 std::variant<Scenario, std::string> scenario_from_json(std::string_view text);
 std::string scenario_to_json(const Scenario& s);
+/// The same document as a JSON value, for files that embed scenarios (sessions); a value read from a
+/// file must have passed model/json_check.h's checks first.
+std::variant<Scenario, std::string> scenario_from_json_value(const nlohmann::json& doc);
+nlohmann::json scenario_to_json_value(const Scenario& s);
 
 std::variant<Scenario, std::string> load_scenario_file(const std::string& path);
 

@@ -5,15 +5,16 @@
 #include <cerrno>
 #include <cstring>
 
+#include "io/csv.h"
+
 namespace smc::model {
 
 std::string sample_csv_header() {
   std::string h;
-  for (const auto& c : kSampleColumns) {
-    if (!h.empty()) h += ',';
-    h += std::string(c.name) + " [" + c.unit + "]";
-  }
-  return h + ",flags [-]";
+  io::CsvWriter w(h);
+  for (const auto& c : kSampleColumns) w.field(std::string(c.name) + " [" + c.unit + "]");
+  w.field("flags [-]");
+  return h;
 }
 
 CsvSink::CsvSink(const std::string& path) : path_(path) {
@@ -32,12 +33,12 @@ CsvSink::~CsvSink() {
 
 void CsvSink::on_sample(const Sample& s) {
   if (!f_) return;
-  char buf[48];
-  for (const auto& c : kSampleColumns) {
-    std::snprintf(buf, sizeof buf, "%.9g,", s.*(c.field));
-    std::fputs(buf, f_);
-  }
-  std::fprintf(f_, "%u\n", s.flags);
+  row_.clear();
+  io::CsvWriter w(row_);
+  for (const auto& c : kSampleColumns) w.number(s.*(c.field), 9);
+  w.integer(std::uint64_t{s.flags});
+  w.end_row();
+  std::fwrite(row_.data(), 1, row_.size(), f_);
   if (s.t_s - last_flush_t_ >= 1.0) {
     std::fflush(f_);
     last_flush_t_ = s.t_s;

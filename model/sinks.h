@@ -45,6 +45,7 @@ class CsvSink : public SampleSink {
   std::string path_;
   std::string error_;
   double last_flush_t_ = -1e300;
+  std::string row_;  // on_sample()'s text, reused
 };
 
 /// The CSV header line (no newline) shared by every writer of samples.

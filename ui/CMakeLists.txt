@@ -25,7 +25,7 @@ add_library(smc_ui STATIC
 )
 target_include_directories(smc_ui PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(smc_ui
-  PRIVATE Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings
+  PRIVATE Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 smc_model smc_control smc_io nlohmann_json::nlohmann_json Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings
   # The Target dock (target_panel.cpp): the host side of the link, in its own thread.
   smc_hardware)
 # Development: the Presets menu finds the source tree's scenarios when not installed (ui/presets.h).

@@ -1,5 +1,7 @@
 #include "ui/exporter.h"
 
+#include <matio.h>
+#include <qcustomplot.h>
 #include <QBuffer>
 #include <QFile>
 #include <QFileInfo>
@@ -7,10 +9,8 @@
 #include <QSaveFile>
 #include <QSvgGenerator>
 #include <QTemporaryDir>
-#include <cstdio>
-#include <matio.h>
-#include <qcustomplot.h>
 
+#include "io/csv.h"
 #include "model/scenario_io.h"
 #include "model/sinks.h"
 
@@ -18,26 +18,24 @@ namespace smc::ui {
 
 QString write_file_atomic(const QString& path, const QByteArray& bytes) {
   QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly)) return QStringLiteral("cannot write '%1': %2").arg(path, f.errorString());
+  if (!f.open(QIODevice::WriteOnly))
+    return QStringLiteral("cannot write '%1': %2").arg(path, f.errorString());
   if (f.write(bytes) != bytes.size() || !f.commit())
     return QStringLiteral("cannot write '%1': %2").arg(path, f.errorString());
   return {};
 }
 
 QByteArray samples_csv(const std::vector<model::Sample>& samples, TimeRange range) {
-  QByteArray out = QByteArray::fromStdString(model::sample_csv_header()) + '\n';
-  out.reserve(static_cast<qsizetype>(samples.size() * std::size(model::kSampleColumns) * 24));
-  char buf[40];
+  std::string out = model::sample_csv_header() + '\n';
+  out.reserve(samples.size() * std::size(model::kSampleColumns) * 20);
+  io::CsvWriter w(out);
   for (const auto& s : samples) {
     if (!range.contains(s.t_s)) continue;
-    for (const auto& c : model::kSampleColumns) {
-      const int n = std::snprintf(buf, sizeof buf, "%.17g,", s.*(c.field));
-      out.append(buf, n);
-    }
-    const int n = std::snprintf(buf, sizeof buf, "%u\n", s.flags);
-    out.append(buf, n);
+    for (const auto& c : model::kSampleColumns) w.number(s.*(c.field));
+    w.integer(std::uint64_t{s.flags});
+    w.end_row();
   }
-  return out;
+  return QByteArray::fromStdString(out);
 }
 
 QString export_csv(const Run& run, const QString& path, TimeRange range) {
@@ -71,7 +69,8 @@ QString export_mat(const Run& run, const QString& path, TimeRange range) {
   write("flags");
   std::string json = model::scenario_to_json(run.scenario);
   size_t cdims[2] = {1, json.size()};
-  matvar_t* sv = Mat_VarCreate("scenario", MAT_C_CHAR, MAT_T_UINT8, 2, cdims, json.data(), MAT_F_DONT_COPY_DATA);
+  matvar_t* sv =
+      Mat_VarCreate("scenario", MAT_C_CHAR, MAT_T_UINT8, 2, cdims, json.data(), MAT_F_DONT_COPY_DATA);
   ok = ok && sv && Mat_VarWrite(mat, sv, MAT_COMPRESSION_NONE) == 0;
   if (sv) Mat_VarFree(sv);
   Mat_Close(mat);
@@ -93,7 +92,8 @@ QString export_plot(QCustomPlot* plot, const QString& path, int width, int heigh
     return write_file_atomic(path, bytes);
   }
   QSaveFile f(path);
-  if (!f.open(QIODevice::WriteOnly)) return QStringLiteral("cannot write '%1': %2").arg(path, f.errorString());
+  if (!f.open(QIODevice::WriteOnly))
+    return QStringLiteral("cannot write '%1': %2").arg(path, f.errorString());
   if (suffix == "pdf") {
     QPdfWriter pdf(&f);
     pdf.setPageSize(QPageSize(QSizeF(w, h), QPageSize::Point));

@@ -1,7 +1,8 @@
 #pragma once
 // Writing a run's samples and the plots to files. Every write is atomic (QSaveFile: the target is
 // replaced only once complete). Each function returns an empty string on success, else the reason.
-//   CSV: model::sample_csv_header() (names with units), one row per sample, %.17g (round-trips)
+//   CSV (io/csv.h): model::sample_csv_header() (names with units), one row per sample, each value the
+//        shortest text that reads back to the same double
 //   MAT: MATLAB 5 file (matio), one double column vector per sample column (t, theta_ref, ...,
 //        flags), plus `scenario` (char: the scenario JSON) - readable by MATLAB and scipy.io.loadmat
 //   plots: .png, .pdf, .svg by the file's suffix

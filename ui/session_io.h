@@ -1,15 +1,21 @@
 #pragma once
-// Session files: versioned JSON ("format": "smc-workbench-session", "version": 1).
+// Session files: a versioned document ("format": "smc-workbench-session", "version": 2), through
+// nlohmann::json (one JSON library; the scenario is model/scenario_io.h's document as a value).
 //
-//   { "format": "smc-workbench-session", "version": 1,
+//   { "format": "smc-workbench-session", "version": 2,
 //     "scenario": {scenario document of model/scenario_io.h},          <- the scenario panel
 //     "runs": [ { "name", "colour": "#rrggbb", "visible", "baseline",
 //                 "scenario": {...},                                   <- regeneration recipe
-//                 "data": { "t": [...], "theta_ref": [...], ..., "flags": [...] } (optional) } ],
+//                 "data": { "t": bytes, "theta_ref": bytes, ..., "flags": bytes } (optional) } ],
 //     "view": { "t_lo_s", "t_hi_s", "tab", "cursor_a_s", "cursor_b_s", "frozen" } }
 //
-// A run without "data" is re-simulated on open (the simulation is deterministic). A corrupt file,
-// a wrong format or a newer version gives an error message, never a crash.
+// Encoding (version 2): a session with run data is CBOR (RFC 8949, nlohmann::json::to_cbor) after the
+// 3-byte self-describe tag d9 d9 f7; each data column is a byte string of little-endian doubles
+// (flags: little-endian uint32), 8 bytes a value instead of about 20 as JSON text. A session without
+// data is indented JSON text. Version 1 files (JSON text, data columns as arrays of numbers) still
+// open; either encoding may hold either column form.
+// A run without "data" is re-simulated on open (the simulation is deterministic). A corrupt or
+// truncated file, a wrong format or a newer version gives an error message, never a crash.
 #include <QByteArray>
 #include <QColor>
 #include <QString>
@@ -21,8 +27,8 @@
 
 namespace smc::ui {
 
-inline constexpr int kSessionFormatVersion = 1;
-/// Largest session file read (checked before reading; parsing takes about 3 times the file's size).
+inline constexpr int kSessionFormatVersion = 2;
+/// Largest session file read (checked before reading; a version-1 file's DOM is about its size again).
 inline constexpr qint64 kMaxSessionFileBytes = qint64(128) << 20;
 /// Longest run name and end reason kept from a file (model::kMaxNameChars is the scenario's).
 inline constexpr qsizetype kMaxRunNameChars = 200;
@@ -53,8 +59,10 @@ struct Session {
   ViewState view;
 };
 
-QByteArray session_to_json(const Session& s, bool with_data);
-std::variant<Session, QString> session_from_json(const QByteArray& bytes);
+/// The file's bytes (see above); `with_data` false keeps only hardware runs' data.
+QByteArray session_to_bytes(const Session& s, bool with_data);
+/// Reads either encoding and version 1 or 2; an error names the member ("runs[2].name") and the rule.
+std::variant<Session, QString> session_from_bytes(const QByteArray& bytes);
 QString save_session_file(const QString& path, const Session& s, bool with_data);
 std::variant<Session, QString> load_session_file(const QString& path);
 

@@ -2,9 +2,10 @@
 # sources are compiled again with coverage instrumentation and ASan + UBSan, and each target runs as a
 # ctest for a bounded time (SMC_FUZZ_SECONDS each) over a seed corpus from resources/ and corpus/.
 #   fuzz_scenario   model/scenario_io.cpp (JSON, and --set assignments)
-#   fuzz_session    ui/session_io.cpp (session JSON; no QApplication needed)
-#   fuzz_csv        model/reference_table.cpp and model/load.cpp (reference tables, load profiles)
-#   fuzz_recording  hardware/telemetry_recorder.cpp (the reader, and the writer's escaping)
+#   fuzz_session    ui/session_io.cpp (session JSON and CBOR; no QApplication needed)
+#   fuzz_csv        model/reference_table.cpp and model/load.cpp over io/csv.cpp (reference tables,
+#                   load profiles)
+#   fuzz_recording  hardware/telemetry_recorder.cpp over io/csv.cpp (the reader, and the writer's escaping)
 option(SMC_FUZZ_READERS "Build the libFuzzer targets of the file readers (needs clang)" ON)
 set(SMC_FUZZ_SECONDS 20 CACHE STRING "Seconds each reader fuzzer runs under ctest")
 if(NOT (SMC_FUZZ_READERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
@@ -16,7 +17,7 @@ set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-
 set(model_sources json_check.cpp scenario_io.cpp scenario.cpp load.cpp reference_table.cpp plant_params.cpp
     plant_sim.cpp inverter.cpp sensors.cpp)
 list(TRANSFORM model_sources PREPEND "${PROJECT_SOURCE_DIR}/model/")
-add_library(smc_model_fuzz OBJECT ${model_sources})
+add_library(smc_model_fuzz OBJECT ${model_sources} ${PROJECT_SOURCE_DIR}/io/csv.cpp)
 target_include_directories(smc_model_fuzz PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(smc_model_fuzz PRIVATE -fsanitize=fuzzer-no-link ${fuzz_flags})
 target_link_libraries(smc_model_fuzz PRIVATE smc_control Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)
@@ -54,4 +55,5 @@ smc_add_fuzzer(fuzz_session SOURCES fuzz_session.cpp ${PROJECT_SOURCE_DIR}/ui/se
                LIBS smc_control Eigen3::Eigen nlohmann_json::nlohmann_json Qt6::Core Qt6::Gui
                SEEDS "${corpus_src}/session" DICT json.dict)
 smc_add_fuzzer(fuzz_recording SOURCES fuzz_recording.cpp ${PROJECT_SOURCE_DIR}/hardware/telemetry_recorder.cpp
+               ${PROJECT_SOURCE_DIR}/io/csv.cpp
                LIBS Qt6::Core SEEDS "${corpus_src}/recording")

@@ -28,10 +28,10 @@ void check(bool ok) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const QByteArray bytes(reinterpret_cast<const char*>(data), static_cast<qsizetype>(size));
-  const auto r = session_from_json(bytes);
+  const auto r = session_from_bytes(bytes);
   const auto* s = std::get_if<Session>(&r);
   if (!s) return 0;
-  const auto again = session_from_json(session_to_json(*s, true));
+  const auto again = session_from_bytes(session_to_bytes(*s, true));
   check(std::holds_alternative<Session>(again));
   const Session& b = std::get<Session>(again);
   check(b.runs.size() == s->runs.size());

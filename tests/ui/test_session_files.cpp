@@ -16,7 +16,7 @@ const QByteArray kScenario = R"("scenario":{"format":"smc-workbench-scenario","v
 
 // The refusal of `bytes` ("" if it loaded).
 QString refusal(const QByteArray& bytes) {
-  const auto r = session_from_json(bytes);
+  const auto r = session_from_bytes(bytes);
   const auto* e = std::get_if<QString>(&r);
   return e ? *e : QString();
 }

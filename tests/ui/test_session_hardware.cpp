@@ -36,8 +36,8 @@ class TestSessionHardware : public QObject {
     Session s;
     s.scenario = model::paper_scenario();
     s.runs = {run_of(false, 5), run_of(true, 7)};
-    const QByteArray recipe = session_to_json(s, false);
-    auto loaded = session_from_json(recipe);
+    const QByteArray recipe = session_to_bytes(s, false);
+    auto loaded = session_from_bytes(recipe);
     QVERIFY2(std::holds_alternative<Session>(loaded), qPrintable(std::get<QString>(loaded)));
     const Session& l = std::get<Session>(loaded);
     QCOMPARE(l.runs.size(), std::size_t{2});
@@ -54,7 +54,7 @@ class TestSessionHardware : public QObject {
     Session s;
     s.scenario = model::paper_scenario();
     s.runs = {run_of(true, 3)};
-    auto loaded = session_from_json(session_to_json(s, true));
+    auto loaded = session_from_bytes(session_to_bytes(s, true));
     QVERIFY(std::holds_alternative<Session>(loaded));
     QVERIFY(std::get<Session>(loaded).runs[0].hardware);
     QCOMPARE(std::get<Session>(loaded).runs[0].samples.size(), std::size_t{3});
