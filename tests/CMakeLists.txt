@@ -20,6 +20,7 @@ function(smc_add_xvfb_test name)
 endfunction()
 
 add_subdirectory(control)
+add_subdirectory(io)
 add_subdirectory(model)
 add_subdirectory(app)
 add_subdirectory(ui)

@@ -33,3 +33,8 @@ add_dependencies(test_ui_target_panel_firmware smc_firmware)
 set_tests_properties(test_ui_target_panel_firmware PROPERTIES LABELS "firmware;qemu" TIMEOUT 120 RUN_SERIAL TRUE)
 # Hostile session files: refused by name, never an abort (issue 10).
 smc_add_test(test_ui_session_files SOURCES test_session_files.cpp LIBS ${SMC_UI_TEST_LIBS})
+# Compact session files (issue 14): binary run data, version-1 files still open, corrupt ones refused.
+smc_add_test(test_ui_session_compact SOURCES test_session_compact.cpp
+             LIBS ${SMC_UI_TEST_LIBS} nlohmann_json::nlohmann_json)
+target_compile_definitions(test_ui_session_compact PRIVATE
+  SMC_SESSION_V1_FILE="${CMAKE_CURRENT_SOURCE_DIR}/data/session-v1.smcsession")

@@ -1,0 +1,1 @@
+smc_add_test(test_csv SOURCES test_csv.cpp LIBS smc_io)
