@@ -1,5 +1,6 @@
 #include "model/json_check.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <unordered_set>
 #include <vector>
@@ -18,7 +19,15 @@ class Checker : public nlohmann::json_sax<json> {
   bool boolean(bool) override { return value(); }
   bool number_integer(number_integer_t) override { return value(); }
   bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool number_float(number_float_t v, const string_t&) override {
+    value();
+    if (std::isfinite(v)) return true;
+    // Only CBOR can hold one (JSON text's lexer reports 1e309 as out of range, below).
+    const std::string where = path();
+    error_ = (where.empty() ? std::string("the document") : where) +
+             ": a number that is not finite (infinity is written \"inf\", NaN not at all)";
+    return false;
+  }
   bool string(string_t&) override { return value(); }
   bool binary(binary_t&) override { return value(); }
 

@@ -19,7 +19,7 @@ inline constexpr std::size_t kJsonMaxDepth = 64;
 /// (except std::bad_alloc).
 std::optional<std::string> check_json_text(std::string_view text, std::size_t max_depth = kJsonMaxDepth);
 /// The same for a CBOR document (RFC 8949, as nlohmann::json::to_cbor writes it; session files):
-/// errors say "not valid CBOR (...)" and name the byte.
+/// errors say "not valid CBOR (...)" and name the byte; a NaN or infinite number is refused too.
 std::optional<std::string> check_cbor_bytes(std::string_view bytes, std::size_t max_depth = kJsonMaxDepth);
 
 }  // namespace smc::model

@@ -1,4 +1,5 @@
-// libFuzzer target of the session reader (ui/session_io.h), which needs no QApplication. Checked
+// libFuzzer target of the session reader (ui/session_io.h: JSON text or CBOR; seeds of both in
+// corpus/session), which needs no QApplication. Checked
 // (trapping on failure, under ASan/UBSan): nothing throws or aborts; an accepted session written
 // back (with its data) reads again, with the same runs and samples.
 #include <QByteArray>

@@ -6,6 +6,7 @@
 #include <QFile>
 #include <QTest>
 #include <cstring>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "model/runner.h"
@@ -180,6 +181,12 @@ class TestSessionCompact : public QObject {
     doc["runs"][0]["data"]["theta"] = json::binary(nan_bytes);
     const QString nan = refusal(cbor_file(doc));
     QVERIFY2(nan.contains("'theta' holds a value that is not finite (sample 1)"), qPrintable(nan));
+    // CBOR can hold a NaN where JSON text cannot (the view's members are only type-checked): refused
+    // by name before the document is built.
+    doc = minimal_doc();
+    doc["view"] = {{"t_lo_s", std::numeric_limits<double>::quiet_NaN()}};
+    const QString view = refusal(cbor_file(doc));
+    QVERIFY2(view.contains("view.t_lo_s: a number that is not finite"), qPrintable(view));
     doc = minimal_doc();
     doc["version"] = 3;
     QVERIFY(refusal(cbor_file(doc)).contains("newer version"));
