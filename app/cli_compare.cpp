@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "app/scenario_args.h"
+#include "io/csv.h"
 #include "model/runner.h"
 #include "model/scenario_io.h"
 
@@ -63,9 +64,20 @@ int run_compare(const CompareOptions& o) {
                         "TV(i*) [A/s]",
                         "RMS(i* - mean) [A]",
                         "verdict"};
-  for (std::size_t k = 0; k < std::size(cols); ++k)
-    out << (md ? "| " : k ? "," : "") << cols[k] << (md ? " " : "");
-  out << (md ? "|\n" : "\n");
+  // A row: Markdown cells, or CSV fields through io/csv.h (quoted when a cell needs it).
+  const auto row = [&out, md](const auto& cells) {
+    if (md) {
+      for (const auto& c : cells) out << "| " << c << " ";
+      out << "|\n";
+      return;
+    }
+    std::string line;
+    io::CsvWriter w(line);
+    for (const auto& c : cells) w.field(c);
+    w.end_row();
+    out << line;
+  };
+  row(cols);
   if (md) {
     for (std::size_t k = 0; k < std::size(cols); ++k) out << "|---";
     out << "|\n";
@@ -94,9 +106,7 @@ int run_compare(const CompareOptions& o) {
           fmt(m.chattering_tv_A_per_s),
           fmt(m.chattering_rms_A),
           r.verdict.empty() ? "tracked" : (r.outcome.fault ? "diverged" : "tracking lost")};
-      for (std::size_t k = 0; k < std::size(cells); ++k)
-        out << (md ? "| " : k ? "," : "") << cells[k] << (md ? " " : "");
-      out << (md ? "|\n" : "\n");
+      row(cells);
     }
   }
   std::cout << out.str();

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "app/pil_client.h"
+#include "io/csv.h"
 #include "model/metrics.h"
 #include "model/sinks.h"
 
@@ -73,10 +75,18 @@ Result compare(PilClient& client, const model::Scenario& s, const std::string& c
   }
   if (!csv.empty()) {
     if (std::FILE* f = std::fopen(csv.c_str(), "w")) {
-      std::fprintf(f, "t [s],theta_host [rad],theta_pil [rad],i_qse_ref_host [A],i_qse_ref_pil [A]\n");
-      for (std::size_t k = 0; k < n; ++k)
-        std::fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g\n", host.t[k], host.theta[k], pil.theta[k], host.i_ref[k],
-                     pil.i_ref[k]);
+      std::string text;
+      io::CsvWriter w(text);
+      for (const char* name :
+           {"t [s]", "theta_host [rad]", "theta_pil [rad]", "i_qse_ref_host [A]", "i_qse_ref_pil [A]"})
+        w.field(name);
+      w.end_row();
+      for (std::size_t k = 0; k < n; ++k) {
+        for (const double v : {host.t[k], host.theta[k], pil.theta[k], host.i_ref[k], pil.i_ref[k]})
+          w.number(v, 9);
+        w.end_row();
+      }
+      std::fwrite(text.data(), 1, text.size(), f);
       std::fclose(f);
     }
   }

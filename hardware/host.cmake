@@ -14,7 +14,7 @@ add_library(smc_hardware STATIC
 )
 set_target_properties(smc_hardware PROPERTIES AUTOMOC ON)
 target_include_directories(smc_hardware PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(smc_hardware PRIVATE smc_protocol smc_control smc_io Qt6::Core Qt6::Network Qt6::SerialPort smc_warnings)
+target_link_libraries(smc_hardware PRIVATE smc_protocol smc_control smc_io nlohmann_json::nlohmann_json Qt6::Core Qt6::Network Qt6::SerialPort smc_warnings)
 
 # The pre-shared key and HMAC-SHA-256 of the link's authentication (protocol/auth.h) on the desktop:
 # libsodium (Debian libsodium-dev). No Qt: smc-target links it as well as the host library.

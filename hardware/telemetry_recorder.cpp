@@ -3,14 +3,13 @@
 #include <unistd.h>
 
 #include <QFile>
-#include <QJsonArray>
-#include <QJsonDocument>
 #include <QRegularExpression>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "io/csv.h"
@@ -183,6 +182,13 @@ void TelemetryRecorder::close() {
 
 namespace {
 
+// The body of a JSON string (between its quotes) decoded, or nullopt when it is not one.
+std::optional<QString> json_string_body(const QByteArray& body) {
+  const auto doc = nlohmann::json::parse("\"" + body.toStdString() + "\"", nullptr, false);
+  if (!doc.is_string()) return std::nullopt;
+  return QString::fromStdString(doc.get<std::string>());
+}
+
 // The end line of format 2 ("# end \"...\", confirmed 1, samples_expected N, ..."); nullopt if malformed.
 std::optional<RecordingEnd> parse_end_line(const QByteArray& line) {
   static constexpr char kEnd[] = "# end \"";
@@ -192,10 +198,9 @@ std::optional<RecordingEnd> parse_end_line(const QByteArray& line) {
   while (i < line.size() && line[i] != '"') i += line[i] == '\\' ? 2 : 1;
   if (i >= line.size()) return std::nullopt;
   RecordingEnd e;
-  QJsonParseError err{};
-  const QJsonDocument d = QJsonDocument::fromJson("[\"" + line.mid(from, i - from) + "\"]", &err);
-  if (err.error != QJsonParseError::NoError || !d.isArray()) return std::nullopt;
-  e.end = d.array().at(0).toString();
+  const auto end = json_string_body(line.mid(from, i - from));
+  if (!end) return std::nullopt;
+  e.end = *end;
   static const QRegularExpression kv(QStringLiteral(
       R"(^, confirmed ([01]), samples_expected (\d+), samples_received (\d+), samples_missing (\d+), )"
       R"(frames_expected (\d+), frames_lost (\d+), last_tick (\d+)$)"));
@@ -228,9 +233,7 @@ std::optional<QString> read_firmware_id(const QByteArray& line, qsizetype from, 
   if (i >= line.size()) return std::nullopt;
   end = i + 1;
   const QByteArray body = line.mid(from, i - from);
-  QJsonParseError err{};
-  const QJsonDocument d = QJsonDocument::fromJson("[\"" + body + "\"]", &err);
-  if (err.error == QJsonParseError::NoError && d.isArray()) return d.array().at(0).toString();
+  if (auto id = json_string_body(body)) return id;
   return QString::fromUtf8(body);
 }
 

@@ -15,7 +15,8 @@
 // end line is the run's accounting (RunSummary); a file without it was cut short (crash, kill).
 // Format 1 (no "format", no first_tick, no end line; t = 0 at the first row) is still read.
 // The firmware id is the body of a JSON string (\" \\ \n \uXXXX escaped; UTF-8 as it is); a column
-// header holding a comma, quote or line break is quoted as RFC 4180 ("a,b [V]", "" for a quote); the
+// header holding a comma, quote, '#', line break or outer blanks is quoted as RFC 4180 ("a,b [V]", ""
+// for a quote; io/csv.h reads and writes the rows); the
 // unit is what follows the header's last " [", so " [" in a unit is written " (" (recorded_unit()).
 // Values: the shortest decimal text that reads back to the same float32 (scale 1) or double.
 // read_recording() parses such a file; a last line cut short by a crash is ignored (and reported).

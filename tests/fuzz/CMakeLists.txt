@@ -56,4 +56,4 @@ smc_add_fuzzer(fuzz_session SOURCES fuzz_session.cpp ${PROJECT_SOURCE_DIR}/ui/se
                SEEDS "${corpus_src}/session" DICT json.dict)
 smc_add_fuzzer(fuzz_recording SOURCES fuzz_recording.cpp ${PROJECT_SOURCE_DIR}/hardware/telemetry_recorder.cpp
                ${PROJECT_SOURCE_DIR}/io/csv.cpp
-               LIBS Qt6::Core SEEDS "${corpus_src}/recording")
+               LIBS Qt6::Core nlohmann_json::nlohmann_json SEEDS "${corpus_src}/recording")
