@@ -53,7 +53,7 @@ struct CsvRecord {
   Kind kind = Kind::row;
   std::vector<std::string> fields;   ///< row: the fields (reused between records: capacity is kept)
   std::vector<std::size_t> columns;  ///< row: each field's 1-based column on its first line
-  std::string_view comment;          ///< comment: the line from '#' on, without the line break
+  std::string_view comment;          ///< comment: the line from '#' on (a view into the text)
   std::size_t line = 0;              ///< the record's first line, 1-based
   std::size_t end_line = 0;  ///< the line it ends on (greater than line when a quoted field spans lines)
   bool terminated = true;    ///< a line break ended the record (false: the text ended inside it)
