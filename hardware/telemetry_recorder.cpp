@@ -184,7 +184,11 @@ namespace {
 
 // The body of a JSON string (between its quotes) decoded, or nullopt when it is not one.
 std::optional<QString> json_string_body(const QByteArray& body) {
-  const auto doc = nlohmann::json::parse("\"" + body.toStdString() + "\"", nullptr, false);
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "\"" + std::string.
+  std::string text(1, '"');
+  text.append(body.constData(), static_cast<std::size_t>(body.size()));
+  text.push_back('"');
+  const auto doc = nlohmann::json::parse(text, nullptr, false);
   if (!doc.is_string()) return std::nullopt;
   return QString::fromStdString(doc.get<std::string>());
 }
