@@ -1,23 +1,23 @@
 // The workbench main window driven as a user would, headless: gains typed into the generated
 // editor, Run / Stop through their actions, exports, sessions and cursors checked against the
 // numbers of the model itself (model::run_scenario, the samples).
-#include <matio.h>
 #include <QAction>
 #include <QComboBox>
-#include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
+#include <QDir>
 #include <QLineEdit>
 #include <QMenu>
 #include <QSet>
-#include <QSignalSpy>
 #include <QSlider>
+#include <QSignalSpy>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <cmath>
 #include <cstdlib>
+#include <matio.h>
 
 #include "model/runner.h"
 #include "model/scenario_io.h"
@@ -51,9 +51,7 @@ int run_and_wait(MainWindow& w) {
   return done.takeFirst().at(0).toInt();
 }
 
-const smc::ui::Run& last_run(MainWindow& w) {
-  return *w.runs()->runs().back();
-}
+const smc::ui::Run& last_run(MainWindow& w) { return *w.runs()->runs().back(); }
 
 bool write_text(const QString& path, const QByteArray& text) {
   QFile f(path);
@@ -214,8 +212,7 @@ class TestWorkbench : public QObject {
         QCOMPARE(b.baseline, a.baseline);
         QCOMPARE(smc::model::scenario_to_json(b.scenario), smc::model::scenario_to_json(a.scenario));
         QCOMPARE(b.samples.size(), a.samples.size());
-        QVERIFY(std::memcmp(b.samples.data(), a.samples.data(),
-                            a.samples.size() * sizeof(smc::model::Sample)) == 0 ||
+        QVERIFY(std::memcmp(b.samples.data(), a.samples.data(), a.samples.size() * sizeof(smc::model::Sample)) == 0 ||
                 samples_equal(a.samples, b.samples));
         QCOMPARE(b.metrics.theta_err_rms_rad, a.metrics.theta_err_rms_rad);
         QCOMPARE(b.metrics.chattering_tv_A_per_s, a.metrics.chattering_tv_A_per_s);
@@ -494,8 +491,7 @@ class TestWorkbench : public QObject {
   }
 
  private:
-  static bool samples_equal(const std::vector<smc::model::Sample>& a,
-                            const std::vector<smc::model::Sample>& b) {
+  static bool samples_equal(const std::vector<smc::model::Sample>& a, const std::vector<smc::model::Sample>& b) {
     if (a.size() != b.size()) return false;
     for (std::size_t i = 0; i < a.size(); ++i) {
       for (const auto& c : smc::model::kSampleColumns)
@@ -505,16 +501,14 @@ class TestWorkbench : public QObject {
     return true;
   }
 
-  static std::vector<const smc::model::Sample*> in_range(const std::vector<smc::model::Sample>& s, double lo,
-                                                         double hi) {
+  static std::vector<const smc::model::Sample*> in_range(const std::vector<smc::model::Sample>& s, double lo, double hi) {
     std::vector<const smc::model::Sample*> out;
     for (const auto& x : s)
       if (x.t_s >= lo && x.t_s <= hi) out.push_back(&x);
     return out;
   }
 
-  static void check_csv(const QString& path, const std::vector<smc::model::Sample>& samples, double lo,
-                        double hi) {
+  static void check_csv(const QString& path, const std::vector<smc::model::Sample>& samples, double lo, double hi) {
     QFile f(path);
     QVERIFY(f.open(QIODevice::ReadOnly));
     const QList<QByteArray> lines = f.readAll().split('\n');
@@ -532,8 +526,7 @@ class TestWorkbench : public QObject {
     }
   }
 
-  static void check_mat(const QString& path, const std::vector<smc::model::Sample>& samples, double lo,
-                        double hi) {
+  static void check_mat(const QString& path, const std::vector<smc::model::Sample>& samples, double lo, double hi) {
     mat_t* mat = Mat_Open(path.toLocal8Bit().constData(), MAT_ACC_RDONLY);
     QVERIFY(mat);
     const auto want = in_range(samples, lo, hi);
