@@ -38,10 +38,12 @@ find_package(QCustomPlotQt6 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 
-# Dependency direction: app -> ui -> {model, hardware} -> control, one line per library in
-# cmake/layers.cmake; each library exposes only its own headers (smc_layer_library).
+# Dependency direction: app -> ui -> {model, hardware} -> {control, io}, one line per library in
+# cmake/layers.cmake; each library exposes only its own headers (smc_layer_library). io (host-only file
+# formats: CSV) depends on nothing of the project; control and hardware/protocol never use it (target code).
 include(cmake/layers.cmake)
 add_subdirectory(control)
+add_subdirectory(io)
 add_subdirectory(model)
 add_subdirectory(hardware)
 add_subdirectory(ui)

@@ -9,7 +9,7 @@ add_executable(smc-sim
   cli_check_gains.cpp
   scenario_args.cpp
 )
-target_link_libraries(smc-sim PRIVATE smc_model smc_control CLI11::CLI11 smc_warnings)
+target_link_libraries(smc-sim PRIVATE smc_model smc_control smc_io nlohmann_json::nlohmann_json CLI11::CLI11 smc_warnings)
 install(TARGETS smc-sim RUNTIME DESTINATION bin)
 target_compile_definitions(smc-sim PRIVATE SMC_VERSION="${PROJECT_VERSION}")
 
@@ -40,7 +40,7 @@ add_dependencies(smc-link-bench smc-target)
 
 # smc-link: the hardware link on the command line (ports, info, get, set, run with recording).
 add_executable(smc-link link_main.cpp link_pil.cpp pil_client.cpp scenario_args.cpp)
-target_link_libraries(smc-link PRIVATE smc_hardware smc_model smc_protocol smc_control Qt6::Core Qt6::Network Qt6::SerialPort
+target_link_libraries(smc-link PRIVATE smc_hardware smc_model smc_io smc_protocol smc_control Qt6::Core Qt6::Network Qt6::SerialPort
                       CLI11::CLI11 smc_warnings)
 install(TARGETS smc-link RUNTIME DESTINATION bin)
 

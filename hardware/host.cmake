@@ -14,7 +14,7 @@ add_library(smc_hardware STATIC
 )
 set_target_properties(smc_hardware PROPERTIES AUTOMOC ON)
 smc_layer_library(smc_hardware)
-target_link_libraries(smc_hardware PRIVATE Qt6::Core Qt6::Network Qt6::SerialPort smc_warnings)
+target_link_libraries(smc_hardware PRIVATE nlohmann_json::nlohmann_json Qt6::Core Qt6::Network Qt6::SerialPort smc_warnings)
 
 # The pre-shared key and HMAC-SHA-256 of the link's authentication (protocol/auth.h) on the desktop:
 # libsodium (Debian libsodium-dev). No Qt: smc-target links it as well as the host library.

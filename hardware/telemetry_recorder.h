@@ -15,7 +15,8 @@
 // end line is the run's accounting (RunSummary); a file without it was cut short (crash, kill).
 // Format 1 (no "format", no first_tick, no end line; t = 0 at the first row) is still read.
 // The firmware id is the body of a JSON string (\" \\ \n \uXXXX escaped; UTF-8 as it is); a column
-// header holding a comma, quote or line break is quoted as RFC 4180 ("a,b [V]", "" for a quote); the
+// header holding a comma, quote, '#', line break or outer blanks is quoted as RFC 4180 ("a,b [V]", ""
+// for a quote; io/csv.h reads and writes the rows); the
 // unit is what follows the header's last " [", so " [" in a unit is written " (" (recorded_unit()).
 // Values: the shortest decimal text that reads back to the same float32 (scale 1) or double.
 // read_recording() parses such a file; a last line cut short by a crash is ignored (and reported).
@@ -28,6 +29,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace smc::hardware {
@@ -90,6 +92,7 @@ class TelemetryRecorder {
   std::uint64_t t0_tick_ = 0;
   std::uint64_t rows_ = 0;
   qint64 last_flush_ms_ = -1;
+  std::string row_;  // append()'s text, reused
 };
 
 /// The unit as a recording's header holds it: " [" becomes " (" (which the reader could not split).

@@ -1,5 +1,6 @@
 #include "model/json_check.h"
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <unordered_set>
 #include <vector>
@@ -12,13 +13,21 @@ using nlohmann::json;
 
 class Checker : public nlohmann::json_sax<json> {
  public:
-  explicit Checker(std::size_t max_depth) : max_depth_(max_depth) {}
+  Checker(std::size_t max_depth, const char* format) : max_depth_(max_depth), format_(format) {}
 
   bool null() override { return value(); }
   bool boolean(bool) override { return value(); }
   bool number_integer(number_integer_t) override { return value(); }
   bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool number_float(number_float_t v, const string_t&) override {
+    value();
+    if (std::isfinite(v)) return true;
+    // Only CBOR can hold one (JSON text's lexer reports 1e309 as out of range, below).
+    const std::string where = path();
+    error_ = (where.empty() ? std::string("the document") : where) +
+             ": a number that is not finite (infinity is written \"inf\", NaN not at all)";
+    return false;
+  }
   bool string(string_t&) override { return value(); }
   bool binary(binary_t&) override { return value(); }
 
@@ -49,7 +58,7 @@ class Checker : public nlohmann::json_sax<json> {
     std::string what = ex.what();
     const auto at = what.find("parse error");
     if (at != std::string::npos) what.erase(0, at);
-    error_ = "not valid JSON (" + what + ")";
+    error_ = std::string("not valid ") + format_ + " (" + what + ")";
     return false;
   }
 
@@ -105,6 +114,7 @@ class Checker : public nlohmann::json_sax<json> {
   }
 
   std::size_t max_depth_;
+  const char* format_;  // "JSON" or "CBOR", for messages
   std::vector<Frame> frames_;
   std::string error_;
 };
@@ -112,13 +122,23 @@ class Checker : public nlohmann::json_sax<json> {
 }  // namespace
 
 std::optional<std::string> check_json_text(std::string_view text, std::size_t max_depth) {
-  Checker c(max_depth);
+  Checker c(max_depth, "JSON");
   try {
     if (json::sax_parse(text, &c, json::input_format_t::json, true)) return std::nullopt;
   } catch (const json::exception& e) {  // not expected from a SAX parse; refuse rather than abort
     return std::string("not valid JSON (") + e.what() + ")";
   }
   return c.error().empty() ? std::string("not valid JSON") : c.error();
+}
+
+std::optional<std::string> check_cbor_bytes(std::string_view bytes, std::size_t max_depth) {
+  Checker c(max_depth, "CBOR");
+  try {
+    if (json::sax_parse(bytes, &c, json::input_format_t::cbor, true)) return std::nullopt;
+  } catch (const json::exception& e) {  // not expected from a SAX parse; refuse rather than abort
+    return std::string("not valid CBOR (") + e.what() + ")";
+  }
+  return c.error().empty() ? std::string("not valid CBOR") : c.error();
 }
 
 }  // namespace smc::model

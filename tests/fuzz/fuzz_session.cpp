@@ -1,4 +1,5 @@
-// libFuzzer target of the session reader (ui/session_io.h), which needs no QApplication. Checked
+// libFuzzer target of the session reader (ui/session_io.h: JSON text or CBOR; seeds of both in
+// corpus/session), which needs no QApplication. Checked
 // (trapping on failure, under ASan/UBSan): nothing throws or aborts; an accepted session written
 // back (with its data) reads again, with the same runs and samples.
 #include <QByteArray>
@@ -28,10 +29,10 @@ void check(bool ok) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const QByteArray bytes(reinterpret_cast<const char*>(data), static_cast<qsizetype>(size));
-  const auto r = session_from_json(bytes);
+  const auto r = session_from_bytes(bytes);
   const auto* s = std::get_if<Session>(&r);
   if (!s) return 0;
-  const auto again = session_from_json(session_to_json(*s, true));
+  const auto again = session_from_bytes(session_to_bytes(*s, true));
   check(std::holds_alternative<Session>(again));
   const Session& b = std::get<Session>(again);
   check(b.runs.size() == s->runs.size());

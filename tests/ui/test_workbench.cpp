@@ -252,8 +252,8 @@ class TestWorkbench : public QObject {
     v.set_quiet(true);
     const QString e1 = v.open_session(write("cut.smcsession", bytes.left(bytes.size() / 2)));
     QVERIFY2(e1.contains("truncated or corrupt"), qPrintable(e1));
-    QByteArray newer = bytes;
-    newer.replace("\"version\":1", "\"version\":99");
+    // (Saved sessions are CBOR or indented JSON since version 2: a newer one written here.)
+    const QByteArray newer = R"({"format":"smc-workbench-session","version":99})";
     const QString e2 = v.open_session(write("newer.smcsession", newer));
     QVERIFY2(e2.contains("newer version"), qPrintable(e2));
     const QString e3 = v.open_session(write("other.smcsession", "{\"format\":\"something\"}"));
