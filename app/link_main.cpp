@@ -17,12 +17,11 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <QTimer>
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "app/link_pil.h"
@@ -237,34 +236,34 @@ int cmd_set(const Args& a) {
 
 // DIR/run.json: the run's report (format "smc-link run report", version 1), for scripts.
 QString write_report(const QString& path, const RunSummary& r, const LinkCounters& c, int exit_code) {
-  QJsonObject o;
-  o[QStringLiteral("format")] = QStringLiteral("smc-link run report");
-  o[QStringLiteral("version")] = 1;
-  o[QStringLiteral("end")] = r.end;
-  o[QStringLiteral("complete")] = r.complete();
-  o[QStringLiteral("end_confirmed")] = r.end_confirmed;
-  o[QStringLiteral("exit_code")] = exit_code;
-  const auto num = [](std::uint64_t v) { return static_cast<double>(v); };  // exact below 2^53
-  o[QStringLiteral("samples_received")] = num(r.samples);
+  nlohmann::ordered_json o;
+  o["format"] = "smc-link run report";
+  o["version"] = 1;
+  o["end"] = r.end.toStdString();
+  o["complete"] = r.complete();
+  o["end_confirmed"] = r.end_confirmed;
+  o["exit_code"] = exit_code;
+  o["samples_received"] = r.samples;
   if (r.end_confirmed) {
-    o[QStringLiteral("samples_expected")] = num(r.samples_expected);
-    o[QStringLiteral("samples_missing")] = num(r.samples_missing);
-    o[QStringLiteral("frames_expected")] = num(r.frames_expected);
-    o[QStringLiteral("last_tick")] = num(r.last_tick);
+    o["samples_expected"] = r.samples_expected;
+    o["samples_missing"] = r.samples_missing;
+    o["frames_expected"] = r.frames_expected;
+    o["last_tick"] = r.last_tick;
   }
-  o[QStringLiteral("frames_lost")] = num(r.lost_frames);
-  o[QStringLiteral("first_tick")] = num(r.first_tick);
-  o[QStringLiteral("decimation")] = static_cast<int>(r.decimation);
-  o[QStringLiteral("tick_Hz")] = static_cast<double>(r.tick_Hz);
-  o[QStringLiteral("crc_errors")] = num(c.crc_errors);
-  o[QStringLiteral("header_errors")] = num(c.length_errors);
-  o[QStringLiteral("frame_timeouts")] = num(c.frame_timeouts);
-  o[QStringLiteral("rtt_max_ms")] = c.rtt_max_ms;
-  o[QStringLiteral("longest_silence_ms")] = c.rx_gap_max_ms;
-  o[QStringLiteral("recording")] = r.recording_path;
-  if (!r.recording_error.isEmpty()) o[QStringLiteral("recording_error")] = r.recording_error;
+  o["frames_lost"] = r.lost_frames;
+  o["first_tick"] = r.first_tick;
+  o["decimation"] = r.decimation;
+  o["tick_Hz"] = r.tick_Hz;
+  o["crc_errors"] = c.crc_errors;
+  o["header_errors"] = c.length_errors;
+  o["frame_timeouts"] = c.frame_timeouts;
+  o["rtt_max_ms"] = c.rtt_max_ms;
+  o["longest_silence_ms"] = c.rx_gap_max_ms;
+  o["recording"] = r.recording_path.toStdString();
+  if (!r.recording_error.isEmpty()) o["recording_error"] = r.recording_error.toStdString();
+  const QByteArray text = QByteArray::fromStdString(o.dump(4) + "\n");
   QFile f(path);
-  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(QJsonDocument(o).toJson()) < 0)
+  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(text) != text.size())
     return QStringLiteral("cannot write %1: %2").arg(path, f.errorString());
   return {};
 }

@@ -1,6 +1,6 @@
 #pragma once
 // One plain sample per output tick, the single record type every source produces (simulation,
-// link, file replay) and every sink consumes (recorder, metrics, CSV, plots, link).
+// link, a recording file) and every sink consumes (recorder, metrics, CSV, plots, link).
 // Frames: d-q "e" quantities are in the synchronous (rotor-flux) frame of the controller,
 // stationary-frame currents are amplitude-invariant (phase peak). Errors are measured - reference.
 #include <cstdint>

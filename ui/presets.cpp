@@ -3,8 +3,7 @@
 #include <QCoreApplication>
 #include <QDir>
 #include <QFile>
-#include <QJsonDocument>
-#include <QJsonObject>
+#include <nlohmann/json.hpp>
 
 namespace smc::ui {
 
@@ -20,7 +19,8 @@ QStringList preset_search_dirs() {
 
 QString presets_dir() {
   for (const QString& d : preset_search_dirs())
-    if (QDir dir(d); dir.exists() && !dir.entryList({"*.json"}, QDir::Files).isEmpty()) return dir.canonicalPath();
+    if (QDir dir(d); dir.exists() && !dir.entryList({"*.json"}, QDir::Files).isEmpty())
+      return dir.canonicalPath();
   return {};
 }
 
@@ -32,8 +32,12 @@ std::vector<Preset> list_presets() {
   for (const QString& f : dir.entryList({"*.json"}, QDir::Files, QDir::Name)) {
     Preset p{f.chopped(5), dir.filePath(f), {}};
     QFile file(p.path);
-    if (file.open(QIODevice::ReadOnly))
-      p.description = QJsonDocument::fromJson(file.readAll()).object().value("description").toString();
+    if (file.open(QIODevice::ReadOnly)) {
+      // A preset that does not parse still appears (opening it gives the scenario reader's message).
+      const auto j = nlohmann::json::parse(file.readAll().toStdString(), nullptr, false);
+      if (j.is_object() && j.contains("description") && j["description"].is_string())
+        p.description = QString::fromStdString(j["description"].get<std::string>());
+    }
     out.push_back(std::move(p));
   }
   return out;
