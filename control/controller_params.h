@@ -33,14 +33,14 @@ namespace smc::control {
 #define SMC_CONTROLLERS(X)                                                                                  \
   X(hosm, "hosm", hosm_beta_per_s, hosm_u_max_A, true,                                                      \
     g.hosm_u_max_A* super_twisting_step(                                                                    \
-        SuperTwistingGains(g.hosm_W, g.hosm_lambda, g.hosm_rho, g.hosm_s0_rad_per_s,                        \
-                           hosm_form(g) == HosmForm::eq12),                                                 \
+        SuperTwistingGains{g.hosm_W, g.hosm_lambda, g.hosm_rho, g.hosm_s0_rad_per_s,                        \
+                           hosm_form(g) == HosmForm::eq12},                                                 \
         st.hosm_u1, s, dt_s))                                                                               \
   X(sgn, "sgn", sgn_beta_per_s, sgn_k_A, true, signum_law(s, g.sgn_k_A))                                    \
   X(slotine, "slotine", slot_beta_per_s, slot_k_A, true, slotine_law(s, g.slot_k_A, g.slot_phi_rad_per_s))  \
   X(ppi, "ppi", ppi_KPP_per_s, i_q_limit_A, true,                                                           \
     ppi_step(                                                                                               \
-        PpiGains(g.ppi_KPP_per_s, g.ppi_KPS_A_s_per_rad, g.ppi_KIS_A_per_rad, g.ppi_speed_ff != real_t(0)), \
+        PpiGains{g.ppi_KPP_per_s, g.ppi_KPS_A_s_per_rad, g.ppi_KIS_A_per_rad, g.ppi_speed_ff != real_t(0)}, \
         st.ppi_integral_rad, in.theta_ref_rad, in.omega_ref_rad_per_s, in.theta_rad, in.omega_rad_per_s,    \
         g.i_q_limit_A, dt_s))                                                                               \
   X(sigmoid, "sigmoid", sigmoid_beta_per_s, sigmoid_k_A, false,                                             \
