@@ -281,7 +281,7 @@ int cmd_run(const Args& a) {
   }
   protocol::ParamSet set;
   set.gains = s->gains;
-  set.drive = s->drive;
+  set.drive = model::effective_drive(*s);  // the estimates the scenario's own drive uses
   const auto values = param_assignments(set, true, a.drive, false);
   RunRequest req;
   req.controller = s->controller;

@@ -62,6 +62,11 @@ SimBackend::SimBackend(model::Scenario base, const control::DriveLimits& limits)
       f_current_id_(drive_id("f_current_Hz")),
       divider_id_(drive_id("position_divider")) {
   base_.sim.output_divider = 1.0;
+  // The drive's estimates are parameters the host reads and writes (drive.est_*): resolve them once
+  // from the plant when the scenario asks, then use what the ParamSet holds. Left to follow the plant
+  // at every run, an uploaded est_* would pass read-back yet not be what the drive uses (issue 11).
+  base_.drive = model::effective_drive(base_);
+  base_.sim.estimates_follow_plant = 0.0;
 }
 
 double SimBackend::tick_Hz() const {

@@ -34,7 +34,9 @@ void sample_to_channels(const model::Sample& s, std::span<float> out);
 
 class SimBackend final : public target::TargetBackend {
  public:
-  /// `base` must be valid; its sim.output_divider is forced to 1 (one sample per tick).
+  /// `base` must be valid; its sim.output_divider is forced to 1 (one sample per tick), and its
+  /// drive.est_* resolved (from the plant if sim.estimates_follow_plant) and then used as written:
+  /// the estimates a run uses are those of its ParamSet, so a write that passes read-back is used.
   explicit SimBackend(model::Scenario base, const control::DriveLimits& limits = {});
 
   /// f_current_Hz / position_divider of the base scenario (5000 for the paper).

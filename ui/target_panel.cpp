@@ -427,7 +427,7 @@ void TargetPanel::apply_gains() {
   const model::Scenario s = scenario_->scenario();
   protocol::ParamSet set;
   set.gains = s.gains;
-  set.drive = s.drive;
+  set.drive = model::effective_drive(s);  // the estimates the scenario's own drive uses
   set.reference = s.reference;
   apply_params(hardware::param_assignments(set, true, with_drive_->isChecked(), false));
 }

@@ -17,6 +17,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -47,23 +48,30 @@ long ms_since(Clock::time_point t0) {
   return static_cast<long>(std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0).count());
 }
 
-// The paper run simulated here, as float channel values per tick, with the gain the link writes.
-const std::vector<std::array<float, kChannelCount>>& reference_run() {
+using ChannelRun = std::vector<std::array<float, kChannelCount>>;
+
+// A scenario simulated here, as float channel values per tick (as smc-target sends them).
+ChannelRun simulate_channels(const smc::model::Scenario& s) {
+  smc::model::ClosedLoop loop(s);
+  smc::model::RecorderSink rec;
+  loop.run(rec);
+  ChannelRun out;
+  for (const auto& sample : rec.samples) {
+    std::array<float, kChannelCount> v{};
+    for (std::size_t c = 0; c < kChannelCount; ++c)
+      for (const auto& col : smc::model::kSampleColumns)
+        if (std::strcmp(col.name, kChannels[c]) == 0) v[c] = static_cast<float>(sample.*col.field);
+    out.push_back(v);
+  }
+  return out;
+}
+
+// The paper run simulated here, with the gain the link writes.
+const ChannelRun& reference_run() {
   static const auto samples = [] {
     smc::model::Scenario s = smc::model::paper_scenario();
     s.gains.hosm_W = kGainW;
-    smc::model::ClosedLoop loop(s);
-    smc::model::RecorderSink rec;
-    loop.run(rec);
-    std::vector<std::array<float, kChannelCount>> out;
-    for (const auto& sample : rec.samples) {
-      std::array<float, kChannelCount> v{};
-      for (std::size_t c = 0; c < kChannelCount; ++c)
-        for (const auto& col : smc::model::kSampleColumns)
-          if (std::strcmp(col.name, kChannels[c]) == 0) v[c] = static_cast<float>(sample.*col.field);
-      out.push_back(v);
-    }
-    return out;
+    return simulate_channels(s);
   }();
   return samples;
 }
@@ -317,9 +325,10 @@ RunResult run(Client& c, StartRun start, bool heartbeats = true, int timeout_ms 
   return r;
 }
 
-// Every sample of every frame equals the in-process simulation at its tick; returns the samples seen.
-std::size_t compare_with_reference(const RunResult& r, std::uint64_t run_start_tick, QString& why) {
-  const auto& ref = reference_run();
+// Every sample of every frame equals the in-process simulation `ref` at its tick (by default the
+// paper run, reference_run()); returns the samples seen.
+std::size_t compare_with_reference(const RunResult& r, std::uint64_t run_start_tick, QString& why,
+                                   const ChannelRun& ref = reference_run()) {
   std::size_t n = 0;
   for (const auto& t : r.frames) {
     for (std::size_t i = 0; i < t.sample_count; ++i) {

@@ -229,6 +229,65 @@ class TestSmcTarget : public QObject {
     ::kill(static_cast<pid_t>(pid2), SIGTERM);
   }
 
+  // Issue 11: the machine estimates a host writes (drive.est_*) are what the drive uses, and before
+  // any write they read back as the plant's (--set plant.R_r_Ohm=2.1 reads est_R_r_Ohm = 2.1 + the
+  // referred RrEXT, not the table's 1.578). The run equals a simulation with exactly those estimates
+  // (sim.estimates_follow_plant = 0), which differs from one whose estimates follow the plant.
+  void estimatesWrittenAreUsed() {
+    TcpTarget target;
+    QCOMPARE(target.open({"--speed", "8", "--set", "plant.R_r_Ohm=2.1"}), QString());
+    auto [p, c, h, th] = std::tie(target.p, *target.c, target.h, target.th);
+    smc::model::Scenario plant_following = smc::model::paper_scenario();
+    plant_following.plant.R_r_Ohm = 2.1;
+    const smc::control::DriveParams resolved = smc::model::effective_drive(plant_following);
+    const auto read = [&c](const char* key, ParamValue& v) {
+      ParamId id{};
+      find_param(key, id);
+      c.frames.clear();
+      return c.send(ParamRead{id}) && c.wait_for(v, 2000) && v.id == id;
+    };
+    ParamValue v;
+    QVERIFY(read("est_R_r_Ohm", v));
+    QCOMPARE(v.value, static_cast<double>(resolved.est_R_r_Ohm));
+    QVERIFY(read("est_L_m_H", v));
+    QCOMPARE(v.value, static_cast<double>(resolved.est_L_m_H));
+
+    // Detune the slip gain and the magnetising inductance; each write reads back what was written.
+    constexpr double kRr = 1.2, kLm = 0.07;
+    for (const auto& [key, value] : {std::pair{"est_R_r_Ohm", kRr}, std::pair{"est_L_m_H", kLm}}) {
+      ParamId id{};
+      QVERIFY(find_param(key, id));
+      c.frames.clear();
+      QVERIFY(c.send(ParamWrite{id, value}));
+      QVERIFY(c.wait_for(v, 2000));
+      QCOMPARE(v.status, ParamStatus::ok);
+      QCOMPARE(v.value, value);
+      QVERIFY(read(key, v));
+      QCOMPARE(v.value, value);
+    }
+    const RunResult r = run(c, StartRun{1, 0, 2500});  // half a simulated second
+    QVERIFY(r.ended);
+    QCOMPARE(r.end.state, TargetState::idle);
+    QCOMPARE(r.seq.lost(), std::uint64_t{0});
+
+    smc::model::Scenario detuned = plant_following;
+    detuned.sim.estimates_follow_plant = 0.0;
+    detuned.drive = resolved;
+    detuned.drive.est_R_r_Ohm = kRr;
+    detuned.drive.est_L_m_H = kLm;
+    detuned.sim.duration_s = 0.5;
+    plant_following.sim.duration_s = 0.5;
+    const ChannelRun used = simulate_channels(detuned);
+    const ChannelRun ignored = simulate_channels(plant_following);
+    QString why;
+    QCOMPARE(compare_with_reference(r, r.start.tick, why, used), std::size_t{2500});
+    QVERIFY2(why.isEmpty(), qPrintable(why));
+    // The check can fail: the run with the plant's estimates is another run.
+    QVERIFY(compare_with_reference(r, r.start.tick, why, ignored) < 2500);
+    qInfo("estimates ignored: %s", qPrintable(why));
+    QCOMPARE(p.stop(), 0);
+  }
+
   void serialRunOverPty() {
     const QString socat = QStandardPaths::findExecutable("socat");
     if (socat.isEmpty())
