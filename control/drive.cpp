@@ -46,6 +46,7 @@ void Drive::configure(const DriveConfig& config) noexcept {
   v_max_sq_ = l.v_max_V * l.v_max_V;
   trip_ = DriveTrip::none;
   i_clamped_ = v_clamped_ = false;
+  ext_current_ = false;
 }
 
 const char* check_limits(const DriveLimits& l) noexcept {

@@ -194,6 +194,16 @@ class Drive {
   real_t period_s() const noexcept { return Tc_s_; }
   std::uint32_t position_divider() const noexcept { return n_pos_; }
 
+  /// Identification and replay: from the next position tick on, i*_qse is `i_qse_ref_A` in place of
+  /// the position controller's (s = 0; the watchdog's ramp and the hard current limit still apply).
+  /// Called between ticks by the code that ticks the drive, before each position tick with its
+  /// value; release_current_command() (or configure()) returns the command to the controller.
+  void command_current(real_t i_qse_ref_A) noexcept {
+    ext_i_qse_A_ = i_qse_ref_A;
+    ext_current_ = true;
+  }
+  void release_current_command() noexcept { ext_current_ = false; }
+
   // --- Safe from the main loop while tick() runs in an interrupt.
   /// Gains for the next position tick on (validated by the caller). false: the previous post has
   /// not been taken yet; keep it staged and post again later.
@@ -236,6 +246,8 @@ class Drive {
   real_t v_max_sq_ = 0;
   bool i_clamped_ = false;
   bool v_clamped_ = false;
+  bool ext_current_ = false;  ///< command_current() replaces the position controller
+  real_t ext_i_qse_A_ = 0;
 };
 
 // Inline: the simulation calls these 10 000 times per simulated second and inlines them into its tick.
@@ -255,7 +267,8 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
   ref_ = reference_at(cfg_.reference, cfg_.table, t);
   const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
                                  meas_.omega_rad_per_s};
-  pc_out_ = position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
+  pc_out_ = ext_current_ ? PositionControllerOut{ext_i_qse_A_, real_t(0), false}
+                         : position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
   if (scale != real_t(1)) pc_out_.i_qse_ref_A *= scale;
   // The hard current limit, after every gain and tunable limit (a no-op when infinite).
   i_clamped_ = pc_out_.i_qse_ref_A > i_qse_max_A_ || pc_out_.i_qse_ref_A < -i_qse_max_A_;

@@ -150,7 +150,9 @@ template <bool kRemote, class Sink>
                                                   measure_current_A(sc_.sensors, abc.b),
                                                   measure_current_A(sc_.sensors, abc.c)});
   }
-  // 2. The drive.
+  // 2. The drive (its i*_qse from the source, when one is set).
+  if (current_source_ && drive_.position_tick_due())
+    drive_.command_current(static_cast<real_t>(current_source_->i_qse_ref_A(tick_ / n_pos_)));
   const control::DriveSensors readings{
       static_cast<real_t>(i_meas.d), static_cast<real_t>(i_meas.q), static_cast<real_t>(enc_.theta_meas_rad),
       static_cast<real_t>(enc_.omega_meas_rad_per_s), static_cast<real_t>(sc_.inverter.V_dc_V)};

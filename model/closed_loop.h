@@ -55,6 +55,17 @@ class RemoteDrive {
   ~RemoteDrive() = default;
 };
 
+/// The i*_qse of each position tick from elsewhere than the drive's position controller: the
+/// recorded commands of a run replayed for identification (identify/replay.h).
+class CurrentCommandSource {
+ public:
+  /// The command of position tick `k` (0 is the run's first).
+  virtual double i_qse_ref_A(long k) = 0;
+
+ protected:
+  ~CurrentCommandSource() = default;
+};
+
 /// The drive's configuration for a scenario (estimates resolved, delays, the reference table view
 /// `table`, which must outlive the run; null unless the reference kind is table).
 /// `limits`: the drive's hard limits (a target's; the default, infinite, changes nothing).
@@ -91,6 +102,12 @@ class ClosedLoop {
   /// voltages and the limit flags are the remote drive's. A failed step stops the run (End::stopped,
   /// with the reason as the fault).
   void set_remote_drive(RemoteDrive* remote) { remote_ = remote; }
+  /// From the next position tick on, `source` gives i*_qse in place of the position controller
+  /// (control::Drive::command_current; null: the controller again). The samples' i_qse_ref is it.
+  void set_current_source(CurrentCommandSource* source) {
+    current_source_ = source;
+    if (!source) drive_.release_current_command();
+  }
   /// Position-controller ticks done so far.
   long position_ticks() const { return tick_ / n_pos_; }
 
@@ -157,6 +174,7 @@ class ClosedLoop {
   RunOutcome outcome_;
   bool done_ = false;
   RemoteDrive* remote_ = nullptr;
+  CurrentCommandSource* current_source_ = nullptr;
   RemoteDrive::Out remote_out_{};    ///< the remote drive's last answer (its command is applied next)
   const char* bad_field_ = nullptr;  ///< the first non-finite sample field (null: none so far)
   double bad_value_ = 0.0, bad_t_s_ = 0.0;

@@ -15,7 +15,7 @@ namespace {
 DriveConfig paper_config() {
   DriveConfig c;
   c.kind = ControllerKind::sgn;  // memoryless: i*_qse = -k sgn(s) shows each position tick's inputs
-  c.reference.ref_kind = 2;  // a step of 1 rad
+  c.reference.ref_kind = 2;      // a step of 1 rad
   c.reference.step_rad = 1;
   c.reference.step_t0_s = -1;  // already up at the first tick
   return c;
@@ -51,6 +51,36 @@ class TestDrive : public QObject {
     QCOMPARE(d.position_out().i_qse_ref_A, -c.gains.sgn_k_A);
     QCOMPARE(d.theta_meas_rad(), real_t(5));
     QCOMPARE(d.ticks(), std::uint64_t{5});
+  }
+
+  // Identification and replay (issue 11): command_current() replaces the position controller from
+  // the next position tick on, within the hard current limit; release and configure() undo it.
+  void commandedCurrentReplacesTheController() {
+    Drive d;
+    DriveConfig c = paper_config();
+    c.drive.position_divider = 2;
+    c.limits.i_max_A = 10;  // with i*_dse = 8.8 A: |i*_qse| <= sqrt(100 - 77.44) = 4.75 A
+    d.configure(c);
+    d.command_current(real_t(1.25));
+    d.tick(at_rest(0));  // the controller would give +k = 9 A
+    QCOMPARE(d.position_out().i_qse_ref_A, real_t(1.25));
+    QCOMPARE(d.position_out().s_rad_per_s, real_t(0));
+    d.command_current(real_t(-7));
+    d.tick(at_rest(0));  // not a position tick: the command holds
+    QCOMPARE(d.position_out().i_qse_ref_A, real_t(1.25));
+    d.tick(at_rest(0));
+    QVERIFY(d.current_clamped());
+    QCOMPARE(d.position_out().i_qse_ref_A,
+             -std::sqrt(real_t(100) - c.drive.i_dse_ref_A * c.drive.i_dse_ref_A));
+    d.release_current_command();
+    d.tick(at_rest(0));
+    d.tick(at_rest(0));
+    QCOMPARE(d.position_out().i_qse_ref_A,
+             std::sqrt(real_t(100) - c.drive.i_dse_ref_A * c.drive.i_dse_ref_A));
+    d.command_current(real_t(2));
+    d.configure(c);
+    d.tick(at_rest(0));
+    QVERIFY(d.position_out().i_qse_ref_A != real_t(2));
   }
 
   void measurementDelayLagsByWholePositionTicks() {
