@@ -7,9 +7,11 @@ add_executable(smc-sim
   cli_run.cpp
   cli_compare.cpp
   cli_check_gains.cpp
+  cli_identify.cpp
+  atomic_file.cpp
   scenario_args.cpp
 )
-target_link_libraries(smc-sim PRIVATE smc_model smc_control smc_io nlohmann_json::nlohmann_json CLI11::CLI11 smc_warnings)
+target_link_libraries(smc-sim PRIVATE smc_identify smc_model smc_control smc_io nlohmann_json::nlohmann_json CLI11::CLI11 smc_warnings)
 install(TARGETS smc-sim RUNTIME DESTINATION bin)
 target_compile_definitions(smc-sim PRIVATE SMC_VERSION="${PROJECT_VERSION}")
 

@@ -36,18 +36,19 @@ bool read_text(const fs::path& p, std::string& out, std::string& error) {
   std::error_code ec;
   const auto size = fs::file_size(p, ec);
   if (ec) {
-    error = "cannot read '" + p.string() + "': " + ec.message();
+    error = "cannot read " + p.string() + ": " + ec.message();
     return false;
   }
   if (size > kMaxRecordingBytes) {
-    error = "'" + p.string() + "' is larger than 2 GiB: not a recording";
+    error = p.string();
+    error += " is larger than 2 GiB: not a recording";
     return false;
   }
   std::ifstream in(p, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
   if (!in) {
-    error = "cannot read '" + p.string() + "'";
+    error = "cannot read " + p.string();
     return false;
   }
   out = text.str();
@@ -76,6 +77,7 @@ RecordedRun recorded_run_from_samples(std::string name, const model::Scenario& s
   RecordedRun r;
   r.name = std::move(name);
   r.scenario = scenario_for_replay(scenario);
+  r.as_given = scenario;
   const long every = std::lround(scenario.sim.output_divider);
   r.has_gaps = every != 1;
   r.has.fill(true);
@@ -92,6 +94,7 @@ std::variant<RecordedRun, std::string> parse_recorded_run(std::string name, std:
   RecordedRun r;
   r.name = std::move(name);
   r.scenario = scenario_for_replay(scenario);
+  r.as_given = scenario;
   const auto fail = [&](const std::string& why) {
     return std::variant<RecordedRun, std::string>{r.name + ": " + why};
   };

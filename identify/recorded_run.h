@@ -32,6 +32,7 @@ inline constexpr double model::Sample::*kFitFields[kFitChannelCount] = {
 struct RecordedRun {
   std::string name;          ///< the file (or a caller's label), for messages
   model::Scenario scenario;  ///< what the drive ran: estimates resolved, estimates_follow_plant = 0
+  model::Scenario as_given;  ///< the same scenario as the file or the caller gave it
   std::vector<long> tick;    ///< each row's position tick from the run's start, increasing
   std::vector<double> i_qse_ref_A;
   std::array<std::vector<double>, kFitChannelCount> measured;  ///< [channel][row]

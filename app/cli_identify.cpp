@@ -1,0 +1,132 @@
+// `smc-sim identify DIR|RECORDING... [--fit KEYS] [--scenario FILE] --out DIR2`: the plant's
+// parameters from recorded runs (identify/identify.h) -> DIR2/identified.json, DIR2/scenario.json
+// (the base scenario with the estimates: plant and drive.est_*) and DIR2/residuals_N.csv per run.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "app/atomic_file.h"
+#include "app/cli.h"
+#include "app/scenario_args.h"
+#include "identify/identify.h"
+#include "io/csv.h"
+#include "model/scenario_io.h"
+
+namespace smc::app {
+namespace {
+
+struct IdentifyCliOptions {
+  std::vector<std::string> inputs;
+  std::vector<std::string> fit;
+  ScenarioArgs scenario;
+  bool scenario_given = false;
+  std::string out_dir;
+  int max_iterations = 40;
+};
+
+int run_identify(const IdentifyCliOptions& o) {
+  std::optional<model::Scenario> given;
+  if (o.scenario_given) {
+    given = resolve_scenario(o.scenario);
+    if (!given) return 2;
+  }
+  std::vector<identify::RecordedRun> runs;
+  for (const auto& in : o.inputs) {
+    auto r = identify::load_recorded_run(in, given ? &*given : nullptr);
+    if (auto* e = std::get_if<std::string>(&r)) {
+      std::cerr << "error: " << *e << "\n";
+      return 2;
+    }
+    runs.push_back(std::get<identify::RecordedRun>(std::move(r)));
+    if (runs.back().has_gaps)
+      std::cerr << "note: " << runs.back().name
+                << ": rows are not every position tick (decimated or lost frames): i*_qse is held between "
+                   "rows, so the replay is approximate there\n";
+  }
+  identify::IdentifyOptions opt;
+  opt.fit = o.fit;
+  opt.max_iterations = o.max_iterations;
+  // The start: the first run's plant (what the drive's scenario says the machine is).
+  const model::Scenario& base = runs.front().scenario;
+  auto result = identify::identify_plant(runs, base.plant, opt);
+  if (auto* e = std::get_if<std::string>(&result)) {
+    std::cerr << "error: " << *e << "\n";
+    return 2;
+  }
+  const auto& r = std::get<identify::IdentifyResult>(result);
+
+  std::error_code ec;
+  const std::filesystem::path dir(o.out_dir);
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "error: cannot create '" << o.out_dir << "': " << ec.message() << "\n";
+    return 1;
+  }
+  // The scenario to use next: the base (as the user gave it, else the first run's) with the estimates.
+  const model::Scenario identified = identify::identified_scenario(given ? *given : runs.front().as_given, r);
+  for (const auto& [name, text] :
+       {std::pair<std::string, std::string>{"identified.json", identify::identified_json(r)},
+        std::pair<std::string, std::string>{"scenario.json", model::scenario_to_json(identified)}})
+    if (auto e = write_file_atomic(dir / name, text); !e.empty()) {
+      std::cerr << "error: " << e << "\n";
+      return 1;
+    }
+  for (std::size_t j = 0; j < runs.size(); ++j)
+    if (auto e = write_file_atomic(dir / ("residuals_" + std::to_string(j + 1) + ".csv"),
+                                   identify::residuals_csv(runs[j], r.plant));
+        !e.empty()) {
+      std::cerr << "error: " << e << "\n";
+      return 1;
+    }
+
+  std::printf("identified from %zu recording%s (%d iterations, %.3g s):\n", runs.size(),
+              runs.size() == 1 ? "" : "s", r.iterations, r.wall_s);
+  for (const auto& p : r.params)
+    std::printf("  %-26s %-12s +- %-10s %-9s (start %s)%s\n", p.key.c_str(),
+                io::format_number(p.value, 6).c_str(), io::format_number(p.standard_error, 2).c_str(),
+                p.unit.c_str(), io::format_number(p.initial, 6).c_str(), p.at_bound ? "  AT BOUND" : "");
+  for (const auto& run : r.runs) {
+    std::printf("  residual RMS of %s (start -> fit):", run.name.c_str());
+    for (const auto& c : run.channels)
+      std::printf(" %s %s -> %s", c.channel.c_str(), io::format_number(c.initial_rms, 3).c_str(),
+                  io::format_number(c.rms, 3).c_str());
+    std::printf("\n");
+  }
+  for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
+  std::printf("wrote %s/identified.json, scenario.json, residuals_*.csv\n", o.out_dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_identify_command(CLI::App& app, Runner& runner) {
+  auto o = std::make_shared<IdentifyCliOptions>();
+  auto* cmd = app.add_subcommand(
+      "identify",
+      "Fit the plant's parameters to recorded runs (output error, Ceres); writes DIR2/identified.json "
+      "(values, standard errors, correlations, residual RMS), DIR2/scenario.json (the scenario with the "
+      "estimates, plant and drive.est_*) and DIR2/residuals_N.csv");
+  cmd->add_option("recordings", o->inputs,
+                  "Run folders (smc-sim run: samples.csv + run.json) or recordings (CSV; smc-link run's "
+                  "recording.csv needs --scenario)")
+      ->required();
+  cmd->add_option("--fit", o->fit,
+                  "Plant keys to fit, comma-separated (default plant.R_s_Ohm,plant.L_ls_H,plant.L_m_H,"
+                  "plant.R_r_Ohm,plant.J_kg_m2)")
+      ->delimiter(',');
+  auto* sc = cmd->add_option("--scenario", o->scenario.scenario,
+                             "The scenario the recordings were run with (default: each run.json's); also "
+                             "the base of DIR2/scenario.json");
+  cmd->add_option("--set", o->scenario.sets, "Override a parameter of --scenario (repeatable)");
+  cmd->add_option("--max-iterations", o->max_iterations, "Solver iterations per pass")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--out", o->out_dir, "Output directory")->required();
+  cmd->callback([o, sc, &runner] {
+    o->scenario_given = sc->count() > 0 || !o->scenario.sets.empty();
+    runner = [o] { return run_identify(*o); };
+  });
+}
+
+}  // namespace smc::app

@@ -1,0 +1,401 @@
+#include "identify/identify.h"
+
+#include <ceres/ceres.h>
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "io/csv.h"
+#include "model/param_table.h"
+
+namespace smc::identify {
+
+namespace {
+
+using Row = control::FieldSpec<model::PlantParams>;
+
+// One fitted parameter: x = value / scale is what the solver moves (order 1).
+struct Fit {
+  const Row* row;
+  double initial, scale, lower, upper;
+};
+
+// Keys whose effect needs motion (the speed must leave zero for them to show in a recording).
+bool mechanical(std::string_view key) {
+  return key == "J_kg_m2" || key.starts_with("F_") || key == "delta_fric_rad_per_s";
+}
+
+std::string plant_key(std::string_view k) {
+  if (k.starts_with("plant.")) k.remove_prefix(6);
+  return std::string(k);
+}
+
+std::variant<std::vector<Fit>, std::string> resolve_fits(const std::vector<std::string>& keys,
+                                                         const model::PlantParams& start) {
+  using Result = std::variant<std::vector<Fit>, std::string>;
+  std::vector<Fit> fits;
+  for (const auto& given : keys) {
+    const std::string key = plant_key(given);
+    const Row* row = model::find_param(model::plant_param_table(), key);
+    if (!row)
+      return Result{"--fit " + given +
+                    ": not a plant parameter (the keys of `smc-sim params`, e.g. plant.R_r_Ohm)"};
+    const std::string name = std::string("plant.") + row->spec.key;
+    if (std::string_view(row->spec.key) == "L_lr_H")
+      return Result{
+          name +
+          ": the split of the leakage between stator and rotor is not identifiable from terminal data; "
+          "fit plant.L_ls_H (L_lr_H follows it at the start's ratio Llr/Lls)"};
+    if (std::string_view(row->spec.key) == "R_r_ext_Ohm" || std::string_view(row->spec.key) == "turns_ratio")
+      return Result{name + ": not separable from the rotor's own resistance; fit plant.R_r_Ohm"};
+    if (row->spec.integer) return Result{name + " is a whole number (a count or a switch): it is not fitted"};
+    for (const auto& f : fits)
+      if (f.row == row) return Result{"--fit names " + name + " twice"};
+    const double v = start.*row->field;
+    if (!std::isfinite(v)) return Result{name + " = inf at the start: give a finite start value to fit it"};
+    Fit f{row, v, v > 0 ? v : 1e-3, 0, 0};
+    const bool may_be_zero = mechanical(row->spec.key) && std::string_view(row->spec.key) != "J_kg_m2";
+    double lo = may_be_zero ? 0.0 : v / 20.0, hi = v > 0 ? v * 20.0 : row->spec.max_value;
+    lo = std::max(lo, row->spec.min_value + (row->spec.min_inclusive ? 0.0 : 1e-12 * f.scale));
+    hi = std::min(hi, row->spec.max_value);
+    f.lower = lo / f.scale;
+    f.upper = hi / f.scale;
+    fits.push_back(f);
+  }
+  return Result{std::move(fits)};
+}
+
+// The start plant with the solver's x; L_lr_H follows L_ls_H at the start's ratio.
+model::PlantParams apply(const model::PlantParams& start, const std::vector<Fit>& fits, const double* x) {
+  model::PlantParams p = start;
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    p.*fits[k].row->field = x[k] * fits[k].scale;
+    if (std::string_view(fits[k].row->spec.key) == "L_ls_H")
+      p.L_lr_H = start.L_lr_H / start.L_ls_H * p.L_ls_H;
+  }
+  return p;
+}
+
+double rms_of(const std::vector<double>& v) {
+  double s = 0;
+  std::size_t n = 0;
+  for (const double x : v)
+    if (std::isfinite(x)) {
+      s += x * x;
+      ++n;
+    }
+  return n ? std::sqrt(s / static_cast<double>(n)) : 0.0;
+}
+
+// RMS of sim - meas per channel over the rows where both are finite.
+std::array<double, kFitChannelCount> residual_rms(const RecordedRun& r, const ChannelData& sim) {
+  std::array<double, kFitChannelCount> out{};
+  for (std::size_t c = 0; c < kFitChannelCount; ++c) {
+    if (!r.has[c]) continue;
+    std::vector<double> d(r.rows());
+    for (std::size_t i = 0; i < r.rows(); ++i) d[i] = sim[c][i] - r.measured[c][i];
+    out[c] = rms_of(d);
+  }
+  return out;
+}
+
+// The residuals of one run: (sim - meas) / s_c for each present channel and row (0 where the
+// measurement is missing, so the count is fixed).
+struct RunCost {
+  const RecordedRun* run;
+  const std::vector<Fit>* fits;
+  const model::PlantParams* start;
+  const std::array<double, kFitChannelCount>* inv_scale;
+
+  std::size_t residual_count() const {
+    std::size_t channels = 0;
+    for (const bool h : run->has) channels += h ? 1 : 0;
+    return channels * run->rows();
+  }
+  bool operator()(double const* const* x, double* residuals) const {
+    ChannelData sim;
+    std::string why;
+    if (!replay_run(*run, apply(*start, *fits, x[0]), sim, why)) return false;
+    std::size_t k = 0;
+    for (std::size_t c = 0; c < kFitChannelCount; ++c) {
+      if (!run->has[c]) continue;
+      for (std::size_t i = 0; i < run->rows(); ++i) {
+        const double m = run->measured[c][i];
+        const double r = std::isfinite(m) ? (sim[c][i] - m) * (*inv_scale)[c] : 0.0;
+        if (!std::isfinite(r)) return false;
+        residuals[k++] = r;
+      }
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+std::variant<IdentifyResult, std::string> identify_plant(const std::vector<RecordedRun>& runs,
+                                                         const model::PlantParams& start,
+                                                         const IdentifyOptions& options) {
+  using Result = std::variant<IdentifyResult, std::string>;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (runs.empty()) return Result{"no recording to fit"};
+  std::vector<std::string> keys = options.fit;
+  if (keys.empty())
+    for (const char* k : kDefaultFit) keys.emplace_back(k);
+  auto resolved = resolve_fits(keys, start);
+  if (auto* e = std::get_if<std::string>(&resolved)) return Result{*e};
+  const std::vector<Fit> fits = std::get<std::vector<Fit>>(std::move(resolved));
+  const std::size_t n = fits.size();
+
+  std::size_t rows = 0;
+  double max_omega = 0.0;
+  for (const auto& r : runs) {
+    rows += r.rows();
+    max_omega = std::max(max_omega, r.max_abs_omega());
+  }
+  if (rows < std::max<std::size_t>(100, 20 * n))
+    return Result{"too few samples: " + std::to_string(rows) + " in all, a fit of " + std::to_string(n) +
+                  " parameters needs at least " + std::to_string(std::max<std::size_t>(100, 20 * n))};
+  for (const auto& f : fits)
+    if (mechanical(f.row->spec.key) && max_omega < 0.05)
+      return Result{"speed never left zero (max |omega| = " + io::format_number(max_omega, 3) +
+                    " rad/s): plant." + f.row->spec.key + " is not identifiable from " +
+                    (runs.size() == 1 ? "this recording" : "these recordings")};
+
+  IdentifyResult out;
+  // Pass-1 scales: each channel's RMS (a relative output error); the start plant's residuals.
+  std::vector<std::array<double, kFitChannelCount>> inv_scale(runs.size());
+  std::vector<std::array<double, kFitChannelCount>> initial_rms(runs.size());
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    const auto& r = runs[j];
+    ChannelData sim;
+    std::string why;
+    if (!replay_run(r, start, sim, why))
+      return Result{r.name + ": the replay with the start plant failed: " + why};
+    initial_rms[j] = residual_rms(r, sim);
+    for (std::size_t c = 0; c < kFitChannelCount; ++c)
+      inv_scale[j][c] = r.has[c] ? 1.0 / std::max(rms_of(r.measured[c]), 1e-3) : 0.0;
+  }
+
+  std::vector<double> x(n);
+  for (std::size_t k = 0; k < n; ++k) x[k] = fits[k].initial / fits[k].scale;
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 1e-6;
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<RunCost, ceres::FORWARD>(
+        new RunCost{&runs[j], &fits, &start, &inv_scale[j]}, ceres::TAKE_OWNERSHIP, nd);
+    cost->AddParameterBlock(static_cast<int>(n));
+    cost->SetNumResiduals(static_cast<int>(RunCost{&runs[j], &fits, &start, &inv_scale[j]}.residual_count()));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), x.data());
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    problem.SetParameterLowerBound(x.data(), static_cast<int>(k), fits[k].lower);
+    problem.SetParameterUpperBound(x.data(), static_cast<int>(k), fits[k].upper);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-10;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.iterations = static_cast<int>(summary.iterations.size());
+  if (options.reweight) {
+    // Pass 2: each channel weighted by its own residual at pass 1's solution.
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      ChannelData sim;
+      std::string why;
+      if (!replay_run(runs[j], apply(start, fits, x.data()), sim, why))
+        return Result{runs[j].name + ": the replay diverged at the fit's solution: " + why};
+      const auto rms = residual_rms(runs[j], sim);
+      for (std::size_t c = 0; c < kFitChannelCount; ++c)
+        if (runs[j].has[c])
+          inv_scale[j][c] = 1.0 / std::max(rms[c], 1e-9 * std::max(rms_of(runs[j].measured[c]), 1.0));
+    }
+    ceres::Solve(so, &problem, &summary);
+    out.iterations += static_cast<int>(summary.iterations.size());
+  }
+  out.termination = summary.BriefReport();
+  if (!summary.IsSolutionUsable()) return Result{"the fit failed: " + summary.message};
+
+  // Uncertainty from the Jacobian at the solution, without the robust loss.
+  ceres::Problem::EvaluateOptions eo;
+  eo.apply_loss_function = false;
+  double cost = 0;
+  std::vector<double> res;
+  ceres::CRSMatrix jac;
+  if (!problem.Evaluate(eo, &cost, &res, nullptr, &jac))
+    return Result{"the fit's Jacobian could not be evaluated"};
+  const std::size_t m = res.size();
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(n));
+  for (int i = 0; i < jac.num_rows; ++i)
+    for (int p = jac.rows[static_cast<std::size_t>(i)]; p < jac.rows[static_cast<std::size_t>(i) + 1]; ++p)
+      J(i, jac.cols[static_cast<std::size_t>(p)]) = jac.values[static_cast<std::size_t>(p)];
+  Eigen::VectorXd norms = J.colwise().norm();
+  const double max_norm = norms.maxCoeff();
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(norms(static_cast<Eigen::Index>(k)) > 1e-9 * max_norm))
+      return Result{std::string("plant.") + fits[k].row->spec.key +
+                    " is not identifiable from these recordings: they do not depend on it"};
+  const Eigen::MatrixXd Jn = J * norms.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd A = Jn.transpose() * Jn;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A);
+  if (eig.eigenvalues()(0) < 1e-12 * eig.eigenvalues()(static_cast<Eigen::Index>(n) - 1)) {
+    // The direction without information: name the parameters that make it up.
+    const Eigen::VectorXd v = eig.eigenvectors().col(0);
+    std::string which;
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::abs(v(static_cast<Eigen::Index>(k))) > 0.3)
+        which += (which.empty() ? "plant." : " and plant.") + std::string(fits[k].row->spec.key);
+    return Result{which +
+                  " are not separately identifiable from these recordings (their effects on the outputs "
+                  "are proportional): fix one of them"};
+  }
+  const double sigma2 = m > n ? 2.0 * cost / static_cast<double>(m - n) : 0.0;  // cost = |r|^2 / 2
+  const Eigen::MatrixXd Ainv = A.inverse();
+  const Eigen::MatrixXd cov =
+      sigma2 * (norms.cwiseInverse().asDiagonal() * Ainv * norms.cwiseInverse().asDiagonal());
+  out.sigma = std::sqrt(sigma2);
+  out.plant = apply(start, fits, x.data());
+  out.correlation.assign(n, std::vector<double>(n, 0.0));
+  for (std::size_t k = 0; k < n; ++k) {
+    FittedParam fp;
+    fp.key = std::string("plant.") + fits[k].row->spec.key;
+    fp.unit = fits[k].row->spec.unit;
+    fp.initial = fits[k].initial;
+    fp.value = x[k] * fits[k].scale;
+    fp.standard_error =
+        std::sqrt(std::max(0.0, cov(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)))) *
+        fits[k].scale;
+    fp.lower = fits[k].lower * fits[k].scale;
+    fp.upper = fits[k].upper * fits[k].scale;
+    fp.at_bound = x[k] <= fits[k].lower * (1 + 1e-9) || x[k] >= fits[k].upper * (1 - 1e-9);
+    if (fp.at_bound)
+      out.notes.push_back(fp.key + " ended on a bound of its search range [" + io::format_number(fp.lower) +
+                          ", " + io::format_number(fp.upper) + "] " + fp.unit + ": the data push it beyond");
+    out.params.push_back(fp);
+    for (std::size_t l = 0; l < n; ++l) {
+      const auto K = static_cast<Eigen::Index>(k), L = static_cast<Eigen::Index>(l);
+      out.correlation[k][l] = cov(K, L) / std::sqrt(cov(K, K) * cov(L, L));
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t l = k + 1; l < n; ++l)
+      if (std::abs(out.correlation[k][l]) > 0.99)
+        out.notes.push_back(out.params[k].key + " and " + out.params[l].key + " are strongly correlated (" +
+                            io::format_number(out.correlation[k][l], 4) +
+                            "): these recordings hardly tell them apart");
+
+  // What was tied or held.
+  const auto fitted = [&](std::string_view key) {
+    return std::any_of(fits.begin(), fits.end(), [&](const Fit& f) { return key == f.row->spec.key; });
+  };
+  if (fitted("L_ls_H"))
+    out.notes.push_back("plant.L_lr_H follows plant.L_ls_H at the start's ratio Llr/Lls = " +
+                        io::format_number(start.L_lr_H / start.L_ls_H) +
+                        " (the leakage split is not identifiable from terminal data)");
+  if (fitted("R_r_Ohm") && start.r_ext_connected != 0.0)
+    out.notes.push_back("plant.R_r_Ohm is the rotor's own resistance; the referred RrEXT N^2*RrEXT = " +
+                        io::format_number(start.turns_ratio * start.turns_ratio * start.R_r_ext_Ohm) +
+                        " Ohm is held");
+  if (!fitted("R_c_Ohm"))
+    out.notes.push_back("plant.R_c_Ohm (core loss) is held at " + io::format_number(start.R_c_Ohm) +
+                        " Ohm (it needs a no-load run at speed)");
+
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    ChannelData sim;
+    std::string why;
+    replay_run(runs[j], out.plant, sim, why);
+    const auto rms = residual_rms(runs[j], sim);
+    RunResidual rr{runs[j].name, runs[j].rows(), {}};
+    for (std::size_t c = 0; c < kFitChannelCount; ++c)
+      if (runs[j].has[c])
+        rr.channels.push_back({kFitChannels[c], rms[c], initial_rms[j][c], rms_of(runs[j].measured[c])});
+    out.runs.push_back(std::move(rr));
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return Result{std::move(out)};
+}
+
+model::Scenario identified_scenario(const model::Scenario& base, const IdentifyResult& r) {
+  model::Scenario s = base;
+  s.plant = r.plant;
+  model::Scenario following = s;
+  following.sim.estimates_follow_plant = 1.0;
+  s.drive = model::effective_drive(following);  // est_* from the plant; nothing else changes
+  return s;
+}
+
+std::string identified_json(const IdentifyResult& r) {
+  nlohmann::ordered_json o;
+  o["format"] = "smc-workbench-identification";
+  o["version"] = 1;
+  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  for (const auto& p : r.params)
+    params[p.key] = {{"value", p.value},      {"standard_error", p.standard_error},
+                     {"initial", p.initial},  {"unit", p.unit},
+                     {"lower", p.lower},      {"upper", p.upper},
+                     {"at_bound", p.at_bound}};
+  o["parameters"] = params;
+  nlohmann::ordered_json keys = nlohmann::ordered_json::array();
+  for (const auto& p : r.params) keys.push_back(p.key);
+  o["correlation"] = {{"keys", keys}, {"matrix", r.correlation}};
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const auto& run : r.runs) {
+    nlohmann::ordered_json j;
+    j["recording"] = run.name;
+    j["rows"] = run.rows;
+    for (const auto& c : run.channels)
+      j[c.channel] = {{"rms", c.rms}, {"initial_rms", c.initial_rms}, {"measured_rms", c.measured_rms}};
+    runs.push_back(j);
+  }
+  o["residual_rms"] = runs;
+  o["sigma"] = r.sigma;
+  o["notes"] = r.notes;
+  o["solver"] = {{"iterations", r.iterations}, {"summary", r.termination}, {"wall_s", r.wall_s}};
+  return o.dump(2) + "\n";
+}
+
+std::string residuals_csv(const RecordedRun& run, const model::PlantParams& plant) {
+  ChannelData sim;
+  std::string why;
+  const bool ok = replay_run(run, plant, sim, why);
+  std::string text;
+  io::CsvWriter w(text);
+  const double T_pos = static_cast<double>(run.scenario.drive.position_divider) /
+                       static_cast<double>(run.scenario.drive.f_current_Hz);
+  w.field("t [s]");
+  for (std::size_t c = 0; c < kFitChannelCount; ++c) {
+    if (!run.has[c]) continue;
+    std::string unit;
+    for (const auto& col : model::kSampleColumns)
+      if (std::string_view(col.name) == kFitChannels[c]) unit = col.unit;
+    for (const char* part : {"_meas", "_sim", "_res"})
+      w.field(std::string(kFitChannels[c]) + part + " [" + unit + "]");
+  }
+  w.end_row();
+  const std::size_t n = ok ? run.rows() : sim[0].size();
+  const double t_start = model::start_time_s(run.scenario);
+  for (std::size_t i = 0; i < n; ++i) {
+    w.number(t_start + static_cast<double>(run.tick[i]) * T_pos);
+    for (std::size_t c = 0; c < kFitChannelCount; ++c) {
+      if (!run.has[c]) continue;
+      w.number(run.measured[c][i]).number(sim[c][i]).number(sim[c][i] - run.measured[c][i]);
+    }
+    w.end_row();
+  }
+  return text;
+}
+
+}  // namespace smc::identify

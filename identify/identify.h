@@ -1,0 +1,93 @@
+#pragma once
+// Identification of the plant from recorded runs: an output-error fit of the project's plant model.
+//
+// Inputs: one or more RecordedRun (each with the scenario it ran), the plant to start from (the
+//   first run's), and the keys to fit (plant table keys, "plant.R_r_Ohm" or "R_r_Ohm").
+// Outputs: IdentifyResult - each fitted key's value and standard error, the correlation matrix, the
+//   residual RMS per run and channel, the final plant, notes on what was tied or held, and the
+//   solver's summary; or an error sentence (bad keys, data that cannot identify a key).
+// Algorithm: each run is replayed (replay.h) on the candidate plant, residuals r = (sim - meas)/s_c
+//   per row and channel c, s_c a per-run channel scale; bounded nonlinear least squares (Ceres,
+//   Levenberg-Marquardt, dense QR, forward-difference Jacobian) with a Huber loss at 3 s_c, on the
+//   parameters scaled by their start values, bounded to [start/20, start*20] within the plant
+//   table's range (friction terms from 0). Two passes: s_c = the channel's RMS first (a relative
+//   output error), then s_c = its RMS residual after pass 1 (each channel weighted by its own noise:
+//   the maximum-likelihood weighting for independent Gaussian errors).
+//   Uncertainty: Cov = sigma^2 (J^T J)^-1 at the solution, J without the loss, sigma^2 = |r|^2/(m-n);
+//   standard error sqrt(Cov_kk), correlation Cov_ij / sqrt(Cov_ii Cov_jj). Consecutive samples'
+//   errors are correlated in practice, so these are lower bounds of the true uncertainty.
+// Not identifiable from terminal data, so tied or held:
+//   - the leakage split: fitting L_ls_H moves L_lr_H with it at the start's ratio Llr/Lls (fitting
+//     L_lr_H is refused);
+//   - R_r_Ohm is the rotor's own resistance; the referred RrEXT (N^2 RrEXT, when connected) is held;
+//   - R_c_Ohm (core loss) is held unless fitted (it needs a no-load run at speed);
+//   - J_kg_m2 and the friction terms need motion: a run whose speed never left zero cannot give them.
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "identify/recorded_run.h"
+#include "identify/replay.h"
+
+namespace smc::identify {
+
+struct IdentifyOptions {
+  std::vector<std::string> fit;  ///< keys; empty: kDefaultFit
+  int max_iterations = 40;       ///< per pass
+  bool reweight = true;          ///< the second pass (channel weights from pass 1's residuals)
+};
+
+inline constexpr const char* kDefaultFit[] = {"R_s_Ohm", "L_ls_H", "L_m_H", "R_r_Ohm", "J_kg_m2"};
+
+struct FittedParam {
+  std::string key;   ///< "plant.R_r_Ohm"
+  std::string unit;  ///< "Ohm"
+  double initial = 0, value = 0, standard_error = 0, lower = 0, upper = 0;
+  bool at_bound = false;  ///< the solution lies on a bound (its standard error then means little)
+};
+
+struct ChannelResidual {
+  std::string channel;
+  double rms = 0;          ///< RMS of sim - meas, in the channel's unit
+  double initial_rms = 0;  ///< the same with the start plant
+  double measured_rms = 0;
+};
+
+struct RunResidual {
+  std::string name;
+  std::size_t rows = 0;
+  std::vector<ChannelResidual> channels;
+};
+
+struct IdentifyResult {
+  std::vector<FittedParam> params;
+  std::vector<std::vector<double>> correlation;  ///< params x params
+  std::vector<RunResidual> runs;
+  model::PlantParams plant;        ///< the start with the fitted values (and the tied ones)
+  std::vector<std::string> notes;  ///< what was tied or held, and warnings
+  double sigma = 0;                ///< RMS of the weighted residuals (1 = as the weights expect)
+  int iterations = 0;
+  std::string termination;  ///< the solver's summary line
+  double wall_s = 0;
+};
+
+/// The fit (see the header comment). An error when a key is unknown, not fittable or cannot be
+/// identified from the runs, or the data are too few.
+std::variant<IdentifyResult, std::string> identify_plant(const std::vector<RecordedRun>& runs,
+                                                         const model::PlantParams& start,
+                                                         const IdentifyOptions& options);
+
+/// `base` with the identified plant, and drive.est_* set from it (model::effective_drive's rule:
+/// the estimates the controller then uses, and its current-loop gains derived from them).
+model::Scenario identified_scenario(const model::Scenario& base, const IdentifyResult& r);
+
+/// identified.json: {"format": "smc-workbench-identification", "version": 1, "parameters": {key:
+/// {"value", "standard_error", "initial", "unit", "lower", "upper", "at_bound"}}, "correlation":
+/// {"keys", "matrix"}, "residual_rms": [per run: {"recording", "rows", channel: {"rms",
+/// "initial_rms", "measured_rms"}}], "sigma", "notes", "solver": {...}}.
+std::string identified_json(const IdentifyResult& r);
+
+/// A run's residuals for plotting: t [s], then per fit channel <c>_meas, <c>_sim, <c>_res.
+std::string residuals_csv(const RecordedRun& run, const model::PlantParams& plant);
+
+}  // namespace smc::identify
