@@ -1,0 +1,194 @@
+// The identification engine (identify/): a simulated run is replayed exactly by its own plant; the
+// fit recovers a perturbed plant (Rs +10 %, Rr +30 %, Lm -15 %, J x2, friction x1.5) it does not
+// know from the paper's start; what cannot be identified is refused with a sentence that says why;
+// recordings with missing or wrong columns are refused naming them; the identified scenario carries
+// the estimates into drive.est_*.
+#include <QTest>
+#include <cmath>
+
+#include "identify/identify.h"
+#include "model/closed_loop.h"
+#include "model/sinks.h"
+
+using namespace smc;
+
+namespace {
+
+// The drive ran with the paper's estimates, on a plant that may differ: what a user's machine is.
+model::Scenario run_scenario(const model::PlantParams& plant, double duration_s) {
+  model::Scenario s = model::paper_scenario();
+  s.drive = model::effective_drive(s);
+  s.sim.estimates_follow_plant = 0.0;
+  s.plant = plant;
+  s.sim.duration_s = duration_s;
+  return s;
+}
+
+std::vector<model::Sample> simulate(const model::Scenario& s) {
+  model::ClosedLoop loop(s);
+  model::RecorderSink rec;
+  loop.run(rec);
+  return rec.samples;
+}
+
+// The recording as the fit sees it: the scenario says the paper machine, the samples are the plant's.
+identify::RecordedRun recording(const model::PlantParams& truth, double duration_s = 1.3) {
+  model::Scenario told = run_scenario(model::PlantParams{}, duration_s);
+  return identify::recorded_run_from_samples("sim", told, simulate(run_scenario(truth, duration_s)));
+}
+
+model::PlantParams perturbed() {
+  model::PlantParams p;
+  p.R_s_Ohm *= 1.1;
+  p.R_r_Ohm *= 1.3;
+  p.L_m_H *= 0.85;
+  p.J_kg_m2 *= 2.0;
+  p.F_c_N_m *= 1.5;
+  p.F_v_N_m_s_per_rad *= 1.5;
+  return p;
+}
+
+double rel_err(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
+
+}  // namespace
+
+class TestIdentify : public QObject {
+  Q_OBJECT
+ private slots:
+  void replayReproducesTheRun() {
+    const model::PlantParams truth = perturbed();
+    const auto run = recording(truth, 0.5);
+    QCOMPARE(run.rows(), std::size_t{2500});
+    identify::ChannelData sim;
+    std::string why;
+    QVERIFY2(identify::replay_run(run, truth, sim, why), why.c_str());
+    for (std::size_t c = 0; c < identify::kFitChannelCount; ++c)
+      for (std::size_t i = 0; i < run.rows(); ++i)
+        QVERIFY2(std::abs(sim[c][i] - run.measured[c][i]) <= 1e-9 * (1.0 + std::abs(run.measured[c][i])),
+                 identify::kFitChannels[c]);
+    // The replay is of the plant: the paper's plant does not reproduce it.
+    QVERIFY(identify::replay_run(run, model::PlantParams{}, sim, why));
+    QVERIFY(std::abs(sim[1][2000] - run.measured[1][2000]) > 0.1);
+  }
+
+  void fitRecoversAPerturbedPlant() {
+    const model::PlantParams truth = perturbed();
+    const std::vector<identify::RecordedRun> runs{recording(truth)};
+    identify::IdentifyOptions o;
+    o.fit = {"plant.R_s_Ohm", "plant.L_ls_H",  "plant.L_m_H",      "plant.R_r_Ohm",
+             "plant.J_kg_m2", "plant.F_c_N_m", "F_v_N_m_s_per_rad"};
+    auto r = identify::identify_plant(runs, model::PlantParams{}, o);
+    QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
+             std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
+    const auto& res = std::get<identify::IdentifyResult>(r);
+    QCOMPARE(res.params.size(), o.fit.size());
+    QVERIFY2(rel_err(res.plant.R_s_Ohm, truth.R_s_Ohm) < 1e-3,
+             qPrintable(QString::number(res.plant.R_s_Ohm)));
+    QVERIFY2(rel_err(res.plant.R_r_Ohm, truth.R_r_Ohm) < 1e-3,
+             qPrintable(QString::number(res.plant.R_r_Ohm)));
+    QVERIFY2(rel_err(res.plant.L_m_H, truth.L_m_H) < 1e-3, qPrintable(QString::number(res.plant.L_m_H)));
+    QVERIFY2(rel_err(res.plant.J_kg_m2, truth.J_kg_m2) < 1e-3,
+             qPrintable(QString::number(res.plant.J_kg_m2)));
+    QVERIFY(rel_err(res.plant.L_ls_H, truth.L_ls_H) < 1e-3);
+    QCOMPARE(res.plant.L_lr_H, res.plant.L_ls_H);  // tied at the start's ratio, 1
+    for (std::size_t k = 0; k < res.params.size(); ++k) {
+      QVERIFY(std::isfinite(res.params[k].standard_error) && res.params[k].standard_error > 0);
+      QCOMPARE(res.correlation[k][k], 1.0);
+      QVERIFY(!res.params[k].at_bound);
+    }
+    // The residuals fell by orders of magnitude from the start's.
+    for (const auto& c : res.runs.front().channels) QVERIFY2(c.rms < 0.01 * c.initial_rms, c.channel.c_str());
+    const auto has_note = [&](const char* text) {
+      return std::any_of(res.notes.begin(), res.notes.end(),
+                         [&](const std::string& n) { return n.find(text) != std::string::npos; });
+    };
+    QVERIFY(has_note("plant.L_lr_H follows plant.L_ls_H"));
+    QVERIFY(has_note("plant.R_c_Ohm (core loss) is held"));
+
+    // The identified scenario: the plant, and the drive's estimates from it (slip gain Rr^/Lr^).
+    const model::Scenario next = identify::identified_scenario(model::paper_scenario(), res);
+    QCOMPARE(next.plant.R_r_Ohm, res.plant.R_r_Ohm);
+    QCOMPARE(static_cast<double>(next.drive.est_R_r_Ohm), model::effective_rotor_resistance_Ohm(res.plant));
+    QCOMPARE(static_cast<double>(next.drive.est_L_m_H), res.plant.L_m_H);
+    QVERIFY(model::validate_scenario(next).empty());
+    const std::string json = identify::identified_json(res);
+    QVERIFY(json.find("\"plant.R_r_Ohm\"") != std::string::npos);
+    QVERIFY(json.find("\"standard_error\"") != std::string::npos);
+  }
+
+  void standstillCannotGiveTheInertia() {
+    model::Scenario s = run_scenario(model::PlantParams{}, 0.3);
+    s.reference.cos_A_rad = 0.0;  // the drive holds the shaft at rest
+    const auto samples = simulate(s);
+    const std::vector<identify::RecordedRun> runs{identify::recorded_run_from_samples("rest", s, samples)};
+    identify::IdentifyOptions o;
+    o.fit = {"plant.R_s_Ohm", "plant.J_kg_m2"};
+    auto r = identify::identify_plant(runs, s.plant, o);
+    QVERIFY(std::holds_alternative<std::string>(r));
+    const std::string& e = std::get<std::string>(r);
+    QVERIFY2(e.find("speed never left zero") != std::string::npos, e.c_str());
+    QVERIFY2(e.find("plant.J_kg_m2 is not identifiable from this recording") != std::string::npos, e.c_str());
+  }
+
+  void keysThatCannotBeFittedAreRefused() {
+    const std::vector<identify::RecordedRun> runs{recording(model::PlantParams{}, 0.2)};
+    const auto error_of = [&](std::vector<std::string> keys) {
+      identify::IdentifyOptions o;
+      o.fit = std::move(keys);
+      auto r = identify::identify_plant(runs, model::PlantParams{}, o);
+      return std::holds_alternative<std::string>(r) ? std::get<std::string>(r) : std::string();
+    };
+    QVERIFY(error_of({"plant.L_lr_H"}).find("not identifiable from terminal data") != std::string::npos);
+    QVERIFY(error_of({"plant.R_r_ext_Ohm"}).find("fit plant.R_r_Ohm") != std::string::npos);
+    QVERIFY(error_of({"plant.pole_pairs"}).find("whole number") != std::string::npos);
+    QVERIFY(error_of({"plant.nope"}).find("not a plant parameter") != std::string::npos);
+    QVERIFY(error_of({"R_s_Ohm", "plant.R_s_Ohm"}).find("twice") != std::string::npos);
+    // Without friction in the plant, a friction coefficient leaves no trace in the data.
+    model::PlantParams frictionless;
+    frictionless.friction_enabled = 0.0;
+    model::Scenario told = run_scenario(frictionless, 0.2);
+    const std::vector<identify::RecordedRun> smooth{
+        identify::recorded_run_from_samples("smooth", told, simulate(told))};
+    identify::IdentifyOptions o;
+    o.fit = {"plant.J_kg_m2", "plant.F_v_N_m_s_per_rad"};
+    auto r = identify::identify_plant(smooth, frictionless, o);
+    QVERIFY(std::holds_alternative<std::string>(r));
+    QVERIFY2(
+        std::get<std::string>(r).find("plant.F_v_N_m_s_per_rad is not identifiable") != std::string::npos,
+        std::get<std::string>(r).c_str());
+  }
+
+  void recordingsAreCheckedColumnByColumn() {
+    const model::Scenario s = model::paper_scenario();
+    const auto error_of = [&](const char* text) {
+      auto r = identify::parse_recorded_run("rec.csv", text, s);
+      return std::holds_alternative<std::string>(r) ? std::get<std::string>(r) : std::string();
+    };
+    QVERIFY(error_of("t [s],theta [rad]\n0,0\n").find("no column \"i_qse_ref [A]\"") != std::string::npos);
+    QVERIFY(error_of("theta [rad],i_qse_ref [A]\n0,0\n").find("no column \"t [s]\"") != std::string::npos);
+    QVERIFY(error_of("t [s],i_qse_ref [A],s [rad/s]\n0,0,0\n").find("nothing to fit") != std::string::npos);
+    QVERIFY(error_of("t [s],i_qse_ref [A],omega [rad/s]\n0,0,0\n0.0001,0,0\n").find("line 3") !=
+            std::string::npos);  // half a position period
+    QVERIFY(error_of("t [s],i_qse_ref [A],omega [rad/s]\n0,0,0\n0.0002,x,0\n").find("i_qse_ref") !=
+            std::string::npos);
+    // A hardware recording (format 2): comment lines, a tick column, decimation 2 -> rows on every
+    // second position tick; a last line cut short is ignored.
+    auto r = identify::parse_recorded_run(
+        "rec.csv",
+        "# smc-workbench hardware recording, format 2\ntick,t [s],omega [rad/s],i_qse_ref [A]\n"
+        "10,0,0,1\n12,0.0004,0.5,1\n14,0.0008,1,1\n16,0.0012,1.",
+        s);
+    QVERIFY(std::holds_alternative<identify::RecordedRun>(r));
+    const auto& run = std::get<identify::RecordedRun>(r);
+    QCOMPARE(run.rows(), std::size_t{3});
+    QCOMPARE(run.tick[2], 4L);
+    QVERIFY(run.has_gaps);
+    QVERIFY(run.has[1] && !run.has[0]);
+    QCOMPARE(run.max_abs_omega(), 1.0);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestIdentify)
+#include "test_identify.moc"
