@@ -1,6 +1,11 @@
 // `smc-sim identify DIR|RECORDING... [--fit KEYS] [--scenario FILE] --out DIR2`: the plant's
 // parameters from recorded runs (identify/identify.h) -> DIR2/identified.json, DIR2/scenario.json
 // (the base scenario with the estimates: plant and drive.est_*) and DIR2/residuals_N.csv per run.
+// `smc-sim identify --run-tests [--tests dc,ac,no_load,coast] [--machine-set plant.K=V ...] --out DIR`
+// first runs the identification tests (control/ident_sequence.h) in the simulator on the scenario's
+// machine (with the --machine-set changes, which the fit does not see), one DIR/<test>/samples.csv +
+// run.json each (the scenario as the user knows it), then fits them all.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,7 +16,9 @@
 #include "app/scenario_args.h"
 #include "identify/identify.h"
 #include "io/csv.h"
+#include "model/runner.h"
 #include "model/scenario_io.h"
+#include "model/sinks.h"
 
 namespace smc::app {
 namespace {
@@ -23,7 +30,69 @@ struct IdentifyCliOptions {
   bool scenario_given = false;
   std::string out_dir;
   int max_iterations = 40;
+  bool run_tests = false;
+  std::vector<std::string> tests{"dc", "ac", "no_load", "coast"};
+  std::vector<std::string> machine_sets;
 };
+
+// Runs each identification test on the machine; returns the run folders, or empty after an error.
+std::vector<std::string> run_tests(const IdentifyCliOptions& o, const model::Scenario& told) {
+  model::Scenario machine = told;
+  for (const auto& kv : o.machine_sets)
+    if (auto err = model::apply_scenario_override(machine, kv)) {
+      std::cerr << "error: --machine-set: " << *err << "\n";
+      return {};
+    }
+  std::vector<std::string> dirs;
+  for (const auto& name : o.tests) {
+    control::IdentParams ident = told.ident;
+    std::size_t k = 0;
+    while (k < control::kIdentTestNames.count && name != control::kIdentTestNames.names[k]) ++k;
+    if (k == 0 || k >= control::kIdentTestNames.count) {
+      std::cerr << "error: --tests: '" << name << "' is not a test (dc, ac, no_load, coast)\n";
+      return {};
+    }
+    ident.test = static_cast<control::real_t>(k);
+    // The run as the user knows it (told) and as the machine makes it: the same drive, its
+    // estimates from the told plant.
+    model::Scenario s = told;
+    s.ident = ident;
+    s.sim.duration_s = static_cast<double>(control::ident_duration_s(ident));
+    const auto kind = control::ident_test(ident);
+    s.sim.initially_fluxed = kind == control::IdentTest::dc || kind == control::IdentTest::ac ? 0.0 : 1.0;
+    s.name = told.name + "-" + name;
+    if (const auto errors = model::validate_scenario(s); !errors.empty()) {
+      std::cerr << "error: test " << name << ": " << errors.front() << "\n";
+      return {};
+    }
+    model::Scenario m = s;
+    m.drive = model::effective_drive(s);
+    m.sim.estimates_follow_plant = 0.0;
+    m.plant = machine.plant;
+    const std::filesystem::path dir = std::filesystem::path(o.out_dir) / name;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    model::CsvSink csv((dir / "samples.csv").string());
+    const auto report = model::run_scenario(m, &csv);
+    if (!csv.error().empty()) {
+      std::cerr << "error: " << csv.error() << "\n";
+      return {};
+    }
+    if (report.outcome.end != model::RunOutcome::End::completed) {
+      std::cerr << "error: test " << name << " did not complete: "
+                << (report.outcome.fault ? report.outcome.fault->message : std::string("stopped")) << "\n";
+      return {};
+    }
+    if (auto e = write_file_atomic(dir / "run.json", model::run_report_json(s, report, kProjectVersion));
+        !e.empty()) {
+      std::cerr << "error: " << e << "\n";
+      return {};
+    }
+    std::printf("test %s: %.3g s -> %s\n", name.c_str(), s.sim.duration_s, dir.string().c_str());
+    dirs.push_back(dir.string());
+  }
+  return dirs;
+}
 
 int run_identify(const IdentifyCliOptions& o) {
   std::optional<model::Scenario> given;
@@ -31,9 +100,22 @@ int run_identify(const IdentifyCliOptions& o) {
     given = resolve_scenario(o.scenario);
     if (!given) return 2;
   }
+  std::vector<std::string> inputs = o.inputs;
+  if (o.run_tests) {
+    if (!inputs.empty()) {
+      std::cerr << "error: --run-tests makes its own recordings: give no recordings with it\n";
+      return 2;
+    }
+    const model::Scenario told = given ? *given : model::paper_scenario();
+    inputs = run_tests(o, told);
+    if (inputs.empty()) return 2;
+  } else if (inputs.empty()) {
+    std::cerr << "error: give recordings (run folders or CSV files), or --run-tests\n";
+    return 2;
+  }
   std::vector<identify::RecordedRun> runs;
-  for (const auto& in : o.inputs) {
-    auto r = identify::load_recorded_run(in, given ? &*given : nullptr);
+  for (const auto& in : inputs) {
+    auto r = identify::load_recorded_run(in, given && !o.run_tests ? &*given : nullptr);
     if (auto* e = std::get_if<std::string>(&r)) {
       std::cerr << "error: " << *e << "\n";
       return 2;
@@ -46,6 +128,14 @@ int run_identify(const IdentifyCliOptions& o) {
   }
   identify::IdentifyOptions opt;
   opt.fit = o.fit;
+  // The tests that turn the shaft also give the friction (Coulomb and viscous, at two speeds).
+  if (opt.fit.empty() && o.run_tests && std::any_of(o.tests.begin(), o.tests.end(), [](const std::string& t) {
+        return t == "no_load" || t == "coast";
+      })) {
+    for (const char* k : identify::kDefaultFit) opt.fit.emplace_back(k);
+    opt.fit.emplace_back("F_c_N_m");
+    opt.fit.emplace_back("F_v_N_m_s_per_rad");
+  }
   opt.max_iterations = o.max_iterations;
   // The start: the first run's plant (what the drive's scenario says the machine is).
   const model::Scenario& base = runs.front().scenario;
@@ -64,7 +154,9 @@ int run_identify(const IdentifyCliOptions& o) {
     return 1;
   }
   // The scenario to use next: the base (as the user gave it, else the first run's) with the estimates.
-  const model::Scenario identified = identify::identified_scenario(given ? *given : runs.front().as_given, r);
+  model::Scenario next = given ? *given : runs.front().as_given;
+  next.ident = control::IdentParams{};  // the scenario to use next is not a test
+  const model::Scenario identified = identify::identified_scenario(next, r);
   for (const auto& [name, text] :
        {std::pair<std::string, std::string>{"identified.json", identify::identified_json(r)},
         std::pair<std::string, std::string>{"scenario.json", model::scenario_to_json(identified)}})
@@ -109,8 +201,17 @@ void add_identify_command(CLI::App& app, Runner& runner) {
       "estimates, plant and drive.est_*) and DIR2/residuals_N.csv");
   cmd->add_option("recordings", o->inputs,
                   "Run folders (smc-sim run: samples.csv + run.json) or recordings (CSV; smc-link run's "
-                  "recording.csv needs --scenario)")
-      ->required();
+                  "recording.csv needs --scenario)");
+  cmd->add_flag(
+      "--run-tests", o->run_tests,
+      "Run the identification tests in the simulator first (DIR/<test>/samples.csv + run.json), then fit");
+  cmd->add_option("--tests", o->tests, "With --run-tests: which tests, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option(
+      "--machine-set", o->machine_sets,
+      "With --run-tests: the simulated machine differs from the scenario by this (group.key=value, "
+      "repeatable; the fit does not see it), e.g. plant.R_r_Ohm=0.975");
   cmd->add_option("--fit", o->fit,
                   "Plant keys to fit, comma-separated (default plant.R_s_Ohm,plant.L_ls_H,plant.L_m_H,"
                   "plant.R_r_Ohm,plant.J_kg_m2)")

@@ -47,6 +47,23 @@ void Drive::configure(const DriveConfig& config) noexcept {
   trip_ = DriveTrip::none;
   i_clamped_ = v_clamped_ = false;
   ext_current_ = false;
+  i_dse_cmd_A_ = cfg_.drive.i_dse_ref_A;
+  ident_ = ident_test(cfg_.ident) != IdentTest::none;
+  ident_done_ = false;
+  ident_state_ = IdentState{};
+  ident_loop_ = IdentSpeedLoop{cfg_.gains.ppi_KPS_A_s_per_rad, cfg_.gains.ppi_KIS_A_per_rad};
+}
+
+void Drive::ident_position_tick() noexcept {
+  const real_t t = static_cast<real_t>(pos_ticks_ * n_pos_) * Tc_s_;
+  const IdentCommand c = ident_step(cfg_.ident, ident_state_, t, meas_.omega_rad_per_s, T_pos_s_,
+                                    cfg_.drive.i_dse_ref_A, ident_loop_);
+  ident_done_ = c.done;
+  const real_t i_max = cfg_.limits.i_max_A;
+  i_dse_cmd_A_ = c.i_dse_A > i_max ? i_max : c.i_dse_A < -i_max ? -i_max : c.i_dse_A;
+  const real_t rest_sq = i_max * i_max - i_dse_cmd_A_ * i_dse_cmd_A_;
+  i_qse_max_A_ = rest_sq > real_t(0) ? std::sqrt(rest_sq) : real_t(0);
+  pc_out_ = PositionControllerOut{c.i_qse_A, real_t(0), false};
 }
 
 const char* check_limits(const DriveLimits& l) noexcept {

@@ -24,6 +24,9 @@
 //   may be called from the main loop at any time (they touch only the gain mailbox and an atomic
 //   counter; nothing the interrupt waits on). configure() and the accessors only while the
 //   interrupt does not tick this drive.
+// Identification (DriveConfig::ident.test != none): on position ticks the test's schedule
+//   (ident_sequence.h) gives i*_dse and i*_qse in place of the reference and the position
+//   controller; the supervision, the hard limits and the current loops are the same.
 // No heap, no exceptions, no clock reads: the tick count is the drive's clock.
 #include <atomic>
 #include <cmath>
@@ -32,6 +35,7 @@
 #include "control/controller_params.h"
 #include "control/drive_limits.h"
 #include "control/drive_params.h"
+#include "control/ident_sequence.h"
 #include "control/position_controller.h"
 #include "control/reference.h"
 #include "control/scalar.h"
@@ -61,6 +65,7 @@ struct DriveConfig {
   std::uint32_t watchdog_ticks = 0;           ///< position ticks without a feed before the ramp; 0: off
   std::uint32_t ramp_ticks = 50;              ///< position ticks of the ramp 1 -> 0 (0: trip at once)
   DriveLimits limits{};                       ///< the target's hard limits (drive_limits.h)
+  IdentParams ident{};  ///< an identification test in place of the position controller (ident_sequence.h)
 };
 
 /// One gain set from the main loop to the control tick: the drive's active gains and this slot are
@@ -171,7 +176,9 @@ class Drive {
   const ReferenceSample& reference() const noexcept { return ref_; }
   real_t theta_meas_rad() const noexcept { return meas_.theta_rad; }  ///< as the controller used it
   real_t omega_meas_rad_per_s() const noexcept { return meas_.omega_rad_per_s; }
-  real_t i_dse_ref_A() const noexcept { return cfg_.drive.i_dse_ref_A; }
+  real_t i_dse_ref_A() const noexcept { return i_dse_cmd_A_; }  ///< the drive's, or the test's
+  /// An identification test (DriveConfig::ident) has run its course: the run should end.
+  bool ident_done() const noexcept { return ident_done_; }
   const ControllerGains& gains() const noexcept { return gains_; }
   ControllerKind kind() const noexcept { return cfg_.kind; }
   real_t command_scale() const noexcept { return supervisor_.scale(); }
@@ -219,6 +226,8 @@ class Drive {
   void position_tick(const DriveSensors& in) noexcept;
   void check_position_limits(const DriveSensors& in) noexcept;
   void clamp_voltage() noexcept;
+  /// An identification test's commands, within the hard current limit (i*_dse first).
+  void ident_position_tick() noexcept;
 
   DriveConfig cfg_{};
   ControllerGains gains_{};
@@ -248,6 +257,11 @@ class Drive {
   bool v_clamped_ = false;
   bool ext_current_ = false;  ///< command_current() replaces the position controller
   real_t ext_i_qse_A_ = 0;
+  real_t i_dse_cmd_A_ = 0;  ///< i*_dse of this tick (an identification test changes it)
+  bool ident_ = false;      ///< an identification test runs
+  bool ident_done_ = false;
+  IdentState ident_state_{};
+  IdentSpeedLoop ident_loop_{};
 };
 
 // Inline: the simulation calls these 10 000 times per simulated second and inlines them into its tick.
@@ -267,8 +281,12 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
   ref_ = reference_at(cfg_.reference, cfg_.table, t);
   const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
                                  meas_.omega_rad_per_s};
-  pc_out_ = ext_current_ ? PositionControllerOut{ext_i_qse_A_, real_t(0), false}
-                         : position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
+  if (ident_) {
+    ident_position_tick();
+  } else {
+    pc_out_ = ext_current_ ? PositionControllerOut{ext_i_qse_A_, real_t(0), false}
+                           : position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
+  }
   if (scale != real_t(1)) pc_out_.i_qse_ref_A *= scale;
   // The hard current limit, after every gain and tunable limit (a no-op when infinite).
   i_clamped_ = pc_out_.i_qse_ref_A > i_qse_max_A_ || pc_out_.i_qse_ref_A < -i_qse_max_A_;
@@ -322,8 +340,8 @@ inline void Drive::tick(const DriveSensors& in) noexcept {
     position_tick(in);
     ++pos_ticks_;
   }
-  const VectorControlIn vin{in.i_ds_A,           in.i_qs_A, meas_.omega_rad_per_s, cfg_.drive.i_dse_ref_A,
-                            pc_out_.i_qse_ref_A, in.v_dc_V};
+  const VectorControlIn vin{in.i_ds_A,    in.i_qs_A,           meas_.omega_rad_per_s,
+                            i_dse_cmd_A_, pc_out_.i_qse_ref_A, in.v_dc_V};
   vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
   clamp_voltage();
   if (++pos_phase_ == n_pos_) pos_phase_ = 0;

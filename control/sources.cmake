@@ -7,6 +7,7 @@ smc_source_list(SMC_CONTROL
     drive.cpp
     drive_params.cpp
     gain_check.cpp
+    ident_sequence.cpp
     param_spec.cpp
     position_controller.cpp
     reference.cpp

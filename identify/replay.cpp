@@ -51,13 +51,19 @@ class RowSink final : public model::SampleSink {
 bool replay_run(const RecordedRun& run, const model::PlantParams& plant, ChannelData& out, std::string& why) {
   model::Scenario s = run.scenario;
   s.plant = plant;
+  // The model predicts what the sensors measure, without their quantisation: to the fit that is
+  // measurement noise, and a quantised output has no derivative with respect to the parameters.
+  s.sensors.encoder_lines = 0.0;
+  s.sensors.adc_bits = 0.0;
   const long ticks = run.tick.back() + 1;
   const double T_pos =
       static_cast<double>(s.drive.position_divider) / static_cast<double>(s.drive.f_current_Hz);
   s.sim.duration_s = model::start_time_s(s) + (static_cast<double>(ticks) + 0.5) * T_pos;
   model::ClosedLoop loop(s);
   RecordedCommand command(run);
-  loop.set_current_source(&command);
+  // An identification test's commands come from the drive's own schedule (the same code as ran);
+  // any other run's from the recording.
+  if (control::ident_test(s.ident) == control::IdentTest::none) loop.set_current_source(&command);
   RowSink sink(run, out);
   loop.advance(ticks, sink);
   if (loop.outcome().end == model::RunOutcome::End::diverged || out[0].size() != run.rows()) {

@@ -7,8 +7,11 @@
 // Algorithm: model::ClosedLoop of the scenario with the candidate plant, its drive's i*_qse from the
 //   recording (ClosedLoop::set_current_source -> control::Drive::command_current, held between
 //   recorded rows) in place of the position controller; everything else - field orientation from
-//   the drive's estimates, the current loops, the delays, the inverter, the sensors - is the code
-//   that ran. With the recording's own plant a simulated recording is reproduced exactly.
+//   the drive's estimates, the current loops, the delays, the inverter, the sensors (without their
+//   quantisation: encoder lines and ADC bits are noise to the fit) - is the code that ran. An identification
+//   test's recording (scenario.ident.test != none) is replayed with the drive's test schedule
+//   (control/ident_sequence.h), which made its commands. With the recording's own plant a simulated recording
+//   is reproduced exactly.
 #include <array>
 #include <string>
 #include <vector>

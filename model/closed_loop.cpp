@@ -27,6 +27,7 @@ control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTab
   dc.watchdog_ticks = watchdog_ticks;
   dc.ramp_ticks = ramp_ticks;
   dc.limits = limits;
+  dc.ident = s.ident;
   return dc;
 }
 

@@ -41,6 +41,7 @@ std::vector<std::string> validate_scenario(const Scenario& s) {
   append(e, "gains", control::controller_gain_table(), s.gains);
   append(e, "reference", control::reference_param_table(), s.reference);
   append(e, "sim", sim_param_table(), s.sim);
+  append(e, "ident", control::ident_param_table(), s.ident);
   if (control::reference_kind(s.reference) == control::ReferenceKind::table && !s.reference_table)
     e.push_back("reference.ref_kind = table needs a reference table");
   // The exact stepper integrates one current-loop period; RK4 must divide it.

@@ -8,6 +8,7 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
+#include "control/ident_sequence.h"
 #include "control/reference.h"
 #include "model/inverter.h"
 #include "model/load.h"
@@ -62,6 +63,9 @@ struct Scenario {
   control::ReferenceParams reference;
   std::optional<OwnedReferenceTable> reference_table;  ///< reference kind = table
   SimParams sim;
+  /// An identification test in place of the reference and the position controller (ident.test =
+  /// none: a normal run). Written to a file only when a test is chosen.
+  control::IdentParams ident;
 };
 
 /// The paper scenario (spec section 6) with the given controller and load condition.

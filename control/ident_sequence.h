@@ -1,0 +1,90 @@
+#pragma once
+// The identification tests a drive runs on its machine (issue 11), as a mode of control::Drive: in
+// place of the reference and the position controller, the test's schedule gives the current commands
+// (i*_dse, i*_qse) on each position tick; the current loops, the hard limits (current clamp,
+// overcurrent, voltage clamp, overspeed), the watchdog and its ramp act as in any run.
+//
+// Inputs per position tick: the time since the test started, the measured speed. Output: i*_dse,
+//   i*_qse [A] and whether the test is over (then both are 0; the caller ends the run).
+// The tests (the frame: at standstill with i*_qse = 0 the slip is zero and theta_e stays at 0, so
+//   the synchronous frame is the stationary d axis - a single-phase injection that gives no torque):
+//   dc       at standstill, i*_dse = I1 for T_dc, then I2 for T_dc (two levels: an inverter's
+//            dead-time drop is a constant voltage that the difference removes) -> Rs from the
+//            steady voltage, sigma Ls and the rotor circuit from the transients;
+//   ac       at standstill, i*_dse = I_ac sin(2 pi f t) for `cycles` periods at f1, f2, f3 -> the
+//            impedance at three frequencies -> Rr, the leakage, Lm;
+//   no_load  field oriented (i*_dse of the drive), a PI speed loop (the PPI gains KPS, KIS) ramps
+//            the speed to w1 and holds it T_nl, then w2 for T_nl -> Ls (so Lm) from the q voltage,
+//            friction at two speeds (Coulomb and viscous) from the current that holds each;
+//   coast    field oriented, i*_qse = I_t for T_acc (a torque step: J from the acceleration), then
+//            0 for T_cd (the coast-down: friction) -> J, friction.
+// No heap, no exceptions: the state is IdentState, the parameters a table like every parameter set.
+#include <cstdint>
+#include <span>
+
+#include "control/param_spec.h"
+#include "control/scalar.h"
+
+namespace smc::control {
+
+enum class IdentTest : unsigned char { none = 0, dc = 1, ac = 2, no_load = 3, coast = 4 };
+inline constexpr const char* kIdentTestNameList[] = {"none", "dc", "ac", "no_load", "coast"};
+inline constexpr ParamNames kIdentTestNames{kIdentTestNameList, 5};
+
+// X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
+#define SMC_IDENT_PARAMS(X)                                                                              \
+  X(test, "test", "-", 0.0, 0.0, 4.0, true, true, kIdentTestNames,                                       \
+    "Identification test: 0 none (a normal run), 1 dc, 2 ac, 3 no_load, 4 coast")                        \
+  X(dc_i1_A, "I1", "A", 3.0, 0.0, 50.0, false, true, false, "dc: first current level (d axis, at rest)") \
+  X(dc_i2_A, "I2", "A", 8.0, 0.0, 50.0, false, true, false, "dc: second current level")                  \
+  X(dc_step_s, "T_dc", "s", 0.2, 0.0, 60.0, false, true, false,                                          \
+    "dc: time at each level (a few rotor time constants Lr/Rr)")                                         \
+  X(ac_i_A, "I_ac", "A", 4.0, 0.0, 50.0, false, true, false, "ac: current amplitude (d axis, at rest)")  \
+  X(ac_f1_Hz, "f1", "Hz", 3.0, 0.0, 1000.0, false, true, false, "ac: first frequency")                   \
+  X(ac_f2_Hz, "f2", "Hz", 15.0, 0.0, 1000.0, false, true, false, "ac: second frequency")                 \
+  X(ac_f3_Hz, "f3", "Hz", 60.0, 0.0, 1000.0, false, true, false, "ac: third frequency")                  \
+  X(ac_cycles, "cycles", "-", 4.0, 1.0, 1000.0, true, true, true, "ac: periods at each frequency")       \
+  X(nl_speed1_rad_per_s, "w1", "rad/s", 20.0, 0.0, 1000.0, false, true, false, "no_load: first speed")   \
+  X(nl_speed2_rad_per_s, "w2", "rad/s", 60.0, 0.0, 1000.0, false, true, false, "no_load: second speed")  \
+  X(nl_accel_rad_per_s2, "a_nl", "rad/s^2", 200.0, 0.0, 1e5, false, true, false,                         \
+    "no_load: rate of the speed reference's ramps")                                                      \
+  X(nl_hold_s, "T_nl", "s", 0.4, 0.0, 60.0, false, true, false, "no_load: time at each speed")           \
+  X(cd_i_A, "I_t", "A", 2.0, 0.0, 50.0, false, true, false, "coast: i*_qse of the torque step")          \
+  X(cd_accel_s, "T_acc", "s", 0.3, 0.0, 60.0, false, true, false, "coast: length of the torque step")    \
+  X(cd_coast_s, "T_cd", "s", 0.5, 0.0, 60.0, true, true, false, "coast: time at zero torque after the step")
+
+#define SMC_IDENT_FIELD(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) real_t name = real_t(def);
+struct IdentParams {
+  SMC_IDENT_PARAMS(SMC_IDENT_FIELD)
+};
+#undef SMC_IDENT_FIELD
+
+std::span<const FieldSpec<IdentParams, real_t>> ident_param_table();
+
+inline IdentTest ident_test(const IdentParams& p) noexcept {
+  return param_enum(p.test, IdentTest::none);
+}
+
+/// The test's length [s] (0 for none).
+real_t ident_duration_s(const IdentParams& p) noexcept;
+
+struct IdentState {
+  real_t speed_integral_A = 0;  ///< no_load: the PI speed loop's integral
+};
+
+struct IdentCommand {
+  real_t i_dse_A, i_qse_A;
+  bool done;  ///< the test is over
+};
+
+/// The speed loop's gains of the no_load test (the PPI controller's speed loop, controller_params.h).
+struct IdentSpeedLoop {
+  real_t Kp_A_s_per_rad, Ki_A_per_rad;
+};
+
+/// The test's commands at time t_s from its start (`i_dse_A`: the drive's flux current, for the
+/// field-oriented tests). dt_s: the position-tick period (the speed loop's integration step).
+IdentCommand ident_step(const IdentParams& p, IdentState& s, real_t t_s, real_t omega_meas_rad_per_s,
+                        real_t dt_s, real_t i_dse_A, const IdentSpeedLoop& loop) noexcept;
+
+}  // namespace smc::control
