@@ -45,30 +45,19 @@ std::vector<std::string> run_tests(const IdentifyCliOptions& o, const model::Sce
     }
   std::vector<std::string> dirs;
   for (const auto& name : o.tests) {
-    control::IdentParams ident = told.ident;
-    std::size_t k = 0;
+    std::size_t k = 1;
     while (k < control::kIdentTestNames.count && name != control::kIdentTestNames.names[k]) ++k;
-    if (k == 0 || k >= control::kIdentTestNames.count) {
+    if (k >= control::kIdentTestNames.count) {
       std::cerr << "error: --tests: '" << name << "' is not a test (dc, ac, no_load, coast)\n";
       return {};
     }
-    ident.test = static_cast<control::real_t>(k);
-    // The run as the user knows it (told) and as the machine makes it: the same drive, its
-    // estimates from the told plant.
-    model::Scenario s = told;
-    s.ident = ident;
-    s.sim.duration_s = static_cast<double>(control::ident_duration_s(ident));
-    const auto kind = control::ident_test(ident);
-    s.sim.initially_fluxed = kind == control::IdentTest::dc || kind == control::IdentTest::ac ? 0.0 : 1.0;
-    s.name = told.name + "-" + name;
+    // The run as the user knows it (s, into run.json) and as the machine makes it (m, the samples).
+    const model::Scenario s = identify::ident_test_scenario(told, static_cast<control::IdentTest>(k));
     if (const auto errors = model::validate_scenario(s); !errors.empty()) {
       std::cerr << "error: test " << name << ": " << errors.front() << "\n";
       return {};
     }
-    model::Scenario m = s;
-    m.drive = model::effective_drive(s);
-    m.sim.estimates_follow_plant = 0.0;
-    m.plant = machine.plant;
+    const model::Scenario m = identify::on_machine(s, machine.plant);
     const std::filesystem::path dir = std::filesystem::path(o.out_dir) / name;
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);

@@ -328,6 +328,23 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
   return Result{std::move(out)};
 }
 
+model::Scenario ident_test_scenario(const model::Scenario& base, control::IdentTest test) {
+  model::Scenario s = base;
+  s.ident.test = static_cast<control::real_t>(static_cast<int>(test));
+  s.sim.duration_s = static_cast<double>(control::ident_duration_s(s.ident));
+  s.sim.initially_fluxed = test == control::IdentTest::dc || test == control::IdentTest::ac ? 0.0 : 1.0;
+  s.name = base.name + "-" + control::kIdentTestNames.names[static_cast<int>(test)];
+  return s;
+}
+
+model::Scenario on_machine(const model::Scenario& s, const model::PlantParams& machine) {
+  model::Scenario m = s;
+  m.drive = model::effective_drive(s);
+  m.sim.estimates_follow_plant = 0.0;
+  m.plant = machine;
+  return m;
+}
+
 model::Scenario identified_scenario(const model::Scenario& base, const IdentifyResult& r) {
   model::Scenario s = base;
   s.plant = r.plant;

@@ -64,6 +64,33 @@ class TestSmcSimIdentify : public QObject {
     QVERIFY(res.readLine().startsWith("t [s],theta_meas [rad],theta_sim [rad],theta_res [rad]"));
   }
 
+  // --run-tests: the standstill tests on a machine with another rotor resistance, then the fit.
+  void runTestsThenFit() {
+    const QString out = dir_.filePath("tests");
+    const SimResult r = run_smc_sim({"identify", "--run-tests", "--tests", "dc,ac", "--set",
+                                     "ident.ac_cycles=2", "--machine-set", "plant.R_r_Ohm=0.975", "--fit",
+                                     "plant.R_s_Ohm,plant.L_ls_H,plant.L_m_H,plant.R_r_Ohm", "--out", out});
+    QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+    for (const char* t : {"dc", "ac"}) {
+      QVERIFY(QFile::exists(out + "/" + t + "/samples.csv"));
+      const QJsonObject run = read_json(out + "/" + t + "/run.json");
+      // run.json holds the scenario as the user knows it: the paper's rotor, the test.
+      const QJsonObject sc = run["scenario"].toObject();
+      QCOMPARE(sc["plant"].toObject()["R_r_Ohm"].toDouble(), 0.75);
+      QCOMPARE(sc["ident"].toObject()["test"].toString(), QString::fromLatin1(t));
+    }
+    const QJsonObject id = read_json(out + "/identified.json");
+    const double rr = id["parameters"].toObject()["plant.R_r_Ohm"].toObject()["value"].toDouble();
+    QVERIFY2(std::abs(rr / 0.975 - 1) < 1e-3, qPrintable(QString::number(rr)));
+    // The scenario to use next is not a test any more.
+    const QJsonObject next = read_json(out + "/scenario.json");
+    QVERIFY(!next.contains("ident"));
+    QCOMPARE(next["plant"].toObject()["R_r_Ohm"].toDouble(), rr);
+    const SimResult bad = run_smc_sim({"identify", "--run-tests", "--tests", "spin", "--out", out});
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains("'spin' is not a test"), qPrintable(bad.err));
+  }
+
   void badRequestsExitWith2() {
     SimResult r =
         run_smc_sim({"identify", dir_.filePath("rec"), "--fit", "plant.L_lr_H", "--out", dir_.filePath("x")});

@@ -83,6 +83,48 @@ class TestDrive : public QObject {
     QVERIFY(d.position_out().i_qse_ref_A != real_t(2));
   }
 
+  // The identification tests as a drive mode (ident_sequence.h): the schedule replaces the
+  // position controller, within the hard limits, and says when it is over.
+  void identificationTestsCommandTheCurrents() {
+    Drive d;
+    DriveConfig c = paper_config();
+    c.drive.position_divider = 1;  // one position tick per tick: 10 kHz
+    c.prefluxed = false;
+    c.ident.test = static_cast<real_t>(IdentTest::dc);
+    c.ident.dc_step_s = real_t(0.001);  // 10 ticks per level
+    c.ident.dc_i2_A = 30;
+    c.limits.i_max_A = 20;
+    d.configure(c);
+    QCOMPARE(ident_duration_s(c.ident), real_t(0.002));
+    for (int k = 0; k < 25; ++k) {
+      d.tick(at_rest(0));
+      const real_t want = k < 10 ? c.ident.dc_i1_A : k < 20 ? real_t(20) : real_t(0);  // I2 clamped
+      QCOMPARE(d.i_dse_ref_A(), want);
+      QCOMPARE(d.position_out().i_qse_ref_A, real_t(0));
+      QCOMPARE(d.ident_done(), k >= 20);
+    }
+    // no_load: below the speed reference the speed loop asks for positive torque current.
+    c.ident.test = static_cast<real_t>(IdentTest::no_load);
+    d.configure(c);
+    for (int k = 0; k < 50; ++k) d.tick(at_rest(0));
+    QVERIFY(d.position_out().i_qse_ref_A > 0);
+    QCOMPARE(d.i_dse_ref_A(), c.drive.i_dse_ref_A);
+    // coast: the torque step, then zero.
+    c.ident.test = static_cast<real_t>(IdentTest::coast);
+    c.ident.cd_accel_s = real_t(0.001);
+    d.configure(c);
+    d.tick(at_rest(0));
+    QCOMPARE(d.position_out().i_qse_ref_A, c.ident.cd_i_A);
+    for (int k = 0; k < 10; ++k) d.tick(at_rest(0));
+    QCOMPARE(d.position_out().i_qse_ref_A, real_t(0));
+    // Back to a normal run: the controller again.
+    c.ident.test = 0;
+    d.configure(c);
+    d.tick(at_rest(0));
+    QCOMPARE(d.position_out().i_qse_ref_A, c.gains.sgn_k_A);
+    QVERIFY(!d.ident_done());
+  }
+
   void measurementDelayLagsByWholePositionTicks() {
     Drive d;
     DriveConfig c = paper_config();

@@ -118,6 +118,52 @@ class TestIdentify : public QObject {
     QVERIFY(json.find("\"standard_error\"") != std::string::npos);
   }
 
+  // The four identification tests the drive runs (control/ident_sequence.h), shortened, on the
+  // perturbed machine; one fit of all four recovers it from the paper's values.
+  void identificationTestsRecoverThePlant() {
+    model::Scenario base = model::paper_scenario();
+    base.ident.dc_step_s = 0.1;
+    base.ident.ac_f1_Hz = 5;
+    base.ident.ac_f2_Hz = 20;
+    base.ident.ac_cycles = 2;
+    base.ident.nl_speed2_rad_per_s = 40;
+    base.ident.nl_hold_s = 0.2;
+    base.ident.cd_accel_s = 0.2;
+    base.ident.cd_coast_s = 0.3;
+    const model::PlantParams truth = perturbed();
+    std::vector<identify::RecordedRun> runs;
+    for (const auto test : {control::IdentTest::dc, control::IdentTest::ac, control::IdentTest::no_load,
+                            control::IdentTest::coast}) {
+      const model::Scenario told = identify::ident_test_scenario(base, test);
+      QVERIFY(model::validate_scenario(told).empty());
+      const auto samples = simulate(identify::on_machine(told, truth));
+      QCOMPARE(static_cast<double>(samples.size()), std::round(told.sim.duration_s * 5000));
+      runs.push_back(identify::recorded_run_from_samples(told.name, told, samples));
+    }
+    // At rest (dc, ac) the shaft does not turn; the field-oriented tests turn it.
+    QCOMPARE(runs[0].max_abs_omega(), 0.0);
+    QCOMPARE(runs[1].max_abs_omega(), 0.0);
+    QVERIFY(runs[2].max_abs_omega() > 35);
+    identify::IdentifyOptions o;
+    o.fit = {"R_s_Ohm", "L_ls_H", "L_m_H", "R_r_Ohm", "J_kg_m2", "F_c_N_m", "F_v_N_m_s_per_rad"};
+    auto r = identify::identify_plant(runs, model::PlantParams{}, o);
+    QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
+             std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
+    const auto& p = std::get<identify::IdentifyResult>(r).plant;
+    QVERIFY2(rel_err(p.R_s_Ohm, truth.R_s_Ohm) < 1e-3, qPrintable(QString::number(p.R_s_Ohm)));
+    QVERIFY2(rel_err(p.R_r_Ohm, truth.R_r_Ohm) < 1e-3, qPrintable(QString::number(p.R_r_Ohm)));
+    QVERIFY2(rel_err(p.L_m_H, truth.L_m_H) < 1e-3, qPrintable(QString::number(p.L_m_H)));
+    QVERIFY2(rel_err(p.J_kg_m2, truth.J_kg_m2) < 1e-3, qPrintable(QString::number(p.J_kg_m2)));
+    // The standstill tests alone give the electrical parameters (not the inertia).
+    const std::vector<identify::RecordedRun> rest{runs[0], runs[1]};
+    o.fit = {"R_s_Ohm", "L_ls_H", "L_m_H", "R_r_Ohm"};
+    r = identify::identify_plant(rest, model::PlantParams{}, o);
+    QVERIFY(std::holds_alternative<identify::IdentifyResult>(r));
+    QVERIFY(rel_err(std::get<identify::IdentifyResult>(r).plant.R_r_Ohm, truth.R_r_Ohm) < 1e-3);
+    o.fit = {"J_kg_m2"};
+    QVERIFY(std::holds_alternative<std::string>(identify::identify_plant(rest, model::PlantParams{}, o)));
+  }
+
   void standstillCannotGiveTheInertia() {
     model::Scenario s = run_scenario(model::PlantParams{}, 0.3);
     s.reference.cos_A_rad = 0.0;  // the drive holds the shaft at rest
