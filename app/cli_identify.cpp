@@ -57,7 +57,7 @@ std::vector<std::string> run_tests(const IdentifyCliOptions& o, const model::Sce
       std::cerr << "error: test " << name << ": " << errors.front() << "\n";
       return {};
     }
-    const model::Scenario m = identify::on_machine(s, machine.plant);
+    const model::Scenario m = identify::on_machine(s, machine);
     const std::filesystem::path dir = std::filesystem::path(o.out_dir) / name;
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
@@ -199,8 +199,8 @@ void add_identify_command(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   cmd->add_option(
       "--machine-set", o->machine_sets,
-      "With --run-tests: the simulated machine differs from the scenario by this (group.key=value, "
-      "repeatable; the fit does not see it), e.g. plant.R_r_Ohm=0.975");
+      "With --run-tests: the simulated machine (plant, inverter, sensors) differs from the scenario by this "
+      "(group.key=value, repeatable; the fit does not see it), e.g. plant.R_r_Ohm=0.975");
   cmd->add_option("--fit", o->fit,
                   "Plant keys to fit, comma-separated (default plant.R_s_Ohm,plant.L_ls_H,plant.L_m_H,"
                   "plant.R_r_Ohm,plant.J_kg_m2)")

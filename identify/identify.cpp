@@ -337,11 +337,13 @@ model::Scenario ident_test_scenario(const model::Scenario& base, control::IdentT
   return s;
 }
 
-model::Scenario on_machine(const model::Scenario& s, const model::PlantParams& machine) {
+model::Scenario on_machine(const model::Scenario& s, const model::Scenario& machine) {
   model::Scenario m = s;
   m.drive = model::effective_drive(s);
   m.sim.estimates_follow_plant = 0.0;
-  m.plant = machine;
+  m.plant = machine.plant;
+  m.inverter = machine.inverter;
+  m.sensors = machine.sensors;
   return m;
 }
 

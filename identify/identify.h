@@ -81,8 +81,9 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
 /// run as long as the test, and the dc and ac tests (at rest) started without flux.
 model::Scenario ident_test_scenario(const model::Scenario& base, control::IdentTest test);
 /// The run of `s` on another machine: the drive keeps the estimates `s` gives it (resolved); the
-/// plant is `machine` (a simulated stand-in for the user's motor, unknown to the fit).
-model::Scenario on_machine(const model::Scenario& s, const model::PlantParams& machine);
+/// plant, inverter and sensors are `machine`'s (a simulated stand-in for the user's drive and motor,
+/// unknown to the fit).
+model::Scenario on_machine(const model::Scenario& s, const model::Scenario& machine);
 
 /// `base` with the identified plant, and drive.est_* set from it (model::effective_drive's rule:
 /// the estimates the controller then uses, and its current-loop gains derived from them).

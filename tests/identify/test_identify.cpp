@@ -136,7 +136,9 @@ class TestIdentify : public QObject {
                             control::IdentTest::coast}) {
       const model::Scenario told = identify::ident_test_scenario(base, test);
       QVERIFY(model::validate_scenario(told).empty());
-      const auto samples = simulate(identify::on_machine(told, truth));
+      model::Scenario machine = told;
+      machine.plant = truth;
+      const auto samples = simulate(identify::on_machine(told, machine));
       QCOMPARE(static_cast<double>(samples.size()), std::round(told.sim.duration_s * 5000));
       runs.push_back(identify::recorded_run_from_samples(told.name, told, samples));
     }
