@@ -134,14 +134,51 @@ struct RunCost {
   }
 };
 
+// Rs from a dc test (control/ident_sequence.h): the difference of the mean d voltage over the last
+// quarter of each level divided by that of the mean d current (a constant drop, e.g. the inverter's
+// dead time, cancels; at rest the flux is settled there). 0 when `r` is no dc test or lacks them.
+double dc_test_resistance_Ohm(const RecordedRun& r) {
+  const auto& id = r.scenario.ident;
+  if (control::ident_test(id) != control::IdentTest::dc || !r.has[2] || !r.has[4]) return 0.0;
+  const double T_pos = static_cast<double>(r.scenario.drive.position_divider) /
+                       static_cast<double>(r.scenario.drive.f_current_Hz);
+  const double T = static_cast<double>(id.dc_step_s);
+  double v[2] = {0, 0}, i[2] = {0, 0};
+  long n[2] = {0, 0};
+  for (std::size_t row = 0; row < r.rows(); ++row) {
+    const double t = static_cast<double>(r.tick[row]) * T_pos;
+    for (int level = 0; level < 2; ++level)
+      if (t >= (level + 0.75) * T && t < (level + 1) * T && std::isfinite(r.measured[4][row]) &&
+          std::isfinite(r.measured[2][row])) {
+        v[level] += r.measured[4][row];
+        i[level] += r.measured[2][row];
+        ++n[level];
+      }
+  }
+  if (n[0] == 0 || n[1] == 0) return 0.0;
+  const double di = i[1] / static_cast<double>(n[1]) - i[0] / static_cast<double>(n[0]);
+  const double rs = (v[1] / static_cast<double>(n[1]) - v[0] / static_cast<double>(n[0])) / di;
+  return std::abs(di) > 1e-3 && std::isfinite(rs) && rs > 0 ? rs : 0.0;
+}
+
 }  // namespace
 
 std::variant<IdentifyResult, std::string> identify_plant(const std::vector<RecordedRun>& runs,
-                                                         const model::PlantParams& start,
+                                                         const model::PlantParams& given_start,
                                                          const IdentifyOptions& options) {
   using Result = std::variant<IdentifyResult, std::string>;
   const auto t0 = std::chrono::steady_clock::now();
   if (runs.empty()) return Result{"no recording to fit"};
+  IdentifyResult out;
+  // The start: the given plant, with Rs from a dc test's two levels when there is one.
+  model::PlantParams start = given_start;
+  for (const auto& r : runs)
+    if (const double rs = dc_test_resistance_Ohm(r); rs > 0) {
+      start.R_s_Ohm = rs;
+      out.notes.push_back("plant.R_s_Ohm starts at " + io::format_number(rs) +
+                          " Ohm, dv/di of the dc test's levels (" + r.name + ")");
+      break;
+    }
   std::vector<std::string> keys = options.fit;
   if (keys.empty())
     for (const char* k : kDefaultFit) keys.emplace_back(k);
@@ -165,7 +202,6 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
                     " rad/s): plant." + f.row->spec.key + " is not identifiable from " +
                     (runs.size() == 1 ? "this recording" : "these recordings")};
 
-  IdentifyResult out;
   // Pass-1 scales: each channel's RMS (a relative output error); the start plant's residuals.
   std::vector<std::array<double, kFitChannelCount>> inv_scale(runs.size());
   std::vector<std::array<double, kFitChannelCount>> initial_rms(runs.size());
@@ -287,7 +323,8 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
     out.params.push_back(fp);
     for (std::size_t l = 0; l < n; ++l) {
       const auto K = static_cast<Eigen::Index>(k), L = static_cast<Eigen::Index>(l);
-      out.correlation[k][l] = cov(K, L) / std::sqrt(cov(K, K) * cov(L, L));
+      // From (J^T J)^-1 itself: the same as from Cov, and defined also when the residual is zero.
+      out.correlation[k][l] = Ainv(K, L) / std::sqrt(Ainv(K, K) * Ainv(L, L));
     }
   }
   for (std::size_t k = 0; k < n; ++k)

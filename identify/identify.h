@@ -2,7 +2,8 @@
 // Identification of the plant from recorded runs: an output-error fit of the project's plant model.
 //
 // Inputs: one or more RecordedRun (each with the scenario it ran), the plant to start from (the
-//   first run's), and the keys to fit (plant table keys, "plant.R_r_Ohm" or "R_r_Ohm").
+//   first run's; with a dc identification test among the runs, Rs starts at dv/di of its two
+//   levels), and the keys to fit (plant table keys, "plant.R_r_Ohm" or "R_r_Ohm").
 // Outputs: IdentifyResult - each fitted key's value and standard error, the correlation matrix, the
 //   residual RMS per run and channel, the final plant, notes on what was tied or held, and the
 //   solver's summary; or an error sentence (bad keys, data that cannot identify a key).

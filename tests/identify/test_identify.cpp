@@ -122,7 +122,6 @@ class TestIdentify : public QObject {
   // perturbed machine; one fit of all four recovers it from the paper's values.
   void identificationTestsRecoverThePlant() {
     model::Scenario base = model::paper_scenario();
-    base.ident.dc_step_s = 0.1;
     base.ident.ac_f1_Hz = 5;
     base.ident.ac_f2_Hz = 20;
     base.ident.ac_cycles = 2;
@@ -152,6 +151,10 @@ class TestIdentify : public QObject {
     QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
              std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
     const auto& p = std::get<identify::IdentifyResult>(r).plant;
+    // The fit starts from the dc test's dv/di for Rs (not the paper's 0.55 Ohm).
+    const auto& rs = std::get<identify::IdentifyResult>(r).params.front();
+    qInfo("Rs from the dc test's levels: %.5g Ohm (machine %.5g)", rs.initial, truth.R_s_Ohm);
+    QVERIFY2(rel_err(rs.initial, truth.R_s_Ohm) < 0.05, qPrintable(QString::number(rs.initial)));
     QVERIFY2(rel_err(p.R_s_Ohm, truth.R_s_Ohm) < 1e-3, qPrintable(QString::number(p.R_s_Ohm)));
     QVERIFY2(rel_err(p.R_r_Ohm, truth.R_r_Ohm) < 1e-3, qPrintable(QString::number(p.R_r_Ohm)));
     QVERIFY2(rel_err(p.L_m_H, truth.L_m_H) < 1e-3, qPrintable(QString::number(p.L_m_H)));
