@@ -17,6 +17,12 @@ add_library(smc_model STATIC
   sensors.cpp
   load.cpp
   reference_table.cpp
+  scenario_keys.cpp
+  sweep_spec.cpp
+  sweep_schema.cpp
+  sweep_points.cpp
+  sweep.cpp
+  sweep_merge.cpp
 )
 smc_layer_library(smc_model)
 target_link_libraries(smc_model PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)
