@@ -7,11 +7,13 @@ add_executable(smc-sim
   cli_run.cpp
   cli_compare.cpp
   cli_check_gains.cpp
+  cli_sweep.cpp
   scenario_args.cpp
 )
 target_link_libraries(smc-sim PRIVATE smc_model smc_control smc_io nlohmann_json::nlohmann_json CLI11::CLI11 smc_warnings)
 install(TARGETS smc-sim RUNTIME DESTINATION bin)
-target_compile_definitions(smc-sim PRIVATE SMC_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(smc-sim PRIVATE SMC_VERSION="${PROJECT_VERSION}"
+                           SMC_SOURCE_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/resources/sweeps")
 
 # smc-workbench: the GUI (issue 4), a thin shell over ui/.
 add_executable(smc-workbench workbench_main.cpp)

@@ -22,6 +22,8 @@ void add_bench_command(CLI::App& app, Runner& runner);
 void add_run_command(CLI::App& app, Runner& runner);
 void add_compare_command(CLI::App& app, Runner& runner);
 void add_check_gains_command(CLI::App& app, Runner& runner);
+/// `sweep`, `merge` and `robust` (app/cli_sweep.cpp).
+void add_sweep_commands(CLI::App& app, Runner& runner);
 
 /// Applies "key=value" overrides to the plant; returns false (after printing why) on any error.
 bool apply_plant_overrides(model::PlantParams& p, const std::vector<std::string>& sets);

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   smc::app::add_params_command(app, runner);
   smc::app::add_schema_command(app, runner);
   smc::app::add_bench_command(app, runner);
+  smc::app::add_sweep_commands(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

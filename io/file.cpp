@@ -10,10 +10,23 @@
 
 namespace smc::io {
 
+std::string quoted(std::string_view text) {
+  std::string q = "'";
+  q += text;
+  q += '\'';
+  return q;
+}
+
+namespace {
+std::string quoted(const std::filesystem::path& p) {
+  return smc::io::quoted(std::string_view(p.native()));
+}
+}  // namespace
+
 std::string write_file_atomic(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   const auto fail = [&](const std::filesystem::path& p) {
-    return "cannot write '" + p.string() + "': " + std::strerror(errno);
+    return "cannot write " + quoted(p) + ": " + std::strerror(errno);
   };
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return fail(tmp);
@@ -44,27 +57,28 @@ std::string write_file_atomic(const std::filesystem::path& path, const std::stri
   return {};
 }
 
+
 bool read_file(const std::filesystem::path& path, std::string& out, std::string& error,
                std::uintmax_t max_bytes) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    error = "'" + path.string() + "' is a directory";
+    error = quoted(path) + " is a directory";
     return false;
   }
   if (const auto size = std::filesystem::file_size(path, ec); !ec && size > max_bytes) {
-    error = "'" + path.string() + "' is " + std::to_string(size) + " bytes; at most " + std::to_string(max_bytes) +
+    error = quoted(path) + " is " + std::to_string(size) + " bytes; at most " + std::to_string(max_bytes) +
             " are read";
     return false;
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    error = "cannot open '" + path.string() + "'";
+    error = "cannot open " + quoted(path);
     return false;
   }
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) {
-    error = "cannot read '" + path.string() + "'";
+    error = "cannot read " + quoted(path);
     return false;
   }
   out = std::move(ss).str();

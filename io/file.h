@@ -5,8 +5,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace smc::io {
+
+/// "'text'": a path or name quoted for a message (built by appending: GCC 12 warns falsely, -Wrestrict,
+/// on "'" + a temporary string).
+std::string quoted(std::string_view text);
 
 /// Writes `text` to `path` atomically; returns an error message ("cannot write 'p': reason") or empty.
 std::string write_file_atomic(const std::filesystem::path& path, const std::string& text);

@@ -23,6 +23,7 @@ add_library(smc_model STATIC
   sweep_points.cpp
   sweep.cpp
   sweep_merge.cpp
+  sweep_report.cpp
 )
 smc_layer_library(smc_model)
 target_link_libraries(smc_model PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)

@@ -1,5 +1,6 @@
 #include "model/scenario_keys.h"
 
+#include "io/file.h"
 #include "model/param_table.h"
 
 namespace smc::model {
@@ -33,7 +34,7 @@ std::variant<ScenarioKey, std::string> resolve_scenario_key(std::string_view pat
   std::string groups;
   for (const char* g : kScenarioGroupNames) groups += (groups.empty() ? "" : ", ") + std::string(g);
   if (dot == std::string_view::npos)
-    return "'" + std::string(path) + "' is not group.key (groups: " + groups + ")";
+    return io::quoted(std::string(path)) + " is not group.key (groups: " + groups + ")";
   const std::string_view group = path.substr(0, dot), key = path.substr(dot + 1);
   for (std::size_t gi = 0; gi < kScenarioGroupCount; ++gi) {
     if (group != kScenarioGroupNames[gi]) continue;

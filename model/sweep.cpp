@@ -165,7 +165,7 @@ std::variant<SweepRunInfo, std::string> read_sweep_info(const std::string& dir) 
   try {
     const json doc = json::parse(text);
     if (!doc.is_object() || doc.value("format", "") != kRunFormat)
-      return "'" + path.string() + "' is not a sweep's sweep.json";
+      return io::quoted(path.string()) + " is not a sweep's sweep.json";
     SweepRunInfo info;
     info.spec_hash = doc.at("spec_hash").get<std::string>();
     info.status = doc.at("status").get<std::string>();
@@ -177,7 +177,7 @@ std::variant<SweepRunInfo, std::string> read_sweep_info(const std::string& dir) 
     info.spec_json = doc.at("spec").dump();
     return info;
   } catch (const std::exception& e) {
-    return "'" + path.string() + "' cannot be read (" + e.what() + ")";
+    return io::quoted(path.string()) + " cannot be read (" + e.what() + ")";
   }
 }
 
@@ -218,13 +218,13 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& o) {
                     info->shard_count == o.shard_count;
   if (o.resume && !same) {
     sum.error = info == nullptr ? "nothing to resume in '" + o.out_dir + "' (" + std::get<std::string>(prior) + ")"
-                                : "'" + o.out_dir + "' holds a sweep of another spec or shard (spec hash " +
+                                : io::quoted(o.out_dir) + " holds a sweep of another spec or shard (spec hash " +
                                       info->spec_hash + ", shard " + std::to_string(info->shard_index) + "/" +
                                       std::to_string(info->shard_count) + "); it cannot be resumed with this one";
     return sum;
   }
   if (!o.resume && same && info->status != "complete") {
-    sum.error = "'" + o.out_dir + "' holds an unfinished run of this sweep (" + std::to_string(info->done) + " of " +
+    sum.error = io::quoted(o.out_dir) + " holds an unfinished run of this sweep (" + std::to_string(info->done) + " of " +
                 std::to_string(info->shard_points) + " points): add --resume to finish it, or remove the folder";
     return sum;
   }
@@ -256,7 +256,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& o) {
     if (f != nullptr && std::fputs(header.c_str(), f) < 0) ec = std::make_error_code(std::errc::io_error);
   }
   if (f == nullptr || ec) {
-    sum.error = "cannot write '" + csv_path.string() + "'" + (ec ? ": " + ec.message() : "");
+    sum.error = "cannot write " + io::quoted(csv_path.string()) + (ec ? ": " + ec.message() : "");
     if (f != nullptr) std::fclose(f);
     return sum;
   }

@@ -31,17 +31,17 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
   for (std::size_t i = 0; i < infos.size(); ++i) {
     const auto& in = infos[i];
     if (in.spec_hash != ref.spec_hash)
-      return "'" + dirs[i] + "' is a sweep of another spec (spec hash " + in.spec_hash + ", '" + dirs[0] +
+      return io::quoted(dirs[i]) + " is a sweep of another spec (spec hash " + in.spec_hash + ", '" + dirs[0] +
              "' has " + ref.spec_hash + "): shards of different specs cannot be merged";
     if (in.shard_count != n)
-      return "'" + dirs[i] + "' is shard " + std::to_string(in.shard_index) + "/" + std::to_string(in.shard_count) +
+      return io::quoted(dirs[i]) + " is shard " + std::to_string(in.shard_index) + "/" + std::to_string(in.shard_count) +
              ", '" + dirs[0] + "' one of " + std::to_string(n) + " shards";
     if (owner[in.shard_index] >= 0)
       return "shard " + std::to_string(in.shard_index) + "/" + std::to_string(n) + " is given twice ('" +
              dirs[static_cast<std::size_t>(owner[in.shard_index])] + "' and '" + dirs[i] + "')";
     owner[in.shard_index] = static_cast<int>(i);
     if (in.status != "complete" || in.done != in.shard_points)
-      return "'" + dirs[i] + "' is unfinished (" + std::to_string(in.done) + " of " + std::to_string(in.shard_points) +
+      return io::quoted(dirs[i]) + " is unfinished (" + std::to_string(in.done) + " of " + std::to_string(in.shard_points) +
              " points): finish it with smc-sim sweep ... --shard " + std::to_string(in.shard_index) + "/" +
              std::to_string(n) + " --resume";
     std::error_code ec;
@@ -62,7 +62,7 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
     in[s].open(p, std::ios::binary);
     std::string line;
     if (!in[s] || !std::getline(in[s], line) || line + "\n" != header)
-      return "'" + p.string() + "' does not start with the header of this spec";
+      return io::quoted(p.string()) + " does not start with the header of this spec";
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -80,7 +80,7 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
     if (!std::getline(in[s], line)) {
       std::fclose(f);
       fs::remove(tmp, ec);
-      return "'" + p.string() + "' ends before point " + std::to_string(k);
+      return io::quoted(p.string()) + " ends before point " + std::to_string(k);
     }
     io::CsvReader reader(line);
     std::uint64_t index = 0;
@@ -88,7 +88,7 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
         index != k) {
       std::fclose(f);
       fs::remove(tmp, ec);
-      return "'" + p.string() + "': the row of point " + std::to_string(k) + " is missing or damaged";
+      return io::quoted(p.string()) + ": the row of point " + std::to_string(k) + " is missing or damaged";
     }
     for (int i = 0; i < 5; ++i)
       if (rec.fields[status_column] == point_status_name(static_cast<PointStatus>(i))) ++counts[i];

@@ -34,7 +34,7 @@ double unit_open(std::uint64_t bits) {
 // bits covering n, cycle-walking back into range; the domain is at most 4n, so a few rounds at most).
 std::uint64_t permute(std::uint64_t i, std::uint64_t n, std::uint64_t key) {
   if (n <= 1) return 0;
-  int bits = std::bit_width(n - 1);
+  int bits = static_cast<int>(std::bit_width(n - 1));
   bits += bits & 1;
   if (bits < 2) bits = 2;
   const int half = bits / 2;

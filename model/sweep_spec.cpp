@@ -1,3 +1,4 @@
+#include "io/file.h"
 #include "model/sweep_spec.h"
 
 #include <cmath>
@@ -397,9 +398,9 @@ std::variant<SweepSpec, std::string> sweep_spec_from_json(std::string_view text,
 
 std::variant<SweepSpec, std::string> load_sweep_spec_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return "'" + path + "' is a directory, not a sweep spec";
+  if (std::filesystem::is_directory(path, ec)) return io::quoted(path) + " is a directory, not a sweep spec";
   if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxScenarioFileBytes)
-    return "'" + path + "' is " + std::to_string(size) + " bytes; a sweep spec may be at most " +
+    return io::quoted(path) + " is " + std::to_string(size) + " bytes; a sweep spec may be at most " +
            std::to_string(kMaxScenarioFileBytes) + " bytes";
   std::ifstream in(path, std::ios::binary);
   if (!in) return "cannot open sweep spec '" + path + "'";
