@@ -141,10 +141,10 @@ double random_axis_value(const SweepSpec& spec, std::size_t axis, std::size_t m)
 SweepPoint sweep_point(const SweepSpec& spec, std::size_t k) {
   SweepPoint p;
   p.index = k;
-  const std::size_t grid = spec.grid_size();
-  p.draw = k % spec.draws;
-  p.grid_index = (k / spec.draws) % grid;
-  p.controller = spec.controllers[(k / spec.draws / grid) % spec.controllers.size()];
+  const std::size_t nc = spec.controllers.size();
+  p.controller = spec.controllers[k % nc];
+  p.draw = (k / nc) % spec.draws;
+  p.grid_index = (k / nc / spec.draws) % spec.grid_size();
   p.values.resize(spec.axes.size());
   // The grid index in mixed radix, the last grid axis fastest.
   std::size_t g = p.grid_index;

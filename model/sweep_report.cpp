@@ -41,6 +41,16 @@ int severity(PointStatus s) {
   return s == PointStatus::diverged || s == PointStatus::tripped ? 2 : s == PointStatus::untracked ? 1 : 0;
 }
 
+// A Markdown table cell: '|' escaped.
+std::string cell(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.4g", v);
@@ -151,7 +161,7 @@ std::string robust_markdown(const SweepSpec& spec, const RobustReport& r, const 
     md += "| metric | unit | median | p95 | worst |\n|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < c.metrics.size(); ++k) {
       const auto& d = c.metrics[k];
-      md += std::string("| ") + kMetricFields[k].label + " | " + kMetricFields[k].unit + " | " +
+      md += "| " + cell(kMetricFields[k].label) + " | " + kMetricFields[k].unit + " | " +
             (d.n ? fmt(d.median) + " | " + fmt(d.p95) + " | " + fmt(d.worst) : std::string("- | - | -")) + " |\n";
     }
     if (!c.has_worst) continue;

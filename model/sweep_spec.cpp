@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -32,6 +33,12 @@ std::string kind_list() {
 std::string number_text(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string fifteen_digits(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
   return buf;
 }
 
@@ -171,6 +178,8 @@ bool read_axis(Reader& r, const json& j, std::size_t index, const Scenario& base
         const double f = a.count == 1 ? 0.0 : static_cast<double>(i) / n;
         double x = a.kind == AxisKind::linear ? a.from + (a.to - a.from) * f
                                               : std::exp(std::log(a.from) + (std::log(a.to) - std::log(a.from)) * f);
+        // To 15 significant digits: 0.9, not 0.8999999999999999, in the file and on the command line.
+        x = std::strtod(fifteen_digits(x).c_str(), nullptr);
         if (i == 0) x = a.from;
         if (i + 1 == a.count && a.count > 1) x = a.to;
         x *= scale;

@@ -12,13 +12,15 @@
 //
 // Axes (`key`: any scenario parameter "group.key", model/scenario_keys.h; each key at most once):
 //   grid kinds, whose values are known: "values" ("values": [numbers, or names of an enumeration
-//   row]), "linear" and "log" ("from", "to", "count"; log needs from, to > 0; the ends are exact);
+//   row]), "linear" and "log" ("from", "to", "count"; log needs from, to > 0; the ends are exact, the values
+//   between rounded to 15 significant digits, so that 0.1 .. 1 in 10 steps gives 0.9, not 0.8999999999999999);
 //   random kinds, drawn per point: "uniform", "log_uniform", "lhs" (Latin hypercube) ("min", "max"),
 //   "normal" ("mean", "sd") and "truncated_normal" ("mean", "sd", "min", "max").
 //   "relative": true makes every number of the axis a factor of the base scenario's value.
-// Points: every controller x the Cartesian product of the grid axes x `points` random draws (1 when no
-// axis is random), in that order (the last grid axis varies fastest, the draw fastest of all):
-//   k = ((controller * grid_size) + grid_index) * draws + m.
+// Points: the Cartesian product of the grid axes x `points` random draws (1 when no axis is random) x
+// every controller, in that order (the last grid axis varies fastest among the grid axes, the
+// controller fastest of all, so the controllers of one plant are neighbours and share its tables):
+//   k = (grid_index * draws + m) * controllers + controller.
 // Draw m of random axis a is a pure function of (seed, m, a) - a counter-based generator (SplitMix64
 // finaliser), no generator state - so a point does not depend on which points ran before it (jobs,
 // shards and resumes give the same bytes), and draw m is the same plant for every controller and grid
