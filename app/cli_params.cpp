@@ -46,7 +46,8 @@ bool report_invalid_plant(const model::PlantParams& p) {
 
 void add_schema_command(CLI::App& app, Runner& runner) {
   auto* cmd = app.add_subcommand(
-      "schema", "Print the JSON Schema of scenario documents, or with --sweep of sweep specs (from the tables)");
+      "schema",
+      "Print the JSON Schema of scenario documents, or with --sweep of sweep specs (from the tables)");
   auto sweep = std::make_shared<bool>(false);
   cmd->add_flag("--sweep", *sweep, "The schema of sweep specs (smc-sim sweep) instead");
   cmd->callback([&runner, sweep] {

@@ -18,8 +18,8 @@
 
 #include "app/cli.h"
 #include "io/file.h"
-#include "model/sweep.h"
 #include "model/scenario_io.h"
+#include "model/sweep.h"
 #include "model/sweep_report.h"
 
 namespace smc::app {
@@ -88,8 +88,8 @@ class Progress {
       const int filled = static_cast<int>(frac * 30.0);
       for (int i = 0; i < 30; ++i) bar[i] = i < filled ? '#' : '.';
       bar[30] = '\0';
-      std::fprintf(stderr, "\r[%s] %zu/%zu %3.0f%%  %.0f runs/s  ETA %.0f s   ", bar, p.done, p.total, 100.0 * frac,
-                   rate, eta);
+      std::fprintf(stderr, "\r[%s] %zu/%zu %3.0f%%  %.0f runs/s  ETA %.0f s   ", bar, p.done, p.total,
+                   100.0 * frac, rate, eta);
       if (p.done == p.total) std::fputc('\n', stderr);
       std::fflush(stderr);
       open_ = p.done != p.total;
@@ -133,8 +133,8 @@ std::optional<model::SweepSpec> load_spec(const std::string& arg) {
 int run_one_point(const model::SweepSpec& spec, const SweepArgs& a) {
   const auto k = static_cast<std::size_t>(a.point);
   if (k >= spec.point_count()) {
-    std::cerr << "error: --point " << a.point << " is not a point of this sweep (0 to " << spec.point_count() - 1
-              << ")\n";
+    std::cerr << "error: --point " << a.point << " is not a point of this sweep (0 to "
+              << spec.point_count() - 1 << ")\n";
     return 2;
   }
   std::error_code ec;
@@ -148,9 +148,9 @@ int run_one_point(const model::SweepSpec& spec, const SweepArgs& a) {
   const auto r = model::run_point(spec, k);
   std::fputs(model::sweep_csv_header(spec).c_str(), stdout);
   std::fputs(model::sweep_csv_row(spec, p, r).c_str(), stdout);
-  std::printf("# %s\n",
-              model::point_command(spec, p, base.string(), (fs::path(a.out_dir) / ("point-" + std::to_string(k))).string())
-                  .c_str());
+  std::printf("# %s\n", model::point_command(spec, p, base.string(),
+                                             (fs::path(a.out_dir) / ("point-" + std::to_string(k))).string())
+                            .c_str());
   return 0;
 }
 
@@ -176,18 +176,19 @@ int sweep_into(const model::SweepSpec& spec, const SweepArgs& a) {
     return s.error.rfind("cannot", 0) == 0 ? 1 : 2;
   }
   const double rate = s.wall_s > 0 ? static_cast<double>(s.done - s.resumed) / s.wall_s : 0.0;
-  std::printf("sweep %s: %zu of %zu points%s (%zu tracked, %zu untracked, %zu diverged, %zu tripped, %zu invalid), "
-              "%.3g s, %.0f runs/s on %u jobs -> %s/results.csv\n",
-              spec.name.c_str(), s.done, s.total,
-              o.shard_count > 1 ? (" of shard " + a.shard).c_str() : "", s.counts[0], s.counts[1], s.counts[2],
-              s.counts[3], s.counts[4], s.wall_s, rate, a.jobs ? a.jobs : std::max(1u, std::thread::hardware_concurrency()),
-              a.out_dir.c_str());
+  std::printf(
+      "sweep %s: %zu of %zu points%s (%zu tracked, %zu untracked, %zu diverged, %zu tripped, %zu invalid), "
+      "%.3g s, %.0f runs/s on %u jobs -> %s/results.csv\n",
+      spec.name.c_str(), s.done, s.total, o.shard_count > 1 ? (" of shard " + a.shard).c_str() : "",
+      s.counts[0], s.counts[1], s.counts[2], s.counts[3], s.counts[4], s.wall_s, rate,
+      a.jobs ? a.jobs : std::max(1u, std::thread::hardware_concurrency()), a.out_dir.c_str());
   if (!s.error.empty()) {
     std::cerr << "error: " << s.error << "\n";
     return 1;
   }
   if (s.interrupted) {
-    std::cerr << "interrupted: " << s.done << " of " << s.total << " points kept; finish with the same command and --resume\n";
+    std::cerr << "interrupted: " << s.done << " of " << s.total
+              << " points kept; finish with the same command and --resume\n";
     return 130;
   }
   return 0;
@@ -210,7 +211,8 @@ int write_report(const model::SweepSpec& spec, const std::string& dir, const std
   std::error_code ec;
   fs::create_directories(out, ec);
   const std::string md = model::robust_markdown(spec, report, dir);
-  for (const auto& [name, text] : {std::pair{"robust.md", md}, std::pair{"robust.csv", model::robust_csv(report)}})
+  for (const auto& [name, text] :
+       {std::pair{"robust.md", md}, std::pair{"robust.csv", model::robust_csv(report)}})
     if (auto e = io::write_file_atomic(fs::path(out) / name, text); !e.empty()) {
       std::cerr << "error: " << e << "\n";
       return 1;
@@ -252,23 +254,28 @@ int run_robust(const RobustArgs& a) {
 
 void add_sweep_commands(CLI::App& app, Runner& runner) {
   auto a = std::make_shared<SweepArgs>();
-  auto* cmd = app.add_subcommand("sweep", "Run a sweep spec (axes over scenario parameters) on every core; writes "
-                                          "DIR/results.csv, DIR/sweep.json and DIR/base.json");
+  auto* cmd = app.add_subcommand("sweep",
+                                 "Run a sweep spec (axes over scenario parameters) on every core; writes "
+                                 "DIR/results.csv, DIR/sweep.json and DIR/base.json");
   cmd->add_option("spec", a->spec, "Sweep spec JSON file, or a preset name (e.g. fig11-rho)")->required();
   cmd->add_option("--out", a->out_dir, "Output directory")->required();
   cmd->add_option("--jobs", a->jobs, "Worker threads (default: every core)")->check(CLI::Range(1u, 1024u));
-  cmd->add_option("--shard", a->shard, "Run shard I of N: the points k with k mod N = I (merge with smc-sim merge)")
+  cmd->add_option("--shard", a->shard,
+                  "Run shard I of N: the points k with k mod N = I (merge with smc-sim merge)")
       ->capture_default_str();
-  cmd->add_flag("--resume", a->resume, "Finish an interrupted sweep in DIR: keep its complete rows, run the rest");
-  cmd->add_option("--point", a->point, "Run point K alone; print its row and its reproducing smc-sim run command")
+  cmd->add_flag("--resume", a->resume,
+                "Finish an interrupted sweep in DIR: keep its complete rows, run the rest");
+  cmd->add_option("--point", a->point,
+                  "Run point K alone; print its row and its reproducing smc-sim run command")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &runner] { runner = [a] { return run_sweep_command(*a); }; });
 
   auto dirs = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();
-  auto* merge = app.add_subcommand("merge", "Join the shards of one sweep (--shard I/N runs) into the results.csv a "
-                                            "single run writes");
+  auto* merge = app.add_subcommand("merge",
+                                   "Join the shards of one sweep (--shard I/N runs) into the results.csv a "
+                                   "single run writes");
   merge->add_option("dirs", *dirs, "The shards' output folders")->required();
   merge->add_option("--out", *merge_out, "Output directory")->required();
   merge->callback([dirs, merge_out, &runner] {
@@ -283,13 +290,16 @@ void add_sweep_commands(CLI::App& app, Runner& runner) {
   });
 
   auto r = std::make_shared<RobustArgs>();
-  auto* robust = app.add_subcommand("robust", "Monte Carlo robustness report of a sweep: per controller the metrics' "
-                                              "median, p95 and worst, the fraction tracked and the worst point "
-                                              "(robust.md, robust.csv)");
+  auto* robust = app.add_subcommand("robust",
+                                    "Monte Carlo robustness report of a sweep: per controller the metrics' "
+                                    "median, p95 and worst, the fraction tracked and the worst point "
+                                    "(robust.md, robust.csv)");
   robust->add_option("input", r->input, "A sweep spec (run first, into --out) or a finished sweep's folder")
       ->required();
-  robust->add_option("--out", r->out_dir, "Folder of the sweep (with a spec) and of the report (default: the input folder)");
-  robust->add_option("--jobs", r->jobs, "Worker threads for the sweep (default: every core)")->check(CLI::Range(1u, 1024u));
+  robust->add_option("--out", r->out_dir,
+                     "Folder of the sweep (with a spec) and of the report (default: the input folder)");
+  robust->add_option("--jobs", r->jobs, "Worker threads for the sweep (default: every core)")
+      ->check(CLI::Range(1u, 1024u));
   robust->callback([r, &runner] { runner = [r] { return run_robust(*r); }; });
 }
 

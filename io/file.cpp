@@ -57,7 +57,6 @@ std::string write_file_atomic(const std::filesystem::path& path, const std::stri
   return {};
 }
 
-
 bool read_file(const std::filesystem::path& path, std::string& out, std::string& error,
                std::uintmax_t max_bytes) {
   std::error_code ec;

@@ -21,18 +21,20 @@
 namespace smc::model {
 
 enum class ScenarioGroup { plant, inverter, sensors, load, drive, gains, reference, sim };
-inline constexpr const char* kScenarioGroupNames[] = {"plant", "inverter",  "sensors", "load",
-                                                      "drive", "gains",     "reference", "sim"};
+inline constexpr const char* kScenarioGroupNames[] = {"plant", "inverter", "sensors",   "load",
+                                                      "drive", "gains",    "reference", "sim"};
 inline constexpr std::size_t kScenarioGroupCount = 8;
 
 struct ScenarioKey {
   ScenarioGroup group = ScenarioGroup::plant;
-  std::size_t row = 0;                        ///< index in the group's table
+  std::size_t row = 0;                       ///< index in the group's table
   const control::ParamSpec* spec = nullptr;  ///< the row's spec (key, range, names)
 
   /// "gains.hosm_W"
   std::string path() const;
-  bool is_load_condition() const { return group == ScenarioGroup::load && std::string_view(spec->key) == "condition"; }
+  bool is_load_condition() const {
+    return group == ScenarioGroup::load && std::string_view(spec->key) == "condition";
+  }
 };
 
 /// Resolves "group.key"; the error names the path and lists the groups, or the group's keys.

@@ -217,21 +217,24 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& o) {
   const bool same = info != nullptr && info->spec_hash == hash && info->shard_index == o.shard_index &&
                     info->shard_count == o.shard_count;
   if (o.resume && !same) {
-    sum.error = info == nullptr ? "nothing to resume in '" + o.out_dir + "' (" + std::get<std::string>(prior) + ")"
-                                : io::quoted(o.out_dir) + " holds a sweep of another spec or shard (spec hash " +
-                                      info->spec_hash + ", shard " + std::to_string(info->shard_index) + "/" +
-                                      std::to_string(info->shard_count) + "); it cannot be resumed with this one";
+    sum.error = info == nullptr
+                    ? "nothing to resume in '" + o.out_dir + "' (" + std::get<std::string>(prior) + ")"
+                    : io::quoted(o.out_dir) + " holds a sweep of another spec or shard (spec hash " +
+                          info->spec_hash + ", shard " + std::to_string(info->shard_index) + "/" +
+                          std::to_string(info->shard_count) + "); it cannot be resumed with this one";
     return sum;
   }
   if (!o.resume && same && info->status != "complete") {
-    sum.error = io::quoted(o.out_dir) + " holds an unfinished run of this sweep (" + std::to_string(info->done) + " of " +
-                std::to_string(info->shard_points) + " points): add --resume to finish it, or remove the folder";
+    sum.error = io::quoted(o.out_dir) + " holds an unfinished run of this sweep (" +
+                std::to_string(info->done) + " of " + std::to_string(info->shard_points) +
+                " points): add --resume to finish it, or remove the folder";
     return sum;
   }
   Kept kept;
   if (o.resume) {
     std::string text, error;
-    if (io::read_file(csv_path, text, error)) kept = complete_rows(text, header, 2 + spec.axes.size(), first, stride, sum.total);
+    if (io::read_file(csv_path, text, error))
+      kept = complete_rows(text, header, 2 + spec.axes.size(), first, stride, sum.total);
     if (kept.rows == 0) kept.bytes = 0;
   }
   sum.resumed = sum.done = kept.rows;
@@ -265,29 +268,32 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& o) {
   bool write_failed = false;
   auto last_flush = std::chrono::steady_clock::now(), last_progress = last_flush;
   const auto flush = [&] {
-    if (!buffer.empty() && std::fwrite(buffer.data(), 1, buffer.size(), f) != buffer.size()) write_failed = true;
+    if (!buffer.empty() && std::fwrite(buffer.data(), 1, buffer.size(), f) != buffer.size())
+      write_failed = true;
     buffer.clear();
     if (std::fflush(f) != 0) write_failed = true;
   };
   const auto progress = [&](std::chrono::steady_clock::time_point now) {
     if (o.progress)
-      o.progress({sum.done, sum.total, sum.done - sum.resumed, std::chrono::duration<double>(now - t0).count()});
+      o.progress(
+          {sum.done, sum.total, sum.done - sum.resumed, std::chrono::duration<double>(now - t0).count()});
   };
-  run_points(spec, first + kept.rows * stride, stride, jobs, o.stop, [&](std::size_t k, const PointResult& r) {
-    buffer += sweep_csv_row(spec, sweep_point(spec, k), r);
-    ++sum.counts[static_cast<int>(r.status)];
-    ++sum.done;
-    const auto now = std::chrono::steady_clock::now();
-    if (buffer.size() > (1u << 16) || now - last_flush > std::chrono::milliseconds(500)) {
-      flush();
-      last_flush = now;
-    }
-    if (now - last_progress > std::chrono::milliseconds(200)) {
-      progress(now);
-      last_progress = now;
-    }
-    return !write_failed;
-  });
+  run_points(spec, first + kept.rows * stride, stride, jobs, o.stop,
+             [&](std::size_t k, const PointResult& r) {
+               buffer += sweep_csv_row(spec, sweep_point(spec, k), r);
+               ++sum.counts[static_cast<int>(r.status)];
+               ++sum.done;
+               const auto now = std::chrono::steady_clock::now();
+               if (buffer.size() > (1u << 16) || now - last_flush > std::chrono::milliseconds(500)) {
+                 flush();
+                 last_flush = now;
+               }
+               if (now - last_progress > std::chrono::milliseconds(200)) {
+                 progress(now);
+                 last_progress = now;
+               }
+               return !write_failed;
+             });
   flush();
   if (::fsync(fileno(f)) != 0) write_failed = true;
   if (std::fclose(f) != 0) write_failed = true;
@@ -297,8 +303,9 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& o) {
   sum.interrupted = sum.done < sum.total;
   if (write_failed) sum.error = "cannot write '" + csv_path.string() + "' (disk full?)";
   const double rate = sum.wall_s > 0 ? static_cast<double>(sum.done - sum.resumed) / sum.wall_s : 0.0;
-  if (auto e = io::write_file_atomic(dir / "sweep.json", sweep_json(spec, hash, o, jobs, sum,
-                                                                    sum.interrupted ? "interrupted" : "complete", rate));
+  if (auto e = io::write_file_atomic(
+          dir / "sweep.json",
+          sweep_json(spec, hash, o, jobs, sum, sum.interrupted ? "interrupted" : "complete", rate));
       !e.empty() && sum.error.empty())
     sum.error = e;
   return sum;

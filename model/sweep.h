@@ -92,10 +92,10 @@ std::size_t run_points(const SweepSpec& spec, std::size_t first, std::size_t str
                        const std::function<bool(std::size_t, const PointResult&)>& on_result);
 
 struct SweepProgress {
-  std::size_t done = 0;   ///< points of this shard finished (resumed ones included)
-  std::size_t total = 0;  ///< points of this shard
+  std::size_t done = 0;     ///< points of this shard finished (resumed ones included)
+  std::size_t total = 0;    ///< points of this shard
   std::size_t run_now = 0;  ///< points run by this invocation
-  double elapsed_s = 0;   ///< of this invocation
+  double elapsed_s = 0;     ///< of this invocation
 };
 
 struct SweepOptions {
@@ -113,7 +113,7 @@ struct SweepSummary {
   std::string error;  ///< non-empty: nothing (more) was run, the message says why
   bool interrupted = false;
   std::size_t total = 0, done = 0, resumed = 0;  ///< this shard's points, rows written, rows kept
-  std::size_t counts[5] = {};                     ///< rows by PointStatus
+  std::size_t counts[5] = {};                    ///< rows by PointStatus
   double wall_s = 0;
 };
 

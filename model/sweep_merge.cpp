@@ -31,21 +31,22 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
   for (std::size_t i = 0; i < infos.size(); ++i) {
     const auto& in = infos[i];
     if (in.spec_hash != ref.spec_hash)
-      return io::quoted(dirs[i]) + " is a sweep of another spec (spec hash " + in.spec_hash + ", '" + dirs[0] +
-             "' has " + ref.spec_hash + "): shards of different specs cannot be merged";
+      return io::quoted(dirs[i]) + " is a sweep of another spec (spec hash " + in.spec_hash + ", '" +
+             dirs[0] + "' has " + ref.spec_hash + "): shards of different specs cannot be merged";
     if (in.shard_count != n)
-      return io::quoted(dirs[i]) + " is shard " + std::to_string(in.shard_index) + "/" + std::to_string(in.shard_count) +
-             ", '" + dirs[0] + "' one of " + std::to_string(n) + " shards";
+      return io::quoted(dirs[i]) + " is shard " + std::to_string(in.shard_index) + "/" +
+             std::to_string(in.shard_count) + ", '" + dirs[0] + "' one of " + std::to_string(n) + " shards";
     if (owner[in.shard_index] >= 0)
       return "shard " + std::to_string(in.shard_index) + "/" + std::to_string(n) + " is given twice ('" +
              dirs[static_cast<std::size_t>(owner[in.shard_index])] + "' and '" + dirs[i] + "')";
     owner[in.shard_index] = static_cast<int>(i);
     if (in.status != "complete" || in.done != in.shard_points)
-      return io::quoted(dirs[i]) + " is unfinished (" + std::to_string(in.done) + " of " + std::to_string(in.shard_points) +
-             " points): finish it with smc-sim sweep ... --shard " + std::to_string(in.shard_index) + "/" +
-             std::to_string(n) + " --resume";
+      return io::quoted(dirs[i]) + " is unfinished (" + std::to_string(in.done) + " of " +
+             std::to_string(in.shard_points) + " points): finish it with smc-sim sweep ... --shard " +
+             std::to_string(in.shard_index) + "/" + std::to_string(n) + " --resume";
     std::error_code ec;
-    if (fs::equivalent(dirs[i], out_dir, ec)) return "--out must not be one of the shards ('" + dirs[i] + "')";
+    if (fs::equivalent(dirs[i], out_dir, ec))
+      return "--out must not be one of the shards ('" + dirs[i] + "')";
   }
   for (std::size_t s = 0; s < n; ++s)
     if (owner[s] < 0) return "shard " + std::to_string(s) + "/" + std::to_string(n) + " is missing";
@@ -99,7 +100,8 @@ std::string merge_sweeps(const std::vector<std::string>& dirs, const std::string
   ok = std::fclose(f) == 0 && ok;
   if (!ok || std::rename(tmp.c_str(), out.c_str()) != 0) return "cannot write '" + out.string() + "'";
 
-  if (auto e = io::write_file_atomic(fs::path(out_dir) / "base.json", scenario_to_json(spec.base)); !e.empty())
+  if (auto e = io::write_file_atomic(fs::path(out_dir) / "base.json", scenario_to_json(spec.base));
+      !e.empty())
     return e;
   json c = json::object();
   for (int i = 0; i < 5; ++i) c[point_status_name(static_cast<PointStatus>(i))] = counts[i];

@@ -59,10 +59,10 @@ double normal_cdf(double x) {
 // The standard normal quantile: Acklam's rational approximation (relative error 1.2e-9) and one Halley
 // step on erfc, which brings it to about full double precision.
 double normal_quantile(double p) {
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                                  1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                                 6.680131188771972e+01,  -1.328068155288572e+01};
+                                 6.680131188771972e+01, -1.328068155288572e+01};
   static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                                  -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -120,20 +120,27 @@ double random_axis_value(const SweepSpec& spec, std::size_t axis, std::size_t m)
   const double u = unit_open(counter_bits(spec.seed, m, axis, 0));
   double v = 0;
   switch (a.kind) {
-    case AxisKind::uniform: v = a.min + (a.max - a.min) * u; break;
-    case AxisKind::log_uniform: v = std::exp(std::log(a.min) + (std::log(a.max) - std::log(a.min)) * u); break;
+    case AxisKind::uniform:
+      v = a.min + (a.max - a.min) * u;
+      break;
+    case AxisKind::log_uniform:
+      v = std::exp(std::log(a.min) + (std::log(a.max) - std::log(a.min)) * u);
+      break;
     case AxisKind::lhs: {
       const std::uint64_t n = spec.draws;
       const std::uint64_t stratum = permute(m % n, n, counter_bits(spec.seed, 0, axis, 1));
       v = a.min + (a.max - a.min) * ((static_cast<double>(stratum) + u) / static_cast<double>(n));
       break;
     }
-    case AxisKind::normal: v = a.mean + a.sd * normal_quantile(u); break;
+    case AxisKind::normal:
+      v = a.mean + a.sd * normal_quantile(u);
+      break;
     case AxisKind::truncated_normal:
       v = a.mean + a.sd * truncated_standard_normal((a.min - a.mean) / a.sd, (a.max - a.mean) / a.sd, u);
       v = std::min(a.max, std::max(a.min, v));
       break;
-    default: return a.values.empty() ? 0.0 : a.values.front();  // a grid axis: not drawn
+    default:
+      return a.values.empty() ? 0.0 : a.values.front();  // a grid axis: not drawn
   }
   return a.relative ? v * a.base_value : v;
 }
@@ -220,11 +227,16 @@ std::variant<std::vector<Scenario>, std::string> draw_scenarios(const SweepSpec&
 
 const char* point_status_name(PointStatus s) {
   switch (s) {
-    case PointStatus::tracked: return "tracked";
-    case PointStatus::untracked: return "untracked";
-    case PointStatus::diverged: return "diverged";
-    case PointStatus::tripped: return "tripped";
-    case PointStatus::invalid: break;
+    case PointStatus::tracked:
+      return "tracked";
+    case PointStatus::untracked:
+      return "untracked";
+    case PointStatus::diverged:
+      return "diverged";
+    case PointStatus::tripped:
+      return "tripped";
+    case PointStatus::invalid:
+      break;
   }
   return "invalid";
 }
@@ -283,7 +295,8 @@ std::string sweep_csv_row(const SweepSpec& spec, const SweepPoint& p, const Poin
 
 std::string point_command(const SweepSpec& spec, const SweepPoint& p, const std::string& base_json,
                           const std::string& out_dir) {
-  std::string cmd = "smc-sim run " + shell_word(base_json) + " --controller " + control::controller_name(p.controller);
+  std::string cmd =
+      "smc-sim run " + shell_word(base_json) + " --controller " + control::controller_name(p.controller);
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t i = 0; i < spec.axes.size(); ++i) {
       const SweepAxis& a = spec.axes[i];

@@ -72,8 +72,8 @@ std::variant<RobustReport, std::string> robust_report(const SweepSpec& spec, con
   const std::size_t status_col = 2 + n_axes, metric_col = status_col + 3;
 
   RobustReport r;
-  std::vector<std::vector<std::vector<double>>> values(spec.controllers.size(),
-                                                       std::vector<std::vector<double>>(std::size(kMetricFields)));
+  std::vector<std::vector<std::vector<double>>> values(
+      spec.controllers.size(), std::vector<std::vector<double>>(std::size(kMetricFields)));
   for (const auto c : spec.controllers) {
     ControllerRobustness cr;
     cr.controller = c;
@@ -82,9 +82,11 @@ std::variant<RobustReport, std::string> robust_report(const SweepSpec& spec, con
   std::vector<int> worst_severity(spec.controllers.size(), -1);
   while (reader.next(rec)) {
     const std::string where = io::quoted(path.string()) + " line " + std::to_string(rec.line);
-    if (rec.fields.size() != columns) return where + ": " + std::to_string(rec.fields.size()) + " fields, not " + std::to_string(columns);
+    if (rec.fields.size() != columns)
+      return where + ": " + std::to_string(rec.fields.size()) + " fields, not " + std::to_string(columns);
     std::uint64_t index = 0;
-    if (!io::parse_u64(rec.fields[0], index) || index >= spec.point_count()) return where + ": not a point index of this sweep";
+    if (!io::parse_u64(rec.fields[0], index) || index >= spec.point_count())
+      return where + ": not a point index of this sweep";
     const SweepPoint p = sweep_point(spec, index);
     const auto ci = static_cast<std::size_t>(
         std::find(spec.controllers.begin(), spec.controllers.end(), p.controller) - spec.controllers.begin());
@@ -100,7 +102,8 @@ std::variant<RobustReport, std::string> robust_report(const SweepSpec& spec, con
     if (st == PointStatus::invalid) continue;
     double m[std::size(kMetricFields)] = {};
     for (std::size_t k = 0; k < std::size(kMetricFields); ++k)
-      if (!io::parse_number(rec.fields[metric_col + k], m[k])) return where + ": " + kMetricFields[k].key + " is not a number";
+      if (!io::parse_number(rec.fields[metric_col + k], m[k]))
+        return where + ": " + kMetricFields[k].key + " is not a number";
     if (st == PointStatus::tracked || st == PointStatus::untracked)
       for (std::size_t k = 0; k < std::size(kMetricFields); ++k) values[ci][k].push_back(m[k]);
     // The worst point: the most severe status, then the largest max |theta_err| (the first on a tie).
@@ -120,8 +123,10 @@ std::variant<RobustReport, std::string> robust_report(const SweepSpec& spec, con
   r.complete = r.rows == spec.point_count();
   for (std::size_t ci = 0; ci < r.controllers.size(); ++ci) {
     auto& cr = r.controllers[ci];
-    cr.tracked_fraction =
-        cr.points > 0 ? static_cast<double>(cr.counts[static_cast<int>(PointStatus::tracked)]) / static_cast<double>(cr.points) : 0.0;
+    cr.tracked_fraction = cr.points > 0
+                              ? static_cast<double>(cr.counts[static_cast<int>(PointStatus::tracked)]) /
+                                    static_cast<double>(cr.points)
+                              : 0.0;
     for (std::size_t k = 0; k < std::size(kMetricFields); ++k)
       cr.metrics.push_back(distribution(std::move(values[ci][k]), larger_is_worse(k)));
   }
@@ -132,18 +137,19 @@ std::string robust_markdown(const SweepSpec& spec, const RobustReport& r, const 
   std::string md = "# Robustness report: " + spec.name + "\n\n";
   if (!spec.description.empty()) md += spec.description + "\n\n";
   md += std::to_string(spec.point_count()) + " points: " + std::to_string(spec.controllers.size()) +
-        " controller(s) x " + std::to_string(spec.grid_size()) + " grid point(s) x " + std::to_string(spec.draws) +
-        " draw(s), seed " + std::to_string(spec.seed) + "; estimates " +
-        (spec.estimates_frozen ? "nominal (the drive keeps the base plant's estimates)"
-                               : spec.estimates_nominal ? "as in the base scenario" : "following the plant") +
+        " controller(s) x " + std::to_string(spec.grid_size()) + " grid point(s) x " +
+        std::to_string(spec.draws) + " draw(s), seed " + std::to_string(spec.seed) + "; estimates " +
+        (spec.estimates_frozen    ? "nominal (the drive keeps the base plant's estimates)"
+         : spec.estimates_nominal ? "as in the base scenario"
+                                  : "following the plant") +
         ". From `" + dir + "/results.csv`" +
         (r.complete ? "" : " (INCOMPLETE: " + std::to_string(r.rows) + " rows)") + ".\n\n";
   if (!spec.axes.empty()) {
     md += "Axes: ";
     for (std::size_t i = 0; i < spec.axes.size(); ++i) {
       const auto& a = spec.axes[i];
-      md += std::string(i ? ", " : "") + "`" + a.key.path() + "` (" + kAxisKindNames[static_cast<int>(a.kind)] +
-            (a.relative ? ", relative" : "") + ")";
+      md += std::string(i ? ", " : "") + "`" + a.key.path() + "` (" +
+            kAxisKindNames[static_cast<int>(a.kind)] + (a.relative ? ", relative" : "") + ")";
     }
     md += ".\n\n";
   }
@@ -154,15 +160,17 @@ std::string robust_markdown(const SweepSpec& spec, const RobustReport& r, const 
     for (const auto n : c.counts) md += " | " + std::to_string(n);
     md += " | " + fmt(100.0 * c.tracked_fraction) + " % |\n";
   }
-  md += "\nDistributions over the points that ran to the end (tracked or untracked); p95: the value 95 % of "
-        "them do at least as well as; worst: the worst value (for time in the boundary layer the smallest).\n";
+  md +=
+      "\nDistributions over the points that ran to the end (tracked or untracked); p95: the value 95 % of "
+      "them do at least as well as; worst: the worst value (for time in the boundary layer the smallest).\n";
   for (const auto& c : r.controllers) {
     md += std::string("\n## ") + control::controller_name(c.controller) + "\n\n";
     md += "| metric | unit | median | p95 | worst |\n|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < c.metrics.size(); ++k) {
       const auto& d = c.metrics[k];
       md += "| " + cell(kMetricFields[k].label) + " | " + kMetricFields[k].unit + " | " +
-            (d.n ? fmt(d.median) + " | " + fmt(d.p95) + " | " + fmt(d.worst) : std::string("- | - | -")) + " |\n";
+            (d.n ? fmt(d.median) + " | " + fmt(d.p95) + " | " + fmt(d.worst) : std::string("- | - | -")) +
+            " |\n";
     }
     if (!c.has_worst) continue;
     md += "\nWorst point: #" + std::to_string(c.worst_index) + " (" + c.worst_status + ", max |theta_err| " +
@@ -171,7 +179,8 @@ std::string robust_markdown(const SweepSpec& spec, const RobustReport& r, const 
       md += std::string(i ? ", " : ": ") + "`" + spec.axes[i].key.path() + "` = " + c.worst_values[i];
     md += c.worst_cause.empty() ? ".\n" : ". " + c.worst_cause + "\n";
     const SweepPoint p = sweep_point(spec, c.worst_index);
-    md += "\n    " + point_command(spec, p, dir + "/base.json", dir + "/point-" + std::to_string(c.worst_index)) + "\n";
+    md += "\n    " +
+          point_command(spec, p, dir + "/base.json", dir + "/point-" + std::to_string(c.worst_index)) + "\n";
   }
   return md;
 }
@@ -183,14 +192,18 @@ std::string robust_csv(const RobustReport& r) {
   for (int s = 0; s < 5; ++s) w.field(point_status_name(static_cast<PointStatus>(s)));
   w.field("tracked_fraction").field("worst_index");
   for (const auto& f : kMetricFields)
-    w.field(std::string(f.key) + "_median").field(std::string(f.key) + "_p95").field(std::string(f.key) + "_worst");
+    w.field(std::string(f.key) + "_median")
+        .field(std::string(f.key) + "_p95")
+        .field(std::string(f.key) + "_worst");
   w.end_row();
   for (const auto& c : r.controllers) {
     w.field(control::controller_name(c.controller)).integer(static_cast<std::uint64_t>(c.points));
     for (const auto n : c.counts) w.integer(static_cast<std::uint64_t>(n));
     w.number(c.tracked_fraction);
-    if (c.has_worst) w.integer(static_cast<std::uint64_t>(c.worst_index));
-    else w.field("");
+    if (c.has_worst)
+      w.integer(static_cast<std::uint64_t>(c.worst_index));
+    else
+      w.field("");
     for (const auto& d : c.metrics) {
       if (d.n == 0) {
         w.field("").field("").field("");

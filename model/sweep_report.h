@@ -39,8 +39,8 @@ struct ControllerRobustness {
 };
 
 struct RobustReport {
-  std::size_t rows = 0;  ///< rows of results.csv read
-  bool complete = true;  ///< every point of the sweep has a row
+  std::size_t rows = 0;                           ///< rows of results.csv read
+  bool complete = true;                           ///< every point of the sweep has a row
   std::vector<ControllerRobustness> controllers;  ///< in the spec's order
 };
 

@@ -13,9 +13,10 @@ using nlohmann::json;
 
 json axis_schema(AxisKind kind, const json& keys) {
   const json number = {{"type", "number"}};
-  json props = {{"key", {{"enum", keys}}},
-                {"kind", {{"const", kAxisKindNames[static_cast<std::size_t>(kind)]}}},
-                {"relative", {{"type", "boolean"}, {"description", "every number is a factor of the base value"}}}};
+  json props = {
+      {"key", {{"enum", keys}}},
+      {"kind", {{"const", kAxisKindNames[static_cast<std::size_t>(kind)]}}},
+      {"relative", {{"type", "boolean"}, {"description", "every number is a factor of the base value"}}}};
   json required = {"key", "kind"};
   const auto need = [&](std::initializer_list<const char*> fields, const json& schema) {
     for (const char* f : fields) {
@@ -35,12 +36,17 @@ json axis_schema(AxisKind kind, const json& keys) {
       need({"from", "to"}, number);
       need({"count"}, {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxAxisValues}});
       break;
-    case AxisKind::normal: need({"mean"}, number); need({"sd"}, {{"type", "number"}, {"exclusiveMinimum", 0}}); break;
+    case AxisKind::normal:
+      need({"mean"}, number);
+      need({"sd"}, {{"type", "number"}, {"exclusiveMinimum", 0}});
+      break;
     case AxisKind::truncated_normal:
       need({"mean", "min", "max"}, number);
       need({"sd"}, {{"type", "number"}, {"exclusiveMinimum", 0}});
       break;
-    default: need({"min", "max"}, number); break;
+    default:
+      need({"min", "max"}, number);
+      break;
   }
   return {{"type", "object"}, {"additionalProperties", false}, {"required", required}, {"properties", props}};
 }
@@ -50,11 +56,13 @@ std::string sweep_json_schema() {
   json keys = json::array();
   const json scenario = json::parse(scenario_json_schema());
   for (const char* g : kScenarioGroupNames)
-    for (const auto& [key, row] : scenario["properties"][g]["properties"].items()) keys.push_back(std::string(g) + "." + key);
+    for (const auto& [key, row] : scenario["properties"][g]["properties"].items())
+      keys.push_back(std::string(g) + "." + key);
   json controllers = json::array();
   for (auto k : control::kAllControllerKinds) controllers.push_back(control::controller_name(k));
   json kinds = json::array();
-  for (std::size_t k = 0; k < std::size(kAxisKindNames); ++k) kinds.push_back(axis_schema(static_cast<AxisKind>(k), keys));
+  for (std::size_t k = 0; k < std::size(kAxisKindNames); ++k)
+    kinds.push_back(axis_schema(static_cast<AxisKind>(k), keys));
   json base_object = scenario;
   base_object.erase("$schema");
   base_object["required"] = json::array();
@@ -66,7 +74,8 @@ std::string sweep_json_schema() {
       {"base",
        {{"description", "\"paper\", a scenario file (relative to the spec) or a scenario object"},
         {"anyOf", json::array({{{"type", "string"}}, base_object})}}},
-      {"controllers", {{"type", "array"}, {"minItems", 1}, {"uniqueItems", true}, {"items", {{"enum", controllers}}}}},
+      {"controllers",
+       {{"type", "array"}, {"minItems", 1}, {"uniqueItems", true}, {"items", {{"enum", controllers}}}}},
       {"axes", {{"type", "array"}, {"maxItems", kMaxSweepAxes}, {"items", {{"oneOf", kinds}}}}},
       {"points",
        {{"type", "integer"},
@@ -76,12 +85,13 @@ std::string sweep_json_schema() {
       {"seed", {{"type", "integer"}, {"minimum", 0}}},
       {"estimates", {{"enum", {"nominal", "follow_plant"}}}},
   };
-  const json schema = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
-                       {"title", "SMC Workbench sweep spec (format version " + std::to_string(kSweepFormatVersion) + ")"},
-                       {"type", "object"},
-                       {"required", {"format", "version"}},
-                       {"additionalProperties", false},
-                       {"properties", props}};
+  const json schema = {
+      {"$schema", "https://json-schema.org/draft/2020-12/schema"},
+      {"title", "SMC Workbench sweep spec (format version " + std::to_string(kSweepFormatVersion) + ")"},
+      {"type", "object"},
+      {"required", {"format", "version"}},
+      {"additionalProperties", false},
+      {"properties", props}};
   return schema.dump(2) + "\n";
 }
 

@@ -1,5 +1,5 @@
-#include "io/file.h"
 #include "model/sweep_spec.h"
+#include "io/file.h"
 
 #include <cmath>
 #include <cstdio>
@@ -45,14 +45,19 @@ std::string fifteen_digits(double v) {
 // The fields each kind takes besides key, kind and relative.
 std::vector<const char*> kind_fields(AxisKind k) {
   switch (k) {
-    case AxisKind::values: return {"values"};
+    case AxisKind::values:
+      return {"values"};
     case AxisKind::linear:
-    case AxisKind::log: return {"from", "to", "count"};
+    case AxisKind::log:
+      return {"from", "to", "count"};
     case AxisKind::uniform:
     case AxisKind::log_uniform:
-    case AxisKind::lhs: return {"min", "max"};
-    case AxisKind::normal: return {"mean", "sd"};
-    case AxisKind::truncated_normal: break;
+    case AxisKind::lhs:
+      return {"min", "max"};
+    case AxisKind::normal:
+      return {"mean", "sd"};
+    case AxisKind::truncated_normal:
+      break;
   }
   return {"mean", "sd", "min", "max"};
 }
@@ -75,7 +80,8 @@ bool read_number(Reader& r, const json& obj, const std::string& where, const cha
 }
 
 bool read_count(Reader& r, const json& v, const std::string& where, std::size_t max, std::size_t& out) {
-  if (!v.is_number_integer() || (v.is_number_integer() && !v.is_number_unsigned() && v.get<std::int64_t>() < 1))
+  if (!v.is_number_integer() ||
+      (v.is_number_integer() && !v.is_number_unsigned() && v.get<std::int64_t>() < 1))
     return r.fail(where + " must be an integer from 1 to " + std::to_string(max) + " (got " + v.dump() + ")");
   const auto n = v.get<std::uint64_t>();
   if (n < 1 || n > max)
@@ -132,14 +138,14 @@ bool read_axis(Reader& r, const json& j, std::size_t index, const Scenario& base
   if (!a.is_grid() && integer)
     return r.fail(here + ": a " + kind + " axis draws continuous values; " + a.key.path() +
                   " takes whole numbers only (use a values, linear or log axis)");
-  if (a.relative && a.key.spec->names != nullptr)
-    return r.fail(here + ": an enumeration cannot be relative");
+  if (a.relative && a.key.spec->names != nullptr) return r.fail(here + ": an enumeration cannot be relative");
 
   switch (a.kind) {
     case AxisKind::values: {
       const json& v = j.contains("values") ? j["values"] : json();
       if (!v.is_array() || v.empty() || v.size() > kMaxAxisValues)
-        return r.fail(where + ".values must be an array of 1 to " + std::to_string(kMaxAxisValues) + " values");
+        return r.fail(where + ".values must be an array of 1 to " + std::to_string(kMaxAxisValues) +
+                      " values");
       for (std::size_t i = 0; i < v.size(); ++i) {
         const std::string wi = where + ".values[" + std::to_string(i) + "]";
         double x = 0;
@@ -155,8 +161,8 @@ bool read_axis(Reader& r, const json& j, std::size_t index, const Scenario& base
         } else if (v[i] == "inf" && !a.relative) {
           x = INFINITY;
         } else {
-          return r.fail(wi + " must be a number" +
-                        std::string(a.key.spec->names ? " or a name" : "") + " (got " + v[i].dump() + ")");
+          return r.fail(wi + " must be a number" + std::string(a.key.spec->names ? " or a name" : "") +
+                        " (got " + v[i].dump() + ")");
         }
         if (!check_value(r, a, wi, "value", x)) return false;
         a.values.push_back(x);
@@ -176,8 +182,9 @@ bool read_axis(Reader& r, const json& j, std::size_t index, const Scenario& base
       const double n = static_cast<double>(a.count - 1);
       for (std::size_t i = 0; i < a.count; ++i) {
         const double f = a.count == 1 ? 0.0 : static_cast<double>(i) / n;
-        double x = a.kind == AxisKind::linear ? a.from + (a.to - a.from) * f
-                                              : std::exp(std::log(a.from) + (std::log(a.to) - std::log(a.from)) * f);
+        double x = a.kind == AxisKind::linear
+                       ? a.from + (a.to - a.from) * f
+                       : std::exp(std::log(a.from) + (std::log(a.to) - std::log(a.from)) * f);
         // To 15 significant digits: 0.9, not 0.8999999999999999, in the file and on the command line.
         x = std::strtod(fifteen_digits(x).c_str(), nullptr);
         if (i == 0) x = a.from;
@@ -204,9 +211,11 @@ bool read_axis(Reader& r, const json& j, std::size_t index, const Scenario& base
       if (a.kind == AxisKind::truncated_normal && !(a.sd > 0))
         return r.fail(here + ": sd must be above 0 (got " + number_text(a.sd) + ")");
       const double lo = std::min(a.min * scale, a.max * scale), hi = std::max(a.min * scale, a.max * scale);
-      return check_value(r, a, where + ".min", "the bound", lo) && check_value(r, a, where + ".max", "the bound", hi);
+      return check_value(r, a, where + ".min", "the bound", lo) &&
+             check_value(r, a, where + ".max", "the bound", hi);
     }
-    case AxisKind::normal: break;
+    case AxisKind::normal:
+      break;
   }
   if (!read_number(r, j, where, "mean", a.mean) || !read_number(r, j, where, "sd", a.sd)) return false;
   if (!(a.sd > 0)) return r.fail(here + ": sd must be above 0 (got " + number_text(a.sd) + ")");
@@ -220,18 +229,29 @@ json axis_canonical(const SweepAxis& a) {
       json v = json::array();
       for (const double x : a.given) {
         const char* name = control::param_value_name(*a.key.spec, x);
-        if (name != nullptr) v.push_back(name);
-        else if (std::isinf(x)) v.push_back("inf");
-        else v.push_back(x);
+        if (name != nullptr)
+          v.push_back(name);
+        else if (std::isinf(x))
+          v.push_back("inf");
+        else
+          v.push_back(x);
       }
       j["values"] = v;
       break;
     }
     case AxisKind::linear:
-    case AxisKind::log: j.update({{"from", a.from}, {"to", a.to}, {"count", a.count}}); break;
-    case AxisKind::normal: j.update({{"mean", a.mean}, {"sd", a.sd}}); break;
-    case AxisKind::truncated_normal: j.update({{"mean", a.mean}, {"sd", a.sd}, {"min", a.min}, {"max", a.max}}); break;
-    default: j.update({{"min", a.min}, {"max", a.max}}); break;
+    case AxisKind::log:
+      j.update({{"from", a.from}, {"to", a.to}, {"count", a.count}});
+      break;
+    case AxisKind::normal:
+      j.update({{"mean", a.mean}, {"sd", a.sd}});
+      break;
+    case AxisKind::truncated_normal:
+      j.update({{"mean", a.mean}, {"sd", a.sd}, {"min", a.min}, {"max", a.max}});
+      break;
+    default:
+      j.update({{"min", a.min}, {"max", a.max}});
+      break;
   }
   return j;
 }
@@ -254,8 +274,9 @@ std::variant<Scenario, std::string> read_base(const json& b, const std::string& 
     if (auto* e = std::get_if<std::string>(&s)) return "base: " + *e;
     return s;
   }
-  return std::string("base must be \"paper\", the path of a scenario file (relative to the spec) or a "
-                     "scenario object");
+  return std::string(
+      "base must be \"paper\", the path of a scenario file (relative to the spec) or a "
+      "scenario object");
 }
 
 std::variant<SweepSpec, std::string> from_doc(const json& doc, const std::string& base_dir,
@@ -268,12 +289,13 @@ std::variant<SweepSpec, std::string> from_doc(const json& doc, const std::string
   if (doc["version"] != kSweepFormatVersion)
     return "sweep spec version " + doc["version"].dump() + " is not understood (this program reads version " +
            std::to_string(kSweepFormatVersion) + ")";
-  static const std::set<std::string> kKeys = {"format", "version", "name",   "description", "base",
-                                              "controllers", "axes", "points", "seed", "estimates"};
+  static const std::set<std::string> kKeys = {"format",      "version", "name",   "description", "base",
+                                              "controllers", "axes",    "points", "seed",        "estimates"};
   for (const auto& [key, value] : doc.items())
     if (!kKeys.count(key))
       return "unknown key " + key +
-             " (allowed: format, version, name, description, base, controllers, axes, points, seed, estimates)";
+             " (allowed: format, version, name, description, base, controllers, axes, points, seed, "
+             "estimates)";
 
   SweepSpec spec;
   spec.name = default_name;
@@ -298,7 +320,8 @@ std::variant<SweepSpec, std::string> from_doc(const json& doc, const std::string
     for (std::size_t i = 0; i < c.size(); ++i) {
       control::ControllerKind k{};
       if (!c[i].is_string() || !control::parse_controller(c[i].get<std::string>().c_str(), k))
-        return "controllers[" + std::to_string(i) + "]: unknown controller " + c[i].dump() + " (" + names + ")";
+        return "controllers[" + std::to_string(i) + "]: unknown controller " + c[i].dump() + " (" + names +
+               ")";
       for (const auto seen : spec.controllers)
         if (seen == k) return "controllers[" + std::to_string(i) + "]: " + c[i].dump() + " is listed twice";
       spec.controllers.push_back(k);
@@ -311,7 +334,8 @@ std::variant<SweepSpec, std::string> from_doc(const json& doc, const std::string
     const json& e = doc["estimates"];
     if (e != "nominal" && e != "follow_plant")
       return "estimates must be \"nominal\" (the drive keeps the base's estimates while the plant is drawn) "
-             "or \"follow_plant\" (got " + e.dump() + ")";
+             "or \"follow_plant\" (got " +
+             e.dump() + ")";
     spec.estimates_nominal = e == "nominal";
   }
 
@@ -325,7 +349,8 @@ std::variant<SweepSpec, std::string> from_doc(const json& doc, const std::string
       if (!read_axis(r, axes[i], i, spec.base_as_given, a)) return r.error;
       for (std::size_t k = 0; k < spec.axes.size(); ++k)
         if (spec.axes[k].key.group == a.key.group && spec.axes[k].key.row == a.key.row)
-          return "axes[" + std::to_string(i) + "].key: " + a.key.path() + " is already axes[" + std::to_string(k) + "]";
+          return "axes[" + std::to_string(i) + "].key: " + a.key.path() + " is already axes[" +
+                 std::to_string(k) + "]";
       spec.axes.push_back(std::move(a));
     }
   }
@@ -345,7 +370,8 @@ std::variant<SweepSpec, std::string> from_doc(const json& doc, const std::string
   // The product, checked step by step against the limit (no overflow).
   std::size_t total = spec.controllers.size();
   for (const auto& a : spec.axes)
-    if (a.is_grid()) total = a.values.size() > kMaxSweepPoints / total ? kMaxSweepPoints + 1 : total * a.values.size();
+    if (a.is_grid())
+      total = a.values.size() > kMaxSweepPoints / total ? kMaxSweepPoints + 1 : total * a.values.size();
   total = spec.draws > kMaxSweepPoints / total ? kMaxSweepPoints + 1 : total * spec.draws;
   if (total > kMaxSweepPoints)
     return "the sweep has more than " + std::to_string(kMaxSweepPoints) +

@@ -13,10 +13,10 @@
 // Axes (`key`: any scenario parameter "group.key", model/scenario_keys.h; each key at most once):
 //   grid kinds, whose values are known: "values" ("values": [numbers, or names of an enumeration
 //   row]), "linear" and "log" ("from", "to", "count"; log needs from, to > 0; the ends are exact, the values
-//   between rounded to 15 significant digits, so that 0.1 .. 1 in 10 steps gives 0.9, not 0.8999999999999999);
-//   random kinds, drawn per point: "uniform", "log_uniform", "lhs" (Latin hypercube) ("min", "max"),
-//   "normal" ("mean", "sd") and "truncated_normal" ("mean", "sd", "min", "max").
-//   "relative": true makes every number of the axis a factor of the base scenario's value.
+//   between rounded to 15 significant digits, so that 0.1 .. 1 in 10 steps gives 0.9, not
+//   0.8999999999999999); random kinds, drawn per point: "uniform", "log_uniform", "lhs" (Latin hypercube)
+//   ("min", "max"), "normal" ("mean", "sd") and "truncated_normal" ("mean", "sd", "min", "max"). "relative":
+//   true makes every number of the axis a factor of the base scenario's value.
 // Points: the Cartesian product of the grid axes x `points` random draws (1 when no axis is random) x
 // every controller, in that order (the last grid axis varies fastest among the grid axes, the
 // controller fastest of all, so the controllers of one plant are neighbours and share its tables):
@@ -58,8 +58,8 @@ inline constexpr std::size_t kMaxAxisValues = 1'000'000;
 inline constexpr std::size_t kMaxSweepAxes = 32;
 
 enum class AxisKind { values, linear, log, uniform, log_uniform, lhs, normal, truncated_normal };
-inline constexpr const char* kAxisKindNames[] = {"values", "linear", "log",    "uniform",
-                                                 "log_uniform", "lhs", "normal", "truncated_normal"};
+inline constexpr const char* kAxisKindNames[] = {"values",      "linear", "log",    "uniform",
+                                                 "log_uniform", "lhs",    "normal", "truncated_normal"};
 
 struct SweepAxis {
   ScenarioKey key;
@@ -74,7 +74,9 @@ struct SweepAxis {
   double from = 0, to = 0, min = 0, max = 0, mean = 0, sd = 0;
   std::size_t count = 0;
 
-  bool is_grid() const { return kind == AxisKind::values || kind == AxisKind::linear || kind == AxisKind::log; }
+  bool is_grid() const {
+    return kind == AxisKind::values || kind == AxisKind::linear || kind == AxisKind::log;
+  }
 };
 
 struct SweepSpec {

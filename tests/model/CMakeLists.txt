@@ -28,3 +28,6 @@ if(SMC_ARM_GXX AND SMC_ARM_NM AND SMC_ARM_SIZE)
 endif()
 smc_add_test(test_input_limits SOURCES test_input_limits.cpp LIBS smc_model smc_control)
 smc_add_test(test_torque_constant SOURCES test_torque_constant.cpp LIBS smc_model smc_control)
+smc_add_test(test_sweep_spec SOURCES test_sweep_spec.cpp LIBS smc_model smc_control nlohmann_json::nlohmann_json)
+target_compile_definitions(test_sweep_spec PRIVATE SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios"
+                           SMC_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/resources/sweeps")
