@@ -19,3 +19,8 @@ target_compile_definitions(test_workbench_cli PRIVATE SMC_WORKBENCH_PATH="$<TARG
                            SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
 add_dependencies(test_workbench_cli smc-workbench)
 smc_add_xvfb_test(test_workbench_cli)
+# Sweeps, shards, merge, resume and the robustness report (issue 12); threads: also under TSan.
+smc_add_test(test_smc_sim_sweep SOURCES test_smc_sim_sweep.cpp LIBS Qt6::Core)
+target_compile_definitions(test_smc_sim_sweep PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
+add_dependencies(test_smc_sim_sweep smc-sim)
+set_tests_properties(test_smc_sim_sweep PROPERTIES LABELS threaded)
