@@ -42,21 +42,30 @@ std::size_t run_points(const SweepSpec& spec, std::size_t first, std::size_t str
   bool abort = false;
   const auto stopping = [&] { return abort || (stop != nullptr && stop->load(std::memory_order_relaxed)); };
 
+  // Without shards a worker takes the controllers of one plant together (they are neighbours in the
+  // point order), so its thread builds that plant's tables once (model/exp_stepper.h).
+  const std::size_t chunk = stride == 1 ? std::min(spec.controllers.size(), window) : 1;
   const auto worker = [&] {
-    for (;;) {
-      std::size_t seq = 0;
+    for (bool more = true; more;) {
+      std::size_t seq = 0, end = 0;
       {
         std::unique_lock lock(mu);
         consumed.wait(lock, [&] { return stopping() || next >= n || next < delivered + window; });
         if (stopping() || next >= n) break;
-        seq = next++;
+        seq = next;
+        end = next = std::min(n, next + chunk);
       }
-      PointResult r = run_point(spec, first + seq * stride, stop);
-      // A run cut short by the stop request is no result: it is run again on --resume.
-      if (r.report.outcome.end == RunOutcome::End::stopped) break;
-      std::lock_guard lock(mu);
-      ready.emplace(seq, std::move(r));
-      produced.notify_one();
+      for (; more && seq < end; ++seq) {
+        PointResult r = run_point(spec, first + seq * stride, stop);
+        // A run cut short by the stop request is no result: it is run again on --resume.
+        if (r.report.outcome.end == RunOutcome::End::stopped) {
+          more = false;
+          break;
+        }
+        std::lock_guard lock(mu);
+        ready.emplace(seq, std::move(r));
+        produced.notify_one();
+      }
     }
     std::lock_guard lock(mu);
     --running;
