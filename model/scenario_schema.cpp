@@ -62,13 +62,17 @@ std::string scenario_json_schema() {
        {{"type", "array"},
         {"items", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 4}}}}},
   };
-  const json schema = {
-      {"$schema", "https://json-schema.org/draft/2020-12/schema"},
-      {"title", "SMC Workbench scenario (format version " + std::to_string(kScenarioFormatVersion) + ")"},
-      {"type", "object"},
-      {"required", {"format", "version"}},
-      {"additionalProperties", false},
-      {"properties", props}};
+  return object_schema_text(
+      "SMC Workbench scenario (format version " + std::to_string(kScenarioFormatVersion) + ")", props);
+}
+
+std::string object_schema_text(const std::string& title, const json& properties) {
+  const json schema = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+                       {"title", title},
+                       {"type", "object"},
+                       {"required", {"format", "version"}},
+                       {"additionalProperties", false},
+                       {"properties", properties}};
   return schema.dump(2) + "\n";
 }
 

@@ -1,10 +1,15 @@
 #pragma once
 // A JSON Schema (draft 2020-12) of scenario documents, generated from the parameter tables, for
 // editors and external validators. The loader (scenario_io.h) enforces the same rules itself.
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 
 namespace smc::model {
 
 std::string scenario_json_schema();
+
+/// A draft 2020-12 schema document of an object with `properties` (format and version required, no
+/// other keys), as text: the frame of every schema this program prints.
+std::string object_schema_text(const std::string& title, const nlohmann::json& properties);
 
 }  // namespace smc::model

@@ -56,12 +56,13 @@ std::size_t run_points(const SweepSpec& spec, std::size_t first, std::size_t str
         end = next = std::min(n, next + chunk);
       }
       for (; more && seq < end; ++seq) {
-        PointResult r = run_point(spec, first + seq * stride, stop);
-        // A run cut short by the stop request is no result: it is run again on --resume.
-        if (r.report.outcome.end == RunOutcome::End::stopped) {
+        // The stop request is checked between points, not inside a run: a run given a stop flag checks
+        // it every position tick, which costs a few per cent of a paper run (ClosedLoop::run).
+        if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
           more = false;
           break;
         }
+        PointResult r = run_point(spec, first + seq * stride);
         std::lock_guard lock(mu);
         ready.emplace(seq, std::move(r));
         produced.notify_one();

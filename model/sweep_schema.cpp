@@ -85,14 +85,8 @@ std::string sweep_json_schema() {
       {"seed", {{"type", "integer"}, {"minimum", 0}}},
       {"estimates", {{"enum", {"nominal", "follow_plant"}}}},
   };
-  const json schema = {
-      {"$schema", "https://json-schema.org/draft/2020-12/schema"},
-      {"title", "SMC Workbench sweep spec (format version " + std::to_string(kSweepFormatVersion) + ")"},
-      {"type", "object"},
-      {"required", {"format", "version"}},
-      {"additionalProperties", false},
-      {"properties", props}};
-  return schema.dump(2) + "\n";
+  return object_schema_text(
+      "SMC Workbench sweep spec (format version " + std::to_string(kSweepFormatVersion) + ")", props);
 }
 
 }  // namespace smc::model

@@ -157,7 +157,10 @@ class TestSmcSimSweep : public QObject {
     QProcess p;
     p.start(QStringLiteral(SMC_SIM_PATH), {"sweep", spec, "--out", path("long"), "--jobs", "2"});
     QVERIFY(p.waitForStarted());
-    QTest::qWait(200);
+    // sweep.json appears once the handlers are in place (a slow sanitizer start-up must not see the
+    // signal before them); then let some points run.
+    QTRY_VERIFY_WITH_TIMEOUT(QFile::exists(path("long/sweep.json")), 60000);
+    QTest::qWait(100);
     ::kill(static_cast<pid_t>(p.processId()), SIGINT);
     QVERIFY(p.waitForFinished(120000));
     const QString err = QString::fromUtf8(p.readAllStandardError());
