@@ -86,7 +86,8 @@ std::string point_command(const SweepSpec& spec, const SweepPoint& p, const std:
 /// Runs points first, first + stride, ... (< spec.point_count()) on `jobs` threads (0: every core) and
 /// calls on_result(k, result) for each on the calling thread, in point order; on_result returning false,
 /// or *stop becoming true, stops the run (points under way finish - *stop is read between points, so a
-/// long run is finished first; no result after a gap is handed over). Memory: a reorder window of a few points per thread. Returns the points handed over.
+/// long run is finished first; no result after a gap is handed over). Memory: a reorder window of a few
+/// points per thread. Returns the points handed over.
 std::size_t run_points(const SweepSpec& spec, std::size_t first, std::size_t stride, unsigned jobs,
                        const std::atomic<bool>* stop,
                        const std::function<bool(std::size_t, const PointResult&)>& on_result);
