@@ -47,7 +47,7 @@ void install_stop_handlers() {
 // share/smc-workbench/sweeps next to the executable, then the source tree's resources/sweeps.
 std::string find_spec(const std::string& arg) {
   std::error_code ec;
-  if (fs::exists(arg, ec) || arg.find('/') != std::string::npos) return arg;
+  if (fs::is_regular_file(arg, ec) || arg.find('/') != std::string::npos) return arg;
   std::vector<fs::path> dirs;
   if (const char* env = std::getenv("SMC_SWEEPS_DIR")) dirs.emplace_back(env);
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
@@ -84,15 +84,17 @@ class Progress {
     const double eta = rate > 0 ? static_cast<double>(p.total - p.done) / rate : 0.0;
     const double frac = p.total ? static_cast<double>(p.done) / static_cast<double>(p.total) : 1.0;
     if (tty_) {
+      if (p.done == p.total && closed_) return;  // the final line is printed once
       char bar[31];
       const int filled = static_cast<int>(frac * 30.0);
       for (int i = 0; i < 30; ++i) bar[i] = i < filled ? '#' : '.';
       bar[30] = '\0';
       std::fprintf(stderr, "\r[%s] %zu/%zu %3.0f%%  %.0f runs/s  ETA %.0f s   ", bar, p.done, p.total,
                    100.0 * frac, rate, eta);
-      if (p.done == p.total) std::fputc('\n', stderr);
+      closed_ = p.done == p.total;
+      if (closed_) std::fputc('\n', stderr);
       std::fflush(stderr);
-      open_ = p.done != p.total;
+      open_ = !closed_;
     } else if (p.elapsed_s - last_s_ >= 5.0) {
       last_s_ = p.elapsed_s;
       std::fprintf(stderr, "sweep: %zu of %zu points (%.0f %%), %.0f runs/s, ETA %.0f s\n", p.done, p.total,
@@ -106,7 +108,7 @@ class Progress {
 
  private:
   bool tty_;
-  bool open_ = false;
+  bool open_ = false, closed_ = false;
   double last_s_ = 0.0;
 };
 
