@@ -11,7 +11,7 @@
 #include <iostream>
 #include <memory>
 
-#include "app/atomic_file.h"
+#include "io/file.h"
 #include "app/cli.h"
 #include "app/scenario_args.h"
 #include "identify/identify.h"
@@ -21,6 +21,7 @@
 #include "model/sinks.h"
 
 namespace smc::app {
+using io::write_file_atomic;
 namespace {
 
 struct IdentifyCliOptions {

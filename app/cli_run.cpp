@@ -10,15 +10,17 @@
 #include <iostream>
 #include <memory>
 
-#include "app/atomic_file.h"
 #include "app/cli.h"
 #include "app/scenario_args.h"
+#include "io/file.h"
 #include "model/runner.h"
 #include "model/scenario_io.h"
 #include "model/sinks.h"
 
 namespace smc::app {
 namespace {
+
+using io::write_file_atomic;
 
 // Bytes of samples.csv per sample, for the free-space check: the paper run writes 301, a 600 s run
 // 306 (26 columns of up to 17 significant digits); 10 % more, for values with longer exponents.
