@@ -7,6 +7,7 @@ SMC_PACKAGES=(
   libmatio-dev qt6-svg-dev socat libsodium-dev xvfb xauth
   clang-14 libclang-rt-14-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
+  slurm-wlm munge
 )
 
 smc_install_deps() {

@@ -27,6 +27,7 @@ add_subdirectory(app)
 add_subdirectory(ui)
 add_subdirectory(hardware)
 add_subdirectory(fuzz)
+add_subdirectory(slurm)
 
 # The layering (cmake/layers.cmake) over every source file, and no OPTIONAL include of project files.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
