@@ -37,6 +37,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(QCustomPlotQt6 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)  # BOBYQA: the tuner's polish (model/tune.h)
 
 # Dependency direction: app -> ui -> {model, hardware} -> {control, io}, one line per library in
 # cmake/layers.cmake; each library exposes only its own headers (smc_layer_library). io (host-only file

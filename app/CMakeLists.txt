@@ -7,6 +7,8 @@ add_executable(smc-sim
   cli_run.cpp
   cli_compare.cpp
   cli_check_gains.cpp
+  cli_tune.cpp
+  atomic_file.cpp
   scenario_args.cpp
 )
 target_link_libraries(smc-sim PRIVATE smc_model smc_control smc_io nlohmann_json::nlohmann_json CLI11::CLI11 smc_warnings)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/plant_params.h"
+#include "model/scenario.h"
 
 namespace smc::app {
 
@@ -22,6 +23,11 @@ void add_bench_command(CLI::App& app, Runner& runner);
 void add_run_command(CLI::App& app, Runner& runner);
 void add_compare_command(CLI::App& app, Runner& runner);
 void add_check_gains_command(CLI::App& app, Runner& runner);
+void add_tune_command(CLI::App& app, Runner& runner);
+
+/// Prints the eq. 8 check of the scenario's super-twisting gains with the bounds estimated from the
+/// model (gamma with a relative band), without and with the Coulomb/static term (smc-sim check-gains).
+void print_eq8_check(const model::Scenario& s, double gamma_uncertainty);
 
 /// Applies "key=value" overrides to the plant; returns false (after printing why) on any error.
 bool apply_plant_overrides(model::PlantParams& p, const std::vector<std::string>& sets);

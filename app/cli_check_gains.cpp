@@ -52,9 +52,19 @@ int run_check(const CheckOptions& o) {
             static_cast<control::real_t>(GM)});
     return 0;
   }
-  const auto b = model::estimate_gain_bounds(*s, o.gamma_uncertainty);
+  print_eq8_check(*s, o.gamma_uncertainty);
+  return 0;
+}
+
+}  // namespace
+
+void print_eq8_check(const model::Scenario& s, double gamma_uncertainty) {
+  const auto& g = s.gains;
+  const double W = static_cast<double>(g.hosm_W), lambda = static_cast<double>(g.hosm_lambda),
+               rho = static_cast<double>(g.hosm_rho);
+  const auto b = model::estimate_gain_bounds(s, gamma_uncertainty);
   std::printf("model: Kt = %.4g N m/A, gamma = Kt u_max / J = %.4g rad/s^2 per unit u (+-%.0f %%)\n",
-              b.Kt_N_m_per_A, b.gamma_nominal, 100 * o.gamma_uncertainty);
+              b.Kt_N_m_per_A, b.gamma_nominal, 100 * gamma_uncertainty);
   std::printf(
       "|phi| bound, term by term [rad/s^3]: reference jerk %.4g, beta*alpha_ref %.4g, load rate %.4g, "
       "viscous+windage %.4g, Coulomb+static at reversal %.4g\n",
@@ -68,10 +78,7 @@ int run_check(const CheckOptions& o) {
   report("without the Coulomb/static term", W, lambda, rho,
          {static_cast<control::real_t>(b.phi.without_coulomb()), Gm, GM});
   report("with every term", W, lambda, rho, {static_cast<control::real_t>(b.phi.total()), Gm, GM});
-  return 0;
 }
-
-}  // namespace
 
 void add_check_gains_command(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<CheckOptions>();

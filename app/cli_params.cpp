@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 
 #include "app/cli.h"
 #include "model/plant_sim.h"
 #include "model/scenario_schema.h"
+#include "model/tune_spec.h"
 
 namespace smc::app {
 
@@ -43,11 +45,13 @@ bool report_invalid_plant(const model::PlantParams& p) {
 }
 
 void add_schema_command(CLI::App& app, Runner& runner) {
-  auto* cmd =
-      app.add_subcommand("schema", "Print the JSON Schema of scenario documents (from the parameter tables)");
-  cmd->callback([&runner] {
-    runner = [] {
-      std::fputs(model::scenario_json_schema().c_str(), stdout);
+  auto* cmd = app.add_subcommand(
+      "schema", "Print the JSON Schema of scenario documents, or of tuning specs (from the parameter tables)");
+  auto tune = std::make_shared<bool>(false);
+  cmd->add_flag("--tune", *tune, "The schema of tuning specs (smc-sim tune) instead");
+  cmd->callback([&runner, tune] {
+    runner = [tune] {
+      std::fputs((*tune ? model::tune_spec_json_schema() : model::scenario_json_schema()).c_str(), stdout);
       return 0;
     };
   });

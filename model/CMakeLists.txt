@@ -17,6 +17,13 @@ add_library(smc_model STATIC
   sensors.cpp
   load.cpp
   reference_table.cpp
+  worker_pool.cpp
+  cmaes.cpp
+  tune_spec.cpp
+  tune.cpp
 )
 smc_layer_library(smc_model)
-target_link_libraries(smc_model PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json smc_warnings)
+target_link_libraries(smc_model PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::NLOPT smc_warnings)
+# WorkerPool: std::thread
+find_package(Threads REQUIRED)
+target_link_libraries(smc_model PUBLIC Threads::Threads)

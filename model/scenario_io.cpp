@@ -65,27 +65,11 @@ std::optional<std::string> group_from_json(const char* group, std::span<const Fi
     for (const auto& r : table)
       if (key == r.spec.key || (by_symbol && key == r.spec.symbol)) row = &r;
     if (row == nullptr) return "unknown key " + std::string(group) + "." + key;
-    // An enumeration row takes its names (looked up by the row, so that a version-1 symbol such
-    // as "ref" takes them too) and, as files before names did, its numbers; a string that is no
-    // name is refused with the names it could be.
-    json v = value;
-    if (value.is_string() && row->spec.names != nullptr) {
-      const auto& name = value.template get_ref<const std::string&>();
-      double index = 0;
-      const bool alias = std::string_view(row->spec.key) == "condition" && name == "high-inertia";
-      if (alias) index = static_cast<double>(LoadCondition::high_inertia);
-      if (!alias && !control::parse_param_name(row->spec, name.c_str(), index))
-        return std::string(group) + "." + row->spec.key + ": unknown value '" + name + "' (" +
-               names_text(*row->spec.names) + ")";
-      v = index;
-    }
-    const auto num = json_to_number(v);
-    if (!num)
-      return std::string(group) + "." + key + " must be a number (decimal, or \"inf\"; got " +
-             (value.is_string() ? "the string '" + value.template get<std::string>() + "'"
-                                : std::string(value.type_name())) +
-             ")";
-    if (auto err = set_param(table, s, row->spec.key, *num)) return std::string(group) + "." + *err;
+    // Looked up by the row, so that a version-1 symbol such as "ref" takes the row's names too.
+    const auto num = param_value_from_json(row->spec, value, std::string(group) + "." + key);
+    if (const auto* e = std::get_if<std::string>(&num)) return *e;
+    if (auto err = set_param(table, s, row->spec.key, std::get<double>(num)))
+      return std::string(group) + "." + *err;
   }
   return std::nullopt;
 }
@@ -255,6 +239,31 @@ std::variant<Scenario, std::string> from_doc(json doc) {
 }
 
 }  // namespace
+
+std::variant<double, std::string> param_value_from_json(const control::ParamSpec& spec, const json& value,
+                                                         const std::string& where) {
+  // An enumeration row takes its names and, as files before names did, its numbers; a string that
+  // is no name is refused with the names it could be.
+  json v = value;
+  if (value.is_string() && spec.names != nullptr) {
+    const auto& name = value.get_ref<const std::string&>();
+    double index = 0;
+    const bool alias = std::string_view(spec.key) == "condition" && name == "high-inertia";
+    if (alias) index = static_cast<double>(LoadCondition::high_inertia);
+    if (!alias && !control::parse_param_name(spec, name.c_str(), index)) {
+      const auto dot = where.rfind('.');
+      return where.substr(0, dot == std::string::npos ? 0 : dot + 1) + spec.key + ": unknown value '" + name +
+             "' (" + names_text(*spec.names) + ")";
+    }
+    v = index;
+  }
+  const auto num = json_to_number(v);
+  if (!num)
+    return where + " must be a number (decimal, or \"inf\"; got " +
+           (value.is_string() ? "the string '" + value.get<std::string>() + "'" : std::string(value.type_name())) +
+           ")";
+  return *num;
+}
 
 const char* load_condition_name(LoadCondition c) {
   const auto i = static_cast<std::size_t>(c);

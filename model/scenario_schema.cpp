@@ -10,10 +10,9 @@
 
 namespace smc::model {
 
-namespace {
 using nlohmann::json;
 
-json number_schema(const control::ParamSpec& p) {
+json param_json_schema(const control::ParamSpec& p) {
   json n = {{"type", p.integer ? "integer" : "number"}};
   n[p.min_inclusive ? "minimum" : "exclusiveMinimum"] = p.min_value;
   if (std::isfinite(p.max_value)) n[p.max_inclusive ? "maximum" : "exclusiveMaximum"] = p.max_value;
@@ -30,10 +29,12 @@ json number_schema(const control::ParamSpec& p) {
   return row;
 }
 
+namespace {
+
 template <typename S, typename V>
 json group_schema(std::span<const FieldSpec<S, V>> table) {
   json props = json::object();
-  for (const auto& row : table) props[row.spec.key] = number_schema(row.spec);
+  for (const auto& row : table) props[row.spec.key] = param_json_schema(row.spec);
   return {{"type", "object"}, {"additionalProperties", false}, {"properties", props}};
 }
 }  // namespace
