@@ -46,7 +46,8 @@ bool report_invalid_plant(const model::PlantParams& p) {
 
 void add_schema_command(CLI::App& app, Runner& runner) {
   auto* cmd = app.add_subcommand(
-      "schema", "Print the JSON Schema of scenario documents, or of tuning specs (from the parameter tables)");
+      "schema",
+      "Print the JSON Schema of scenario documents, or of tuning specs (from the parameter tables)");
   auto tune = std::make_shared<bool>(false);
   cmd->add_flag("--tune", *tune, "The schema of tuning specs (smc-sim tune) instead");
   cmd->callback([&runner, tune] {

@@ -34,22 +34,27 @@ void print_comparison(const model::TuneSpec& spec, const model::TuneResult& r) {
   const auto table = control::controller_gain_table();
   for (std::size_t i = 0; i < spec.gains.size(); ++i) {
     const auto& g = spec.gains[i];
-    std::printf("  %-22s %14.6g %14.6g   [%g, %g] %s %s\n", g.key(), r.reference.gains[i], r.tuned.gains[i], g.min,
-                g.max, g.log ? "log" : "linear", table[g.row].spec.unit);
+    std::printf("  %-22s %14.6g %14.6g   [%g, %g] %s %s\n", g.key(), r.reference.gains[i], r.tuned.gains[i],
+                g.min, g.max, g.log ? "log" : "linear", table[g.row].spec.unit);
   }
   std::printf("\n  %-26s %14s %14s\n", "on the scenario's plant", "scenario's", "tuned");
   std::printf("  %-26s %14.6g %14.6g\n", "cost", r.reference.cost, r.tuned.cost);
   for (const auto& f : model::kMetricFields)
     std::printf("  %-26s %14.6g %14.6g\n", f.key, r.reference.nominal.metrics.*(f.field),
                 r.tuned.nominal.metrics.*(f.field));
-  const auto verdict = [](const model::RunReport& rep) { return rep.verdict.empty() ? "tracked" : rep.verdict.c_str(); };
+  const auto verdict = [](const model::RunReport& rep) {
+    return rep.outcome.fault ? "DIVERGED" : rep.verdict.empty() ? "tracked" : "LOST";
+  };
   std::printf("  %-26s %14s %14s\n", "verdict", verdict(r.reference.nominal), verdict(r.tuned.nominal));
+  for (const auto* c : {&r.reference, &r.tuned})
+    if (!c->nominal.verdict.empty())
+      std::printf("  %s: %s\n", c == &r.reference ? "scenario's" : "tuned", c->nominal.verdict.c_str());
   if (r.tuned.cost < r.reference.cost)
     std::printf("\nthe tuned gains cost %.4g, %.1f %% less than the scenario's own (%.4g)\n", r.tuned.cost,
                 100.0 * (1.0 - r.tuned.cost / r.reference.cost), r.reference.cost);
   else
-    std::printf("\nthe tuned gains do not beat the scenario's own on this cost (%.4g vs %.4g)\n", r.tuned.cost,
-                r.reference.cost);
+    std::printf("\nthe tuned gains do not beat the scenario's own on this cost (%.4g vs %.4g)\n",
+                r.tuned.cost, r.reference.cost);
   if (spec.base.controller == control::ControllerKind::hosm) {
     std::printf("\neq. 8 check of the tuned gains:\n");
     print_eq8_check(model::scenario_with_gains(spec, r.tuned.gains), 0.1);
@@ -71,8 +76,8 @@ int run_tune(const TuneOptions& o) {
   }
   model::WorkerPool pool(o.jobs);
   std::fprintf(stderr, "tune '%s': %zu gains of %s, budget %g evaluations, %u jobs\n", spec.name.c_str(),
-               spec.gains.size(), control::controller_name(spec.base.controller), spec.optimizer.max_evaluations,
-               pool.jobs());
+               spec.gains.size(), control::controller_name(spec.base.controller),
+               spec.optimizer.max_evaluations, pool.jobs());
   // A line about twice a second (and the last one): a terminal overwrites it in place.
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
@@ -116,8 +121,9 @@ int run_tune(const TuneOptions& o) {
 void add_tune_command(CLI::App& app, Runner& runner) {
   auto o = std::make_shared<TuneOptions>();
   auto* cmd = app.add_subcommand(
-      "tune", "Tune a controller's gains (CMA-ES, then an optional BOBYQA polish); writes DIR/tune.json and "
-              "DIR/history.csv (spec format: smc-sim schema --tune)");
+      "tune",
+      "Tune a controller's gains (CMA-ES, then an optional BOBYQA polish); writes DIR/tune.json and "
+      "DIR/history.csv (spec format: smc-sim schema --tune)");
   cmd->add_option("spec", o->spec, "Tuning spec (JSON)")->required();
   cmd->add_option("--out", o->out_dir, "Output directory")->required();
   cmd->add_option("--jobs", o->jobs, "Worker threads (0: every core); the result does not depend on it")

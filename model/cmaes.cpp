@@ -46,11 +46,16 @@ class Normal {
 
 const char* cmaes_stop_name(CmaesStop s) {
   switch (s) {
-    case CmaesStop::none: return "running";
-    case CmaesStop::budget: return "evaluation budget";
-    case CmaesStop::tol_x: return "tol_x (step size below tolerance)";
-    case CmaesStop::tol_fun: return "tol_fun (costs flat within tolerance)";
-    case CmaesStop::condition: return "covariance ill-conditioned";
+    case CmaesStop::none:
+      return "running";
+    case CmaesStop::budget:
+      return "evaluation budget";
+    case CmaesStop::tol_x:
+      return "tol_x (step size below tolerance)";
+    case CmaesStop::tol_fun:
+      return "tol_fun (costs flat within tolerance)";
+    case CmaesStop::condition:
+      return "covariance ill-conditioned";
   }
   return "?";
 }
@@ -206,8 +211,8 @@ void Cmaes::tell(const std::vector<double>& costs) {
   if (s.history.size() > s.hist_len) s.history.pop_front();
   const double tol_f = s.set.tol_fun * (1.0 + std::abs(s.best_cost));
   const auto [hmin, hmax] = std::minmax_element(s.history.begin(), s.history.end());
-  const bool flat = s.history.size() >= s.hist_len && *hmax - *hmin <= tol_f &&
-                    sorted.back() - sorted.front() <= tol_f;
+  const bool flat =
+      s.history.size() >= s.hist_len && *hmax - *hmin <= tol_f && sorted.back() - sorted.front() <= tol_f;
   const double sd_max = s.sigma * std::sqrt(s.C.diagonal().maxCoeff());
   const bool small = sd_max < s.set.tol_x && s.sigma * s.pc.cwiseAbs().maxCoeff() < s.set.tol_x;
   if (small) {

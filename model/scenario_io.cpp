@@ -241,7 +241,7 @@ std::variant<Scenario, std::string> from_doc(json doc) {
 }  // namespace
 
 std::variant<double, std::string> param_value_from_json(const control::ParamSpec& spec, const json& value,
-                                                         const std::string& where) {
+                                                        const std::string& where) {
   // An enumeration row takes its names and, as files before names did, its numbers; a string that
   // is no name is refused with the names it could be.
   json v = value;
@@ -260,7 +260,8 @@ std::variant<double, std::string> param_value_from_json(const control::ParamSpec
   const auto num = json_to_number(v);
   if (!num)
     return where + " must be a number (decimal, or \"inf\"; got " +
-           (value.is_string() ? "the string '" + value.get<std::string>() + "'" : std::string(value.type_name())) +
+           (value.is_string() ? "the string '" + value.get<std::string>() + "'"
+                              : std::string(value.type_name())) +
            ")";
   return *num;
 }

@@ -46,8 +46,9 @@ std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view
 
 /// A table row's value from JSON: a number, "inf"/"-inf", or (an enumeration row) one of its names;
 /// otherwise an error that names `where` ("gains.hosm_W") and what is allowed. Not range-checked.
-std::variant<double, std::string> param_value_from_json(const control::ParamSpec& spec, const nlohmann::json& value,
-                                                         const std::string& where);
+std::variant<double, std::string> param_value_from_json(const control::ParamSpec& spec,
+                                                        const nlohmann::json& value,
+                                                        const std::string& where);
 
 /// Condition names: "nominal", "inertia", "dcload", "profile".
 const char* load_condition_name(LoadCondition c);

@@ -144,7 +144,8 @@ void polish(const TuneSpec& spec, TuneEvaluator& eval, TuneResult& r, Recorder& 
         const double cost = c.eval->costs({gains}).front();
         c.rec->add("polish", cost, gains);
         ++c.r->polish_evaluations;
-        if (*c.progress) (*c.progress)({"polish", static_cast<long>(c.r->history.size()) - 1, c.r->best_cost, NAN});
+        if (*c.progress)
+          (*c.progress)({"polish", static_cast<long>(c.r->history.size()) - 1, c.r->best_cost, NAN});
         if (c.stop != nullptr && c.stop->load()) {
           c.r->cancelled = true;
           c.opt->force_stop();
@@ -157,25 +158,26 @@ void polish(const TuneSpec& spec, TuneEvaluator& eval, TuneResult& r, Recorder& 
   const double before = r.best_cost;
   try {
     const nlopt::result res = opt.optimize(x, f);
-    const char* why = res == nlopt::MAXEVAL_REACHED   ? "its evaluation budget"
-                      : res == nlopt::XTOL_REACHED    ? "polish_xtol"
-                      : res == nlopt::FTOL_REACHED    ? "a flat cost"
-                      : res == nlopt::FORCED_STOP     ? "a stop request"
-                                                      : "success";
+    const char* why = res == nlopt::MAXEVAL_REACHED ? "its evaluation budget"
+                      : res == nlopt::XTOL_REACHED  ? "polish_xtol"
+                      : res == nlopt::FTOL_REACHED  ? "a flat cost"
+                      : res == nlopt::FORCED_STOP   ? "a stop request"
+                                                    : "success";
     r.polish_note = std::string(n >= 2 ? "BOBYQA" : "COBYLA") + " stopped on " + why;
   } catch (const std::exception& e) {  // nlopt reports roundoff limits and the like by exceptions
     r.polish_note = std::string(n >= 2 ? "BOBYQA" : "COBYLA") + " ended: " + e.what();
   }
   char buf[160];
-  std::snprintf(buf, sizeof buf, " after %ld evaluations; best cost %.6g -> %.6g", r.polish_evaluations, before,
-                r.best_cost);
+  std::snprintf(buf, sizeof buf, " after %ld evaluations; best cost %.6g -> %.6g", r.polish_evaluations,
+                before, r.best_cost);
   r.polish_note += buf;
 }
 
 }  // namespace
 
 TuneResult run_tuning(const TuneSpec& spec, WorkerPool& pool,
-                      const std::function<void(const TuneProgress&)>& progress, const std::atomic<bool>* stop) {
+                      const std::function<void(const TuneProgress&)>& progress,
+                      const std::atomic<bool>* stop) {
   const auto t0 = Clock::now();
   TuneResult r;
   TuneEvaluator eval(spec, pool);
@@ -215,13 +217,16 @@ TuneResult run_tuning(const TuneSpec& spec, WorkerPool& pool,
 
   // The verdict: the base scenario's own gains beside the tuned ones, on the cost and on the nominal plant.
   const auto table = control::controller_gain_table();
-  for (const auto& g : spec.gains) r.reference.gains.push_back(static_cast<double>(spec.base.gains.*(table[g.row].field)));
+  for (const auto& g : spec.gains)
+    r.reference.gains.push_back(static_cast<double>(spec.base.gains.*(table[g.row].field)));
   r.tuned.gains = r.best_gains;
   const auto check_costs = eval.costs({r.reference.gains, r.tuned.gains});
   r.reference.cost = check_costs[0];
   r.tuned.cost = check_costs[1];
   TuneCheck* checks[] = {&r.reference, &r.tuned};
-  pool.run(2, [&](std::size_t i) { checks[i]->nominal = run_scenario(scenario_with_gains(spec, checks[i]->gains)); });
+  pool.run(2, [&](std::size_t i) {
+    checks[i]->nominal = run_scenario(scenario_with_gains(spec, checks[i]->gains));
+  });
   r.runs = eval.runs() + 2;
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
@@ -241,7 +246,8 @@ std::string tune_result_json(const TuneSpec& spec, const TuneResult& r, const ch
   doc["spec"] = json::parse(spec.document);
   doc["scenario"] = json::parse(scenario_to_json(scenario_with_gains(spec, r.best_gains)));
   doc["start"] = {{"gains", gains_json(r.start_gains)}, {"cost", r.start_cost}};
-  doc["best"] = {{"gains", gains_json(r.best_gains)}, {"cost", r.best_cost}, {"evaluation", r.best_evaluation}};
+  doc["best"] = {
+      {"gains", gains_json(r.best_gains)}, {"cost", r.best_cost}, {"evaluation", r.best_evaluation}};
   json hist = json::array();
   for (const auto& g : r.generations)
     hist.push_back({{"evaluations", g.evaluations}, {"best_cost", g.best_cost}, {"sigma", g.sigma}});

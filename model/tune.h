@@ -51,7 +51,7 @@ class TuneEvaluator {
 };
 
 struct TuneHistoryRow {
-  long evaluation = 0;  ///< 0: the start point; then 1, 2, ...
+  long evaluation = 0;     ///< 0: the start point; then 1, 2, ...
   const char* phase = "";  ///< "start", "cma-es", "polish"
   double cost = 0;
   std::vector<double> gains;

@@ -75,8 +75,8 @@ std::optional<std::string> read_terms(const json& terms, std::vector<CostTerm>& 
     for (const auto& [key, value] : t.items()) {
       if (key == "metric") {
         const auto names = metric_keys();
-        const auto it = value.is_string() ? std::find(names.begin(), names.end(), value.get<std::string>())
-                                          : names.end();
+        const auto it =
+            value.is_string() ? std::find(names.begin(), names.end(), value.get<std::string>()) : names.end();
         if (it == names.end()) return at + ".metric must be one of " + list_text(names);
         term.metric = static_cast<std::size_t>(it - names.begin());
         have_metric = true;
@@ -146,8 +146,7 @@ std::optional<std::string> read_gains(const json& gains, control::ControllerKind
     }
     if (!(tg.min < tg.max)) return at + " (" + row->spec.key + "): min must be below max";
     if (tg.log && !(tg.min > 0)) return at + ".min must be above 0 for \"scale\": \"log\"";
-    if (have_start && (tg.start < tg.min || tg.start > tg.max))
-      return at + ".start must lie in [min, max]";
+    if (have_start && (tg.start < tg.min || tg.start > tg.max)) return at + ".start must lie in [min, max]";
     if (!have_start) tg.start = std::clamp(static_cast<double>(base.*(row->field)), tg.min, tg.max);
     for (const auto& other : out)
       if (other.row == tg.row) return at + ".key: " + row->spec.key + " is listed twice";
@@ -157,7 +156,8 @@ std::optional<std::string> read_gains(const json& gains, control::ControllerKind
 }
 
 std::variant<Scenario, std::string> read_base(const json& doc, const std::string& base_dir, TuneSpec& spec) {
-  if (!doc.contains("scenario")) return std::string("\"scenario\" is missing (\"paper\", a file or a document)");
+  if (!doc.contains("scenario"))
+    return std::string("\"scenario\" is missing (\"paper\", a file or a document)");
   const json& sc = doc["scenario"];
   std::variant<Scenario, std::string> r;
   if (sc.is_string() && sc == "paper") {
@@ -182,7 +182,8 @@ std::variant<Scenario, std::string> read_base(const json& doc, const std::string
     for (std::size_t i = 0; i < sets.size(); ++i) {
       if (!sets[i].is_string()) return "set[" + std::to_string(i) + "] must be a string \"group.key=value\"";
       spec.sets.push_back(sets[i].get<std::string>());
-      if (auto e = apply_scenario_override(s, spec.sets.back())) return "set[" + std::to_string(i) + "]: " + *e;
+      if (auto e = apply_scenario_override(s, spec.sets.back()))
+        return "set[" + std::to_string(i) + "]: " + *e;
     }
   }
   if (doc.contains("controller")) {
@@ -209,9 +210,9 @@ std::variant<TuneSpec, std::string> from_doc(const json& doc, const std::string&
            std::to_string(kTuneFormatVersion) + "); update SMC Workbench";
 
   TuneSpec spec;
-  static const std::vector<std::string> kTop = {"format",  "version", "name",   "description", "scenario",
-                                                "set",     "controller", "gains", "cost",     "robust",
-                                                "optimizer", "seed"};
+  static const std::vector<std::string> kTop = {"format",   "version", "name",       "description",
+                                                "scenario", "set",     "controller", "gains",
+                                                "cost",     "robust",  "optimizer",  "seed"};
   for (const auto& [key, value] : doc.items())
     if (std::find(kTop.begin(), kTop.end(), key) == kTop.end())
       return "unknown key " + key + " (allowed: " + list_text(kTop) + ")";
@@ -274,7 +275,8 @@ double gain_at(const TuneGain& g, double u) {
 }
 
 double gain_coordinate(const TuneGain& g, double value) {
-  const double u = g.log ? std::log(value / g.min) / std::log(g.max / g.min) : (value - g.min) / (g.max - g.min);
+  const double u =
+      g.log ? std::log(value / g.min) / std::log(g.max / g.min) : (value - g.min) / (g.max - g.min);
   return std::clamp(u, 0.0, 1.0);
 }
 
@@ -329,12 +331,13 @@ std::string tune_spec_json_schema() {
         {"max", {{"type", "number"}, {"description", "Upper bound, above min"}}},
         {"scale", {{"enum", {"log", "linear"}}, {"default", "linear"}}},
         {"start", {{"type", "number"}, {"description", "Start value; default: the scenario's, clipped"}}}}}};
-  const json term = {{"type", "object"},
-                     {"additionalProperties", false},
-                     {"required", {"metric", "weight"}},
-                     {"properties",
-                      {{"metric", {{"enum", metric_keys()}, {"description", "A run metric (model/metrics.h)"}}},
-                       {"weight", {{"type", "number"}, {"minimum", 0}}}}}};
+  const json term = {
+      {"type", "object"},
+      {"additionalProperties", false},
+      {"required", {"metric", "weight"}},
+      {"properties",
+       {{"metric", {{"enum", metric_keys()}, {"description", "A run metric (model/metrics.h)"}}},
+        {"weight", {{"type", "number"}, {"minimum", 0}}}}}};
   json props = {
       {"format", {{"const", kFormat}}},
       {"version", {{"type", "integer"}, {"minimum", 1}, {"maximum", kTuneFormatVersion}}},
@@ -343,10 +346,12 @@ std::string tune_spec_json_schema() {
       {"scenario",
        {{"description", "\"paper\", a scenario file (relative to the spec's folder) or a scenario document"},
         {"anyOf", json::array({{{"type", "string"}}, {{"$ref", "#/$defs/scenario"}}})}}},
-      {"set", {{"type", "array"}, {"items", {{"type", "string"}}}, {"description", "group.key=value overrides"}}},
+      {"set",
+       {{"type", "array"}, {"items", {{"type", "string"}}}, {"description", "group.key=value overrides"}}},
       {"controller", {{"enum", controllers}}},
       {"gains", {{"type", "array"}, {"minItems", 1}, {"items", gain}}},
-      {"cost", group_schema(tune_cost_param_table(), {{"terms", {{"type", "array"}, {"minItems", 1}, {"items", term}}}})},
+      {"cost", group_schema(tune_cost_param_table(),
+                            {{"terms", {{"type", "array"}, {"minItems", 1}, {"items", term}}}})},
       {"robust", group_schema(tune_robust_param_table())},
       {"optimizer", group_schema(tune_optimizer_param_table())},
       {"seed", {{"type", "integer"}, {"minimum", 0}, {"default", 1}}},

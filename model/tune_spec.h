@@ -35,40 +35,40 @@ namespace smc::model {
 inline constexpr int kTuneFormatVersion = 1;
 
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
-#define SMC_TUNE_COST_PARAMS(X)                                                                          \
-  X(current_cap_A, "i_cap", "A", kInf, 0.0, kInf, false, true, false,                                    \
-    "Cap on max |i*_qse|: each ampere above it adds cap_penalty_per_A to a run's cost; inf: no cap")     \
-  X(cap_penalty_per_A, "w_cap", "1/A", 10.0, 0.0, 1e9, true, true, false,                                \
-    "Cost per ampere of max |i*_qse| above current_cap_A")                                               \
-  X(failure_cost, "c_fail", "-", 100.0, 0.0, 1e12, false, true, false,                                   \
+#define SMC_TUNE_COST_PARAMS(X)                                                                      \
+  X(current_cap_A, "i_cap", "A", kInf, 0.0, kInf, false, true, false,                                \
+    "Cap on max |i*_qse|: each ampere above it adds cap_penalty_per_A to a run's cost; inf: no cap") \
+  X(cap_penalty_per_A, "w_cap", "1/A", 10.0, 0.0, 1e9, true, true, false,                            \
+    "Cost per ampere of max |i*_qse| above current_cap_A")                                           \
+  X(failure_cost, "c_fail", "-", 100.0, 0.0, 1e12, false, true, false,                               \
     "A run that loses tracking costs its terms + c_fail; one that diverges 2 to 3 c_fail (earlier: more)")
 
 enum class RobustAggregate { mean_k_sigma = 0, worst = 1 };
 inline constexpr const char* kRobustAggregateNameList[] = {"mean_k_sigma", "worst"};
 inline constexpr control::ParamNames kRobustAggregateNames{kRobustAggregateNameList, 2};
 
-#define SMC_TUNE_ROBUST_PARAMS(X)                                                                         \
-  X(draws, "M", "-", 0.0, 0.0, 10000.0, true, true, true,                                                 \
+#define SMC_TUNE_ROBUST_PARAMS(X)                                                                          \
+  X(draws, "M", "-", 0.0, 0.0, 10000.0, true, true, true,                                                  \
     "Monte Carlo plant draws each candidate is run on (common random numbers); 0: the nominal plant only") \
-  X(aggregate, "aggregate", "-", 0.0, 0.0, 1.0, true, true, kRobustAggregateNames,                        \
-    "Cost over the draws: mean_k_sigma (mean + k * standard deviation) or worst (the largest)")           \
-  X(k, "k", "-", 1.0, 0.0, 100.0, true, true, false, "The k of mean + k * sigma")                         \
-  X(held_out, "M_check", "-", 0.0, 0.0, 100000.0, true, true, true,                                       \
+  X(aggregate, "aggregate", "-", 0.0, 0.0, 1.0, true, true, kRobustAggregateNames,                         \
+    "Cost over the draws: mean_k_sigma (mean + k * standard deviation) or worst (the largest)")            \
+  X(k, "k", "-", 1.0, 0.0, 100.0, true, true, false, "The k of mean + k * sigma")                          \
+  X(held_out, "M_check", "-", 0.0, 0.0, 100000.0, true, true, true,                                        \
     "Draws held out from the tuning, on which the tuned and the start gains are checked at the end")
 
 #define SMC_TUNE_OPTIMIZER_PARAMS(X)                                                                       \
   X(max_evaluations, "evals", "-", 3000.0, 1.0, 1e6, true, true, true,                                     \
-    "CMA-ES budget of cost evaluations (a generation that would exceed it is not started)")               \
+    "CMA-ES budget of cost evaluations (a generation that would exceed it is not started)")                \
   X(population, "lambda", "-", 0.0, 0.0, 1000.0, true, true, true,                                         \
-    "CMA-ES candidates per generation, evaluated in parallel; 0: 4 + floor(3 ln n) for n gains")         \
+    "CMA-ES candidates per generation, evaluated in parallel; 0: 4 + floor(3 ln n) for n gains")           \
   X(sigma0, "sigma0", "-", 0.3, 0.0, 1.0, false, true, false,                                              \
-    "Initial CMA-ES step size, in box units (each gain's bounds map onto [0, 1], log or linear)")         \
+    "Initial CMA-ES step size, in box units (each gain's bounds map onto [0, 1], log or linear)")          \
   X(tol_x, "tol_x", "-", 1e-3, 0.0, 1.0, false, true, false,                                               \
     "Converged when the CMA-ES step size (times the largest standard deviation) is below this, box units") \
   X(tol_fun, "tol_fun", "-", 1e-6, 0.0, 1.0, true, true, false,                                            \
-    "Converged when the recent best costs lie within tol_fun * (1 + |best|)")                            \
+    "Converged when the recent best costs lie within tol_fun * (1 + |best|)")                              \
   X(polish_evaluations, "polish", "-", 0.0, 0.0, 1e5, true, true, true,                                    \
-    "Budget of the BOBYQA polish (nlopt) from the CMA-ES best; 0: no polish")                            \
+    "Budget of the BOBYQA polish (nlopt) from the CMA-ES best; 0: no polish")                              \
   X(polish_xtol, "polish_xtol", "-", 1e-4, 0.0, 1.0, false, true, false,                                   \
     "BOBYQA stops when a step changes every box coordinate by less than this")
 
