@@ -19,3 +19,9 @@ target_compile_definitions(test_workbench_cli PRIVATE SMC_WORKBENCH_PATH="$<TARG
                            SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
 add_dependencies(test_workbench_cli smc-workbench)
 smc_add_xvfb_test(test_workbench_cli)
+# smc-sim tune (issue 12, section 3): its files, jobs 1 vs 2, errors, schema --tune. smc-sim runs threads.
+smc_add_test(test_smc_sim_tune SOURCES test_smc_sim_tune.cpp LIBS Qt6::Core)
+target_compile_definitions(test_smc_sim_tune PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>"
+                           SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
+add_dependencies(test_smc_sim_tune smc-sim)
+set_tests_properties(test_smc_sim_tune PROPERTIES LABELS threaded)

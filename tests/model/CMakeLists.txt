@@ -28,3 +28,8 @@ if(SMC_ARM_GXX AND SMC_ARM_NM AND SMC_ARM_SIZE)
 endif()
 smc_add_test(test_input_limits SOURCES test_input_limits.cpp LIBS smc_model smc_control)
 smc_add_test(test_torque_constant SOURCES test_torque_constant.cpp LIBS smc_model smc_control)
+# Tuning (issue 12, section 3): CMA-ES and the worker pool, the spec and a small tuning; both use threads.
+smc_add_test(test_cmaes SOURCES test_cmaes.cpp LIBS smc_model smc_control)
+smc_add_test(test_tune SOURCES test_tune.cpp LIBS smc_model smc_control nlohmann_json::nlohmann_json)
+target_compile_definitions(test_tune PRIVATE SMC_TUNES_DIR="${PROJECT_SOURCE_DIR}/resources/tunes")
+set_tests_properties(test_cmaes test_tune PROPERTIES LABELS threaded)
