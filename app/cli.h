@@ -28,6 +28,8 @@ void add_tune_command(CLI::App& app, Runner& runner);
 /// Prints the eq. 8 check of the scenario's super-twisting gains with the bounds estimated from the
 /// model (gamma with a relative band), without and with the Coulomb/static term (smc-sim check-gains).
 void print_eq8_check(const model::Scenario& s, double gamma_uncertainty);
+/// `sweep`, `merge` and `robust` (app/cli_sweep.cpp).
+void add_sweep_commands(CLI::App& app, Runner& runner);
 
 /// Applies "key=value" overrides to the plant; returns false (after printing why) on any error.
 bool apply_plant_overrides(model::PlantParams& p, const std::vector<std::string>& sets);

@@ -11,8 +11,8 @@
 #include <iostream>
 #include <memory>
 
-#include "app/atomic_file.h"
 #include "app/cli.h"
+#include "io/file.h"
 #include "model/metrics.h"
 #include "model/tune.h"
 #include "model/worker_pool.h"
@@ -107,7 +107,7 @@ int run_tune(const TuneOptions& o) {
   for (const auto& [name, text] :
        {std::pair{"tune.json", model::tune_result_json(spec, result, kProjectVersion)},
         std::pair{"history.csv", model::tune_history_csv(spec, result)}}) {
-    if (auto e = write_file_atomic(dir / name, text); !e.empty()) {
+    if (auto e = io::write_file_atomic(dir / name, text); !e.empty()) {
       std::cerr << "error: " << e << "\n";
       return 1;
     }

@@ -21,6 +21,13 @@ add_library(smc_model STATIC
   cmaes.cpp
   tune_spec.cpp
   tune.cpp
+  scenario_keys.cpp
+  sweep_spec.cpp
+  sweep_schema.cpp
+  sweep_points.cpp
+  sweep.cpp
+  sweep_merge.cpp
+  sweep_report.cpp
 )
 smc_layer_library(smc_model)
 target_link_libraries(smc_model PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::NLOPT smc_warnings)
