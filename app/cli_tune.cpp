@@ -37,18 +37,38 @@ void print_comparison(const model::TuneSpec& spec, const model::TuneResult& r) {
     std::printf("  %-22s %14.6g %14.6g   [%g, %g] %s %s\n", g.key(), r.reference.gains[i], r.tuned.gains[i],
                 g.min, g.max, g.log ? "log" : "linear", table[g.row].spec.unit);
   }
-  std::printf("\n  %-26s %14s %14s\n", "on the scenario's plant", "scenario's", "tuned");
-  std::printf("  %-26s %14.6g %14.6g\n", "cost", r.reference.cost, r.tuned.cost);
+  std::printf("\n  %-32s %14s %14s\n", "on the scenario's plant", "scenario's", "tuned");
+  const auto draws = static_cast<long>(spec.robust.draws);
+  const std::string cost_label =
+      spec.uncertainty && draws > 0 ? "cost (over the " + std::to_string(draws) + " tuning draws)" : "cost";
+  std::printf("  %-32s %14.6g %14.6g\n", cost_label.c_str(), r.reference.cost, r.tuned.cost);
   for (const auto& f : model::kMetricFields)
-    std::printf("  %-26s %14.6g %14.6g\n", f.key, r.reference.nominal.metrics.*(f.field),
+    std::printf("  %-32s %14.6g %14.6g\n", f.key, r.reference.nominal.metrics.*(f.field),
                 r.tuned.nominal.metrics.*(f.field));
   const auto verdict = [](const model::RunReport& rep) {
     return rep.outcome.fault ? "DIVERGED" : rep.verdict.empty() ? "tracked" : "LOST";
   };
-  std::printf("  %-26s %14s %14s\n", "verdict", verdict(r.reference.nominal), verdict(r.tuned.nominal));
+  std::printf("  %-32s %14s %14s\n", "verdict", verdict(r.reference.nominal), verdict(r.tuned.nominal));
   for (const auto* c : {&r.reference, &r.tuned})
     if (!c->nominal.verdict.empty())
       std::printf("  %s: %s\n", c == &r.reference ? "scenario's" : "tuned", c->nominal.verdict.c_str());
+  if (r.tuned.held_out.draws > 0) {
+    const auto& a = r.reference.held_out;
+    const auto& b = r.tuned.held_out;
+    std::printf("\n  %-32s %14s %14s\n", "held-out draws", "scenario's", "tuned");
+    std::printf("  %-32s %14zu %14zu\n", "draws (never tuned on)", a.draws, b.draws);
+    std::printf("  %-32s %14.6g %14.6g\n", "cost (robust aggregate)", a.cost, b.cost);
+    std::printf("  %-32s %14.6g %14.6g\n", "mean cost", a.mean_cost, b.mean_cost);
+    std::printf("  %-32s %14.6g %14.6g\n", "worst cost", a.worst_cost, b.worst_cost);
+    std::printf("  %-32s %14zu %14zu\n", "worst draw (m)", a.worst_draw, b.worst_draw);
+    std::printf("  %-32s %13.1f%% %13.1f%%\n", "tracked", 100 * a.tracked_fraction, 100 * b.tracked_fraction);
+    for (std::size_t i = 0; i < std::size(model::kMetricFields); ++i) {
+      const std::string key = model::kMetricFields[i].key;
+      std::printf("  %-32s %14.6g %14.6g\n", (key + " median").c_str(), a.metric_median[i],
+                  b.metric_median[i]);
+      std::printf("  %-32s %14.6g %14.6g\n", (key + " worst").c_str(), a.metric_worst[i], b.metric_worst[i]);
+    }
+  }
   if (r.tuned.cost < r.reference.cost)
     std::printf("\nthe tuned gains cost %.4g, %.1f %% less than the scenario's own (%.4g)\n", r.tuned.cost,
                 100.0 * (1.0 - r.tuned.cost / r.reference.cost), r.reference.cost);

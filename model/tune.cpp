@@ -7,10 +7,12 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "io/csv.h"
 #include "model/metrics.h"
 #include "model/scenario_io.h"
+#include "model/sweep.h"
 #include "model/worker_pool.h"
 
 namespace smc::model {
@@ -56,8 +58,36 @@ std::vector<double> gains_coordinates(const TuneSpec& spec, const std::vector<do
   return u;
 }
 
+namespace {
+// Draws first .. first + count - 1 of the spec's uncertainty (checked when the spec was read).
+std::vector<Scenario> draws_of(const TuneSpec& spec, std::size_t first, std::size_t count) {
+  auto r = draw_scenarios(*spec.uncertainty, spec.uncertainty->base, first, count);
+  if (auto* e = std::get_if<std::string>(&r)) throw std::runtime_error(*e);
+  return std::get<std::vector<Scenario>>(std::move(r));
+}
+}  // namespace
+
 TuneEvaluator::TuneEvaluator(const TuneSpec& spec, WorkerPool& pool) : spec_(spec), pool_(pool) {
-  plants_.push_back(spec.base);
+  const auto m = static_cast<std::size_t>(spec.robust.draws);
+  if (spec.uncertainty && m > 0)
+    plants_ = draws_of(spec, 0, m);
+  else
+    plants_.push_back(spec.base);
+}
+
+double TuneEvaluator::aggregate(const TuneSpec& spec, const double* r, std::size_t m) {
+  if (m == 1) return r[0];
+  double mean = 0, max = -std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < m; ++j) {
+    mean += r[j];
+    max = std::max(max, r[j]);
+  }
+  mean /= static_cast<double>(m);
+  double var = 0;
+  for (std::size_t j = 0; j < m; ++j) var += (r[j] - mean) * (r[j] - mean);
+  return robust_aggregate(spec.robust) == RobustAggregate::worst
+             ? max
+             : mean + spec.robust.k * std::sqrt(var / static_cast<double>(m));
 }
 
 std::vector<double> TuneEvaluator::costs(const std::vector<std::vector<double>>& gains) {
@@ -71,24 +101,43 @@ std::vector<double> TuneEvaluator::costs(const std::vector<std::vector<double>>&
   });
   runs_ += static_cast<long>(n * m);
   std::vector<double> out(n);
-  const bool worst = robust_aggregate(spec_.robust) == RobustAggregate::worst;
-  for (std::size_t c = 0; c < n; ++c) {
-    const double* r = &per_run[c * m];
-    if (m == 1) {
-      out[c] = r[0];
-      continue;
-    }
-    double mean = 0, max = -std::numeric_limits<double>::infinity();
-    for (std::size_t j = 0; j < m; ++j) {
-      mean += r[j];
-      max = std::max(max, r[j]);
-    }
-    mean /= static_cast<double>(m);
-    double var = 0;
-    for (std::size_t j = 0; j < m; ++j) var += (r[j] - mean) * (r[j] - mean);
-    out[c] = worst ? max : mean + spec_.robust.k * std::sqrt(var / static_cast<double>(m));
-  }
+  for (std::size_t c = 0; c < n; ++c) out[c] = aggregate(spec_, &per_run[c * m], m);
   return out;
+}
+
+HeldOutCheck check_held_out(const TuneSpec& spec, WorkerPool& pool, const std::vector<double>& gains) {
+  HeldOutCheck h;
+  const auto count = static_cast<std::size_t>(spec.robust.held_out);
+  if (!spec.uncertainty || count == 0) return h;
+  auto plants = draws_of(spec, static_cast<std::size_t>(spec.robust.draws), count);
+  std::vector<RunReport> reports(count);
+  std::vector<double> costs(count);
+  pool.run(count, [&](std::size_t j) {
+    set_gains(spec, plants[j], gains);
+    reports[j] = run_scenario(plants[j]);
+    costs[j] = run_cost(spec, plants[j], reports[j]);
+  });
+  h.draws = count;
+  h.cost = TuneEvaluator::aggregate(spec, costs.data(), count);
+  double sum = 0;
+  std::size_t tracked = 0;
+  for (std::size_t j = 0; j < count; ++j) {
+    sum += costs[j];
+    if (costs[j] > costs[h.worst_draw]) h.worst_draw = j;
+    if (!reports[j].outcome.fault && reports[j].verdict.empty()) ++tracked;
+  }
+  h.mean_cost = sum / static_cast<double>(count);
+  h.worst_cost = costs[h.worst_draw];
+  h.worst_draw += static_cast<std::size_t>(spec.robust.draws);
+  h.tracked_fraction = static_cast<double>(tracked) / static_cast<double>(count);
+  std::vector<double> v(count);
+  for (const auto& f : kMetricFields) {
+    for (std::size_t j = 0; j < count; ++j) v[j] = reports[j].metrics.*(f.field);
+    std::sort(v.begin(), v.end());
+    h.metric_median.push_back(count % 2 == 1 ? v[count / 2] : 0.5 * (v[count / 2 - 1] + v[count / 2]));
+    h.metric_worst.push_back(v.back());
+  }
+  return h;
 }
 
 namespace {
@@ -227,7 +276,8 @@ TuneResult run_tuning(const TuneSpec& spec, WorkerPool& pool,
   pool.run(2, [&](std::size_t i) {
     checks[i]->nominal = run_scenario(scenario_with_gains(spec, checks[i]->gains));
   });
-  r.runs = eval.runs() + 2;
+  for (auto* c : checks) c->held_out = check_held_out(spec, pool, c->gains);
+  r.runs = eval.runs() + 2 + 2 * static_cast<long>(r.tuned.held_out.draws);
   r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }
@@ -265,10 +315,23 @@ std::string tune_result_json(const TuneSpec& spec, const TuneResult& r, const ch
   const auto check_json = [&](const TuneCheck& c) {
     json m;
     for (const auto& f : kMetricFields) m[f.key] = c.nominal.metrics.*(f.field);
-    return json{{"gains", gains_json(c.gains)},
+    json out = {{"gains", gains_json(c.gains)},
                 {"cost", c.cost},
                 {"nominal_metrics", m},
                 {"nominal_verdict", c.nominal.verdict.empty() ? "tracked" : c.nominal.verdict}};
+    if (c.held_out.draws > 0) {
+      const auto& h = c.held_out;
+      json med, worst;
+      for (std::size_t i = 0; i < std::size(kMetricFields); ++i) {
+        med[kMetricFields[i].key] = h.metric_median[i];
+        worst[kMetricFields[i].key] = h.metric_worst[i];
+      }
+      out["held_out"] = {{"draws", h.draws},           {"cost", h.cost},
+                         {"mean_cost", h.mean_cost},   {"worst_cost", h.worst_cost},
+                         {"worst_draw", h.worst_draw}, {"tracked_fraction", h.tracked_fraction},
+                         {"metrics_median", med},      {"metrics_worst", worst}};
+    }
+    return out;
   };
   doc["reference"] = check_json(r.reference);
   doc["tuned"] = check_json(r.tuned);

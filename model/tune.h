@@ -42,6 +42,8 @@ class TuneEvaluator {
   std::vector<double> costs(const std::vector<std::vector<double>>& gains);
   /// Runs done so far.
   long runs() const { return runs_; }
+  /// The robust aggregate (mean + k sigma, or the worst) of one candidate's per-plant costs.
+  static double aggregate(const TuneSpec& spec, const double* costs, std::size_t n);
 
  private:
   const TuneSpec& spec_;
@@ -63,11 +65,23 @@ struct TuneGeneration {
   double sigma = 0;
 };
 
-/// One gain set judged at the end: its cost and its run on the scenario's own (nominal) plant.
+/// A gain set on the held-out draws (robust.held_out of them, never seen by the tuning).
+struct HeldOutCheck {
+  std::size_t draws = 0;  ///< 0: no check
+  double cost = 0;        ///< aggregated as the robust cost (mean + k sigma, or the worst)
+  double mean_cost = 0, worst_cost = 0;
+  std::size_t worst_draw = 0;  ///< its draw index m (a sweep of the same axes and seed reproduces it)
+  double tracked_fraction = 0;
+  std::vector<double> metric_median, metric_worst;  ///< per kMetricFields entry (worst: the largest)
+};
+
+/// One gain set judged at the end: its cost, its run on the scenario's own (nominal) plant, and the
+/// held-out draws.
 struct TuneCheck {
   std::vector<double> gains;
   double cost = 0;
   RunReport nominal;
+  HeldOutCheck held_out;
 };
 
 struct TuneResult {
@@ -93,6 +107,9 @@ struct TuneProgress {
   double best_cost;
   double sigma;  ///< CMA-ES step size (box units); NaN in the polish
 };
+
+/// `gains` on the spec's held-out draws (an empty check without them).
+HeldOutCheck check_held_out(const TuneSpec& spec, WorkerPool& pool, const std::vector<double>& gains);
 
 /// Runs the tuning. `progress` (may be empty) is called after each generation and polish step, on the
 /// calling thread; `stop` (may be null) ends it after the current generation (result.cancelled).

@@ -10,6 +10,7 @@
 #include "model/metrics.h"
 #include "model/scenario_io.h"
 #include "model/scenario_schema.h"
+#include "model/sweep.h"
 
 namespace smc::model {
 
@@ -197,6 +198,45 @@ std::variant<Scenario, std::string> read_base(const json& doc, const std::string
   return s;
 }
 
+// The robust group's axes as a sweep spec over the tuning's base scenario (the sweep's reader checks
+// them and freezes the estimates); every draw the tuning will use is built once here, so that a draw
+// out of its parameter's range is refused now, not in the middle of a tuning.
+std::optional<std::string> read_uncertainty(const json& robust, const std::string& base_dir, TuneSpec& spec) {
+  const auto draws = static_cast<std::size_t>(spec.robust.draws);
+  const auto held_out = static_cast<std::size_t>(spec.robust.held_out);
+  if (!robust.contains("axes")) {
+    if (draws > 0 || held_out > 0)
+      return std::string(
+          "robust.axes is missing: robust.draws and robust.held_out need the plant's uncertainty");
+    return std::nullopt;
+  }
+  if (draws == 0 && held_out == 0)
+    return std::string("robust.axes is given, but robust.draws and held_out are 0");
+  const json& axes = robust["axes"];
+  if (!axes.is_array() || axes.empty())
+    return std::string("robust.axes must be a non-empty array of sweep axes");
+  json sweep = {{"format", kSweepFormat},
+                {"version", kSweepFormatVersion},
+                {"base", scenario_to_json_value(spec.base)},
+                {"controllers", json::array({control::controller_name(spec.base.controller)})},
+                {"axes", axes},
+                {"points", std::max<std::size_t>(1, draws)},
+                {"seed", spec.seed}};
+  if (robust.contains("estimates")) sweep["estimates"] = robust["estimates"];
+  auto r = sweep_spec_from_json_value(sweep, base_dir);
+  if (auto* e = std::get_if<std::string>(&r)) return "robust: " + *e;
+  auto u = std::get<SweepSpec>(std::move(r));
+  for (std::size_t i = 0; i < u.axes.size(); ++i)
+    if (u.axes[i].is_grid())
+      return "robust.axes[" + std::to_string(i) +
+             "].kind must be a random kind (uniform, log_uniform, lhs, normal, "
+             "truncated_normal): the robust cost is over random plant draws";
+  const auto all = draw_scenarios(u, u.base, 0, draws + held_out);
+  if (const auto* e = std::get_if<std::string>(&all)) return "robust: " + *e;
+  spec.uncertainty = std::move(u);
+  return std::nullopt;
+}
+
 std::variant<TuneSpec, std::string> from_doc(const json& doc, const std::string& base_dir) {
   if (!doc.is_object()) return std::string("a tuning spec must be a JSON object");
   if (!doc.contains("format") || doc["format"] != kFormat)
@@ -237,8 +277,12 @@ std::variant<TuneSpec, std::string> from_doc(const json& doc, const std::string&
   if (auto e = read_group("cost", tune_cost_param_table(), doc["cost"], spec.cost, {"terms"})) return *e;
   if (!doc["cost"].contains("terms")) return std::string("cost.terms is missing");
   if (auto e = read_terms(doc["cost"]["terms"], spec.terms)) return *e;
-  if (doc.contains("robust"))
-    if (auto e = read_group("robust", tune_robust_param_table(), doc["robust"], spec.robust)) return *e;
+  if (doc.contains("robust")) {
+    if (auto e = read_group("robust", tune_robust_param_table(), doc["robust"], spec.robust,
+                            {"axes", "estimates"}))
+      return *e;
+    if (auto e = read_uncertainty(doc["robust"], base_dir, spec)) return *e;
+  }
   if (doc.contains("optimizer"))
     if (auto e = read_group("optimizer", tune_optimizer_param_table(), doc["optimizer"], spec.optimizer))
       return *e;
@@ -352,7 +396,12 @@ std::string tune_spec_json_schema() {
       {"gains", {{"type", "array"}, {"minItems", 1}, {"items", gain}}},
       {"cost", group_schema(tune_cost_param_table(),
                             {{"terms", {{"type", "array"}, {"minItems", 1}, {"items", term}}}})},
-      {"robust", group_schema(tune_robust_param_table())},
+      {"robust",
+       group_schema(
+           tune_robust_param_table(),
+           {{"axes",
+             {{"type", "array"}, {"description", "Random axes of a sweep spec (smc-sim schema --sweep)"}}},
+            {"estimates", {{"enum", {"nominal", "follow_plant"}}, {"default", "nominal"}}}})},
       {"optimizer", group_schema(tune_optimizer_param_table())},
       {"seed", {{"type", "integer"}, {"minimum", 0}, {"default", 1}}},
   };

@@ -9,17 +9,25 @@
 //     "gains": [ {"key": "hosm_W", "min": 1, "max": 100, "scale": "log", "start": 8}, ... ],
 //     "cost": { "terms": [ {"metric": "theta_err_rms_rad", "weight": 100}, ... ],
 //               "current_cap_A": 6, "cap_penalty_per_A": 10, "failure_cost": 100 },
-//     "robust": { "draws": 0, "aggregate": "mean_k_sigma", "k": 1, "held_out": 0 },
+//     "robust": { "draws": 16, "aggregate": "mean_k_sigma", "k": 1, "held_out": 200,
+//                 "axes": [ {"key": "plant.J_kg_m2", "kind": "uniform", "min": 0.8, "max": 2.2,
+//                            "relative": true}, ... ],     random axes of a sweep spec (model/sweep_spec.h)
+//                 "estimates": "nominal" },                  (default; or "follow_plant")
 //     "optimizer": { "max_evaluations": 3000, "population": 0, "sigma0": 0.3, "tol_x": 1e-3,
 //                    "tol_fun": 1e-6, "polish_evaluations": 0, "polish_xtol": 1e-4 },
 //     "seed": 1 }
 //
+// Robust tuning: the candidates run on M plant draws of the "axes" (random kinds only; as in a sweep
+// spec over the base scenario, with the same seed; the drive keeps the nominal estimates), draws 0 ..
+// M-1 for every candidate (common random numbers); the held-out check uses draws M .. M+H-1, which the
+// tuning never saw. An "lhs" axis stratifies M draws and has no held-out ones.
 // Gain keys are the controller registry's (control/controller_params.h); bounds must lie in the
 // gain's own range; "start" defaults to the scenario's value (clipped into the bounds). The scalar
 // options of cost, robust and optimizer are the parameter tables below (one definition: reading,
 // the schema of `smc-sim schema --tune`, defaults). Metric names are model/metrics.h's kMetricFields.
 // Every error names its key ("gains[2].max", "cost.terms[0].metric") and what is allowed.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -29,6 +37,7 @@
 #include "model/param_table.h"
 #include "model/plant_params.h"  // SMC_DECLARE_FIELD
 #include "model/scenario.h"
+#include "model/sweep_spec.h"
 
 namespace smc::model {
 
@@ -48,12 +57,12 @@ inline constexpr const char* kRobustAggregateNameList[] = {"mean_k_sigma", "wors
 inline constexpr control::ParamNames kRobustAggregateNames{kRobustAggregateNameList, 2};
 
 #define SMC_TUNE_ROBUST_PARAMS(X)                                                                          \
-  X(draws, "M", "-", 0.0, 0.0, 10000.0, true, true, true,                                                  \
+  X(draws, "M", "-", 0.0, 0.0, 1000.0, true, true, true,                                                   \
     "Monte Carlo plant draws each candidate is run on (common random numbers); 0: the nominal plant only") \
   X(aggregate, "aggregate", "-", 0.0, 0.0, 1.0, true, true, kRobustAggregateNames,                         \
     "Cost over the draws: mean_k_sigma (mean + k * standard deviation) or worst (the largest)")            \
   X(k, "k", "-", 1.0, 0.0, 100.0, true, true, false, "The k of mean + k * sigma")                          \
-  X(held_out, "M_check", "-", 0.0, 0.0, 100000.0, true, true, true,                                        \
+  X(held_out, "M_check", "-", 0.0, 0.0, 10000.0, true, true, true,                                         \
     "Draws held out from the tuning, on which the tuned and the start gains are checked at the end")
 
 #define SMC_TUNE_OPTIMIZER_PARAMS(X)                                                                       \
@@ -115,6 +124,9 @@ struct TuneSpec {
   TuneRobustParams robust;
   TuneOptimizerParams optimizer;
   std::uint64_t seed = 1;
+  /// Robust tuning and the held-out check: the random axes as a sweep spec over `base` (its base has the
+  /// estimates frozen at the nominal plant), draws = robust.draws (+ held_out); empty without "axes".
+  std::optional<SweepSpec> uncertainty;
   std::string document;  ///< the spec as read (JSON text), for the result file
 };
 

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "model/metrics.h"
+#include "model/sweep.h"
 #include "model/tune.h"
 #include "model/worker_pool.h"
 
@@ -208,8 +209,88 @@ class TestTune : public QObject {
     QCOMPARE(r.generations.size(), std::size_t{1});
   }
 
+  void robust_cost_is_over_common_draws_and_checked_on_held_out_ones() {
+    auto doc = small_spec();
+    doc["optimizer"]["max_evaluations"] = 12;
+    doc["optimizer"]["polish_evaluations"] = 0;
+    doc["robust"] = json::parse(R"({"draws": 3, "held_out": 4, "aggregate": "worst",
+      "axes": [{"key": "plant.J_kg_m2", "kind": "uniform", "min": 0.8, "max": 2, "relative": true},
+               {"key": "plant.R_r_Ohm", "kind": "normal", "mean": 1, "sd": 0.1, "relative": true}]})");
+    const auto spec = parse(doc);
+    QVERIFY(spec.uncertainty.has_value());
+    // The drive keeps the nominal estimates while the plant is drawn.
+    QCOMPARE(spec.uncertainty->base.sim.estimates_follow_plant, 0.0);
+    WorkerPool pool(2);
+    const auto r = run_tuning(spec, pool);
+    // The start's cost is the worst of its runs on draws 0, 1, 2 (the same draws as a sweep's).
+    auto draws =
+        std::get<std::vector<Scenario>>(draw_scenarios(*spec.uncertainty, spec.uncertainty->base, 0, 3));
+    double worst = 0;
+    for (auto& d : draws) {
+      QVERIFY(d.plant.J_kg_m2 != spec.base.plant.J_kg_m2);
+      QCOMPARE(d.drive.est_R_r_Ohm, spec.uncertainty->base.drive.est_R_r_Ohm);
+      worst = std::max(worst, run_cost(spec, d, run_scenario(d)));
+    }
+    QCOMPARE(r.start_cost, worst);
+    QVERIFY(r.best_cost <= r.start_cost);
+    QCOMPARE(r.runs, 3L * static_cast<long>(r.history.size() + 2) + 2 + 2 * 4);
+    for (const auto* c : {&r.reference, &r.tuned}) {
+      QCOMPARE(c->held_out.draws, std::size_t{4});
+      QVERIFY(c->held_out.worst_draw >= 3 && c->held_out.worst_draw < 7);  // never a tuning draw
+      QCOMPARE(c->held_out.metric_median.size(), std::size(kMetricFields));
+      QVERIFY(c->held_out.worst_cost >= c->held_out.mean_cost);
+      QCOMPARE(c->held_out.cost, c->held_out.worst_cost);  // aggregate "worst"
+    }
+    // Held-out draws are other plants than the tuning's.
+    auto held =
+        std::get<std::vector<Scenario>>(draw_scenarios(*spec.uncertainty, spec.uncertainty->base, 3, 4));
+    for (const auto& h : held)
+      for (const auto& d : draws) QVERIFY(h.plant.J_kg_m2 != d.plant.J_kg_m2);
+    const json j = json::parse(tune_result_json(spec, r, "test"));
+    QCOMPARE(j["tuned"]["held_out"]["draws"].get<int>(), 4);
+  }
+
+  void robust_errors_name_the_key_data() {
+    QTest::addColumn<QString>("robust");
+    QTest::addColumn<QString>("expected");
+    QTest::newRow("no axes") << R"({"draws": 4})"
+                             << "robust.axes is missing";
+    QTest::newRow("axes, no draws") << R"({"axes": [{"key": "plant.J_kg_m2", "kind": "uniform", "min": 0.05,
+      "max": 0.1}]})"
+                                    << "robust.draws and held_out are 0";
+    QTest::newRow("grid axis")
+        << R"({"draws": 2, "axes": [{"key": "plant.J_kg_m2", "kind": "uniform", "min": 0.05,
+      "max": 0.1}, {"key": "plant.R_r_Ohm", "kind": "values", "values": [0.7, 0.8]}]})"
+        << "robust.axes[1].kind must be a random kind";
+    QTest::newRow("lhs has no held-out draws")
+        << R"({"draws": 2, "held_out": 2, "axes": [{"key": "plant.J_kg_m2",
+      "kind": "lhs", "min": 0.05, "max": 0.1}]})"
+        << "LHS";
+    QTest::newRow("sweep's own check") << R"({"draws": 2, "axes": [{"key": "plant.J_kg_m2", "kind": "uniform",
+      "min": 0.05}]})"
+                                       << "robust: axes[0]";
+    QTest::newRow("unknown") << R"({"draws": 2, "spread": 1})"
+                             << "unknown key robust.spread";
+  }
+  void robust_errors_name_the_key() {
+    QFETCH(QString, robust);
+    QFETCH(QString, expected);
+    auto doc = small_spec();
+    doc["robust"] = json::parse(robust.toStdString());
+    auto r = tune_spec_from_json(doc.dump(), "");
+    QVERIFY2(std::holds_alternative<std::string>(r), "the spec was accepted");
+    const auto& e = std::get<std::string>(r);
+    QVERIFY2(e.find(expected.toStdString()) != std::string::npos, e.c_str());
+  }
+
+  void preset_loads_data() {
+    QTest::addColumn<QString>("file");
+    QTest::newRow("hosm-paper") << "hosm-paper.json";
+    QTest::newRow("hosm-robust") << "hosm-robust.json";
+  }
   void preset_loads() {
-    auto r = load_tune_spec_file(SMC_TUNES_DIR "/hosm-paper.json");
+    QFETCH(QString, file);
+    auto r = load_tune_spec_file(SMC_TUNES_DIR "/" + file.toStdString());
     if (auto* e = std::get_if<std::string>(&r)) QFAIL(e->c_str());
     const auto& s = std::get<TuneSpec>(r);
     QCOMPARE(s.gains.size(), std::size_t{4});
