@@ -4,6 +4,7 @@
 SMC_PACKAGES=(
   cmake ninja-build g++ pkg-config
   qt6-base-dev qt6-serialport-dev libqcustomplot-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
+  libnlopt-cxx-dev
   libmatio-dev qt6-svg-dev socat libsodium-dev xvfb xauth
   clang-14 libclang-rt-14-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm

@@ -182,6 +182,20 @@ class TestTune : public QObject {
     QVERIFY(csv.rfind("evaluation,phase,cost,hosm_W,hosm_lambda\n", 0) == 0);
   }
 
+  void one_gain_is_polished_too() {
+    // NLopt's BOBYQA needs two dimensions; one gain is polished by COBYLA.
+    auto doc = small_spec();
+    doc["gains"].erase(1);
+    doc["optimizer"]["max_evaluations"] = 12;
+    doc["optimizer"]["polish_evaluations"] = 5;
+    const auto spec = parse(doc);
+    WorkerPool pool(1);
+    const auto r = run_tuning(spec, pool);
+    QVERIFY(r.polish_evaluations > 0 && r.polish_evaluations <= 5);
+    QVERIFY2(r.polish_note.find("COBYLA") != std::string::npos, r.polish_note.c_str());
+    QVERIFY(r.best_cost <= r.start_cost);
+  }
+
   void result_json_holds_the_figures() {
     auto doc = small_spec();
     doc["optimizer"]["max_evaluations"] = 12;
