@@ -119,9 +119,11 @@ int run_tune(const TuneOptions& o) {
   });
   show(latest);
   if (tty) std::fputc('\n', stderr);
-  std::fprintf(stderr, "CMA-ES stopped on %s after %ld evaluations (best %.6g); %s\n",
-               model::cmaes_stop_name(result.stop), result.cma_evaluations, result.cma_best_cost,
-               result.polish_note.c_str());
+  std::fprintf(stderr,
+               "CMA-ES: first run stopped on %s after %ld evaluations; %ld restarts; %ld evaluations in all "
+               "(best %.6g); %s\n",
+               model::cmaes_stop_name(result.stop), result.evaluations_to_stop, result.restarts,
+               result.cma_evaluations, result.cma_best_cost, result.polish_note.c_str());
 
   const auto dir = std::filesystem::path(o.out_dir);
   for (const auto& [name, text] :

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <stdexcept>
 
 #include "io/csv.h"
@@ -242,27 +243,48 @@ TuneResult run_tuning(const TuneSpec& spec, WorkerPool& pool,
   cs.max_evaluations = static_cast<long>(spec.optimizer.max_evaluations);
   cs.tol_x = spec.optimizer.tol_x;
   cs.tol_fun = spec.optimizer.tol_fun;
-  cs.seed = spec.seed;
-  Cmaes cma(gains_coordinates(spec, r.start_gains), cs);
-  while (cma.stop() == CmaesStop::none) {
-    if (stop != nullptr && stop->load()) {
-      r.cancelled = true;
-      break;
+  // IPOP restarts (Auger and Hansen 2005): after a converged run, another from a random point of the
+  // box with twice the population, while the budget lasts; the seeds follow from the spec's.
+  std::vector<double> x0 = gains_coordinates(spec, r.start_gains);
+  std::mt19937_64 restart_rng(spec.seed ^ 0x9E3779B97F4A7C15ull);
+  const long budget = static_cast<long>(spec.optimizer.max_evaluations);
+  double last_sigma = cs.sigma0;
+  for (int run = 0;; ++run) {
+    cs.seed = spec.seed + static_cast<std::uint64_t>(run) * 1000003u;
+    cs.max_evaluations = budget - r.cma_evaluations;
+    Cmaes cma(x0, cs);
+    const long before = r.cma_evaluations;
+    while (cma.stop() == CmaesStop::none) {
+      if (stop != nullptr && stop->load()) {
+        r.cancelled = true;
+        break;
+      }
+      const auto& xs = cma.ask();
+      std::vector<std::vector<double>> gains;
+      for (const auto& x : xs) gains.push_back(gains_at(spec, x));
+      const auto costs = eval.costs(gains);
+      for (std::size_t k = 0; k < costs.size(); ++k) rec.add("cma-es", costs[k], gains[k]);
+      cma.tell(costs);
+      r.cma_evaluations = before + cma.evaluations();
+      r.generations.push_back({r.cma_evaluations, r.best_cost, cma.sigma()});
+      if (progress) progress({"cma-es", r.cma_evaluations, r.best_cost, cma.sigma()});
     }
-    const auto& xs = cma.ask();
-    std::vector<std::vector<double>> gains;
-    for (const auto& x : xs) gains.push_back(gains_at(spec, x));
-    const auto costs = eval.costs(gains);
-    for (std::size_t k = 0; k < costs.size(); ++k) rec.add("cma-es", costs[k], gains[k]);
-    cma.tell(costs);
-    r.generations.push_back({cma.evaluations(), r.best_cost, cma.sigma()});
-    if (progress) progress({"cma-es", cma.evaluations(), r.best_cost, cma.sigma()});
+    if (run == 0) {
+      r.stop = cma.stop();
+      r.evaluations_to_stop = r.cma_evaluations;
+    }
+    last_sigma = cma.sigma();
+    const bool converged = cma.stop() == CmaesStop::tol_x || cma.stop() == CmaesStop::tol_fun;
+    const auto next_population = 2 * cma.population();
+    if (r.cancelled || !converged || run >= static_cast<int>(spec.optimizer.restarts) ||
+        budget - r.cma_evaluations < static_cast<long>(next_population))
+      break;
+    ++r.restarts;
+    cs.population = next_population;
+    for (auto& v : x0) v = (static_cast<double>(restart_rng() >> 11) + 0.5) * 0x1.0p-53;
   }
-  r.stop = cma.stop();
-  r.cma_evaluations = cma.evaluations();
-  r.evaluations_to_stop = cma.evaluations();
   r.cma_best_cost = r.best_cost;
-  if (!r.cancelled) polish(spec, eval, r, rec, cma.sigma(), progress, stop);
+  if (!r.cancelled) polish(spec, eval, r, rec, last_sigma, progress, stop);
 
   // The verdict: the base scenario's own gains beside the tuned ones, on the cost and on the nominal plant.
   const auto table = control::controller_gain_table();
@@ -305,6 +327,8 @@ std::string tune_result_json(const TuneSpec& spec, const TuneResult& r, const ch
   doc["counts"] = {{"evaluations", static_cast<long>(r.history.size())},
                    {"cma_evaluations", r.cma_evaluations},
                    {"cma_generations", static_cast<long>(r.generations.size())},
+                   {"cma_restarts", r.restarts},
+                   {"cma_evaluations_to_first_stop", r.evaluations_to_stop},
                    {"polish_evaluations", r.polish_evaluations},
                    {"runs", r.runs}};
   doc["cma_stop"] = cmaes_stop_name(r.stop);

@@ -6,6 +6,8 @@
 //   tracked:        sum_i weight_i * metric_i + cap_penalty_per_A * max(0, max |i*_qse| - current_cap_A)
 //   tracking lost:  the same + failure_cost      (tracking_verdict(), model/metrics.h)
 //   no completion:  failure_cost * (3 - t_reached / T_run), in [2, 3] failure_cost (earlier: more)
+// CMA-ES may restart (IPOP: twice the population, from a random point) after converging, within the
+// one evaluation budget; the polish starts from the best of all runs.
 // A candidate's cost is that of its run on the scenario's plant, or - robust tuning - the mean + k sigma
 // (or the worst) of its runs on M plant draws, the same draws for every candidate (common random
 // numbers). Candidates of a generation, and the draws of a candidate, run in parallel on a WorkerPool;
@@ -90,11 +92,12 @@ struct TuneResult {
   std::vector<TuneHistoryRow> history;  ///< every evaluation, in order
   std::vector<TuneGeneration> generations;
   long cma_evaluations = 0, polish_evaluations = 0, runs = 0;
-  CmaesStop stop = CmaesStop::none;
-  long evaluations_to_stop = 0;  ///< CMA-ES evaluations when it stopped (converged or budget)
-  long best_evaluation = 0;      ///< the evaluation that found best_cost
-  double cma_best_cost = 0;      ///< before the polish
-  std::string polish_note;       ///< what the polish did (or why it did not run)
+  CmaesStop stop = CmaesStop::none;  ///< why the first CMA-ES run stopped
+  long evaluations_to_stop = 0;      ///< evaluations of the first CMA-ES run (to convergence, or the budget)
+  long restarts = 0;                 ///< IPOP restarts done after it
+  long best_evaluation = 0;          ///< the evaluation that found best_cost
+  double cma_best_cost = 0;          ///< before the polish
+  std::string polish_note;           ///< what the polish did (or why it did not run)
   bool cancelled = false;
   double wall_s = 0;
   TuneCheck reference;  ///< the base scenario's own gains (the paper's, for the paper scenario)

@@ -14,7 +14,7 @@
 //                            "relative": true}, ... ],     random axes of a sweep spec (model/sweep_spec.h)
 //                 "estimates": "nominal" },                  (default; or "follow_plant")
 //     "optimizer": { "max_evaluations": 3000, "population": 0, "sigma0": 0.3, "tol_x": 1e-3,
-//                    "tol_fun": 1e-6, "polish_evaluations": 0, "polish_xtol": 1e-4 },
+//                    "tol_fun": 1e-6, "restarts": 0, "polish_evaluations": 0, "polish_xtol": 1e-4 },
 //     "seed": 1 }
 //
 // Robust tuning: the candidates run on M plant draws of the "axes" (random kinds only; as in a sweep
@@ -76,6 +76,9 @@ inline constexpr control::ParamNames kRobustAggregateNames{kRobustAggregateNameL
     "Converged when the CMA-ES step size (times the largest standard deviation) is below this, box units") \
   X(tol_fun, "tol_fun", "-", 1e-6, 0.0, 1.0, true, true, false,                                            \
     "Converged when the recent best costs lie within tol_fun * (1 + |best|)")                              \
+  X(restarts, "restarts", "-", 0.0, 0.0, 20.0, true, true, true,                                           \
+    "IPOP restarts after a converged CMA-ES run (twice the population each, from a random point), budget " \
+    "allowing")                                                                                            \
   X(polish_evaluations, "polish", "-", 0.0, 0.0, 1e5, true, true, true,                                    \
     "Budget of the BOBYQA polish (nlopt) from the CMA-ES best; 0: no polish")                              \
   X(polish_xtol, "polish_xtol", "-", 1e-4, 0.0, 1.0, false, true, false,                                   \

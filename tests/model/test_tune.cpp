@@ -182,6 +182,20 @@ class TestTune : public QObject {
     QVERIFY(csv.rfind("evaluation,phase,cost,hosm_W,hosm_lambda\n", 0) == 0);
   }
 
+  void restarts_stay_within_the_budget() {
+    auto doc = small_spec();
+    doc["optimizer"] = json::parse(R"({"max_evaluations": 120, "tol_x": 0.05, "restarts": 3})");
+    const auto spec = parse(doc);
+    WorkerPool pool(2);
+    const auto r = run_tuning(spec, pool);
+    QVERIFY2(r.restarts >= 1, "a loose tol_x converges early: a restart follows");
+    QVERIFY(r.evaluations_to_stop < r.cma_evaluations);
+    QVERIFY(r.cma_evaluations <= 120);
+    QCOMPARE(r.history.size(), std::size_t(1 + r.cma_evaluations));
+    WorkerPool one(1);
+    QCOMPARE(tune_history_csv(spec, run_tuning(spec, one)), tune_history_csv(spec, r));
+  }
+
   void one_gain_is_polished_too() {
     // NLopt's BOBYQA needs two dimensions; one gain is polished by COBYLA.
     auto doc = small_spec();
