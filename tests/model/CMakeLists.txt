@@ -33,3 +33,6 @@ smc_add_test(test_cmaes SOURCES test_cmaes.cpp LIBS smc_model smc_control)
 smc_add_test(test_tune SOURCES test_tune.cpp LIBS smc_model smc_control nlohmann_json::nlohmann_json)
 target_compile_definitions(test_tune PRIVATE SMC_TUNES_DIR="${PROJECT_SOURCE_DIR}/resources/tunes")
 set_tests_properties(test_cmaes test_tune PROPERTIES LABELS threaded)
+smc_add_test(test_sweep_spec SOURCES test_sweep_spec.cpp LIBS smc_model smc_control nlohmann_json::nlohmann_json)
+target_compile_definitions(test_sweep_spec PRIVATE SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios"
+                           SMC_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/resources/sweeps")
