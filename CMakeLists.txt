@@ -38,6 +38,7 @@ find_package(QCustomPlotQt6 REQUIRED)
 find_package(Ceres 2.0 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)  # BOBYQA: the tuner's polish (model/tune.h)
 
 # Dependency direction: app -> ui -> {model, hardware} -> {control, io}, one line per library in
 # cmake/layers.cmake; each library exposes only its own headers (smc_layer_library). io (host-only file
@@ -57,4 +58,4 @@ if(SMC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-install(DIRECTORY resources/scenarios resources/sweeps DESTINATION share/smc-workbench)
+install(DIRECTORY resources/scenarios resources/sweeps resources/tunes DESTINATION share/smc-workbench)

@@ -4,6 +4,8 @@
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
+#include "control/param_spec.h"
+
 namespace smc::model {
 
 std::string scenario_json_schema();
@@ -11,5 +13,8 @@ std::string scenario_json_schema();
 /// A draft 2020-12 schema document of an object with `properties` (format and version required, no
 /// other keys), as text: the frame of every schema this program prints.
 std::string object_schema_text(const std::string& title, const nlohmann::json& properties);
+/// The schema of one table row's value: its type, range (and "inf" where allowed), enumeration
+/// names, description and default. Shared with the other documents' schemas (model/tune_spec.h).
+nlohmann::json param_json_schema(const control::ParamSpec& p);
 
 }  // namespace smc::model

@@ -23,6 +23,12 @@ smc_add_xvfb_test(test_workbench_cli)
 smc_add_test(test_smc_sim_identify SOURCES test_smc_sim_identify.cpp LIBS Qt6::Core smc_model smc_control)
 target_compile_definitions(test_smc_sim_identify PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
 add_dependencies(test_smc_sim_identify smc-sim)
+# smc-sim tune (issue 12, section 3): its files, jobs 1 vs 2, errors, schema --tune. smc-sim runs threads.
+smc_add_test(test_smc_sim_tune SOURCES test_smc_sim_tune.cpp LIBS Qt6::Core)
+target_compile_definitions(test_smc_sim_tune PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>"
+                           SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
+add_dependencies(test_smc_sim_tune smc-sim)
+set_tests_properties(test_smc_sim_tune PROPERTIES LABELS threaded)
 # Sweeps, shards, merge, resume and the robustness report (issue 12); threads: also under TSan.
 smc_add_test(test_smc_sim_sweep SOURCES test_smc_sim_sweep.cpp LIBS Qt6::Core)
 target_compile_definitions(test_smc_sim_sweep PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
