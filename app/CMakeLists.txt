@@ -7,6 +7,7 @@ add_executable(smc-sim
   cli_run.cpp
   cli_compare.cpp
   cli_check_gains.cpp
+  cli_spectrum.cpp
   scenario_args.cpp
 )
 target_link_libraries(smc-sim PRIVATE smc_model smc_control smc_io nlohmann_json::nlohmann_json CLI11::CLI11 smc_warnings)

@@ -2,6 +2,7 @@
 // Subcommands of smc-sim. Each registers its options on the CLI11 app and returns a runner that is
 // called after parsing; runners return the process exit code and write errors to stderr.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -22,6 +23,11 @@ void add_bench_command(CLI::App& app, Runner& runner);
 void add_run_command(CLI::App& app, Runner& runner);
 void add_compare_command(CLI::App& app, Runner& runner);
 void add_check_gains_command(CLI::App& app, Runner& runner);
+void add_spectrum_command(CLI::App& app, Runner& runner);
+
+/// Writes `text` to `path` so that `path` holds either its old content or all of `text`, also after a
+/// crash or power cut (a temporary file, fsync, rename, fsync of the folder); an error message or empty.
+std::string write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 /// Applies "key=value" overrides to the plant; returns false (after printing why) on any error.
 bool apply_plant_overrides(model::PlantParams& p, const std::vector<std::string>& sets);

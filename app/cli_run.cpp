@@ -22,10 +22,7 @@
 #include "model/sinks.h"
 
 namespace smc::app {
-namespace {
 
-// Writes `text` to `path` so that `path` holds either its old content or all of `text`, also after a
-// crash or power cut; returns an error message or empty.
 std::string write_file_atomic(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   const auto fail = [&](const std::filesystem::path& p) {
@@ -59,6 +56,8 @@ std::string write_file_atomic(const std::filesystem::path& path, const std::stri
   }
   return {};
 }
+
+namespace {
 
 // Bytes of samples.csv per sample, for the free-space check: the paper run writes 301, a 600 s run
 // 306 (26 columns of up to 17 significant digits); 10 % more, for values with longer exponents.

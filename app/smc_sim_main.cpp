@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   smc::app::add_run_command(app, runner);
   smc::app::add_compare_command(app, runner);
   smc::app::add_check_gains_command(app, runner);
+  smc::app::add_spectrum_command(app, runner);
   smc::app::add_dol_command(app, runner);
   smc::app::add_steady_command(app, runner);
   smc::app::add_params_command(app, runner);

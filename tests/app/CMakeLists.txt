@@ -19,3 +19,7 @@ target_compile_definitions(test_workbench_cli PRIVATE SMC_WORKBENCH_PATH="$<TARG
                            SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
 add_dependencies(test_workbench_cli smc-workbench)
 smc_add_xvfb_test(test_workbench_cli)
+# smc-sim's analysis: spectrum and step-response metrics (issue 13).
+smc_add_test(test_smc_sim_analysis SOURCES test_smc_sim_analysis.cpp LIBS Qt6::Core)
+target_compile_definitions(test_smc_sim_analysis PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
+add_dependencies(test_smc_sim_analysis smc-sim)
