@@ -135,6 +135,14 @@ int run_run(const RunOptions& o) {
       "%.3g s simulated in %.3g s\n",
       s->name.c_str(), control::controller_name(s->controller), model::load_condition_name(condition), status,
       m.theta_err_max_rad, m.omega_err_max_rad_per_s, m.i_qse_ref_max_A, report.simulated_s, report.wall_s);
+  if (model::step_move(s->reference)) {
+    // NaN (not reached) prints as "nan": the run ended before the response got there.
+    std::printf(
+        "step response: rise (10-90 %%) %.4g s, overshoot %.4g %%, settling (%g %%) %.4g s, "
+        "steady-state error %.4g rad\n",
+        m.step_rise_time_s, m.step_overshoot_pct, 100 * model::kSettlingBand, m.step_settling_time_s,
+        m.step_steady_error_rad);
+  }
   if (!report.verdict.empty()) {
     std::cerr << (report.outcome.fault ? "error: " : "warning: ") << report.verdict << "\n";
     return report.outcome.fault ? 3 : 4;

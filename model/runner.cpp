@@ -11,9 +11,13 @@
 
 namespace smc::model {
 
+MetricsSink metrics_sink(const Scenario& s) {
+  return MetricsSink(static_cast<double>(s.gains.slot_phi_rad_per_s), 2e-3, step_move(s.reference));
+}
+
 RunReport run_scenario(const Scenario& s, SampleSink* extra, const std::atomic<bool>* stop) {
   RunReport r;
-  MetricsSink metrics(static_cast<double>(s.gains.slot_phi_rad_per_s));
+  MetricsSink metrics = metrics_sink(s);
   FanOutSink fan(extra ? std::vector<SampleSink*>{&metrics, extra} : std::vector<SampleSink*>{});
   const auto t0 = std::chrono::steady_clock::now();
   ClosedLoop loop(s);

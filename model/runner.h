@@ -17,6 +17,10 @@ struct RunReport {
   double simulated_s = 0.0;
 };
 
+/// The metrics of a run of `s`: phi bounds time_in_boundary, the reference's move the step metrics.
+/// Every path that computes a run's metrics (run_scenario, the workbench's worker and recordings) uses it.
+MetricsSink metrics_sink(const Scenario& s);
+
 /// Validates nothing: the scenario must be valid. `extra` (may be null) receives every sample too.
 RunReport run_scenario(const Scenario& s, SampleSink* extra = nullptr,
                        const std::atomic<bool>* stop = nullptr);

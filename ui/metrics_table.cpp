@@ -5,6 +5,7 @@
 #include <QFont>
 #include <QHeaderView>
 #include <QKeyEvent>
+#include <cmath>
 #include <optional>
 
 #include "model/metrics.h"
@@ -13,14 +14,19 @@
 namespace smc::ui {
 namespace {
 
+// NaN (a metric that does not apply, e.g. the step metrics of a cos1 run) shows as a dash and sorts
+// after every number (a strict weak order for the sort).
 class NumberItem : public QTableWidgetItem {
  public:
-  explicit NumberItem(double v) : QTableWidgetItem(QString::number(v, 'g', 6)) {
+  explicit NumberItem(double v)
+      : QTableWidgetItem(std::isnan(v) ? QStringLiteral("\u2013") : QString::number(v, 'g', 6)) {
     setData(Qt::UserRole, v);
-    setToolTip(QString::number(v, 'g', 17));
+    setToolTip(std::isnan(v) ? QObject::tr("not applicable or not reached") : QString::number(v, 'g', 17));
   }
   bool operator<(const QTableWidgetItem& o) const override {
-    return data(Qt::UserRole).toDouble() < o.data(Qt::UserRole).toDouble();
+    const double a = data(Qt::UserRole).toDouble(), b = o.data(Qt::UserRole).toDouble();
+    if (std::isnan(a) || std::isnan(b)) return !std::isnan(a) && std::isnan(b);
+    return a < b;
   }
 };
 

@@ -6,6 +6,7 @@
 
 #include "control/controller_params.h"
 #include "control/reference.h"
+#include "model/runner.h"
 #include "ui/param_rows.h"
 
 namespace smc::ui {
@@ -79,7 +80,7 @@ QString difference_values(const model::Scenario& s, const model::Scenario& ref) 
 }
 
 model::Metrics metrics_of(const model::Scenario& s, const std::vector<model::Sample>& samples) {
-  model::MetricsSink m(static_cast<double>(s.gains.slot_phi_rad_per_s));
+  model::MetricsSink m = model::metrics_sink(s);
   for (const auto& x : samples) m.on_sample(x);
   m.finish();
   return m.metrics();

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "model/runner.h"
 #include "model/sinks.h"
 
 namespace smc::ui {
@@ -81,7 +82,7 @@ double SimWorker::wall_time_s() const {
 
 void SimWorker::thread_main(model::Scenario s, Pacing pacing) {
   const auto t0 = Clock::now();
-  model::MetricsSink metrics(static_cast<double>(s.gains.slot_phi_rad_per_s));  // as model::run_scenario
+  model::MetricsSink metrics = model::metrics_sink(s);  // as model::run_scenario
   RingSink ring(ring_, stop_);
   model::FanOutSink fan({&metrics, &ring});
   model::ClosedLoop loop(s);

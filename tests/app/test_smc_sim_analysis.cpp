@@ -127,6 +127,46 @@ class TestSmcSimAnalysis : public QObject {
     QCOMPARE(r.code, 2);
     QVERIFY2(r.err.contains("line 3"), qPrintable(r.err));
   }
+
+  void stepMetricsInRunJsonAndSummary() {
+    // A 1 rad step for Slotine's controller: the summary line and run.json carry the step metrics; a
+    // step run that settles is "tracked" although its error starts at the step (1 rad > 0.5 rad).
+    QTemporaryDir dir;
+    const QString out = dir.filePath("step");
+    const auto r = run_smc_sim({"run", "paper", "--controller", "slotine", "--set", "reference.ref_kind=step",
+                                "--set", "reference.step_t0_s=0.1", "--out", out});
+    QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+    QVERIFY2(r.out.contains("step response: rise (10-90 %)"), qPrintable(r.out));
+    QFile f(out + "/run.json");
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const auto doc = QJsonDocument::fromJson(f.readAll()).object();
+    QCOMPARE(doc["verdict"].toString(), QStringLiteral("tracked"));
+    const auto m = doc["metrics"].toObject();
+    for (const char* k :
+         {"step_rise_time_s", "step_overshoot_pct", "step_settling_time_s", "step_steady_error_rad"})
+      QVERIFY2(m[k].isDouble(), k);
+    QVERIFY(m["step_rise_time_s"].toDouble() > 0);
+    QVERIFY(m["step_settling_time_s"].toDouble() >= m["step_rise_time_s"].toDouble());
+    QVERIFY(std::abs(m["step_steady_error_rad"].toDouble()) < 0.02);  // within the 2 % band of 1 rad
+    // The paper's cos1 reference has no step: the keys are there, null (NaN), and nothing is printed.
+    const auto c = run_smc_sim({"run", "paper", "--out", dir.filePath("cos1")});
+    QCOMPARE(c.code, 0);
+    QVERIFY(!c.out.contains("step response"));
+    QFile g(dir.filePath("cos1") + "/run.json");
+    QVERIFY(g.open(QIODevice::ReadOnly));
+    const auto m2 = QJsonDocument::fromJson(g.readAll()).object()["metrics"].toObject();
+    QVERIFY(m2.contains("step_rise_time_s") && m2["step_rise_time_s"].isNull());
+  }
+
+  void stepThatDoesNotSettleIsReported() {
+    // The paper's HOSM gains move a 1 rad step too slowly to settle in 2 s: exit code 4, and why.
+    QTemporaryDir dir;
+    const auto r =
+        run_smc_sim({"run", "paper", "--set", "reference.ref_kind=step", "--out", dir.filePath("hosm")});
+    QCOMPARE(r.code, 4);
+    QVERIFY2(r.err.contains("did not settle within 2 %"), qPrintable(r.err));
+    QVERIFY(r.out.contains("rise (10-90 %) nan s"));
+  }
 };
 
 QTEST_GUILESS_MAIN(TestSmcSimAnalysis)

@@ -225,7 +225,9 @@ class TestTargetPanel : public QObject {
                                                                               .arg(b, 0, 'g', 17)));
         }
       for (const auto& f : smc::model::kMetricFields)
-        QVERIFY2(rec->metrics.*f.field == hw->metrics.*f.field, f.key);
+        QVERIFY2(rec->metrics.*f.field == hw->metrics.*f.field ||
+                     (std::isnan(rec->metrics.*f.field) && std::isnan(hw->metrics.*f.field)),
+                 f.key);  // the step metrics are NaN for the paper's reference
       QCOMPARE(rec->end_reason, hw->end_reason);
       w.runs()->remove(rec->id);
     }
