@@ -16,6 +16,8 @@ add_library(smc_ui STATIC
   run_list_model.cpp
   cursors.cpp
   metrics_table.cpp
+  display_units.cpp
+  spectrum_view.cpp
   plot_panels.cpp
   exporter.cpp
   session_io.cpp
@@ -23,6 +25,7 @@ add_library(smc_ui STATIC
   main_window.cpp
   main_window_runs.cpp
   main_window_edit.cpp
+  main_window_analysis.cpp
   telemetry_samples.cpp
   target_run_source.cpp
   target_panel.cpp
@@ -30,6 +33,8 @@ add_library(smc_ui STATIC
 )
 smc_layer_library(smc_ui)
 target_link_libraries(smc_ui
-  PRIVATE Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 nlohmann_json::nlohmann_json Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings)
+  PRIVATE Qt6::Widgets Qt6::Concurrent QCustomPlotQt6::QCustomPlotQt6 nlohmann_json::nlohmann_json Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings)
 # Development: the Presets menu finds the source tree's scenarios when not installed (ui/presets.h).
 target_compile_definitions(smc_ui PRIVATE SMC_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
+# Help > About names the version and the build.
+target_compile_definitions(smc_ui PRIVATE SMC_VERSION="${PROJECT_VERSION}" SMC_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

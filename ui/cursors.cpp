@@ -79,6 +79,12 @@ void CursorPanel::set_cursor(int which, double t) {
   (which == 0 ? a_ : b_)->setValue(t);
 }
 
+void CursorPanel::set_display_units(const DisplayUnits& units) {
+  units_ = units;
+  sized_rows_ = static_cast<std::size_t>(-1);  // the texts' widths change: resize the columns
+  refresh();
+}
+
 void CursorPanel::refresh() {
   const double dt = t_b() - t_a();
   delta_->setText(
@@ -89,12 +95,14 @@ void CursorPanel::refresh() {
   table_->setRowCount(static_cast<int>(rows.size()));
   for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
     const auto& r = rows[static_cast<std::size_t>(i)];
-    const QString cells[] = {r.run, r.trace, QString::number(r.a, 'g', 4), QString::number(r.b, 'g', 4),
-                             QString::number(r.delta, 'g', 4)};
+    const double k = units_.label_factor(r.trace);
+    const double values[] = {k * r.a, k * r.b, k * r.delta};
+    const QString cells[] = {r.run, units_.label(r.trace), QString::number(values[0], 'g', 4),
+                             QString::number(values[1], 'g', 4), QString::number(values[2], 'g', 4)};
     for (int c = 0; c < 5; ++c) {
       auto* item = new QTableWidgetItem(cells[c]);
       if (c >= 2) {
-        const double v = c == 2 ? r.a : c == 3 ? r.b : r.delta;
+        const double v = values[c - 2];
         item->setData(Qt::UserRole, v);
         item->setToolTip(QString::number(v, 'g', 17));
       }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/sample.h"
+#include "ui/display_units.h"
 #include "ui/stacked_plot.h"
 
 class QDoubleSpinBox;
@@ -36,6 +37,8 @@ class CursorPanel : public QWidget {
   double t_a() const;
   double t_b() const;
   void set_cursor(int which, double t);
+  /// The table's traces and values in these units (cursor_rows() stays SI).
+  void set_display_units(const DisplayUnits& units);
   void refresh();
   QTableWidget* table() const { return table_; }
   QLabel* deltaLabel() const { return delta_; }  ///< "Δt = B - A = 0.325 s, 1/Δt = 3.077 Hz"
@@ -51,6 +54,7 @@ class CursorPanel : public QWidget {
   QTableWidget* table_;
   QLabel* delta_;
   std::size_t sized_rows_ = 0;
+  DisplayUnits units_;
 };
 
 }  // namespace smc::ui

@@ -25,21 +25,36 @@ QString write_file_atomic(const QString& path, const QByteArray& bytes) {
   return {};
 }
 
-QByteArray samples_csv(const std::vector<model::Sample>& samples, TimeRange range) {
-  std::string out = model::sample_csv_header() + '\n';
+QByteArray samples_csv(const std::vector<model::Sample>& samples, TimeRange range, const DisplayUnits& units) {
+  std::string out;
+  if (units == DisplayUnits{}) {
+    out = model::sample_csv_header();
+  } else {
+    io::CsvWriter h(out);
+    for (const auto& c : model::kSampleColumns)
+      h.field(std::string(c.name) + " [" + units.unit(QString::fromUtf8(c.unit)).toStdString() + "]");
+    h.field("flags [-]");
+  }
+  out += '\n';
+  double factor[std::size(model::kSampleColumns)];
+  for (std::size_t k = 0; k < std::size(model::kSampleColumns); ++k)
+    factor[k] = units.factor(QString::fromUtf8(model::kSampleColumns[k].unit));
   out.reserve(samples.size() * std::size(model::kSampleColumns) * 20);
   io::CsvWriter w(out);
   for (const auto& s : samples) {
     if (!range.contains(s.t_s)) continue;
-    for (const auto& c : model::kSampleColumns) w.number(s.*(c.field));
+    for (std::size_t k = 0; k < std::size(model::kSampleColumns); ++k) {
+      const double v = s.*(model::kSampleColumns[k].field);
+      w.number(factor[k] == 1.0 ? v : factor[k] * v);
+    }
     w.integer(std::uint64_t{s.flags});
     w.end_row();
   }
   return QByteArray::fromStdString(out);
 }
 
-QString export_csv(const Run& run, const QString& path, TimeRange range) {
-  return write_file_atomic(path, samples_csv(run.samples, range));
+QString export_csv(const Run& run, const QString& path, TimeRange range, const DisplayUnits& units) {
+  return write_file_atomic(path, samples_csv(run.samples, range, units));
 }
 
 QString export_mat(const Run& run, const QString& path, TimeRange range) {

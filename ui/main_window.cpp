@@ -68,6 +68,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   build_target();
   build_menus();
   build_edit_menu();
+  build_analysis();
 
   st_state_ = new QLabel(tr("idle"), this);
   st_sim_ = new QLabel(this);

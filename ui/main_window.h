@@ -9,6 +9,7 @@
 // toolbar and the status bar.
 #include <QMainWindow>
 
+#include "ui/display_units.h"
 #include "ui/exporter.h"
 #include "ui/run_list_model.h"
 #include "ui/session_io.h"
@@ -27,6 +28,7 @@ class PlotPanels;
 class MetricsTable;
 class CursorPanel;
 class TargetPanel;
+class SpectrumView;
 class RunFeed;
 class RecordingSource;
 
@@ -55,6 +57,19 @@ class MainWindow : public QMainWindow {
   QAction* autoRerunAction() const { return auto_rerun_; }
   QAction* visibleRangeAction() const { return visible_range_; }
   QMenu* presetsMenu() const { return presets_menu_; }
+  SpectrumView* spectrumView() const { return spectrum_; }
+  /// View > Units: angles in deg, speeds in rpm - in the plots, cursors, metrics, spectrum and CSV export.
+  const DisplayUnits& displayUnits() const { return units_; }
+  void set_display_units(const DisplayUnits& units);
+  QAction* degreesAction() const { return degrees_; }
+  QAction* rpmAction() const { return rpm_; }
+  QMenu* helpMenu() const { return help_menu_; }
+  /// Help > Keyboard shortcuts: every action's shortcut and the plots' mouse gestures, as text rows.
+  QStringList shortcut_list() const;
+  /// Help > About: version, Qt (built with / running), build type and compiler.
+  QString about_text() const;
+  /// What eq. 8's verdict means for a user (the Scenario dock's "What's this?" and Help).
+  static QString eq8_explanation();
   void rebuild_presets_menu();  ///< lists resources/scenarios (ui/presets.h); one action per file
   bool running() const { return sims_->running(); }
   void set_pacing(Pacing p);
@@ -108,6 +123,8 @@ class MainWindow : public QMainWindow {
   void build_edit_menu();  ///< main_window_edit.cpp: undo / redo of gain edits and Clear
   void record_edit();      ///< a committed editor change -> an undo command
   void build_target();     ///< the Target dock, its menu and its wiring to the run list and plots
+  /// main_window_analysis.cpp: the Spectrum dock, View > Units, the Help menu.
+  void build_analysis();
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
   void on_finished(int id, const RunEnd& end);
   void on_scenario_changed();
@@ -154,6 +171,11 @@ class MainWindow : public QMainWindow {
 
  private:
   QString last_error_;
+  SpectrumView* spectrum_ = nullptr;
+  DisplayUnits units_;
+  QAction* degrees_ = nullptr;
+  QAction* rpm_ = nullptr;
+  QMenu* help_menu_ = nullptr;
   QUndoStack* undo_ = nullptr;
   model::Scenario last_committed_;  ///< the editor's scenario at the last commit (undo's "before")
   bool applying_undo_ = false;

@@ -149,7 +149,7 @@ TimeRange MainWindow::export_range() const {
 
 QString MainWindow::export_csv(int id, const QString& path) {
   const Run* r = runs_.find(id);
-  return r ? ui::export_csv(*r, path, export_range()) : tr("no such run");
+  return r ? ui::export_csv(*r, path, export_range(), units_) : tr("no such run");
 }
 
 QString MainWindow::export_mat(int id, const QString& path) {
@@ -171,7 +171,7 @@ QString MainWindow::export_all(const QString& dir) {
         d.filePath(QStringLiteral("run%1-%2")
                        .arg(r->id)
                        .arg(QString::fromUtf8(control::controller_name(r->scenario.controller))));
-    if (QString e = ui::export_csv(*r, base + ".csv", export_range()); !e.isEmpty()) return e;
+    if (QString e = ui::export_csv(*r, base + ".csv", export_range(), units_); !e.isEmpty()) return e;
     if (QString e = ui::export_mat(*r, base + ".mat", export_range()); !e.isEmpty()) return e;
   }
   plots_->refresh_all();

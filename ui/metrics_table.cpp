@@ -35,15 +35,24 @@ class NumberItem : public QTableWidgetItem {
 MetricsTable::MetricsTable(QWidget* parent) : QTableWidget(parent) {
   setObjectName("metricsTable");
   setColumnCount(1 + static_cast<int>(std::size(model::kMetricFields)));
-  QStringList headers{tr("Run")};
-  for (const auto& f : model::kMetricFields)
-    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label), QString::fromUtf8(f.unit));
-  setHorizontalHeaderLabels(headers);
-  for (int c = 1; c < columnCount(); ++c)
-    horizontalHeaderItem(c)->setToolTip(QString::fromUtf8(model::kMetricFields[c - 1].key));
+  set_headers();
   setEditTriggers(NoEditTriggers);
   setSortingEnabled(true);
   verticalHeader()->hide();
+}
+
+void MetricsTable::set_headers() {
+  QStringList headers{tr("Run")};
+  for (const auto& f : model::kMetricFields)
+    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label), units_.unit(QString::fromUtf8(f.unit)));
+  setHorizontalHeaderLabels(headers);
+  for (int c = 1; c < columnCount(); ++c)
+    horizontalHeaderItem(c)->setToolTip(QString::fromUtf8(model::kMetricFields[c - 1].key));
+}
+
+void MetricsTable::set_display_units(const DisplayUnits& units) {
+  units_ = units;
+  set_headers();
 }
 
 void MetricsTable::refresh(const RunListModel& runs) {
@@ -71,8 +80,10 @@ void MetricsTable::refresh(const RunListModel& runs) {
       name->setToolTip(tr("This run did not complete: its metrics cover only the part that ran"));
     }
     setItem(row, 0, name);
-    for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c)
-      setItem(row, c + 1, new NumberItem(r->metrics.*(model::kMetricFields[c].field)));
+    for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c) {
+      const auto& f = model::kMetricFields[c];
+      setItem(row, c + 1, new NumberItem(units_.factor(QString::fromUtf8(f.unit)) * (r->metrics.*(f.field))));
+    }
   }
   setSortingEnabled(true);
   resizeColumnsToContents();

@@ -4,6 +4,11 @@ namespace smc::ui {
 
 using model::Sample;
 
+namespace {
+const char* const kPhaseX = QT_TRANSLATE_NOOP("PlotPanels", "s [rad/s]");
+const char* const kPhaseY = QT_TRANSLATE_NOOP("PlotPanels", "ds/dt [rad/s^2]");
+}  // namespace
+
 std::vector<TraceDef> PlotPanels::main_traces() {
   return {{"theta_err [rad]", &Sample::theta_err_rad},
           {"omega_err [rad/s]", &Sample::omega_err_rad_per_s},
@@ -42,8 +47,8 @@ PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
   phase_ = new QCustomPlot(this);
   phase_->setObjectName("phaseFigure");
   phase_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
-  phase_->xAxis->setLabel(tr("s [rad/s]"));
-  phase_->yAxis->setLabel(tr("ds/dt [rad/s^2]"));
+  phase_->xAxis->setLabel(tr(kPhaseX));
+  phase_->yAxis->setLabel(tr(kPhaseY));
   phase_->legend->setVisible(true);
   phase_->legend->setFont(QFont(font().family(), 7));
   phase_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
@@ -245,6 +250,13 @@ void PlotPanels::replot_queued() {
 
 QCustomPlot* PlotPanels::current_plot() const {
   return qobject_cast<QCustomPlot*>(currentWidget());
+}
+
+void PlotPanels::set_display_units(const DisplayUnits& units) {
+  for (auto* f : figures_) f->set_display_units(units);
+  set_axis_display(phase_->xAxis, units.label(tr(kPhaseX)), units.label_factor(tr(kPhaseX)));
+  set_axis_display(phase_->yAxis, units.label(tr(kPhaseY)), units.label_factor(tr(kPhaseY)));
+  replot_queued();  // the hidden figures when shown
 }
 
 }  // namespace smc::ui

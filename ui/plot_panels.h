@@ -31,6 +31,8 @@ class PlotPanels : public QTabWidget {
   void clear();
 
   void set_phi(double phi_rad_per_s) { main_->set_band(3, phi_rad_per_s); }
+  /// Every figure's axes in display units (ui/display_units.h); the time axis stays in s.
+  void set_display_units(const DisplayUnits& units);
   void set_cursors(double t_a, double t_b);
   void set_frozen(bool frozen) { frozen_ = frozen; }
   bool frozen() const { return frozen_; }

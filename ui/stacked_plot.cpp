@@ -311,4 +311,10 @@ void StackedPlot::set_cursors(double t_a, double t_b) {
   }
 }
 
+void StackedPlot::set_display_units(const DisplayUnits& units) {
+  for (std::size_t k = 0; k < panels_.size(); ++k)
+    set_axis_display(rects_[k]->axis(QCPAxis::atLeft), units.label(panels_[k].y_label),
+                     units.label_factor(panels_[k].y_label));
+}
+
 }  // namespace smc::ui

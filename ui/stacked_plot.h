@@ -17,6 +17,7 @@
 
 #include "model/sample.h"
 #include "ui/decimation.h"
+#include "ui/display_units.h"
 
 namespace smc::ui {
 
@@ -70,6 +71,8 @@ class StackedPlot : public QCustomPlot {
   void set_band(int k, double half_width);
   /// Cursor lines at t_a, t_b in every panel (NaN hides a cursor).
   void set_cursors(double t_a, double t_b);
+  /// The y axes' labels and tick values in display units (the data stays SI; ui/display_units.h).
+  void set_display_units(const DisplayUnits& units);
 
  signals:
   void xRangeChanged(const QCPRange& r);
