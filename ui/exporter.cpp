@@ -25,7 +25,8 @@ QString write_file_atomic(const QString& path, const QByteArray& bytes) {
   return {};
 }
 
-QByteArray samples_csv(const std::vector<model::Sample>& samples, TimeRange range, const DisplayUnits& units) {
+QByteArray samples_csv(const std::vector<model::Sample>& samples, TimeRange range,
+                       const DisplayUnits& units) {
   std::string out;
   if (units == DisplayUnits{}) {
     out = model::sample_csv_header();

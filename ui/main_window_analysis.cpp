@@ -53,7 +53,8 @@ QString MainWindow::eq8_explanation() {
   return tr(
       "<b>Eq. 8: the super-twisting gain condition</b><p>Eq. 8 of the paper is a <i>sufficient</i> "
       "condition on W and &lambda; for the super-twisting controller (HOSM) to drive s to 0 in finite time, "
-      "for any disturbance within worst-case bounds &Phi; (the rate of the disturbance) and &Gamma;<sub>m</sub>, "
+      "for any disturbance within worst-case bounds &Phi; (the rate of the disturbance) and "
+      "&Gamma;<sub>m</sub>, "
       "&Gamma;<sub>M</sub> (the control gain), which the workbench estimates from the model.</p>"
       "<p><b>\"holds\"</b>: convergence is guaranteed for disturbances within those bounds.<br>"
       "<b>\"fails\"</b>: no guarantee - <i>not</i> a fault. The bounds are worst cases (a friction reversal "
@@ -122,7 +123,7 @@ void MainWindow::build_analysis() {
   connect(plots_->main_figure(), &StackedPlot::xRangeChanged, spectrum_,
           [this](const QCPRange& r) { spectrum_->set_time_range(r.lower, r.upper); });
   connect(&runs_, &RunListModel::runChanged, spectrum_, &SpectrumView::schedule);  // also on completion
-  connect(&runs_, &RunListModel::runAdded, spectrum_, &SpectrumView::schedule);  // recordings, sessions
+  connect(&runs_, &RunListModel::runAdded, spectrum_, &SpectrumView::schedule);    // recordings, sessions
   connect(&runs_, &RunListModel::rowsRemoved, spectrum_, &SpectrumView::schedule);
   const auto x = plots_->main_figure()->x_range();
   spectrum_->set_time_range(x.lower, x.upper);
@@ -137,7 +138,8 @@ void MainWindow::build_analysis() {
   degrees_ = units->addAction(tr("Angles in degrees"));
   degrees_->setObjectName("unitsDegrees");
   degrees_->setCheckable(true);
-  degrees_->setToolTip(tr("Show angles in deg instead of rad (plots, cursors, metrics, spectrum, CSV export)"));
+  degrees_->setToolTip(
+      tr("Show angles in deg instead of rad (plots, cursors, metrics, spectrum, CSV export)"));
   rpm_ = units->addAction(tr("Speeds in rpm"));
   rpm_->setObjectName("unitsRpm");
   rpm_->setCheckable(true);
@@ -147,7 +149,8 @@ void MainWindow::build_analysis() {
   connect(rpm_, &QAction::toggled, this, toggled);
   if (use_settings_) {
     QSettings st;
-    const DisplayUnits saved{st.value("units/degrees", false).toBool(), st.value("units/rpm", false).toBool()};
+    const DisplayUnits saved{st.value("units/degrees", false).toBool(),
+                             st.value("units/rpm", false).toBool()};
     if (saved != DisplayUnits{}) set_display_units(saved);
   }
 

@@ -44,7 +44,8 @@ MetricsTable::MetricsTable(QWidget* parent) : QTableWidget(parent) {
 void MetricsTable::set_headers() {
   QStringList headers{tr("Run")};
   for (const auto& f : model::kMetricFields)
-    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label), units_.unit(QString::fromUtf8(f.unit)));
+    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label),
+                                             units_.unit(QString::fromUtf8(f.unit)));
   setHorizontalHeaderLabels(headers);
   for (int c = 1; c < columnCount(); ++c)
     horizontalHeaderItem(c)->setToolTip(QString::fromUtf8(model::kMetricFields[c - 1].key));

@@ -45,7 +45,8 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
   scale_ = new QComboBox(this);
   scale_->setObjectName("spectrumScale");
   scale_->addItems({tr("amplitude"), tr("PSD")});
-  scale_->setToolTip(tr("Amplitude [unit] (peak amplitude of a sinusoid) or power spectral density [unit^2/Hz]"));
+  scale_->setToolTip(
+      tr("Amplitude [unit] (peak amplitude of a sinusoid) or power spectral density [unit^2/Hz]"));
   log_x_ = new QCheckBox(tr("log f"), this);
   log_x_->setObjectName("spectrumLogF");
   log_y_ = new QCheckBox(tr("log y"), this);
@@ -58,8 +59,9 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
   floor_->setSuffix(" Hz");
   floor_->setValue(model::kDefaultPeakMinHz);
   floor_->setKeyboardTracking(false);
-  floor_->setToolTip(tr("The peak is searched at and above this frequency: above the reference's motion, "
-                        "so the peak of i*_qse is its chattering"));
+  floor_->setToolTip(
+      tr("The peak is searched at and above this frequency: above the reference's motion, "
+         "so the peak of i*_qse is its chattering"));
   row->addWidget(trace_);
   row->addWidget(window_);
   row->addWidget(scale_);
@@ -154,7 +156,8 @@ void SpectrumView::start() {
     const auto& s = r->samples;
     const auto lo = std::lower_bound(s.begin(), s.end(), t_lo_,
                                      [](const model::Sample& a, double t) { return a.t_s < t; });
-    auto hi = std::upper_bound(lo, s.end(), t_hi_, [](double t, const model::Sample& a) { return t < a.t_s; });
+    auto hi =
+        std::upper_bound(lo, s.end(), t_hi_, [](double t, const model::Sample& a) { return t < a.t_s; });
     const bool truncated = static_cast<std::size_t>(hi - lo) > kMaxSamples;
     if (truncated) hi = lo + static_cast<std::ptrdiff_t>(kMaxSamples);
     Input x{r->id, r->name, r->colour, {}, {}, truncated};
@@ -172,7 +175,8 @@ void SpectrumView::start() {
   watcher_.setFuture(QtConcurrent::run([in = std::move(in), window, floor_Hz, inf] {
     std::vector<Output> out;
     for (const auto& x : in)
-      out.push_back({x.id, x.name, x.colour, x.truncated, model::analyse_trace(x.t, x.x, -inf, inf, window, floor_Hz)});
+      out.push_back(
+          {x.id, x.name, x.colour, x.truncated, model::analyse_trace(x.t, x.x, -inf, inf, window, floor_Hz)});
     return out;
   }));
 }
@@ -186,8 +190,10 @@ void SpectrumView::apply_axes() {
   plot_->yAxis->setTicker(ly ? QSharedPointer<QCPAxisTicker>(new QCPAxisTickerLog)
                              : QSharedPointer<QCPAxisTicker>(new QCPAxisTicker));
   const auto all = traces();
-  const QString unit = units_.unit(label_unit(all[static_cast<std::size_t>(std::max(0, trace_->currentIndex()))].label));
-  plot_->yAxis->setLabel(scale_->currentIndex() == 1 ? tr("PSD [%1^2/Hz]").arg(unit) : tr("amplitude [%1]").arg(unit));
+  const QString unit =
+      units_.unit(label_unit(all[static_cast<std::size_t>(std::max(0, trace_->currentIndex()))].label));
+  plot_->yAxis->setLabel(scale_->currentIndex() == 1 ? tr("PSD [%1^2/Hz]").arg(unit)
+                                                     : tr("amplitude [%1]").arg(unit));
   table_->setHorizontalHeaderLabels({tr("Run"), tr("peak [Hz]"), tr("amplitude [%1]").arg(unit)});
 }
 
@@ -242,7 +248,8 @@ void SpectrumView::show_results(const std::vector<Output>& out) {
       auto* m = plot_->addGraph();  // the peak's marker, on the amplitude it reads
       m->setLineStyle(QCPGraph::lsNone);
       m->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCircle, o.colour, 7));
-      const std::size_t bin = static_cast<std::size_t>(std::lround(p.f_Hz / s.fs_Hz * static_cast<double>(s.n_fft)));
+      const std::size_t bin =
+          static_cast<std::size_t>(std::lround(p.f_Hz / s.fs_Hz * static_cast<double>(s.n_fft)));
       const double at = psd ? s.psd[std::min(bin, s.psd.size() - 1)] : p.amplitude;
       m->addData(p.f_Hz, ly ? std::max(at, y_floor) : at);
     }

@@ -42,3 +42,7 @@ smc_add_test(test_ui_session_compact SOURCES test_session_compact.cpp
              LIBS ${SMC_UI_TEST_LIBS} nlohmann_json::nlohmann_json)
 target_compile_definitions(test_ui_session_compact PRIVATE
   SMC_SESSION_V1_FILE="${CMAKE_CURRENT_SOURCE_DIR}/data/session-v1.smcsession")
+# The analysis (issue 13): Spectrum dock, display units, step metrics in the table, Help menu.
+smc_add_test(test_ui_analysis SOURCES test_analysis.cpp LIBS ${SMC_UI_TEST_LIBS})
+target_compile_definitions(test_ui_analysis PRIVATE SMC_VERSION="${PROJECT_VERSION}")
+set_tests_properties(test_ui_analysis PROPERTIES LABELS threaded)  # the spectrum on the thread pool
