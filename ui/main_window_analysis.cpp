@@ -10,6 +10,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QScrollArea>
 #include <QSettings>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -116,7 +117,13 @@ void MainWindow::build_analysis() {
   auto* sd = new QDockWidget(tr("Spectrum"), this);
   sd->setObjectName("spectrumDock");
   spectrum_ = new SpectrumView(runs_, sd);
-  sd->setWidget(spectrum_);
+  // In a scroll area: the dock shares the bottom area with the metrics and must not make it taller
+  // (the plots above keep their height).
+  auto* scroll = new QScrollArea(sd);
+  scroll->setWidget(spectrum_);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  sd->setWidget(scroll);
   addDockWidget(Qt::BottomDockWidgetArea, sd);
   if (auto* md = findChild<QDockWidget*>("metricsDock")) tabifyDockWidget(md, sd);
   if (auto* md = findChild<QDockWidget*>("metricsDock")) md->raise();

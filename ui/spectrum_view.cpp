@@ -75,7 +75,7 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
   plot_ = new QCustomPlot(this);
   plot_->setObjectName("spectrumPlot");
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
-  plot_->setMinimumHeight(120);
+  plot_->setMinimumHeight(100);
   plot_->xAxis->setLabel(tr("f [Hz]"));
   body->addWidget(plot_, 3);
   auto* side = new QVBoxLayout;

@@ -55,6 +55,8 @@ class SpectrumView : public QWidget {
     std::size_t samples;
   };
   const std::vector<RunPeak>& peaks() const { return peaks_; }
+  /// Small: the dock shares the bottom area with the metrics, and the plots above keep their height.
+  QSize sizeHint() const override { return {480, 120}; }
   QCustomPlot* plot() const { return plot_; }
   QComboBox* traceBox() const { return trace_; }
   QComboBox* windowBox() const { return window_; }
