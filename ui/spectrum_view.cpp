@@ -96,6 +96,7 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
   debounce_.setInterval(150);
   connect(&debounce_, &QTimer::timeout, this, &SpectrumView::start);
   connect(&watcher_, &QFutureWatcher<std::vector<Output>>::finished, this, [this] {
+    computing_ = false;
     show_results(watcher_.result());
     if (again_) {
       again_ = false;
@@ -133,7 +134,7 @@ void SpectrumView::schedule() {
 }
 
 bool SpectrumView::busy() const {
-  return debounce_.isActive() || watcher_.isRunning() || again_;
+  return debounce_.isActive() || computing_ || again_;
 }
 
 void SpectrumView::showEvent(QShowEvent* e) {
@@ -143,7 +144,7 @@ void SpectrumView::showEvent(QShowEvent* e) {
 
 void SpectrumView::start() {
   if (!isVisible()) return;  // a hidden dock computes nothing; showEvent() schedules it
-  if (watcher_.isRunning()) {
+  if (computing_) {
     again_ = true;
     return;
   }
@@ -172,6 +173,7 @@ void SpectrumView::start() {
   const auto window = static_cast<model::Window>(std::max(0, window_->currentIndex()));
   const double floor_Hz = floor_->value();
   const double inf = std::numeric_limits<double>::infinity();
+  computing_ = true;
   watcher_.setFuture(QtConcurrent::run([in = std::move(in), window, floor_Hz, inf] {
     std::vector<Output> out;
     for (const auto& x : in)

@@ -102,6 +102,9 @@ class SpectrumView : public QWidget {
   QLabel* note_;
   QTimer debounce_;
   QFutureWatcher<std::vector<Output>> watcher_;
+  // From start() until its results are shown: the future stops running before its finished() signal
+  // reaches this thread, so isRunning() alone would report a result not yet shown.
+  bool computing_ = false;
   bool again_ = false;  ///< inputs changed while computing
   std::vector<RunPeak> peaks_;
 };
