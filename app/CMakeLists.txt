@@ -10,6 +10,7 @@ add_executable(smc-sim
   cli_identify.cpp
   cli_tune.cpp
   cli_sweep.cpp
+  cli_spectrum.cpp
   scenario_args.cpp
 )
 target_link_libraries(smc-sim PRIVATE smc_identify smc_model smc_control smc_io nlohmann_json::nlohmann_json CLI11::CLI11 smc_warnings)

@@ -2,6 +2,7 @@
 // Subcommands of smc-sim. Each registers its options on the CLI11 app and returns a runner that is
 // called after parsing; runners return the process exit code and write errors to stderr.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@ void add_tune_command(CLI::App& app, Runner& runner);
 void print_eq8_check(const model::Scenario& s, double gamma_uncertainty);
 /// `sweep`, `merge` and `robust` (app/cli_sweep.cpp).
 void add_sweep_commands(CLI::App& app, Runner& runner);
+void add_spectrum_command(CLI::App& app, Runner& runner);
 
 /// Applies "key=value" overrides to the plant; returns false (after printing why) on any error.
 bool apply_plant_overrides(model::PlantParams& p, const std::vector<std::string>& sets);

@@ -18,9 +18,10 @@
 #include "model/sinks.h"
 
 namespace smc::app {
-namespace {
 
 using io::write_file_atomic;
+
+namespace {
 
 // Bytes of samples.csv per sample, for the free-space check: the paper run writes 301, a 600 s run
 // 306 (26 columns of up to 17 significant digits); 10 % more, for values with longer exponents.
@@ -98,6 +99,14 @@ int run_run(const RunOptions& o) {
       "%.3g s simulated in %.3g s\n",
       s->name.c_str(), control::controller_name(s->controller), model::load_condition_name(condition), status,
       m.theta_err_max_rad, m.omega_err_max_rad_per_s, m.i_qse_ref_max_A, report.simulated_s, report.wall_s);
+  if (model::step_move(s->reference)) {
+    // NaN (not reached) prints as "nan": the run ended before the response got there.
+    std::printf(
+        "step response: rise (10-90 %%) %.4g s, overshoot %.4g %%, settling (%g %%) %.4g s, "
+        "steady-state error %.4g rad\n",
+        m.step_rise_time_s, m.step_overshoot_pct, 100 * model::kSettlingBand, m.step_settling_time_s,
+        m.step_steady_error_rad);
+  }
   if (!report.verdict.empty()) {
     std::cerr << (report.outcome.fault ? "error: " : "warning: ") << report.verdict << "\n";
     return report.outcome.fault ? 3 : 4;

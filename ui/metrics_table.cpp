@@ -5,6 +5,7 @@
 #include <QFont>
 #include <QHeaderView>
 #include <QKeyEvent>
+#include <cmath>
 #include <optional>
 
 #include "model/metrics.h"
@@ -13,14 +14,19 @@
 namespace smc::ui {
 namespace {
 
+// NaN (a metric that does not apply, e.g. the step metrics of a cos1 run) shows as a dash and sorts
+// after every number (a strict weak order for the sort).
 class NumberItem : public QTableWidgetItem {
  public:
-  explicit NumberItem(double v) : QTableWidgetItem(QString::number(v, 'g', 6)) {
+  explicit NumberItem(double v)
+      : QTableWidgetItem(std::isnan(v) ? QStringLiteral("\u2013") : QString::number(v, 'g', 6)) {
     setData(Qt::UserRole, v);
-    setToolTip(QString::number(v, 'g', 17));
+    setToolTip(std::isnan(v) ? QObject::tr("not applicable or not reached") : QString::number(v, 'g', 17));
   }
   bool operator<(const QTableWidgetItem& o) const override {
-    return data(Qt::UserRole).toDouble() < o.data(Qt::UserRole).toDouble();
+    const double a = data(Qt::UserRole).toDouble(), b = o.data(Qt::UserRole).toDouble();
+    if (std::isnan(a) || std::isnan(b)) return !std::isnan(a) && std::isnan(b);
+    return a < b;
   }
 };
 
@@ -29,15 +35,25 @@ class NumberItem : public QTableWidgetItem {
 MetricsTable::MetricsTable(QWidget* parent) : QTableWidget(parent) {
   setObjectName("metricsTable");
   setColumnCount(1 + static_cast<int>(std::size(model::kMetricFields)));
-  QStringList headers{tr("Run")};
-  for (const auto& f : model::kMetricFields)
-    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label), QString::fromUtf8(f.unit));
-  setHorizontalHeaderLabels(headers);
-  for (int c = 1; c < columnCount(); ++c)
-    horizontalHeaderItem(c)->setToolTip(QString::fromUtf8(model::kMetricFields[c - 1].key));
+  set_headers();
   setEditTriggers(NoEditTriggers);
   setSortingEnabled(true);
   verticalHeader()->hide();
+}
+
+void MetricsTable::set_headers() {
+  QStringList headers{tr("Run")};
+  for (const auto& f : model::kMetricFields)
+    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label),
+                                             units_.unit(QString::fromUtf8(f.unit)));
+  setHorizontalHeaderLabels(headers);
+  for (int c = 1; c < columnCount(); ++c)
+    horizontalHeaderItem(c)->setToolTip(QString::fromUtf8(model::kMetricFields[c - 1].key));
+}
+
+void MetricsTable::set_display_units(const DisplayUnits& units) {
+  units_ = units;
+  set_headers();
 }
 
 void MetricsTable::refresh(const RunListModel& runs) {
@@ -65,8 +81,10 @@ void MetricsTable::refresh(const RunListModel& runs) {
       name->setToolTip(tr("This run did not complete: its metrics cover only the part that ran"));
     }
     setItem(row, 0, name);
-    for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c)
-      setItem(row, c + 1, new NumberItem(r->metrics.*(model::kMetricFields[c].field)));
+    for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c) {
+      const auto& f = model::kMetricFields[c];
+      setItem(row, c + 1, new NumberItem(units_.factor(QString::fromUtf8(f.unit)) * (r->metrics.*(f.field))));
+    }
   }
   setSortingEnabled(true);
   resizeColumnsToContents();

@@ -34,3 +34,7 @@ smc_add_test(test_smc_sim_sweep SOURCES test_smc_sim_sweep.cpp LIBS Qt6::Core)
 target_compile_definitions(test_smc_sim_sweep PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
 add_dependencies(test_smc_sim_sweep smc-sim)
 set_tests_properties(test_smc_sim_sweep PROPERTIES LABELS threaded)
+# smc-sim's analysis: spectrum and step-response metrics (issue 13).
+smc_add_test(test_smc_sim_analysis SOURCES test_smc_sim_analysis.cpp LIBS Qt6::Core)
+target_compile_definitions(test_smc_sim_analysis PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
+add_dependencies(test_smc_sim_analysis smc-sim)

@@ -36,3 +36,5 @@ set_tests_properties(test_cmaes test_tune PROPERTIES LABELS threaded)
 smc_add_test(test_sweep_spec SOURCES test_sweep_spec.cpp LIBS smc_model smc_control nlohmann_json::nlohmann_json)
 target_compile_definitions(test_sweep_spec PRIVATE SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios"
                            SMC_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/resources/sweeps")
+smc_add_test(test_spectrum SOURCES test_spectrum.cpp LIBS smc_model)
+smc_add_test(test_step_metrics SOURCES test_step_metrics.cpp LIBS smc_model smc_control)
