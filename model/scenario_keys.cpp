@@ -11,14 +11,22 @@ namespace {
 template <class S, class F>
 decltype(auto) with_group(S& s, ScenarioGroup g, F&& f) {
   switch (g) {
-    case ScenarioGroup::plant: return f(plant_param_table(), s.plant);
-    case ScenarioGroup::inverter: return f(inverter_param_table(), s.inverter);
-    case ScenarioGroup::sensors: return f(sensor_param_table(), s.sensors);
-    case ScenarioGroup::load: return f(load_param_table(), s.load);
-    case ScenarioGroup::drive: return f(control::drive_param_table(), s.drive);
-    case ScenarioGroup::gains: return f(control::controller_gain_table(), s.gains);
-    case ScenarioGroup::reference: return f(control::reference_param_table(), s.reference);
-    case ScenarioGroup::sim: break;
+    case ScenarioGroup::plant:
+      return f(plant_param_table(), s.plant);
+    case ScenarioGroup::inverter:
+      return f(inverter_param_table(), s.inverter);
+    case ScenarioGroup::sensors:
+      return f(sensor_param_table(), s.sensors);
+    case ScenarioGroup::load:
+      return f(load_param_table(), s.load);
+    case ScenarioGroup::drive:
+      return f(control::drive_param_table(), s.drive);
+    case ScenarioGroup::gains:
+      return f(control::controller_gain_table(), s.gains);
+    case ScenarioGroup::reference:
+      return f(control::reference_param_table(), s.reference);
+    case ScenarioGroup::sim:
+      break;
   }
   return f(sim_param_table(), s.sim);
 }
@@ -54,9 +62,21 @@ std::variant<ScenarioKey, std::string> resolve_scenario_key(std::string_view pat
   return "unknown group '" + std::string(group) + "' in " + std::string(path) + " (groups: " + groups + ")";
 }
 
+std::vector<ScenarioKey> all_scenario_keys() {
+  std::vector<ScenarioKey> keys;
+  const Scenario probe;
+  for (std::size_t gi = 0; gi < kScenarioGroupCount; ++gi)
+    with_group(probe, static_cast<ScenarioGroup>(gi), [&](auto table, const auto&) {
+      for (std::size_t r = 0; r < table.size(); ++r)
+        keys.push_back(ScenarioKey{static_cast<ScenarioGroup>(gi), r, &table[r].spec});
+    });
+  return keys;
+}
+
 double get_scenario_value(const Scenario& s, const ScenarioKey& key) {
-  return with_group(s, key.group,
-                    [&](auto table, const auto& g) { return static_cast<double>(g.*(table[key.row].field)); });
+  return with_group(s, key.group, [&](auto table, const auto& g) {
+    return static_cast<double>(g.*(table[key.row].field));
+  });
 }
 
 std::optional<std::string> set_scenario_value(Scenario& s, const ScenarioKey& key, double value) {

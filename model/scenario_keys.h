@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 #include "control/param_spec.h"
 #include "model/scenario.h"
@@ -21,22 +22,28 @@
 namespace smc::model {
 
 enum class ScenarioGroup { plant, inverter, sensors, load, drive, gains, reference, sim };
-inline constexpr const char* kScenarioGroupNames[] = {"plant", "inverter",  "sensors", "load",
-                                                      "drive", "gains",     "reference", "sim"};
+inline constexpr const char* kScenarioGroupNames[] = {"plant", "inverter", "sensors",   "load",
+                                                      "drive", "gains",    "reference", "sim"};
 inline constexpr std::size_t kScenarioGroupCount = 8;
 
 struct ScenarioKey {
   ScenarioGroup group = ScenarioGroup::plant;
-  std::size_t row = 0;                        ///< index in the group's table
+  std::size_t row = 0;                       ///< index in the group's table
   const control::ParamSpec* spec = nullptr;  ///< the row's spec (key, range, names)
 
   /// "gains.hosm_W"
   std::string path() const;
-  bool is_load_condition() const { return group == ScenarioGroup::load && std::string_view(spec->key) == "condition"; }
+  bool is_load_condition() const {
+    return group == ScenarioGroup::load && std::string_view(spec->key) == "condition";
+  }
 };
 
 /// Resolves "group.key"; the error names the path and lists the groups, or the group's keys.
 std::variant<ScenarioKey, std::string> resolve_scenario_key(std::string_view path);
+
+/// Every parameter, group by group in kScenarioGroupNames' order, each table's rows in order (what a
+/// user may pick as a sweep axis).
+std::vector<ScenarioKey> all_scenario_keys();
 
 /// The parameter's value in `s` (as a double).
 double get_scenario_value(const Scenario& s, const ScenarioKey& key);

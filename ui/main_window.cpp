@@ -66,6 +66,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   build_actions();
   build_docks();
   build_target();
+  build_sweep();
   build_menus();
   build_edit_menu();
 

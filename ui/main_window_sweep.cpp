@@ -1,0 +1,28 @@
+// The Sweep dock in the window (issue 12 section 4): created here, tabbed with the Target dock, listed
+// in the View menu; a clicked point's scenario is simulated with samples through the window's queue
+// like any other run (SimQueue -> RunFeed).
+#include <QDockWidget>
+#include <QScrollArea>
+
+#include "ui/main_window.h"
+#include "ui/scenario_panel.h"
+#include "ui/sweep_dock.h"
+
+namespace smc::ui {
+
+void MainWindow::build_sweep() {
+  auto* dock = new QDockWidget(tr("Sweep"), this);
+  dock->setObjectName("sweepDock");
+  auto* sweep = new SweepDock([this] { return panel_->scenario(); }, dock);
+  auto* scroll = new QScrollArea(dock);
+  scroll->setWidget(sweep);
+  scroll->setWidgetResizable(true);
+  dock->setWidget(scroll);
+  addDockWidget(Qt::RightDockWidgetArea, dock);
+  if (auto* target = findChild<QDockWidget*>("targetDock")) tabifyDockWidget(target, dock);
+  dock->hide();  // opened from View > Sweep
+  connect(sweep, &SweepDock::openRun, this,
+          [this](const model::Scenario& s, const QString& name) { start(s, false, name); });
+}
+
+}  // namespace smc::ui
