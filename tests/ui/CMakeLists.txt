@@ -42,3 +42,6 @@ smc_add_test(test_ui_session_compact SOURCES test_session_compact.cpp
              LIBS ${SMC_UI_TEST_LIBS} nlohmann_json::nlohmann_json)
 target_compile_definitions(test_ui_session_compact PRIVATE
   SMC_SESSION_V1_FILE="${CMAKE_CURRENT_SOURCE_DIR}/data/session-v1.smcsession")
+# The Sweep dock (issue 12 section 4): sweeps run on worker threads, their plots, cancel, points as runs.
+smc_add_test(test_ui_sweep_dock SOURCES test_sweep_dock.cpp LIBS ${SMC_UI_TEST_LIBS} nlohmann_json::nlohmann_json)
+set_tests_properties(test_ui_sweep_dock PROPERTIES LABELS threaded)
