@@ -7,6 +7,7 @@ add_executable(smc-sim
   cli_run.cpp
   cli_compare.cpp
   cli_check_gains.cpp
+  cli_tune.cpp
   cli_sweep.cpp
   scenario_args.cpp
 )

@@ -10,6 +10,7 @@
 #include "model/plant_sim.h"
 #include "model/scenario_schema.h"
 #include "model/sweep_spec.h"
+#include "model/tune_spec.h"
 
 namespace smc::app {
 
@@ -46,12 +47,18 @@ bool report_invalid_plant(const model::PlantParams& p) {
 
 void add_schema_command(CLI::App& app, Runner& runner) {
   auto* cmd = app.add_subcommand(
-      "schema", "Print the JSON Schema of scenario documents, or with --sweep of sweep specs (from the tables)");
-  auto sweep = std::make_shared<bool>(false);
-  cmd->add_flag("--sweep", *sweep, "The schema of sweep specs (smc-sim sweep) instead");
-  cmd->callback([&runner, sweep] {
-    runner = [sweep] {
-      std::fputs((*sweep ? model::sweep_json_schema() : model::scenario_json_schema()).c_str(), stdout);
+      "schema",
+      "Print the JSON Schema of scenario documents, or with --sweep / --tune of sweep or tuning specs (from "
+      "the tables)");
+  auto sweep = std::make_shared<bool>(false), tune = std::make_shared<bool>(false);
+  auto* sweep_flag = cmd->add_flag("--sweep", *sweep, "The schema of sweep specs (smc-sim sweep) instead");
+  cmd->add_flag("--tune", *tune, "The schema of tuning specs (smc-sim tune) instead")->excludes(sweep_flag);
+  cmd->callback([&runner, sweep, tune] {
+    runner = [sweep, tune] {
+      const std::string schema = *sweep  ? model::sweep_json_schema()
+                                 : *tune ? model::tune_spec_json_schema()
+                                         : model::scenario_json_schema();
+      std::fputs(schema.c_str(), stdout);
       return 0;
     };
   });
