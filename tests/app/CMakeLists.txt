@@ -25,3 +25,8 @@ target_compile_definitions(test_smc_sim_tune PRIVATE SMC_SIM_PATH="$<TARGET_FILE
                            SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
 add_dependencies(test_smc_sim_tune smc-sim)
 set_tests_properties(test_smc_sim_tune PROPERTIES LABELS threaded)
+# Sweeps, shards, merge, resume and the robustness report (issue 12); threads: also under TSan.
+smc_add_test(test_smc_sim_sweep SOURCES test_smc_sim_sweep.cpp LIBS Qt6::Core)
+target_compile_definitions(test_smc_sim_sweep PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
+add_dependencies(test_smc_sim_sweep smc-sim)
+set_tests_properties(test_smc_sim_sweep PROPERTIES LABELS threaded)
