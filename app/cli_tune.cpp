@@ -101,7 +101,7 @@ int run_tune(const TuneOptions& o) {
   // A line about twice a second (and the last one): a terminal overwrites it in place.
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-  model::TuneProgress latest{"", 0, NAN, NAN};
+  model::TuneProgress latest{"", 0, NAN, NAN, nullptr};
   const auto show = [&](const model::TuneProgress& p) {
     if (std::isnan(p.sigma))
       std::fprintf(stderr, "%s%s: %ld evaluations, best cost %.6g%s", tty ? "\r" : "", p.phase, p.evaluations,

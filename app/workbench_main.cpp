@@ -1,11 +1,13 @@
 // smc-workbench: the GUI. A thin shell over smc::ui::MainWindow plus the automation hooks
-//   smc-workbench [--scenario FILE] [--session FILE] [--run | --run-all] [--screenshot out.png] [--export
-//   DIR] [--quit]
+//   smc-workbench [--scenario FILE] [--session FILE] [--run | --run-all | --sweep PRESET]
+//   [--screenshot out.png] [--export DIR] [--quit]
 // which work headless (QT_QPA_PLATFORM=offscreen). Exit codes: 0 ok, 1 a file could not be
 // written, 2 bad input (or no display). --help and --version need no display.
 #include <QApplication>
 #include <QBuffer>
 #include <QCommandLineParser>
+#include <QDockWidget>
+#include <QLabel>
 #include <QStatusBar>
 #include <QTimer>
 #include <cstdio>
@@ -16,6 +18,7 @@
 
 #include "ui/exporter.h"
 #include "ui/main_window.h"
+#include "ui/sweep_dock.h"
 
 namespace {
 
@@ -82,8 +85,12 @@ int main(int argc, char** argv) {
                                 "FILE");
   const QCommandLineOption exp("export", "After the run(s), export CSV, MAT, plots and metrics into DIR.",
                                "DIR");
+  const QCommandLineOption sweep("sweep",
+                                 "Open the Sweep dock and run sweep preset NAME (resources/sweeps) at start; "
+                                 "its summary goes to stdout.",
+                                 "NAME");
   const QCommandLineOption quit("quit", "Quit when done.");
-  cli.addOptions({scenario, session, run, run_all, shot, exp, quit});
+  cli.addOptions({scenario, session, run, run_all, sweep, shot, exp, quit});
 
   // --help and --version print text: they need no window system (process() prints and exits).
   if (asks_only_for_text(argc, argv)) {
@@ -142,6 +149,25 @@ int main(int argc, char** argv) {
   if (cli.isSet(run) || cli.isSet(run_all)) {
     QObject::connect(&w, &smc::ui::MainWindow::idle, &app, finish, Qt::SingleShotConnection);
     if (!(cli.isSet(run_all) ? w.run_all_controllers() : w.start_run())) fail("the scenario cannot run", 2);
+  } else if (cli.isSet(sweep)) {
+    auto* dock = w.findChild<smc::ui::SweepDock*>();
+    if (auto* d = w.findChild<QDockWidget*>("sweepDock")) {
+      d->show();
+      d->raise();
+    }
+    QObject::connect(
+        &dock->runner(), &smc::ui::SweepRunner::finished, &app,
+        [&, dock] {
+          std::printf("sweep %s: %s (%s)\n", qPrintable(cli.value(sweep)),
+                      qPrintable(dock->messageLabel()->text()),
+                      qPrintable(dock->findChild<QLabel*>("sweepRate")->text()));
+          finish();
+        },
+        Qt::SingleShotConnection);
+    if (!dock->select_preset(cli.value(sweep)))
+      fail("no sweep preset named " + cli.value(sweep), 2);
+    else if (!dock->run())
+      fail(dock->messageLabel()->text(), 2);
   } else if (automated) {
     QTimer::singleShot(0, &app, finish);
   }

@@ -194,7 +194,8 @@ void polish(const TuneSpec& spec, TuneEvaluator& eval, TuneResult& r, Recorder& 
         c.rec->add("polish", cost, gains);
         ++c.r->polish_evaluations;
         if (*c.progress)
-          (*c.progress)({"polish", static_cast<long>(c.r->history.size()) - 1, c.r->best_cost, NAN});
+          (*c.progress)(
+              {"polish", static_cast<long>(c.r->history.size()) - 1, c.r->best_cost, NAN, &c.r->best_gains});
         if (c.stop != nullptr && c.stop->load()) {
           c.r->cancelled = true;
           c.opt->force_stop();
@@ -256,7 +257,7 @@ TuneResult run_tuning(const TuneSpec& spec, WorkerPool& pool,
     for (std::size_t k = 0; k < costs.size(); ++k) rec.add("cma-es", costs[k], gains[k]);
     cma.tell(costs);
     r.generations.push_back({cma.evaluations(), r.best_cost, cma.sigma()});
-    if (progress) progress({"cma-es", cma.evaluations(), r.best_cost, cma.sigma()});
+    if (progress) progress({"cma-es", cma.evaluations(), r.best_cost, cma.sigma(), &r.best_gains});
   }
   r.stop = cma.stop();
   r.cma_evaluations = cma.evaluations();

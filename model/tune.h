@@ -105,7 +105,8 @@ struct TuneProgress {
   const char* phase;
   long evaluations;
   double best_cost;
-  double sigma;  ///< CMA-ES step size (box units); NaN in the polish
+  double sigma;                           ///< CMA-ES step size (box units); NaN in the polish
+  const std::vector<double>* best_gains;  ///< the best gains so far (valid during the call)
 };
 
 /// `gains` on the spec's held-out draws (an empty check without them).

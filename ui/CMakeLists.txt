@@ -27,6 +27,8 @@ add_library(smc_ui STATIC
   sweep_runner.cpp
   sweep_plots.cpp
   sweep_dock.cpp
+  tune_runner.cpp
+  tune_dock.cpp
   telemetry_samples.cpp
   target_run_source.cpp
   target_panel.cpp
@@ -37,4 +39,5 @@ target_link_libraries(smc_ui
   PRIVATE Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 nlohmann_json::nlohmann_json Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings)
 # Development: the Presets menu finds the source tree's scenarios when not installed (ui/presets.h).
 target_compile_definitions(smc_ui PRIVATE SMC_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios"
-                           SMC_SOURCE_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/resources/sweeps")
+                           SMC_SOURCE_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/resources/sweeps"
+                           SMC_SOURCE_TUNES_DIR="${PROJECT_SOURCE_DIR}/resources/tunes")

@@ -108,7 +108,7 @@ class MainWindow : public QMainWindow {
   void build_edit_menu();  ///< main_window_edit.cpp: undo / redo of gain edits and Clear
   void record_edit();      ///< a committed editor change -> an undo command
   void build_target();     ///< the Target dock, its menu and its wiring to the run list and plots
-  void build_sweep();      ///< main_window_sweep.cpp: the Sweep dock, its points opened as runs
+  void build_sweep();      ///< main_window_sweep.cpp: the Sweep and Tune docks
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
   void on_finished(int id, const RunEnd& end);
   void on_scenario_changed();

@@ -1,5 +1,5 @@
-// The Sweep dock in the window (issue 12 section 4): created here, tabbed with the Target dock, listed
-// in the View menu; a clicked point's scenario is simulated with samples through the window's queue
+// The Sweep and Tune docks in the window (issue 12 section 4): created here, tabbed with the Target dock,
+// listed in the View menu; a clicked point's scenario is simulated with samples through the window's queue
 // like any other run (SimQueue -> RunFeed).
 #include <QDockWidget>
 #include <QScrollArea>
@@ -7,6 +7,7 @@
 #include "ui/main_window.h"
 #include "ui/scenario_panel.h"
 #include "ui/sweep_dock.h"
+#include "ui/tune_dock.h"
 
 namespace smc::ui {
 
@@ -23,6 +24,15 @@ void MainWindow::build_sweep() {
   dock->hide();  // opened from View > Sweep
   connect(sweep, &SweepDock::openRun, this,
           [this](const model::Scenario& s, const QString& name) { start(s, false, name); });
+  auto* tune_dock = new QDockWidget(tr("Tune"), this);
+  tune_dock->setObjectName("tuneDock");
+  auto* tune_scroll = new QScrollArea(tune_dock);
+  tune_scroll->setWidget(new TuneDock(panel_, tune_dock));
+  tune_scroll->setWidgetResizable(true);
+  tune_dock->setWidget(tune_scroll);
+  addDockWidget(Qt::RightDockWidgetArea, tune_dock);
+  tabifyDockWidget(dock, tune_dock);
+  tune_dock->hide();  // opened from View > Tune
 }
 
 }  // namespace smc::ui

@@ -73,4 +73,16 @@ std::vector<Preset> list_sweep_presets() {
   return list_json_in(first_dir_with_json(sweep_preset_search_dirs()));
 }
 
+QStringList tune_preset_search_dirs() {
+#ifdef SMC_SOURCE_TUNES_DIR
+  return search_dirs("SMC_TUNES_DIR", "tunes", SMC_SOURCE_TUNES_DIR);
+#else
+  return search_dirs("SMC_TUNES_DIR", "tunes", nullptr);
+#endif
+}
+
+std::vector<Preset> list_tune_presets() {
+  return list_json_in(first_dir_with_json(tune_preset_search_dirs()));
+}
+
 }  // namespace smc::ui

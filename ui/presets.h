@@ -26,5 +26,8 @@ std::vector<Preset> list_presets();
 QStringList sweep_preset_search_dirs();
 /// The sweep presets (resources/sweeps), sorted by name.
 std::vector<Preset> list_sweep_presets();
+QStringList tune_preset_search_dirs();
+/// The tuning presets (resources/tunes; $SMC_TUNES_DIR overrides), sorted by name.
+std::vector<Preset> list_tune_presets();
 
 }  // namespace smc::ui

@@ -45,3 +45,6 @@ target_compile_definitions(test_ui_session_compact PRIVATE
 # The Sweep dock (issue 12 section 4): sweeps run on worker threads, their plots, cancel, points as runs.
 smc_add_test(test_ui_sweep_dock SOURCES test_sweep_dock.cpp LIBS ${SMC_UI_TEST_LIBS} nlohmann_json::nlohmann_json)
 set_tests_properties(test_ui_sweep_dock PROPERTIES LABELS threaded)
+# The Tune panel (issue 12 section 4): a tuning on worker threads, its live curve, apply to the editor.
+smc_add_test(test_ui_tune_dock SOURCES test_tune_dock.cpp LIBS ${SMC_UI_TEST_LIBS} nlohmann_json::nlohmann_json)
+set_tests_properties(test_ui_tune_dock PROPERTIES LABELS threaded)
