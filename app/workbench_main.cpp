@@ -154,6 +154,7 @@ int main(int argc, char** argv) {
     if (auto* d = w.findChild<QDockWidget*>("sweepDock")) {
       d->show();
       d->raise();
+      w.resizeDocks({d}, {620}, Qt::Horizontal);  // room for its figure
     }
     QObject::connect(
         &dock->runner(), &smc::ui::SweepRunner::finished, &app,

@@ -15,10 +15,7 @@ void MainWindow::build_sweep() {
   auto* dock = new QDockWidget(tr("Sweep"), this);
   dock->setObjectName("sweepDock");
   auto* sweep = new SweepDock([this] { return panel_->scenario(); }, dock);
-  auto* scroll = new QScrollArea(dock);
-  scroll->setWidget(sweep);
-  scroll->setWidgetResizable(true);
-  dock->setWidget(scroll);
+  dock->setWidget(sweep);  // it scrolls its definition itself
   addDockWidget(Qt::RightDockWidgetArea, dock);
   if (auto* target = findChild<QDockWidget*>("targetDock")) tabifyDockWidget(target, dock);
   dock->hide();  // opened from View > Sweep

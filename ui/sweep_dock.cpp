@@ -12,8 +12,10 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QRegularExpression>
+#include <QScrollArea>
 #include <QSignalBlocker>
 #include <QSpinBox>
+#include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
@@ -57,7 +59,17 @@ json parse_settings(const QString& text) {
 
 QString format_settings(const json& axis) {
   QStringList parts;
-  for (const auto& [name, v] : axis.items()) {
+  // The spec's order of fields (a JSON object's own order is alphabetical here).
+  static const char* const order[] = {"values", "from", "to", "count", "mean", "sd", "min", "max"};
+  json rest = axis;
+  std::vector<std::pair<std::string, json>> fields;
+  for (const char* f : order)
+    if (rest.contains(f)) {
+      fields.emplace_back(f, rest[f]);
+      rest.erase(f);
+    }
+  for (const auto& [name, v] : rest.items()) fields.emplace_back(name, v);
+  for (const auto& [name, v] : fields) {
     if (name == "key" || name == "kind" || name == "relative") continue;
     if (v.is_array()) {
       QStringList items;
@@ -110,7 +122,17 @@ QComboBox* key_box(QWidget* parent) {
 SweepDock::SweepDock(std::function<model::Scenario()> editor_scenario, QWidget* parent)
     : QWidget(parent), editor_scenario_(std::move(editor_scenario)) {
   setObjectName("sweepDockWidget");
-  auto* top = new QVBoxLayout(this);
+  // The definition (scrolled when the dock is short) over the results, split by a handle.
+  auto* outer = new QVBoxLayout(this);
+  outer->setContentsMargins(0, 0, 0, 0);
+  auto* split = new QSplitter(Qt::Vertical, this);
+  outer->addWidget(split);
+  auto* definition = new QWidget;
+  auto* top = new QVBoxLayout(definition);
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(definition);
+  scroll->setWidgetResizable(true);
+  split->addWidget(scroll);
   auto* form = new QFormLayout;
   top->addLayout(form);
 
@@ -202,6 +224,12 @@ SweepDock::SweepDock(std::function<model::Scenario()> editor_scenario, QWidget* 
   message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   top->addWidget(message_);
 
+  auto* results = new QWidget;
+  auto* bottom = new QVBoxLayout(results);
+  bottom->setContentsMargins(0, 0, 0, 0);
+  split->addWidget(results);
+  split->setStretchFactor(1, 1);
+  split->setSizes({340, 400});
   auto* view_row = new QHBoxLayout;
   metric_ = new QComboBox(this);
   metric_->setObjectName("sweepMetric");
@@ -212,9 +240,9 @@ SweepDock::SweepDock(std::function<model::Scenario()> editor_scenario, QWidget* 
   view_row->addWidget(new QLabel(tr("Metric"), this));
   view_row->addWidget(metric_, 1);
   view_row->addWidget(plot_controller_);
-  top->addLayout(view_row);
+  bottom->addLayout(view_row);
   plots_ = new SweepPlots(this);
-  top->addWidget(plots_, 1);
+  bottom->addWidget(plots_, 1);
 
   connect(preset_, &QComboBox::currentIndexChanged, this, &SweepDock::on_preset_changed);
   connect(run_, &QPushButton::clicked, this, &SweepDock::run);

@@ -141,7 +141,7 @@ void SweepPlots::show(const model::SweepSpec& spec, const std::vector<SweepRunne
       map->data()->setCell(i, j, m);
       marks_.push_back({static_cast<double>(i), static_cast<double>(j), m, r.point.index});
     }
-    QCPColorGradient g(QCPColorGradient::gpThermal);
+    QCPColorGradient g(QCPColorGradient::gpJet);  // its top is red: white stays 'no row yet'
     g.setNanHandling(QCPColorGradient::nhTransparent);
     map->setGradient(g);
     map->setInterpolate(false);
@@ -149,7 +149,8 @@ void SweepPlots::show(const model::SweepSpec& spec, const std::vector<SweepRunne
     plot_->plotLayout()->addElement(0, 1, scale);
     scale->setType(QCPAxis::atRight);
     scale->axis()->setLabel(metric_label(metric));
-    map->setColorScale(scale);
+    map->setColorScale(scale);  // the map takes the scale's gradient: set it there
+    scale->setGradient(g);
     map->rescaleDataRange(true);
     auto margins = new QCPMarginGroup(plot_);
     plot_->axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, margins);
