@@ -64,6 +64,8 @@ void SweepPlots::clear() {
   plot_->xAxis2 = plot_->axisRect()->axis(QCPAxis::atTop);
   plot_->yAxis2 = plot_->axisRect()->axis(QCPAxis::atRight);
   plot_->legend = nullptr;
+  delete margins_;  // its elements went with the layout
+  margins_ = nullptr;
   marks_.clear();
   mode_ = Mode::empty;
 }
@@ -152,9 +154,9 @@ void SweepPlots::show(const model::SweepSpec& spec, const std::vector<SweepRunne
     map->setColorScale(scale);  // the map takes the scale's gradient: set it there
     scale->setGradient(g);
     map->rescaleDataRange(true);
-    auto margins = new QCPMarginGroup(plot_);
-    plot_->axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, margins);
-    scale->setMarginGroup(QCP::msBottom | QCP::msTop, margins);
+    margins_ = new QCPMarginGroup(plot_);
+    plot_->axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, margins_);
+    scale->setMarginGroup(QCP::msBottom | QCP::msTop, margins_);
     auto ticks = [](const model::SweepAxis& a) {
       auto t = QSharedPointer<QCPAxisTickerText>::create();
       const std::size_t step = std::max<std::size_t>(1, a.values.size() / 8);

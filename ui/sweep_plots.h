@@ -17,6 +17,7 @@
 
 #include "ui/sweep_runner.h"
 
+class QCPMarginGroup;
 class QCustomPlot;
 class QMouseEvent;
 
@@ -52,6 +53,7 @@ class SweepPlots : public QWidget {
   void on_press(QMouseEvent* e);
 
   QCustomPlot* plot_;
+  QCPMarginGroup* margins_ = nullptr;  ///< the heat map's (aligns the map and its colour scale)
   Mode mode_ = Mode::empty;
   std::vector<Mark> marks_;
 };

@@ -97,6 +97,22 @@ class TestWorkbenchCli : public QObject {
     QVERIFY2(!QDir(out).entryList(QDir::Files).isEmpty(), "nothing exported");
   }
 
+  // --sweep PRESET: the preset runs in the Sweep dock, its summary on stdout, then the screenshot.
+  void a_sweep_preset_runs_and_quits() {
+    QTemporaryDir dir;
+    const QString shot = dir.filePath(QStringLiteral("sweep.png"));
+    const Result r = run({QStringLiteral("--sweep"), QStringLiteral("fig11-rho"),
+                          QStringLiteral("--screenshot"), shot, QStringLiteral("--quit")},
+                         offscreen());
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    QVERIFY2(r.out.contains(QStringLiteral("complete, 10 of 10 points")), qPrintable(r.out));
+    QVERIFY(QFile::exists(shot));
+    const Result bad = run(
+        {QStringLiteral("--sweep"), QStringLiteral("no-such-preset"), QStringLiteral("--quit")}, offscreen());
+    QCOMPARE(bad.code, 2);
+    QVERIFY2(bad.err.contains(QStringLiteral("no-such-preset")), qPrintable(bad.err));
+  }
+
   void help_and_version_need_no_display() {
     const Result help = run({QStringLiteral("--help")}, no_display());
     QCOMPARE(help.code, 0);
