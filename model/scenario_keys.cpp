@@ -62,6 +62,17 @@ std::variant<ScenarioKey, std::string> resolve_scenario_key(std::string_view pat
   return "unknown group '" + std::string(group) + "' in " + std::string(path) + " (groups: " + groups + ")";
 }
 
+std::vector<ScenarioKey> all_scenario_keys() {
+  std::vector<ScenarioKey> keys;
+  const Scenario probe;
+  for (std::size_t gi = 0; gi < kScenarioGroupCount; ++gi)
+    with_group(probe, static_cast<ScenarioGroup>(gi), [&](auto table, const auto&) {
+      for (std::size_t r = 0; r < table.size(); ++r)
+        keys.push_back(ScenarioKey{static_cast<ScenarioGroup>(gi), r, &table[r].spec});
+    });
+  return keys;
+}
+
 double get_scenario_value(const Scenario& s, const ScenarioKey& key) {
   return with_group(s, key.group, [&](auto table, const auto& g) {
     return static_cast<double>(g.*(table[key.row].field));

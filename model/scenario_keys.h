@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 #include "control/param_spec.h"
 #include "model/scenario.h"
@@ -39,6 +40,10 @@ struct ScenarioKey {
 
 /// Resolves "group.key"; the error names the path and lists the groups, or the group's keys.
 std::variant<ScenarioKey, std::string> resolve_scenario_key(std::string_view path);
+
+/// Every parameter, group by group in kScenarioGroupNames' order, each table's rows in order (what a
+/// user may pick as a sweep axis).
+std::vector<ScenarioKey> all_scenario_keys();
 
 /// The parameter's value in `s` (as a double).
 double get_scenario_value(const Scenario& s, const ScenarioKey& key);

@@ -195,7 +195,8 @@ void polish(const TuneSpec& spec, TuneEvaluator& eval, TuneResult& r, Recorder& 
         c.rec->add("polish", cost, gains);
         ++c.r->polish_evaluations;
         if (*c.progress)
-          (*c.progress)({"polish", static_cast<long>(c.r->history.size()) - 1, c.r->best_cost, NAN});
+          (*c.progress)(
+              {"polish", static_cast<long>(c.r->history.size()) - 1, c.r->best_cost, NAN, &c.r->best_gains});
         if (c.stop != nullptr && c.stop->load()) {
           c.r->cancelled = true;
           c.opt->force_stop();
@@ -267,7 +268,7 @@ TuneResult run_tuning(const TuneSpec& spec, WorkerPool& pool,
       cma.tell(costs);
       r.cma_evaluations = before + cma.evaluations();
       r.generations.push_back({r.cma_evaluations, r.best_cost, cma.sigma()});
-      if (progress) progress({"cma-es", r.cma_evaluations, r.best_cost, cma.sigma()});
+      if (progress) progress({"cma-es", r.cma_evaluations, r.best_cost, cma.sigma(), &r.best_gains});
     }
     if (run == 0) {
       r.stop = cma.stop();

@@ -125,6 +125,7 @@ class MainWindow : public QMainWindow {
   void build_target();     ///< the Target dock, its menu and its wiring to the run list and plots
   /// main_window_analysis.cpp: the Spectrum dock, View > Units, the Help menu.
   void build_analysis();
+  void build_sweep();      ///< main_window_sweep.cpp: the Sweep and Tune docks
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
   void on_finished(int id, const RunEnd& end);
   void on_scenario_changed();

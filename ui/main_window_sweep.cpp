@@ -1,0 +1,35 @@
+// The Sweep and Tune docks in the window (issue 12 section 4): created here, tabbed with the Target dock,
+// listed in the View menu; a clicked point's scenario is simulated with samples through the window's queue
+// like any other run (SimQueue -> RunFeed).
+#include <QDockWidget>
+#include <QScrollArea>
+
+#include "ui/main_window.h"
+#include "ui/scenario_panel.h"
+#include "ui/sweep_dock.h"
+#include "ui/tune_dock.h"
+
+namespace smc::ui {
+
+void MainWindow::build_sweep() {
+  auto* dock = new QDockWidget(tr("Sweep"), this);
+  dock->setObjectName("sweepDock");
+  auto* sweep = new SweepDock([this] { return panel_->scenario(); }, dock);
+  dock->setWidget(sweep);  // it scrolls its definition itself
+  addDockWidget(Qt::RightDockWidgetArea, dock);
+  if (auto* target = findChild<QDockWidget*>("targetDock")) tabifyDockWidget(target, dock);
+  dock->hide();  // opened from View > Sweep
+  connect(sweep, &SweepDock::openRun, this,
+          [this](const model::Scenario& s, const QString& name) { start(s, false, name); });
+  auto* tune_dock = new QDockWidget(tr("Tune"), this);
+  tune_dock->setObjectName("tuneDock");
+  auto* tune_scroll = new QScrollArea(tune_dock);
+  tune_scroll->setWidget(new TuneDock(panel_, tune_dock));
+  tune_scroll->setWidgetResizable(true);
+  tune_dock->setWidget(tune_scroll);
+  addDockWidget(Qt::RightDockWidgetArea, tune_dock);
+  tabifyDockWidget(dock, tune_dock);
+  tune_dock->hide();  // opened from View > Tune
+}
+
+}  // namespace smc::ui
