@@ -97,7 +97,7 @@ bool load_paper_runs(MainWindow& w, int n) {
 }
 
 struct LiveTuning {
-  Stats total, to_start, run, to_replot, drawing, all_replots;
+  Stats total, to_start, run, to_replot, drawing, all_replots, replots, full;
   int timeouts = 0;
 };
 
@@ -109,12 +109,15 @@ LiveTuning live_tuning(MainWindow& w, int trials) {
   auto* fig = w.plots()->main_figure();
   w.set_pacing(smc::ui::Pacing::as_fast_as_possible);
   w.autoRerunAction()->setChecked(true);
-  std::vector<double> total, to_start, run, to_replot, drawing, all;
+  std::vector<double> total, to_start, run, to_replot, drawing, all, replots, full;
   for (int i = 0; i < trials + 1; ++i) {  // trial 0 warms up
     settle(w);
     const double W = 8.0 + 0.125 * (i % 16 + 1);
     Clock::time_point t0, t_start{}, t_fin{}, t_draw{}, t_plot{}, t_all{};
     bool finished = false, drawing_started = false, plotted = false, all_done = false;
+    int frames = 0;  // main-figure replots from the edit to the last queued one
+    const int full0 = fig->full_replots();
+    int full_n = 0;
     auto c1 = QObject::connect(&w, &MainWindow::runStarted, [&](int) { t_start = Clock::now(); });
     auto c2 = QObject::connect(&w, &MainWindow::runFinished, [&](int id) {
       const auto* r = w.runs()->find(id);
@@ -129,11 +132,13 @@ LiveTuning live_tuning(MainWindow& w, int trials) {
       drawing_started = true;
     });
     auto c3 = QObject::connect(fig, &QCustomPlot::afterReplot, [&] {
+      if (!all_done) ++frames;
       if (!finished || plotted) return;
       t_plot = Clock::now();
       plotted = true;
       // Queued after every replot already queued (other tabs): when it runs, all are done.
       QTimer::singleShot(0, fig, [&] {
+        full_n = fig->full_replots() - full0;
         t_all = Clock::now();
         all_done = true;
       });
@@ -157,6 +162,8 @@ LiveTuning live_tuning(MainWindow& w, int trials) {
     to_replot.push_back(ms_between(t_fin, t_plot));
     drawing.push_back(ms_between(t_draw, t_plot));
     all.push_back(ms_between(t0, t_all));
+    replots.push_back(frames);
+    full.push_back(full_n);
   }
   w.autoRerunAction()->setChecked(false);
   settle(w);
@@ -166,6 +173,8 @@ LiveTuning live_tuning(MainWindow& w, int trials) {
   out.to_replot = stats_of(to_replot);
   out.drawing = stats_of(drawing);
   out.all_replots = stats_of(all);
+  out.replots = stats_of(replots);
+  out.full = stats_of(full);
   return out;
 }
 
@@ -294,6 +303,8 @@ void print_live(const char* title, const LiveTuning& l) {
   print_stats("  finished -> replotted", l.to_replot);
   print_stats("    of which the replot itself", l.drawing);
   print_stats("edit -> every queued replot done", l.all_replots);
+  print_stats("main-figure replots per edit [count]", l.replots);
+  print_stats("  of which full (every graph) [count]", l.full);
   if (l.timeouts) std::printf("  %d trial(s) timed out\n", l.timeouts);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace smc::ui {
 
@@ -120,6 +121,11 @@ void MinMaxSeries::merge_pairs() {
 
 void MinMaxSeries::append(const QVector<double>& t_s, const QVector<double>& values) {
   const qsizetype count = std::min(t_s.size(), values.size());
+  for (qsizetype i = 0; i < count; ++i)
+    if (std::isfinite(values[i])) {
+      lo_ = std::min(lo_, values[i]);
+      hi_ = std::max(hi_, values[i]);
+    }
   qsizetype k = 0;
   if (per_bucket_ == 1) {
     // Exact while it fits.

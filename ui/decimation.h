@@ -11,6 +11,7 @@
 #include <qcustomplot.h>
 #include <QVector>
 #include <cstddef>
+#include <limits>
 
 namespace smc::ui {
 
@@ -27,6 +28,15 @@ class MinMaxSeries {
   /// 1 while exact; B once decimated.
   std::size_t samples_per_bucket() const { return per_bucket_; }
   std::size_t max_points() const { return max_points_; }
+  /// The least and greatest finite value appended (the graph's value range: its points are
+  /// samples, and the envelope keeps each bucket's extremes); false while there is none. O(1),
+  /// where QCPAxis::rescale scans every point of every graph.
+  bool value_range(double& lo, double& hi) const {
+    if (!(lo_ <= hi_)) return false;
+    lo = lo_;
+    hi = hi_;
+    return true;
+  }
 
  private:
   struct Bucket {
@@ -42,6 +52,7 @@ class MinMaxSeries {
   void hide_open();
 
   QCPGraph* graph_;
+  double lo_ = std::numeric_limits<double>::infinity(), hi_ = -std::numeric_limits<double>::infinity();
   std::size_t max_points_;
   std::size_t max_closed_;  ///< buckets that fit beside the first sample and the open bucket
   std::size_t n_ = 0;

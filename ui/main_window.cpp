@@ -21,7 +21,6 @@
 #include <QStatusBar>
 #include <QTableView>
 #include <QToolBar>
-#include <QVBoxLayout>
 
 #include "ui/cursors.h"
 #include "ui/metrics_table.h"
@@ -51,18 +50,8 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   recordings_ = new RecordingSource(this);
   feed_->add_source(recordings_);
   setAcceptDrops(true);
-  auto* centre = new QWidget(this);
-  auto* centre_layout = new QVBoxLayout(centre);
-  centre_layout->setContentsMargins(0, 0, 0, 0);
-  centre_layout->setSpacing(0);
-  stale_banner_ = new QLabel(centre);
-  stale_banner_->setObjectName("staleBanner");
-  stale_banner_->setWordWrap(true);
-  stale_banner_->setStyleSheet("background: #fff0c0; color: #603000; padding: 3px;");
-  stale_banner_->setVisible(false);
-  centre_layout->addWidget(stale_banner_);
-  centre_layout->addWidget(plots_, 1);
-  setCentralWidget(centre);
+  stale_banner_ = plots_->banner();  // over the plots: showing it resizes nothing
+  setCentralWidget(plots_);
   build_actions();
   build_docks();
   build_target();
@@ -104,7 +93,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
 
   connect(&runs_, &RunListModel::runAdded, this, [this](int id) {
     const Run* r = runs_.find(id);
-    plots_->add_run(id, r->name, r->colour);
+    plots_->add_run(id, r->name, r->colour, r->live && !r->baseline);
     if (!r->samples.empty()) plots_->append(id, r->samples);
     if (!r->visible) plots_->set_run_visible(id, false);
     if (r->baseline) plots_->set_run_baseline(id, true);
@@ -122,6 +111,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
     plots_->set_run_visible(id, r->visible);
     plots_->rename_run(id, runs_.legend_name(id));
     plots_->set_run_baseline(id, r->baseline);
+    plots_->set_run_live(id, r->live && !r->baseline);
     metrics_->refresh(runs_);
     cursors_->refresh();
   });

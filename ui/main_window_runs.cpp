@@ -77,15 +77,14 @@ void MainWindow::refresh_stale() {
             model::scenario_to_json(panel_->scenario()) != model::scenario_to_json(live->scenario);
     runs_.set_stale(live->id, stale);
   }
-  if (stale)
-    stale_banner_->setText(
-        panel_->valid() ? tr("Stale: the plot shows %1, not the edited values. Press Return or leave the "
-                             "field to simulate them.")
-                              .arg(live->name)
-                        : tr("Stale: the plot shows %1; the editor has an invalid value, which is never "
-                             "simulated: %2")
-                              .arg(live->name, panel_->errors().value(0)));
-  stale_banner_->setVisible(stale);
+  if (!stale) return plots_->show_banner({});
+  plots_->show_banner(panel_->valid()
+                          ? tr("Stale: the plot shows %1, not the edited values. Press Return or leave the "
+                               "field to simulate them.")
+                                .arg(live->name)
+                          : tr("Stale: the plot shows %1; the editor has an invalid value, which is never "
+                               "simulated: %2")
+                                .arg(live->name, panel_->errors().value(0)));
 }
 
 void MainWindow::on_scenario_committed() {

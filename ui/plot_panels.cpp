@@ -1,5 +1,8 @@
 #include "ui/plot_panels.h"
 
+#include <QLabel>
+#include <QTabBar>
+
 namespace smc::ui {
 
 using model::Sample;
@@ -61,6 +64,33 @@ PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
       replot_queued();
     });
   connect(this, &QTabWidget::currentChanged, this, &PlotPanels::on_tab_shown);
+  banner_ = new QLabel(this);  // after the figures: drawn over them
+  banner_->setObjectName("staleBanner");
+  banner_->setWordWrap(true);
+  banner_->setStyleSheet(
+      "background: #fff0c0; color: #603000; padding: 3px; border-bottom: 1px solid #c0a060;");
+  banner_->setVisible(false);
+}
+
+void PlotPanels::show_banner(const QString& text) {
+  if (text.isEmpty()) {
+    banner_->setVisible(false);
+    return;
+  }
+  banner_->setText(text);
+  place_banner();
+  banner_->raise();
+  banner_->setVisible(true);
+}
+
+void PlotPanels::place_banner() {
+  const int top = tabBar()->geometry().bottom() + 1;
+  banner_->setGeometry(0, top, width(), banner_->heightForWidth(width()));
+}
+
+void PlotPanels::resizeEvent(QResizeEvent* e) {
+  QTabWidget::resizeEvent(e);
+  if (banner_->isVisible()) place_banner();
 }
 
 std::vector<QCustomPlot*> PlotPanels::all_plots() const {
@@ -98,12 +128,16 @@ void PlotPanels::refresh_all() {
   stale_.clear();
 }
 
-void PlotPanels::add_run(int id, const QString& name, const QColor& colour) {
-  for (auto* f : figures_) f->add_run(id, name, colour);
+void PlotPanels::add_run(int id, const QString& name, const QColor& colour, bool live) {
+  for (auto* f : figures_) f->add_run(id, name, colour, live);
   auto* c = new QCPCurve(phase_->xAxis, phase_->yAxis);
   c->setPen(QPen(colour, 1.0));
   c->setName(name);
   phase_runs_[id] = {c, 0.0, 0.0, false};
+}
+
+void PlotPanels::set_run_live(int id, bool live) {
+  for (auto* f : figures_) f->set_run_live(id, live);
 }
 
 void PlotPanels::remove_run(int id) {
@@ -236,9 +270,12 @@ void PlotPanels::replot_queued() {
   }
   QCustomPlot* shown = current_plot();
   for (auto* p : all_plots()) {
-    if (p == shown)
-      p->replot(QCustomPlot::rpQueuedReplot);
-    else
+    if (p == shown) {
+      if (auto* sp = qobject_cast<StackedPlot*>(p))
+        sp->queue_replot();  // only the live run's layers when nothing else changed
+      else
+        p->replot(QCustomPlot::rpQueuedReplot);
+    } else
       stale_.try_emplace(p, false);  // keeps a pending autoscale
   }
 }

@@ -13,6 +13,8 @@
 #include <QTabWidget>
 #include <map>
 
+class QLabel;
+
 #include "ui/stacked_plot.h"
 
 namespace smc::ui {
@@ -22,7 +24,9 @@ class PlotPanels : public QTabWidget {
  public:
   explicit PlotPanels(QWidget* parent = nullptr);
 
-  void add_run(int id, const QString& name, const QColor& colour);
+  /// live: auto re-run's live run (drawn on the figures' live layer, StackedPlot).
+  void add_run(int id, const QString& name, const QColor& colour, bool live = false);
+  void set_run_live(int id, bool live);
   void remove_run(int id);
   void set_run_visible(int id, bool visible);  ///< a change rescales y (unless frozen)
   void rename_run(int id, const QString& name);
@@ -47,6 +51,12 @@ class PlotPanels : public QTabWidget {
   /// exports and screenshots of figures that may be hidden.
   void refresh_all();
 
+  /// A message over the top of the figures, under the tabs (the stale mark of auto re-run); empty
+  /// text hides it. An overlay: showing or hiding it neither moves nor resizes a figure (a label in
+  /// a layout above them resized them, which redrew every graph twice per live edit).
+  void show_banner(const QString& text);
+  QLabel* banner() const { return banner_; }
+
   StackedPlot* main_figure() const { return main_; }
   std::vector<StackedPlot*> time_figures() const { return figures_; }
   QCustomPlot* phase_figure() const { return phase_; }
@@ -55,7 +65,12 @@ class PlotPanels : public QTabWidget {
   int phase_points(int id) const;
   static std::vector<TraceDef> main_traces();
 
+ protected:
+  void resizeEvent(QResizeEvent* e) override;
+
  private:
+  void place_banner();
+  QLabel* banner_ = nullptr;
   StackedPlot* main_;
   std::vector<StackedPlot*> figures_;
   QCustomPlot* phase_;

@@ -3,14 +3,29 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QClipboard>
+#include <QTimer>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace smc::ui {
 
 StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     : QCustomPlot(parent), panels_(std::move(panels)) {
   setAutoAddPlottableToLegend(false);  // the legends list what add_run() and the keys put there
+  // Buffers: [background grid main axes] [live] [legend] [overlay]. A replot of the live runs
+  // redraws the live and legend buffers and composes the others as they are.
+  addLayer("live", layer("axes"), limAbove);
+  live_layer_ = layer("live");
+  live_layer_->setMode(QCPLayer::lmBuffered);
+  layer("legend")->setMode(QCPLayer::lmBuffered);
+  connect(this, &QCustomPlot::afterReplot, this, [this] {
+    if (partial_) return;
+    ++full_replots_;
+    full_pending_ = live_dirty_ = false;
+    drawn_view_ = view();
+    drawn_size_ = size();
+  });
   setInteractions(QCP::iRangeDrag | QCP::iRangeZoom | QCP::iSelectAxes);
   setNoAntialiasingOnDrag(true);
   auto* margins = new QCPMarginGroup(this);
@@ -98,11 +113,23 @@ void StackedPlot::on_selection() {
   }
 }
 
-void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
+void StackedPlot::touched(int id) {
+  const auto it = live_.find(id);
+  if (it != live_.end() && it->second)
+    live_dirty_ = true;
+  else
+    full_pending_ = true;
+}
+
+void StackedPlot::add_run(int id, const QString& name, const QColor& colour, bool live) {
   auto& per_panel = graphs_[id];
   per_panel.assign(panels_.size(), {});
   auto& series = series_[id];
   series.clear();
+  live_[id] = live;
+  touched(id);
+  // Made on their layer: moving a graph between layers would invalidate the other runs' buffer.
+  if (live) setCurrentLayer(live_layer_);
   for (std::size_t k = 0; k < panels_.size(); ++k)
     for (const auto& t : panels_[k].traces) {
       auto* g = addGraph(rects_[k]->axis(QCPAxis::atBottom), rects_[k]->axis(QCPAxis::atLeft));
@@ -116,9 +143,19 @@ void StackedPlot::add_run(int id, const QString& name, const QColor& colour) {
       per_panel[k].push_back(g);
       series.emplace_back(g, max_points_);
     }
+  setCurrentLayer("main");
   names_[id] = name;
   baseline_[id] = false;
   rename_run(id, name);
+}
+
+void StackedPlot::set_run_live(int id, bool live) {
+  auto it = graphs_.find(id);
+  if (it == graphs_.end() || live_[id] == live) return;
+  live_[id] = live;
+  for (auto& panel : it->second)
+    for (auto* g : panel) g->setLayer(live ? live_layer_ : layer("main"));
+  full_pending_ = true;
 }
 
 QString StackedPlot::graph_name(int id, std::size_t panel, std::size_t trace) const {
@@ -132,6 +169,7 @@ void StackedPlot::set_run_baseline(int id, bool baseline) {
   auto it = graphs_.find(id);
   if (it == graphs_.end() || baseline_[id] == baseline) return;
   baseline_[id] = baseline;
+  touched(id);
   for (auto& panel : it->second)
     for (auto* g : panel) {
       g->setScatterStyle(baseline ? QCPScatterStyle(QCPScatterStyle::ssDiamond, g->pen().color(), 6)
@@ -144,6 +182,7 @@ void StackedPlot::set_run_baseline(int id, bool baseline) {
 void StackedPlot::remove_run(int id) {
   auto it = graphs_.find(id);
   if (it == graphs_.end()) return;
+  touched(id);
   // A plottable removes itself only from the plot's default legend: the panels' own go first.
   for (std::size_t k = 0; k < it->second.size(); ++k)
     for (auto* g : it->second[k]) {
@@ -154,11 +193,13 @@ void StackedPlot::remove_run(int id) {
   names_.erase(id);
   baseline_.erase(id);
   series_.erase(id);
+  live_.erase(id);
 }
 
 void StackedPlot::set_run_visible(int id, bool visible) {
   auto it = graphs_.find(id);
   if (it == graphs_.end()) return;
+  if (it->second.front().front()->visible() != visible) touched(id);
   for (std::size_t k = 0; k < it->second.size(); ++k) {
     for (auto* g : it->second[k]) g->setVisible(visible);
     auto* first = it->second[k].front();  // the run's one legend entry
@@ -172,6 +213,7 @@ void StackedPlot::set_run_visible(int id, bool visible) {
 void StackedPlot::rename_run(int id, const QString& name) {
   auto it = graphs_.find(id);
   if (it == graphs_.end()) return;
+  touched(id);
   names_[id] = name;
   for (std::size_t k = 0; k < panels_.size(); ++k)
     for (std::size_t j = 0; j < panels_[k].traces.size(); ++j)
@@ -181,6 +223,7 @@ void StackedPlot::rename_run(int id, const QString& name) {
 void StackedPlot::append(int id, const std::vector<model::Sample>& batch) {
   auto it = series_.find(id);
   if (it == series_.end() || batch.empty()) return;
+  touched(id);
   QVector<double> keys(static_cast<qsizetype>(batch.size()));
   QVector<double> values(keys.size());
   for (std::size_t i = 0; i < batch.size(); ++i) keys[static_cast<qsizetype>(i)] = batch[i].t_s;
@@ -204,13 +247,27 @@ void StackedPlot::set_x_range(const QCPRange& r) {
 }
 
 void StackedPlot::autoscale_y() {
-  for (auto* r : rects_) {
-    bool any = false;
-    for (auto* g : r->graphs()) any = any || (g->visible() && !g->data()->isEmpty());
-    if (any) r->axis(QCPAxis::atLeft)->rescale(true);
-    auto range = r->axis(QCPAxis::atLeft)->range();
+  // From each series' cached value range: QCPAxis::rescale would scan every point of every graph
+  // (40 graphs x 10 000 points with 8 paper runs) on each batch of samples.
+  std::size_t first = 0;  // panel k's first series of a run (series are panel-major)
+  for (std::size_t k = 0; k < rects_.size(); first += panels_[k].traces.size(), ++k) {
+    QCPAxis* y = rects_[k]->axis(QCPAxis::atLeft);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto& [id, per_panel] : graphs_) {
+      const auto& series = series_.at(id);
+      for (std::size_t j = 0; j < per_panel[k].size(); ++j) {
+        double a = 0, b = 0;
+        if (per_panel[k][j]->visible() && series[first + j].value_range(a, b)) {
+          lo = std::min(lo, a);
+          hi = std::max(hi, b);
+        }
+      }
+    }
+    if (lo > hi) continue;  // nothing shown: the axis stays
+    QCPRange range(lo, hi);
+    if (lo == hi) range = QCPRange(lo - 0.5 * y->range().size(), lo + 0.5 * y->range().size());  // flat
     const double pad = 0.05 * (range.size() > 0 ? range.size() : 1.0);
-    r->axis(QCPAxis::atLeft)->setRange(range.lower - pad, range.upper + pad);
+    y->setRange(range.lower - pad, range.upper + pad);
   }
 }
 
@@ -240,6 +297,7 @@ bool StackedPlot::fit_legends() {
 
 void StackedPlot::set_legend_place(LegendPlace p) {
   legend_place_ = p;
+  full_pending_ = true;
   Qt::Alignment a = Qt::AlignTop | Qt::AlignRight;
   if (p == LegendPlace::top_left) a = Qt::AlignTop | Qt::AlignLeft;
   if (p == LegendPlace::bottom_left) a = Qt::AlignBottom | Qt::AlignLeft;
@@ -292,11 +350,14 @@ void StackedPlot::set_band(int k, double half_width) {
     band_->setBrush(QColor(120, 160, 255, 40));
     band_->setSelectable(false);
   }
+  if (band_->topLeft->coords().y() == half_width) return;
+  full_pending_ = true;
   band_->topLeft->setCoords(0.0, half_width);
   band_->bottomRight->setCoords(1.0, -half_width);
 }
 
 void StackedPlot::set_cursors(double t_a, double t_b) {
+  full_pending_ = true;
   for (std::size_t k = 0; k < rects_.size(); ++k) {
     cursor_a_[k]->setVisible(std::isfinite(t_a));
     cursor_b_[k]->setVisible(std::isfinite(t_b));
@@ -309,6 +370,63 @@ void StackedPlot::set_cursors(double t_a, double t_b) {
       cursor_b_[k]->point2->setCoords(t_b, 1.0);
     }
   }
+}
+
+std::vector<QCPRange> StackedPlot::view() const {
+  std::vector<QCPRange> v;
+  for (auto* r : rects_) {
+    v.push_back(r->axis(QCPAxis::atBottom)->range());
+    v.push_back(r->axis(QCPAxis::atLeft)->range());
+  }
+  return v;
+}
+
+void StackedPlot::queue_replot() {
+  if (mReplotQueued) return;  // a full replot is on its way: it draws everything
+  const auto only_live = [this] {
+    return live_dirty_ && !full_pending_ && size() == drawn_size_ && view() == drawn_view_;
+  };
+  if (!only_live()) {
+    replot(rpQueuedReplot);
+    return;
+  }
+  if (partial_queued_) return;
+  partial_queued_ = true;
+  QTimer::singleShot(0, this, [this, only_live] {
+    partial_queued_ = false;
+    if (mReplotQueued || !live_dirty_) return;  // drawn already, or a full replot comes
+    if (!only_live() || !replot_live_layers()) replot();
+  });
+}
+
+bool StackedPlot::replot_live_layers() {
+  // Each layer's paint buffer as QCustomPlot::setupPaintBuffers assigns them.
+  QCPLayer* legend_layer = layer("legend");
+  int b = 0, live_i = -1, legend_i = -1;
+  for (int i = 0; i < layerCount(); ++i) {
+    if (layer(i)->mode() != QCPLayer::lmBuffered) continue;
+    ++b;
+    if (layer(i) == live_layer_) live_i = b;
+    if (layer(i) == legend_layer) legend_i = b;
+    if (i + 1 < layerCount() && layer(i + 1)->mode() == QCPLayer::lmLogical) ++b;
+  }
+  if (live_i < 0 || legend_i < 0 || mPaintBuffers.size() <= std::max(live_i, legend_i)) return false;
+  // Adding or removing a graph or legend entry invalidates its layer's buffer: those two are
+  // redrawn here; any other buffer invalidated takes a full replot.
+  for (int i = 0; i < mPaintBuffers.size(); ++i)
+    if (i != live_i && i != legend_i && mPaintBuffers[i]->invalidated()) return false;
+  partial_ = true;
+  emit beforeReplot();
+  updateLayout();  // places new legend entries (the axes did not move)
+  mPaintBuffers[live_i]->setInvalidated(false);
+  mPaintBuffers[legend_i]->setInvalidated(false);
+  live_layer_->replot();  // clears and redraws its buffer, then update(): composed at the next paint
+  legend_layer->replot();
+  live_dirty_ = false;
+  ++live_replots_;
+  emit afterReplot();
+  partial_ = false;
+  return true;
 }
 
 }  // namespace smc::ui

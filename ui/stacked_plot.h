@@ -10,6 +10,10 @@
 // trace. Entries fill rows of up to kLegendColumns, as many as the panel's width holds, so a
 // legend grows sideways before it grows down into the data.
 // The right-click menu moves the legends to a corner or hides them, autoscales, copies the image.
+// Live runs (auto re-run's, replaced at each edit) are drawn on a layer of their own, buffered
+// apart from the other runs', with the legends on another: when only a live run changed and no
+// axis moved, queue_replot() redraws just those two layers over the other runs' cached picture
+// instead of every graph (a full replot with 8 paper runs draws 42 graphs).
 #include <qcustomplot.h>
 #include <QMenu>
 #include <map>
@@ -35,7 +39,9 @@ class StackedPlot : public QCustomPlot {
  public:
   StackedPlot(std::vector<PanelDef> panels, QWidget* parent = nullptr);
 
-  void add_run(int id, const QString& name, const QColor& colour);
+  /// live: on the live layer (see above); set_run_live() moves a run there or back.
+  void add_run(int id, const QString& name, const QColor& colour, bool live = false);
+  void set_run_live(int id, bool live);
   void remove_run(int id);
   void set_run_visible(int id, bool visible);
   void rename_run(int id, const QString& name);
@@ -71,6 +77,12 @@ class StackedPlot : public QCustomPlot {
   /// Cursor lines at t_a, t_b in every panel (NaN hides a cursor).
   void set_cursors(double t_a, double t_b);
 
+  /// A queued replot: of the live and legend layers only when nothing else changed since the last
+  /// full replot (no other run, item or axis range), else of everything (rpQueuedReplot).
+  void queue_replot();
+  int full_replots() const { return full_replots_; }  ///< counts, for tests and the benchmark
+  int live_replots() const { return live_replots_; }
+
  signals:
   void xRangeChanged(const QCPRange& r);
   void cursorClicked(int which, double t);  ///< Ctrl+click: A (0), Shift+click: B (1)
@@ -81,6 +93,18 @@ class StackedPlot : public QCustomPlot {
  private:
   bool fit_legends();
   void on_selection();
+  void touched(int id);  ///< a change of run id: the live layer's or everything's
+  std::vector<QCPRange> view() const;
+  bool replot_live_layers();  ///< false: it takes a full replot
+  QCPLayer* live_layer_ = nullptr;
+  std::map<int, bool> live_;
+  bool full_pending_ = true;  ///< something other than a live run changed since the last full replot
+  bool live_dirty_ = false;   ///< a live run changed since the last replot
+  bool partial_ = false;      ///< in replot_live_layers()
+  bool partial_queued_ = false;
+  std::vector<QCPRange> drawn_view_;  ///< the axes' ranges at the last full replot
+  QSize drawn_size_;
+  int full_replots_ = 0, live_replots_ = 0;
   std::vector<PanelDef> panels_;
   std::vector<QCPAxisRect*> rects_;
   std::vector<QCPLegend*> legends_;  ///< one per panel, inside it

@@ -7,12 +7,15 @@ smc_add_test(test_ui_workbench_screenshot SOURCES test_workbench_screenshot.cpp 
 smc_add_xvfb_test(test_ui_workbench_screenshot)
 smc_add_test(test_ui_workbench_ux SOURCES test_workbench_ux.cpp LIBS ${SMC_UI_TEST_LIBS})
 smc_add_xvfb_test(test_ui_workbench_ux)
+# Issue 13, the views: live edits redraw only the live run, small multiples, the 1366x768 layout.
+smc_add_test(test_ui_workbench_views SOURCES test_workbench_views.cpp LIBS ${SMC_UI_TEST_LIBS})
 # One sample path (issue 14): sources through the RunFeed; recordings opened as runs.
 smc_add_test(test_ui_run_feed SOURCES test_run_feed.cpp LIBS ${SMC_UI_TEST_LIBS} smc_hardware)
 smc_add_test(test_ui_decimation SOURCES test_decimation.cpp LIBS ${SMC_UI_TEST_LIBS})
 # LABEL threaded: the tests whose code runs on more than one thread (the SPSC ring, the simulation
 # worker, the panel's link thread); scripts/test runs them under ThreadSanitizer (preset tsan).
-set_tests_properties(test_ui_spsc_ring test_ui_workbench test_ui_workbench_screenshot test_ui_workbench_ux PROPERTIES LABELS threaded)
+set_tests_properties(test_ui_spsc_ring test_ui_workbench test_ui_workbench_screenshot test_ui_workbench_ux
+                     test_ui_workbench_views PROPERTIES LABELS threaded)
 # The Target dock: the telemetry -> Sample mapping, and the panel against smc-target over TCP.
 smc_add_test(test_ui_telemetry_samples SOURCES test_telemetry_samples.cpp LIBS smc_ui smc_hardware smc_model)
 smc_add_test(test_ui_session_hardware SOURCES test_session_hardware.cpp LIBS ${SMC_UI_TEST_LIBS})
