@@ -26,6 +26,7 @@
 
 #include "ui/main_window.h"
 #include "ui/plot_panels.h"
+#include "ui/run_feed.h"
 #include "ui/scenario_panel.h"
 
 using smc::ui::MainWindow;
@@ -119,7 +120,8 @@ LiveTuning live_tuning(MainWindow& w, int trials) {
     const int full0 = fig->full_replots();
     int full_n = 0;
     auto c1 = QObject::connect(&w, &MainWindow::runStarted, [&](int) { t_start = Clock::now(); });
-    auto c2 = QObject::connect(&w, &MainWindow::runFinished, [&](int id) {
+    // The run's end in the feed (samples, metrics, tables done); its last replot follows at once.
+    auto c2 = QObject::connect(w.runFeed(), &smc::ui::RunFeed::runEnded, [&](smc::ui::SampleSource*, int id) {
       const auto* r = w.runs()->find(id);
       if (r && r->live && r->complete && r->scenario.gains.hosm_W == W) {
         t_fin = Clock::now();

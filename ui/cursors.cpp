@@ -101,7 +101,9 @@ void CursorPanel::refresh() {
       table_->setItem(i, c, item);
     }
   }
-  if (rows.size() != sized_rows_) {  // measuring every cell costs: only when the rows change
+  // Measuring every cell costs: only when rows are added (a live re-run removes a run's rows and
+  // adds them back; fewer rows fit the columns already).
+  if (rows.size() > sized_rows_ || rows.empty()) {
     sized_rows_ = rows.size();
     table_->resizeColumnsToContents();
   }

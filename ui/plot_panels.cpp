@@ -280,6 +280,10 @@ void PlotPanels::replot_queued() {
   }
 }
 
+void PlotPanels::flush_replots() {
+  if (auto* sp = qobject_cast<StackedPlot*>(current_plot()); sp && !held_) sp->flush_replot();
+}
+
 QCustomPlot* PlotPanels::current_plot() const {
   return qobject_cast<QCustomPlot*>(currentWidget());
 }

@@ -42,6 +42,7 @@ class PlotPanels : public QTabWidget {
   void follow(double t_lo, double t_hi);
   void autoscale();      ///< every figure, now
   void replot_queued();  ///< the current tab's figure; the others when shown
+  void flush_replots();  ///< a queued replot of the live run's layers now (StackedPlot::flush_replot)
   /// Holds replots (they are remembered, not drawn) until release_replots(): a live re-run keeps
   /// the previous live run's picture until its own samples arrive, instead of drawing the figure
   /// once more without it in the middle of the edit -> replot path.

@@ -84,6 +84,9 @@ void RunFeed::end(SampleSource* source, const RunEnd& e) {
   r->end_reason = e.reason;
   runs_.mark_complete(id);  // refreshes the metrics table and cursors
   emit runEnded(source, id, e);
+  // The run's last samples drawn now, not after the repaint of the tables the end refreshed
+  // (coalesced with the last batch's queued replot: one frame).
+  if (plots_) plots_->flush_replots();
 }
 
 }  // namespace smc::ui

@@ -381,22 +381,27 @@ std::vector<QCPRange> StackedPlot::view() const {
   return v;
 }
 
+bool StackedPlot::only_live() const {
+  return live_dirty_ && !full_pending_ && size() == drawn_size_ && view() == drawn_view_;
+}
+
 void StackedPlot::queue_replot() {
   if (mReplotQueued) return;  // a full replot is on its way: it draws everything
-  const auto only_live = [this] {
-    return live_dirty_ && !full_pending_ && size() == drawn_size_ && view() == drawn_view_;
-  };
   if (!only_live()) {
     replot(rpQueuedReplot);
     return;
   }
   if (partial_queued_) return;
   partial_queued_ = true;
-  QTimer::singleShot(0, this, [this, only_live] {
+  QTimer::singleShot(0, this, [this] {
     partial_queued_ = false;
     if (mReplotQueued || !live_dirty_) return;  // drawn already, or a full replot comes
     if (!only_live() || !replot_live_layers()) replot();
   });
+}
+
+void StackedPlot::flush_replot() {
+  if (partial_queued_ && !mReplotQueued && only_live()) replot_live_layers();  // the timer then finds it done
 }
 
 bool StackedPlot::replot_live_layers() {

@@ -80,6 +80,8 @@ class StackedPlot : public QCustomPlot {
   /// A queued replot: of the live and legend layers only when nothing else changed since the last
   /// full replot (no other run, item or axis range), else of everything (rpQueuedReplot).
   void queue_replot();
+  /// Does a queued replot of the live layers now (the end of a run: before the window repaints).
+  void flush_replot();
   int full_replots() const { return full_replots_; }  ///< counts, for tests and the benchmark
   int live_replots() const { return live_replots_; }
 
@@ -96,6 +98,7 @@ class StackedPlot : public QCustomPlot {
   void touched(int id);  ///< a change of run id: the live layer's or everything's
   std::vector<QCPRange> view() const;
   bool replot_live_layers();  ///< false: it takes a full replot
+  bool only_live() const;     ///< only live runs changed since the last full replot
   QCPLayer* live_layer_ = nullptr;
   std::map<int, bool> live_;
   bool full_pending_ = true;  ///< something other than a live run changed since the last full replot
