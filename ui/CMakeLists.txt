@@ -17,6 +17,7 @@ add_library(smc_ui STATIC
   cursors.cpp
   metrics_table.cpp
   plot_panels.cpp
+  small_multiples.cpp
   exporter.cpp
   session_io.cpp
   presets.cpp

@@ -39,6 +39,7 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   setWindowIcon(QIcon::fromTheme("smc-workbench"));
   panel_ = new ScenarioPanel(this);
   plots_ = new PlotPanels(this);
+  plots_->add_side_by_side(runs_);
   feed_ = new RunFeed(runs_, plots_, this);
   sims_ = new SimQueue(
       *feed_, plots_,

@@ -2,6 +2,9 @@
 
 #include <QLabel>
 #include <QTabBar>
+#include <QTimer>
+
+#include "ui/small_multiples.h"
 
 namespace smc::ui {
 
@@ -61,6 +64,7 @@ PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
     connect(f, &StackedPlot::xRangeChanged, this, [this, f](const QCPRange& r) {
       for (auto* o : figures_)
         if (o != f && o->x_range() != r) o->set_x_range(r);
+      if (side_) side_->set_x_range(r);
       replot_queued();
     });
   connect(this, &QTabWidget::currentChanged, this, &PlotPanels::on_tab_shown);
@@ -70,6 +74,25 @@ PlotPanels::PlotPanels(QWidget* parent) : QTabWidget(parent) {
   banner_->setStyleSheet(
       "background: #fff0c0; color: #603000; padding: 3px; border-bottom: 1px solid #c0a060;");
   banner_->setVisible(false);
+}
+
+void PlotPanels::add_side_by_side(const RunListModel& runs) {
+  side_ = new SmallMultiples(runs, main_traces(), this);
+  side_->set_x_range(main_->x_range());
+  addTab(side_, tr("Side by side"));
+  connect(side_, &SmallMultiples::xRangeChanged, this, [this](const QCPRange& r) { main_->set_x_range(r); });
+  banner_->raise();
+}
+
+void PlotPanels::runs_changed() {
+  if (!side_) return;
+  side_->mark_dirty();
+  if (current_plot() != side_ || side_queued_) return;
+  side_queued_ = true;  // one rebuild per batch of changes
+  QTimer::singleShot(0, side_, [this] {
+    side_queued_ = false;
+    side_->rebuild_if_dirty();
+  });
 }
 
 void PlotPanels::show_banner(const QString& text) {
@@ -101,6 +124,7 @@ std::vector<QCustomPlot*> PlotPanels::all_plots() const {
 
 void PlotPanels::on_tab_shown() {
   QCustomPlot* p = current_plot();
+  if (side_ && p == side_) side_->rebuild_if_dirty();
   auto it = stale_.find(p);
   if (!p || it == stale_.end()) return;
   const bool rescale = it->second && !frozen_;
@@ -115,6 +139,7 @@ void PlotPanels::on_tab_shown() {
 }
 
 void PlotPanels::refresh_all() {
+  if (side_) side_->rebuild_if_dirty();
   for (auto* p : all_plots()) {
     auto it = stale_.find(p);
     if (it != stale_.end() && it->second && !frozen_) {
@@ -134,6 +159,7 @@ void PlotPanels::add_run(int id, const QString& name, const QColor& colour, bool
   c->setPen(QPen(colour, 1.0));
   c->setName(name);
   phase_runs_[id] = {c, 0.0, 0.0, false};
+  runs_changed();
 }
 
 void PlotPanels::set_run_live(int id, bool live) {
@@ -142,6 +168,7 @@ void PlotPanels::set_run_live(int id, bool live) {
 
 void PlotPanels::remove_run(int id) {
   names_.erase(id);
+  runs_changed();
   for (auto* f : figures_) f->remove_run(id);
   if (auto it = phase_runs_.find(id); it != phase_runs_.end()) {
     phase_->removePlottable(it->second.curve);
@@ -167,6 +194,7 @@ void PlotPanels::set_run_visible(int id, bool visible) {
     else
       it->second.curve->removeFromLegend();
   }
+  if (changed) runs_changed();
   // The y axes fit what is shown: hiding a chattering run (sgn's +-9 A) gives the others the whole
   // current axis.
   if (changed && !frozen_) fit_y_shown_mark_others();
@@ -187,6 +215,7 @@ void PlotPanels::rename_run(int id, const QString& name) {
   // Called for every run whenever a run or a baseline comes or goes: only a new name costs.
   if (auto it = names_.find(id); it != names_.end() && it->second == name) return;
   names_[id] = name;
+  runs_changed();
   for (auto* f : figures_) f->rename_run(id, name);
   if (auto it = phase_runs_.find(id); it != phase_runs_.end())
     it->second.curve->setName(
@@ -207,6 +236,7 @@ void PlotPanels::set_run_baseline(int id, bool baseline) {
 
 void PlotPanels::append(int id, const std::vector<model::Sample>& batch) {
   for (auto* f : figures_) f->append(id, batch);
+  runs_changed();
   auto it = phase_runs_.find(id);
   if (it == phase_runs_.end()) return;
   auto& pr = it->second;

@@ -6,6 +6,8 @@
 //   "Phase portrait"     - (s, ds/dt), as in the paper's Fig. 2
 //   "Friction"           - the friction torque terms (Fig. 10)
 //   "Currents and flux"  - stator currents i_ds, i_qs (stationary frame) and rotor flux |psi_r|
+//   "Side by side"       - one small plot per run for a chosen trace, each on its own scale
+//                          (ui/small_multiples.h; add_side_by_side)
 // Runs are overlaid; replots are queued (one per frame) and only the figure on screen (the current
 // tab) is drawn: a hidden figure is marked stale and autoscaled / replotted when its tab is shown
 // (each figure redraws every run: drawing all five cost five times the frame). "freeze" keeps the
@@ -14,6 +16,11 @@
 #include <map>
 
 class QLabel;
+
+namespace smc::ui {
+class RunListModel;
+class SmallMultiples;
+}  // namespace smc::ui
 
 #include "ui/stacked_plot.h"
 
@@ -26,6 +33,9 @@ class PlotPanels : public QTabWidget {
 
   /// live: auto re-run's live run (drawn on the figures' live layer, StackedPlot).
   void add_run(int id, const QString& name, const QColor& colour, bool live = false);
+  /// The "Side by side" tab over these runs (the last tab: saved sessions' tab numbers stay).
+  void add_side_by_side(const RunListModel& runs);
+  SmallMultiples* side_by_side() const { return side_; }
   void set_run_live(int id, bool live);
   void remove_run(int id);
   void set_run_visible(int id, bool visible);  ///< a change rescales y (unless frozen)
@@ -71,7 +81,10 @@ class PlotPanels : public QTabWidget {
 
  private:
   void place_banner();
+  void runs_changed();  ///< the side-by-side figure is rebuilt when shown
   QLabel* banner_ = nullptr;
+  SmallMultiples* side_ = nullptr;
+  bool side_queued_ = false;
   StackedPlot* main_;
   std::vector<StackedPlot*> figures_;
   QCustomPlot* phase_;
