@@ -39,8 +39,14 @@ CursorPanel::CursorPanel(const RunListModel& runs, std::vector<TraceDef> traces,
   table_->setObjectName("cursorTable");
   // Short headers and 4-digit cells (full precision in the tooltip): all five columns fit the dock.
   table_->setHorizontalHeaderLabels({tr("Run"), tr("Trace"), tr("A"), tr("B"), tr("B - A")});
-  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->horizontalHeader()->setStretchLastSection(false);  // a stretched one is at least 100 px
+  table_->horizontalHeader()->setMinimumSectionSize(36);
   table_->verticalHeader()->hide();
+  table_->setTextElideMode(Qt::ElideMiddle);
+  QFont small = table_->font();  // a point smaller: A, B and B - A of 4 digits fit a 330 px dock
+  small.setPointSizeF(std::max(6.0, small.pointSizeF() - 1.0));
+  table_->setFont(small);
+  table_->verticalHeader()->setDefaultSectionSize(QFontMetrics(small).height() + 4);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   delta_ = new QLabel(this);  // before the spin boxes: setting their values refreshes it
   delta_->setObjectName("cursorDelta");
@@ -93,6 +99,7 @@ void CursorPanel::refresh() {
                              QString::number(r.delta, 'g', 4)};
     for (int c = 0; c < 5; ++c) {
       auto* item = new QTableWidgetItem(cells[c]);
+      if (c < 2) item->setToolTip(cells[c]);
       if (c >= 2) {
         const double v = c == 2 ? r.a : c == 3 ? r.b : r.delta;
         item->setData(Qt::UserRole, v);
@@ -106,7 +113,28 @@ void CursorPanel::refresh() {
   if (rows.size() > sized_rows_ || rows.empty()) {
     sized_rows_ = rows.size();
     table_->resizeColumnsToContents();
+    fit_columns();
   }
+}
+
+void CursorPanel::fit_columns() {
+  // The values (A, B, B - A) keep their width; the run and trace names give up what the dock
+  // lacks, down to 40 px each (elided, the whole name in the tooltip): no sideways scrolling.
+  int total = 0;
+  for (int c = 0; c < table_->columnCount(); ++c) total += table_->columnWidth(c);
+  int excess = total - table_->viewport()->width();
+  for (int c : {0, 1}) {
+    if (excess <= 0) break;
+    const int cut = std::min(excess, std::max(0, table_->columnWidth(c) - 40));
+    table_->setColumnWidth(c, table_->columnWidth(c) - cut);
+    excess -= cut;
+  }
+}
+
+void CursorPanel::resizeEvent(QResizeEvent* e) {
+  QWidget::resizeEvent(e);
+  table_->resizeColumnsToContents();
+  fit_columns();
 }
 
 }  // namespace smc::ui

@@ -43,7 +43,11 @@ class CursorPanel : public QWidget {
  signals:
   void cursorsChanged(double t_a, double t_b);
 
+ protected:
+  void resizeEvent(QResizeEvent* e) override;  ///< the columns fit the dock's width
+
  private:
+  void fit_columns();
   const RunListModel& runs_;
   std::vector<TraceDef> traces_;
   QDoubleSpinBox* a_;

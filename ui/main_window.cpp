@@ -15,6 +15,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QScreen>
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
@@ -124,7 +125,18 @@ MainWindow::MainWindow(bool use_settings, QWidget* parent)
   plots_->set_cursors(cursors_->t_a(), cursors_->t_b());
   plots_->set_phi(panel_->scenario().gains.slot_phi_rad_per_s);
 
-  resize(1400, 900);
+  // The default fits a 1366x768 laptop screen (less its panel and the window frame), the plots
+  // getting the height the docks leave; a smaller screen gets its available area (not the
+  // offscreen platform's nominal 800x600 screen: the automation's screenshots keep this size).
+  QSize size(1360, 700);
+  if (screen() && QGuiApplication::platformName() != QLatin1String("offscreen"))
+    size = size.boundedTo(screen()->availableGeometry().size());
+  resize(size);
+  resizeDocks({findChild<QDockWidget*>("runsDock")}, {130}, Qt::Vertical);
+  resizeDocks({findChild<QDockWidget*>("runsDock"), findChild<QDockWidget*>("metricsDock")}, {540, 820},
+              Qt::Horizontal);
+  resizeDocks({findChild<QDockWidget*>("scenarioDock"), findChild<QDockWidget*>("cursorsDock")}, {350, 330},
+              Qt::Horizontal);
   if (use_settings_) {
     QSettings st;
     restoreGeometry(st.value("window/geometry").toByteArray());
@@ -220,6 +232,8 @@ void MainWindow::build_docks() {
   run_view_->setSelectionMode(QAbstractItemView::SingleSelection);
   run_view_->horizontalHeader()->setStretchLastSection(true);
   run_view_->verticalHeader()->hide();
+  run_view_->setWordWrap(false);  // one line a run: the dock shows more runs
+  run_view_->verticalHeader()->setDefaultSectionSize(run_view_->fontMetrics().height() + 6);
   run_view_->setContextMenuPolicy(Qt::ActionsContextMenu);
   auto* del = new QAction(tr("Delete run"), run_view_);
   del->setShortcut(QKeySequence::Delete);
@@ -278,6 +292,15 @@ void MainWindow::build_target() {
     tb->addAction(target_action_);
   }
   connect(target_, &TargetPanel::message, statusBar(), &QStatusBar::showMessage);
+  // During a hardware run the status bar shows it, not the (idle) simulation's figures.
+  connect(target_, &TargetPanel::hardwareRunStarted, this, [this] {
+    status_timer_.start();
+    update_status();
+  });
+  connect(target_, &TargetPanel::hardwareRunFinished, this, [this] {
+    if (!sims_->running()) status_timer_.stop();
+    update_status();
+  });
 }
 
 void MainWindow::build_menus() {
@@ -295,8 +318,9 @@ void MainWindow::build_menus() {
   });
   recent_menu_ = file->addMenu(tr("Recent sessions"));
   file->addAction(tr("Open recording..."), this, [this] {
-    const QString p = QFileDialog::getOpenFileName(this, tr("Open recording"), target_->recordings_dir(),
-                                                   tr("Hardware recording (*.csv);;All files (*)"));
+    const QString p =
+        QFileDialog::getOpenFileName(this, tr("Open recording"), TargetPanel::open_recording_dir(),
+                                     tr("Hardware recording (*.csv);;All files (*)"));
     if (!p.isEmpty())
       if (QString e = open_recording(p); !e.isEmpty()) error(tr("Open recording"), e);
   });
@@ -460,6 +484,14 @@ void MainWindow::update_actions() {
 }
 
 void MainWindow::update_status() {
+  if (const Run* hw = runs_.find(target_->hardware_run())) {
+    const double t = hw->samples.empty() ? 0.0 : hw->samples.back().t_s - hw->samples.front().t_s;
+    st_state_->setText(tr("hardware run"));
+    st_sim_->setText(tr("target %1 s").arg(t, 0, 'f', 3));
+    st_wall_->setText(tr("%1 samples").arg(hw->samples.size()));
+    st_rtf_->setText(tr("%1 lost frames").arg(target_->counters().lost_frames));
+    return;
+  }
   const SimWorker& worker = sims_->worker();
   const bool on = worker.running();
   st_state_->setText(!on ? tr("idle") : worker.paused() ? tr("paused") : tr("running"));

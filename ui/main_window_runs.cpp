@@ -14,6 +14,7 @@
 #include "ui/recording_source.h"
 #include "ui/run_feed.h"
 #include "ui/scenario_panel.h"
+#include "ui/target_panel.h"
 
 namespace smc::ui {
 
@@ -55,7 +56,7 @@ void MainWindow::start(const model::Scenario& s, bool live, const QString& name,
 }
 
 void MainWindow::on_finished(int id, const RunEnd& end) {
-  status_timer_.stop();
+  if (target_->hardware_run() < 0) status_timer_.stop();  // a hardware run still shows
   if (runs_.find(id) && !end.message.isEmpty()) error(tr("Run"), end.message);
   update_status();
   emit runFinished(id);

@@ -1,10 +1,12 @@
 #include "ui/metrics_table.h"
 
+#include <QAction>
 #include <QApplication>
 #include <QClipboard>
 #include <QFont>
 #include <QHeaderView>
 #include <QKeyEvent>
+#include <cmath>
 #include <optional>
 
 #include "model/metrics.h"
@@ -15,7 +17,7 @@ namespace {
 
 class NumberItem : public QTableWidgetItem {
  public:
-  explicit NumberItem(double v) : QTableWidgetItem(QString::number(v, 'g', 6)) {
+  explicit NumberItem(double v) : QTableWidgetItem(QString::number(v, 'g', 4)) {
     setData(Qt::UserRole, v);
     setToolTip(QString::number(v, 'g', 17));
   }
@@ -31,16 +33,35 @@ MetricsTable::MetricsTable(QWidget* parent) : QTableWidget(parent) {
   setColumnCount(1 + static_cast<int>(std::size(model::kMetricFields)));
   QStringList headers{tr("Run")};
   for (const auto& f : model::kMetricFields)
-    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label), QString::fromUtf8(f.unit));
+    headers << QStringLiteral("%1\n[%2]").arg(QString::fromUtf8(f.label), QString::fromUtf8(f.unit));
   setHorizontalHeaderLabels(headers);
   for (int c = 1; c < columnCount(); ++c)
     horizontalHeaderItem(c)->setToolTip(QString::fromUtf8(model::kMetricFields[c - 1].key));
   setEditTriggers(NoEditTriggers);
   setSortingEnabled(true);
   verticalHeader()->hide();
+  verticalHeader()->setDefaultSectionSize(fontMetrics().height() + 6);
+  setWordWrap(false);
+  setContextMenuPolicy(Qt::ActionsContextMenu);
+  difference_action_ = new QAction(tr("Difference from baseline"), this);
+  difference_action_->setCheckable(true);
+  difference_action_->setToolTip(tr("Each run's metrics as the difference from its pinned baseline"));
+  connect(difference_action_, &QAction::toggled, this, &MetricsTable::set_difference_mode);
+  addAction(difference_action_);
+  auto* copy_action = new QAction(tr("Copy"), this);
+  connect(copy_action, &QAction::triggered, this, &MetricsTable::copy);
+  addAction(copy_action);
+}
+
+void MetricsTable::set_difference_mode(bool on) {
+  if (difference_ == on) return;
+  difference_ = on;
+  difference_action_->setChecked(on);
+  if (runs_) refresh(*runs_);
 }
 
 void MetricsTable::refresh(const RunListModel& runs) {
+  runs_ = &runs;
   setSortingEnabled(false);
   setRowCount(0);
   for (const auto& r : runs.runs()) {
@@ -65,8 +86,23 @@ void MetricsTable::refresh(const RunListModel& runs) {
       name->setToolTip(tr("This run did not complete: its metrics cover only the part that ran"));
     }
     setItem(row, 0, name);
-    for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c)
-      setItem(row, c + 1, new NumberItem(r->metrics.*(model::kMetricFields[c].field)));
+    const Run* base = difference_ ? runs.baseline_for(r->id) : nullptr;
+    for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c) {
+      const double v = r->metrics.*(model::kMetricFields[c].field);
+      auto* cell = new NumberItem(v);
+      if (base) {  // the value stays the item's data (sorting, copy); the text is the difference
+        const double b = base->metrics.*(model::kMetricFields[c].field);
+        QString text = QString::number(v - b, 'g', 3);
+        if (v - b > 0) text.prepend('+');
+        if (b != 0.0)
+          text += QStringLiteral(" (%1%2 %)")
+                      .arg(v >= b ? "+" : "")
+                      .arg(100.0 * (v - b) / std::abs(b), 0, 'f', 0);
+        cell->setText(text);
+        cell->setToolTip(tr("%1; baseline %2 (%3)").arg(v, 0, 'g', 17).arg(b, 0, 'g', 17).arg(base->name));
+      }
+      setItem(row, c + 1, cell);
+    }
   }
   setSortingEnabled(true);
   resizeColumnsToContents();
@@ -91,7 +127,7 @@ QString MetricsTable::to_tsv() const {
   };
   QStringList lines;
   QStringList head;
-  for (int c = 0; c < columnCount(); ++c) head << horizontalHeaderItem(c)->text();
+  for (int c = 0; c < columnCount(); ++c) head << horizontalHeaderItem(c)->text().replace('\n', ' ');
   lines << head.join('\t');
   for (int row = 0; row < rowCount(); ++row) {
     QStringList cells;

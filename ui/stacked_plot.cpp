@@ -35,6 +35,10 @@ StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     r->setMarginGroup(QCP::msLeft | QCP::msRight, margins);
     r->axis(QCPAxis::atLeft)->setLabel(panels_[k].y_label);
     r->axis(QCPAxis::atBottom)->setLabel(k + 1 == panels_.size() ? tr("t [s]") : QString());
+    // One time axis: its numbers under the lowest panel only, so the panels get their height.
+    r->axis(QCPAxis::atBottom)->setTickLabels(k + 1 == panels_.size());
+    r->setAutoMargins(QCP::msLeft | QCP::msRight | QCP::msBottom);  // no top axis: a thin gap
+    r->setMargins(QMargins(0, 6, 0, 0));
     r->setRangeDrag(Qt::Horizontal | Qt::Vertical);
     r->setRangeZoom(Qt::Horizontal | Qt::Vertical);
     for (auto* ax : r->axes()) ax->setSelectableParts(QCPAxis::spAxis | QCPAxis::spTickLabels);
@@ -84,6 +88,9 @@ StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     cursor_b_.push_back(b);
     rects_.push_back(r);
   }
+  // The lowest panel also holds the time axis' numbers and label (~35 px): a larger share keeps
+  // its data area as tall as the others'.
+  if (panels_.size() > 1) plotLayout()->setRowStretchFactor(static_cast<int>(panels_.size()) - 1, 1.35);
   setAutoAddPlottableToLegend(false);
   setContextMenuPolicy(Qt::CustomContextMenu);
   connect(this, &QWidget::customContextMenuRequested, this, [this](const QPoint& at) {

@@ -31,6 +31,26 @@ namespace smc::ui {
 
 using hardware::LinkState;
 
+ElidedLabel::ElidedLabel(QWidget* parent) : QLabel(parent) {
+  setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // any width: the text is elided
+  setTextInteractionFlags(Qt::TextSelectableByMouse);
+}
+
+void ElidedLabel::set_full_text(const QString& text) {
+  full_ = text;
+  setToolTip(text);
+  elide();
+}
+
+void ElidedLabel::resizeEvent(QResizeEvent* e) {
+  QLabel::resizeEvent(e);
+  elide();
+}
+
+void ElidedLabel::elide() {
+  setText(fontMetrics().elidedText(full_, Qt::ElideMiddle, std::max(0, contentsRect().width())));
+}
+
 namespace {
 
 constexpr int kMaxRecent = 8;
@@ -134,13 +154,16 @@ void TargetPanel::build_ui() {
   baud_->setCurrentText(use_settings_ ? QSettings().value("target/baud", "921600").toString()
                                       : QStringLiteral("921600"));
   baud_->setToolTip(tr("Serial ports only; a baud rate in the endpoint (\"@115200\") takes precedence"));
-  cf->addRow(tr("Baud"), baud_);
+  auto* baud_row = new QHBoxLayout;
+  baud_row->addWidget(baud_, 1);
   auto_reconnect_ = new QCheckBox(tr("Reconnect automatically"), conn);
   auto_reconnect_->setObjectName("targetAutoReconnect");
   auto_reconnect_->setToolTip(
       tr("After a lost link, reconnect with a backoff of 100 ms doubling to 2 s "
          "(applies from the next Connect)"));
-  cf->addRow(auto_reconnect_);
+  auto_reconnect_->setText(tr("Reconnect"));
+  baud_row->addWidget(auto_reconnect_);
+  cf->addRow(tr("Baud"), baud_row);
   silence_ = new QSpinBox(conn);
   silence_->setObjectName("targetLinkTimeout");
   silence_->setRange(60, 60000);
@@ -150,8 +173,18 @@ void TargetPanel::build_ui() {
   // not this timeout, is what stops the drive when the host really goes away.
   silence_->setValue(use_settings_ ? QSettings().value("target/link_timeout_ms", kLinkTimeoutMs).toInt()
                                    : kLinkTimeoutMs);
-  silence_->setToolTip(tr("No byte from the target for this long means the link is lost"));
+  silence_->setToolTip(tr("No byte from the target for this long means the link is lost (default %1 ms, "
+                          "the driver's, measured on a loaded desktop; applies from the next Connect)")
+                           .arg(kLinkTimeoutMs));
   cf->addRow(tr("Link timeout"), silence_);
+  key_file_ = new QLineEdit(conn);
+  key_file_->setObjectName("targetKeyFile");
+  key_file_->setPlaceholderText(tr("none (no authentication)"));
+  key_file_->setToolTip(
+      tr("Pre-shared key file for the target's authentication (64 to 128 hex digits, mode 0600, as "
+         "smc-target --key-file); applies from the next Connect"));
+  if (use_settings_) key_file_->setText(QSettings().value("target/key_file").toString());
+  cf->addRow(tr("Key file"), key_file_);
   auto* cb = new QHBoxLayout;
   connect_ = new QPushButton(tr("Connect"), conn);
   connect_->setObjectName("targetConnect");
@@ -195,11 +228,37 @@ void TargetPanel::build_ui() {
     counter_labels_.emplace_back(QLatin1String(key), v);
     ++k;
   }
-  top->addWidget(cnt);
 
   stats_ = new TargetStatsView(this);
-  top->addWidget(stats_);
 
+  auto* run = new QGroupBox(tr("Hardware run"), this);
+  auto* rf = new QFormLayout(run);
+  decimation_ = new QSpinBox(run);
+  decimation_->setObjectName("targetDecimation");
+  decimation_->setRange(1, 1000);
+  decimation_->setValue(1);
+  decimation_->setToolTip(tr("Send every N-th control tick (a slow link: fewer samples per second)"));
+  rf->addRow(tr("Decimation"), decimation_);
+  record_ = new QCheckBox(tr("Record to CSV"), run);
+  record_->setObjectName("targetRecord");
+  record_->setChecked(true);
+  rf->addRow(record_);
+  recording_label_ = new ElidedLabel(run);
+  recording_label_->setObjectName("targetRecording");
+  rf->addRow(tr("File"), recording_label_);
+  auto* rb = new QHBoxLayout;
+  start_ = new QPushButton(tr("Start hardware run"), run);
+  start_->setObjectName("targetStart");
+  stop_ = new QPushButton(tr("Stop"), run);
+  stop_->setObjectName("targetStop");
+  rb->addWidget(start_);
+  rb->addWidget(stop_);
+  rf->addRow(rb);
+  run_label_ = new QLabel(run);
+  run_label_->setObjectName("targetRunMessage");
+  run_label_->setWordWrap(true);
+  rf->addRow(run_label_);
+  top->addWidget(run);
   auto* par = new QGroupBox(tr("Parameters"), this);
   auto* pv = new QVBoxLayout(par);
   with_drive_ = new QCheckBox(tr("Include drive parameters"), par);
@@ -220,37 +279,9 @@ void TargetPanel::build_ui() {
   pv->addWidget(apply_);
   pv->addWidget(upload_label_);
   top->addWidget(par);
-
-  auto* run = new QGroupBox(tr("Hardware run"), this);
-  auto* rf = new QFormLayout(run);
-  decimation_ = new QSpinBox(run);
-  decimation_->setObjectName("targetDecimation");
-  decimation_->setRange(1, 1000);
-  decimation_->setValue(1);
-  decimation_->setToolTip(tr("Send every N-th control tick (a slow link: fewer samples per second)"));
-  rf->addRow(tr("Decimation"), decimation_);
-  record_ = new QCheckBox(tr("Record to CSV"), run);
-  record_->setObjectName("targetRecord");
-  record_->setChecked(true);
-  rf->addRow(record_);
-  recording_label_ = new QLabel(run);
-  recording_label_->setObjectName("targetRecording");
-  recording_label_->setWordWrap(true);
-  recording_label_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  rf->addRow(tr("File"), recording_label_);
-  auto* rb = new QHBoxLayout;
-  start_ = new QPushButton(tr("Start hardware run"), run);
-  start_->setObjectName("targetStart");
-  stop_ = new QPushButton(tr("Stop"), run);
-  stop_->setObjectName("targetStop");
-  rb->addWidget(start_);
-  rb->addWidget(stop_);
-  rf->addRow(rb);
-  run_label_ = new QLabel(run);
-  run_label_->setObjectName("targetRunMessage");
-  run_label_->setWordWrap(true);
-  rf->addRow(run_label_);
-  top->addWidget(run);
+  // What a run needs (connection, the run, gains) above the fold; the diagnostics below.
+  top->addWidget(cnt);
+  top->addWidget(stats_);
 
   auto* raw = new QGroupBox(tr("Raw bytes (newest last)"), this);
   auto* rv = new QVBoxLayout(raw);
@@ -327,10 +358,12 @@ bool TargetPanel::connect_target() {
     QSettings st;
     st.setValue("target/baud", baud_->currentText());
     st.setValue("target/link_timeout_ms", silence_->value());
+    st.setValue("target/key_file", key_file_->text().trimmed());
   }
   hardware::LinkOptions o;
   o.auto_reconnect = auto_reconnect_->isChecked();
   o.silence_timeout_ms = silence_->value();
+  o.key_file = key_file_->text().trimmed();
   connected_text_ = text;
   info_ = {};
   identity_->setText(tr("-"));
@@ -360,6 +393,8 @@ void TargetPanel::on_state(LinkState s, const QString& reason) {
     stop_->setText(tr("Acknowledge fault"));
   else
     stop_->setText(tr("Stop"));
+  if (start_pending_ && (s == LinkState::disconnected || s == LinkState::faulted))
+    source_->fail_start(reason.isEmpty() ? QString::fromUtf8(hardware::describe(s)) : reason);
   if (s != LinkState::ready) start_pending_ = false;
   if (s == LinkState::disconnected || s == LinkState::connecting) upload_busy_ = false;
   if (!reason.isEmpty() && (bad || s == LinkState::ready))
@@ -487,7 +522,7 @@ bool TargetPanel::start_hardware_run() {
     run_recording_ = QDir(dir).filePath(stamp + QStringLiteral(".csv"));
     req.recording_path = run_recording_;
   }
-  recording_label_->setText(run_recording_.isEmpty() ? tr("(not recorded)") : run_recording_);
+  recording_label_->set_full_text(run_recording_.isEmpty() ? tr("(not recorded)") : run_recording_);
   source_->expect(s, decimation_->value());
   start_pending_ = true;
   update_buttons();
@@ -496,8 +531,24 @@ bool TargetPanel::start_hardware_run() {
   return true;
 }
 
-QString TargetPanel::recordings_dir() const {
+QString TargetPanel::recordings_dir() {
+  // Generic data + one folder: AppDataLocation adds the organisation and the application name,
+  // both "smc-workbench" (the doubled folder of legacy_recordings_dir()).
+  return QDir(QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation))
+      .filePath(QStringLiteral("smc-workbench/recordings"));
+}
+
+QString TargetPanel::legacy_recordings_dir() {
   return QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation)).filePath("recordings");
+}
+
+QString TargetPanel::open_recording_dir() {
+  const QDir fresh(recordings_dir()), legacy(legacy_recordings_dir());
+  const auto csv = QStringList{QStringLiteral("*.csv")};
+  if (fresh.entryList(csv, QDir::Files).isEmpty() && legacy.exists() &&
+      !legacy.entryList(csv, QDir::Files).isEmpty())
+    return legacy.path();  // recordings made before the move are where they were written
+  return fresh.path();
 }
 
 void TargetPanel::stop_hardware_run() {
@@ -530,6 +581,7 @@ void TargetPanel::on_run_finished(const hardware::RunSummary& summary) {
 }
 
 void TargetPanel::on_command_failed(const QString& why) {
+  if (start_pending_) source_->fail_start(why);  // kept in the run list with the reason
   start_pending_ = false;
   show_run_message(why, false);
   update_buttons();

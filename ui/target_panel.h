@@ -17,6 +17,7 @@
 // The TargetLink runs in a LinkThread: every request is queued to it, every answer arrives as a
 // queued signal. Nothing here waits for the link (the only blocking call is LinkThread's
 // destructor, which closes the port on exit).
+#include <QLabel>
 #include <QTimer>
 #include <QWidget>
 #include <memory>
@@ -28,7 +29,7 @@
 
 class QCheckBox;
 class QComboBox;
-class QLabel;
+class QLineEdit;
 class QPlainTextEdit;
 class QPushButton;
 class QSpinBox;
@@ -44,6 +45,22 @@ class ScenarioPanel;
 class TargetRunSource;
 
 class TargetStatsView;
+
+/// A one-line label showing its whole text when it fits, else elided in the middle (both ends of
+/// a path stay readable), the whole text in its tooltip.
+class ElidedLabel : public QLabel {
+ public:
+  explicit ElidedLabel(QWidget* parent = nullptr);
+  void set_full_text(const QString& text);
+  QString full_text() const { return full_; }
+
+ protected:
+  void resizeEvent(QResizeEvent* e) override;
+
+ private:
+  void elide();
+  QString full_;
+};
 
 class TargetPanel : public QWidget {
   Q_OBJECT
@@ -73,7 +90,13 @@ class TargetPanel : public QWidget {
   const hardware::UploadResult& last_upload() const { return last_upload_; }
   int hardware_run() const;  ///< id of the run in progress, -1 if none
   TargetRunSource* runSource() const { return source_; }
-  QString recordings_dir() const;
+  /// Where hardware runs are recorded: ~/.local/share/smc-workbench/recordings (generic data).
+  static QString recordings_dir();
+  /// Where they were recorded before: the application data folder's, which organisation and
+  /// application name "smc-workbench" doubled (~/.local/share/smc-workbench/smc-workbench/recordings).
+  static QString legacy_recordings_dir();
+  /// For File > Open recording: recordings_dir(), or the legacy folder while only it holds any.
+  static QString open_recording_dir();
 
   QComboBox* endpointCombo() const { return endpoint_; }
   QComboBox* baudCombo() const { return baud_; }
@@ -92,7 +115,8 @@ class TargetPanel : public QWidget {
   QLabel* identityLabel() const { return identity_; }
   QLabel* uploadLabel() const { return upload_label_; }
   QLabel* runLabel() const { return run_label_; }
-  QLabel* recordingLabel() const { return recording_label_; }
+  ElidedLabel* recordingLabel() const { return recording_label_; }
+  QLineEdit* keyFileEdit() const { return key_file_; }
   QLabel* counterLabel(const QString& key) const;  ///< "bytes_rx", "crc_errors", "rtt", ...
   QPlainTextEdit* inspector() const { return inspector_; }
   TargetStatsView* statsView() const { return stats_; }
@@ -142,7 +166,9 @@ class TargetPanel : public QWidget {
   QCheckBox *auto_reconnect_, *with_drive_, *record_;
   QSpinBox *decimation_, *silence_;
   QPushButton *connect_, *disconnect_, *apply_, *start_, *stop_, *refresh_;
-  QLabel *endpoint_error_, *state_label_, *identity_, *upload_label_, *run_label_, *recording_label_;
+  QLabel *endpoint_error_, *state_label_, *identity_, *upload_label_, *run_label_;
+  ElidedLabel* recording_label_;
+  QLineEdit* key_file_;
   std::vector<std::pair<QString, QLabel*>> counter_labels_;
   QPlainTextEdit* inspector_;
   TargetStatsView* stats_;

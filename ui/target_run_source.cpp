@@ -36,6 +36,22 @@ void TargetRunSource::on_handshake(const hardware::TargetInfo& info,
       channels_.push_back({channels[k].name, channels[k].unit});
 }
 
+void TargetRunSource::fail_start(const QString& why) {
+  if (active_) return;
+  RunStart start;
+  start.run.scenario = scenario_;
+  start.run.hardware = true;
+  start.run.name =
+      QStringLiteral("HW %1 %2")
+          .arg(QString::fromUtf8(control::controller_name(scenario_.controller)), key_gains_label(scenario_));
+  start.channels = channels_;
+  emit runBegun(start);
+  RunEnd end;
+  end.end = model::RunOutcome::End::stopped;
+  end.reason = tr("failed to start: %1").arg(why);
+  emit runEnded(end);
+}
+
 void TargetRunSource::on_run_started(std::uint64_t tick) {
   const model::Scenario& s = scenario_;
   RunStart start;

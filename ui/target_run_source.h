@@ -29,6 +29,9 @@ class TargetRunSource : public SampleSource {
   /// The run the link was just asked to start: its scenario (its pre-roll is t = 0 of the run) and
   /// decimation. The run itself begins at the link's run_started.
   void expect(const model::Scenario& s, int decimation);
+  /// The run requested by expect() did not start (refused, link lost first): it enters the run
+  /// list all the same, empty, ended "failed to start: <why>", so the attempt and its reason stay.
+  void fail_start(const QString& why);
   bool running() const override { return active_; }
   void stop() override;
   const ChannelMapping& mapping() const { return mapping_; }

@@ -199,7 +199,7 @@ class TestTargetPanel : public QObject {
              QStringLiteral("done"));
     QCOMPARE(p->counterLabel("lost_frames")->text(), QStringLiteral("0"));
     // The recording: one CSV per run under the app's data dir, its path shown.
-    const QString csv = p->recordingLabel()->text();
+    const QString csv = p->recordingLabel()->full_text();
     QVERIFY2(csv.startsWith(p->recordings_dir()) && csv.endsWith(".csv"), qPrintable(csv));
     {
       QFile f(csv);
@@ -301,7 +301,7 @@ class TestTargetPanel : public QObject {
     const int row = static_cast<int>(w.runs()->runs().size()) - 1;
     QCOMPARE(w.runs()->data(w.runs()->index(row, smc::ui::RunListModel::kState), Qt::DisplayRole).toString(),
              hw->end_reason);
-    QVERIFY(p->recordingLabel()->text().contains("not recorded"));
+    QVERIFY(p->recordingLabel()->full_text().contains("not recorded"));
     QTRY_COMPARE_WITH_TIMEOUT(p->state(), LinkState::disconnected, 5000);
     QVERIFY(!p->stopButton()->isEnabled());
   }
