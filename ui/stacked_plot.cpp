@@ -34,6 +34,7 @@ StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     if (k > 0) plotLayout()->addElement(static_cast<int>(k), 0, r);
     r->setMarginGroup(QCP::msLeft | QCP::msRight, margins);
     r->axis(QCPAxis::atLeft)->setLabel(panels_[k].y_label);
+    r->axis(QCPAxis::atLeft)->setLabelFont(QFont(font().family(), 7));  // fits a ~90 px panel
     r->axis(QCPAxis::atBottom)->setLabel(k + 1 == panels_.size() ? tr("t [s]") : QString());
     // One time axis: its numbers under the lowest panel only, so the panels get their height.
     r->axis(QCPAxis::atBottom)->setTickLabels(k + 1 == panels_.size());
