@@ -72,6 +72,7 @@ StackedPlot::StackedPlot(std::vector<PanelDef> panels, QWidget* parent)
     lg->setFont(QFont(font().family(), 7));
     lg->setBrush(QColor(255, 255, 255, 200));
     lg->setRowSpacing(-3);
+    lg->setMargins(QMargins(3, 2, 3, 2));  // compact: a legend of 8 runs fits a 1360x700 window's panels
     lg->setColumnSpacing(4);
     lg->setFillOrder(QCPLayoutGrid::foColumnsFirst);
     lg->setWrap(kLegendColumns);
