@@ -19,6 +19,7 @@ add_library(smc_ui STATIC
   display_units.cpp
   spectrum_view.cpp
   plot_panels.cpp
+  small_multiples.cpp
   exporter.cpp
   session_io.cpp
   presets.cpp

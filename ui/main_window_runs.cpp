@@ -14,6 +14,7 @@
 #include "ui/recording_source.h"
 #include "ui/run_feed.h"
 #include "ui/scenario_panel.h"
+#include "ui/target_panel.h"
 
 namespace smc::ui {
 
@@ -55,7 +56,7 @@ void MainWindow::start(const model::Scenario& s, bool live, const QString& name,
 }
 
 void MainWindow::on_finished(int id, const RunEnd& end) {
-  status_timer_.stop();
+  if (target_->hardware_run() < 0) status_timer_.stop();  // a hardware run still shows
   if (runs_.find(id) && !end.message.isEmpty()) error(tr("Run"), end.message);
   update_status();
   emit runFinished(id);
@@ -77,15 +78,14 @@ void MainWindow::refresh_stale() {
             model::scenario_to_json(panel_->scenario()) != model::scenario_to_json(live->scenario);
     runs_.set_stale(live->id, stale);
   }
-  if (stale)
-    stale_banner_->setText(
-        panel_->valid() ? tr("Stale: the plot shows %1, not the edited values. Press Return or leave the "
-                             "field to simulate them.")
-                              .arg(live->name)
-                        : tr("Stale: the plot shows %1; the editor has an invalid value, which is never "
-                             "simulated: %2")
-                              .arg(live->name, panel_->errors().value(0)));
-  stale_banner_->setVisible(stale);
+  if (!stale) return plots_->show_banner({});
+  plots_->show_banner(panel_->valid()
+                          ? tr("Stale: the plot shows %1, not the edited values. Press Return or leave the "
+                               "field to simulate them.")
+                                .arg(live->name)
+                          : tr("Stale: the plot shows %1; the editor has an invalid value, which is never "
+                               "simulated: %2")
+                                .arg(live->name, panel_->errors().value(0)));
 }
 
 void MainWindow::on_scenario_committed() {

@@ -1,5 +1,6 @@
 #include "ui/metrics_table.h"
 
+#include <QAction>
 #include <QApplication>
 #include <QClipboard>
 #include <QFont>
@@ -19,7 +20,7 @@ namespace {
 class NumberItem : public QTableWidgetItem {
  public:
   explicit NumberItem(double v)
-      : QTableWidgetItem(std::isnan(v) ? QStringLiteral("\u2013") : QString::number(v, 'g', 6)) {
+      : QTableWidgetItem(std::isnan(v) ? QStringLiteral("\u2013") : QString::number(v, 'g', 4)) {
     setData(Qt::UserRole, v);
     setToolTip(std::isnan(v) ? QObject::tr("not applicable or not reached") : QString::number(v, 'g', 17));
   }
@@ -39,13 +40,31 @@ MetricsTable::MetricsTable(QWidget* parent) : QTableWidget(parent) {
   setEditTriggers(NoEditTriggers);
   setSortingEnabled(true);
   verticalHeader()->hide();
+  verticalHeader()->setDefaultSectionSize(fontMetrics().height() + 6);
+  setWordWrap(false);
+  setContextMenuPolicy(Qt::ActionsContextMenu);
+  difference_action_ = new QAction(tr("Difference from baseline"), this);
+  difference_action_->setCheckable(true);
+  difference_action_->setToolTip(tr("Each run's metrics as the difference from its pinned baseline"));
+  connect(difference_action_, &QAction::toggled, this, &MetricsTable::set_difference_mode);
+  addAction(difference_action_);
+  auto* copy_action = new QAction(tr("Copy"), this);
+  connect(copy_action, &QAction::triggered, this, &MetricsTable::copy);
+  addAction(copy_action);
+}
+
+void MetricsTable::set_difference_mode(bool on) {
+  if (difference_ == on) return;
+  difference_ = on;
+  difference_action_->setChecked(on);
+  if (runs_) refresh(*runs_);
 }
 
 void MetricsTable::set_headers() {
   QStringList headers{tr("Run")};
   for (const auto& f : model::kMetricFields)
-    headers << QStringLiteral("%1 [%2]").arg(QString::fromUtf8(f.label),
-                                             units_.unit(QString::fromUtf8(f.unit)));
+    headers << QStringLiteral("%1\n[%2]").arg(QString::fromUtf8(f.label),
+                                              units_.unit(QString::fromUtf8(f.unit)));
   setHorizontalHeaderLabels(headers);
   for (int c = 1; c < columnCount(); ++c)
     horizontalHeaderItem(c)->setToolTip(QString::fromUtf8(model::kMetricFields[c - 1].key));
@@ -57,6 +76,7 @@ void MetricsTable::set_display_units(const DisplayUnits& units) {
 }
 
 void MetricsTable::refresh(const RunListModel& runs) {
+  runs_ = &runs;
   setSortingEnabled(false);
   setRowCount(0);
   for (const auto& r : runs.runs()) {
@@ -81,9 +101,24 @@ void MetricsTable::refresh(const RunListModel& runs) {
       name->setToolTip(tr("This run did not complete: its metrics cover only the part that ran"));
     }
     setItem(row, 0, name);
+    const Run* base = difference_ ? runs.baseline_for(r->id) : nullptr;
     for (int c = 0; c < static_cast<int>(std::size(model::kMetricFields)); ++c) {
       const auto& f = model::kMetricFields[c];
-      setItem(row, c + 1, new NumberItem(units_.factor(QString::fromUtf8(f.unit)) * (r->metrics.*(f.field))));
+      const double k = units_.factor(QString::fromUtf8(f.unit));
+      const double v = k * (r->metrics.*(f.field));
+      auto* cell = new NumberItem(v);
+      if (base) {  // the value stays the item's data (sorting, copy); the text is the difference
+        const double b = k * (base->metrics.*(f.field));
+        QString text = QString::number(v - b, 'g', 3);
+        if (v - b > 0) text.prepend('+');
+        if (b != 0.0)
+          text += QStringLiteral(" (%1%2 %)")
+                      .arg(v >= b ? "+" : "")
+                      .arg(100.0 * (v - b) / std::abs(b), 0, 'f', 0);
+        cell->setText(text);
+        cell->setToolTip(tr("%1; baseline %2 (%3)").arg(v, 0, 'g', 17).arg(b, 0, 'g', 17).arg(base->name));
+      }
+      setItem(row, c + 1, cell);
     }
   }
   setSortingEnabled(true);
@@ -109,7 +144,7 @@ QString MetricsTable::to_tsv() const {
   };
   QStringList lines;
   QStringList head;
-  for (int c = 0; c < columnCount(); ++c) head << horizontalHeaderItem(c)->text();
+  for (int c = 0; c < columnCount(); ++c) head << horizontalHeaderItem(c)->text().replace('\n', ' ');
   lines << head.join('\t');
   for (int row = 0; row < rowCount(); ++row) {
     QStringList cells;

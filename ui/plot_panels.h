@@ -6,12 +6,21 @@
 //   "Phase portrait"     - (s, ds/dt), as in the paper's Fig. 2
 //   "Friction"           - the friction torque terms (Fig. 10)
 //   "Currents and flux"  - stator currents i_ds, i_qs (stationary frame) and rotor flux |psi_r|
+//   "Side by side"       - one small plot per run for a chosen trace, each on its own scale
+//                          (ui/small_multiples.h; add_side_by_side)
 // Runs are overlaid; replots are queued (one per frame) and only the figure on screen (the current
 // tab) is drawn: a hidden figure is marked stale and autoscaled / replotted when its tab is shown
 // (each figure redraws every run: drawing all five cost five times the frame). "freeze" keeps the
 // view still while data keeps arriving.
 #include <QTabWidget>
 #include <map>
+
+class QLabel;
+
+namespace smc::ui {
+class RunListModel;
+class SmallMultiples;
+}  // namespace smc::ui
 
 #include "ui/stacked_plot.h"
 
@@ -22,7 +31,12 @@ class PlotPanels : public QTabWidget {
  public:
   explicit PlotPanels(QWidget* parent = nullptr);
 
-  void add_run(int id, const QString& name, const QColor& colour);
+  /// live: auto re-run's live run (drawn on the figures' live layer, StackedPlot).
+  void add_run(int id, const QString& name, const QColor& colour, bool live = false);
+  /// The "Side by side" tab over these runs (the last tab: saved sessions' tab numbers stay).
+  void add_side_by_side(const RunListModel& runs);
+  SmallMultiples* side_by_side() const { return side_; }
+  void set_run_live(int id, bool live);
   void remove_run(int id);
   void set_run_visible(int id, bool visible);  ///< a change rescales y (unless frozen)
   void rename_run(int id, const QString& name);
@@ -40,6 +54,7 @@ class PlotPanels : public QTabWidget {
   void follow(double t_lo, double t_hi);
   void autoscale();      ///< every figure, now
   void replot_queued();  ///< the current tab's figure; the others when shown
+  void flush_replots();  ///< a queued replot of the live run's layers now (StackedPlot::flush_replot)
   /// Holds replots (they are remembered, not drawn) until release_replots(): a live re-run keeps
   /// the previous live run's picture until its own samples arrive, instead of drawing the figure
   /// once more without it in the middle of the edit -> replot path.
@@ -49,6 +64,12 @@ class PlotPanels : public QTabWidget {
   /// exports and screenshots of figures that may be hidden.
   void refresh_all();
 
+  /// A message over the top of the figures, under the tabs (the stale mark of auto re-run); empty
+  /// text hides it. An overlay: showing or hiding it neither moves nor resizes a figure (a label in
+  /// a layout above them resized them, which redrew every graph twice per live edit).
+  void show_banner(const QString& text);
+  QLabel* banner() const { return banner_; }
+
   StackedPlot* main_figure() const { return main_; }
   std::vector<StackedPlot*> time_figures() const { return figures_; }
   QCustomPlot* phase_figure() const { return phase_; }
@@ -57,7 +78,15 @@ class PlotPanels : public QTabWidget {
   int phase_points(int id) const;
   static std::vector<TraceDef> main_traces();
 
+ protected:
+  void resizeEvent(QResizeEvent* e) override;
+
  private:
+  void place_banner();
+  void runs_changed();  ///< the side-by-side figure is rebuilt when shown
+  QLabel* banner_ = nullptr;
+  SmallMultiples* side_ = nullptr;
+  bool side_queued_ = false;
   StackedPlot* main_;
   std::vector<StackedPlot*> figures_;
   QCustomPlot* phase_;
