@@ -46,6 +46,7 @@ QList<QByteArray> lines(const QByteArray& text) {
 }
 
 bool close_rel(double a, double b, double rel) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);  // a metric that does not apply
   return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)) || a == b;
 }
 
@@ -202,11 +203,13 @@ class TestSmcSimSweep : public QObject {
     int checked = 0;
     for (qsizetype c = 0; c < header.size(); ++c) {
       if (!metrics.contains(QString(header[c]))) continue;
-      const double a = metrics[QString(header[c])].toDouble(), b = row[c].toDouble();
+      // run.json writes a metric that does not apply (the step metrics of a cosine run) as null, the row as nan.
+      const auto json_value = metrics[QString(header[c])];
+      const double a = json_value.isNull() ? std::nan("") : json_value.toDouble(), b = row[c].toDouble();
       QVERIFY2(close_rel(a, b, 1e-9), qPrintable(QString("%1: %2 vs %3").arg(header[c]).arg(a).arg(b)));
       ++checked;
     }
-    QCOMPARE(checked, 11);
+    QCOMPARE(checked, 15);  // every metric of run.json (11 + the 4 step-response metrics)
     QCOMPARE(run_smc_sim({"sweep", spec_, "--out", path("point"), "--point", "12"}).code, 2);
   }
 

@@ -230,7 +230,8 @@ void TestSweepDock::clicking_a_point_adds_its_run() {
   const auto& row = *dock->runner().row(1);
   for (std::size_t i = 0; i < std::size(smc::model::kMetricFields); ++i) {
     const double a = metric(run.metrics, i), b = metric(row.result.report.metrics, i);
-    QVERIFY2(std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)), smc::model::kMetricFields[i].key);
+    QVERIFY2((std::isnan(a) && std::isnan(b)) || std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)),
+             smc::model::kMetricFields[i].key);  // NaN: a metric that does not apply (step metrics)
   }
 }
 
