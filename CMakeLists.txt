@@ -30,7 +30,7 @@ if(SMC_SANITIZE)
   add_link_options(-fsanitize=${SMC_SANITIZE})
 endif()
 
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Concurrent Network SerialPort Test Widgets PrintSupport Svg)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Network SerialPort Test Widgets PrintSupport Svg)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 2.1 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -40,7 +40,7 @@ add_library(smc_ui STATIC
 )
 smc_layer_library(smc_ui)
 target_link_libraries(smc_ui
-  PRIVATE Qt6::Widgets Qt6::Concurrent QCustomPlotQt6::QCustomPlotQt6 nlohmann_json::nlohmann_json Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings)
+  PRIVATE Qt6::Widgets QCustomPlotQt6::QCustomPlotQt6 nlohmann_json::nlohmann_json Qt6::Svg Qt6::PrintSupport PkgConfig::MATIO smc_warnings)
 # Development: the Presets menu finds the source tree's scenarios when not installed (ui/presets.h).
 target_compile_definitions(smc_ui PRIVATE SMC_SOURCE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios"
                            SMC_SOURCE_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/resources/sweeps"

@@ -10,7 +10,6 @@
 #include <QLabel>
 #include <QTableWidget>
 #include <QVBoxLayout>
-#include <QtConcurrent/QtConcurrentRun>
 #include <algorithm>
 #include <cmath>
 
@@ -95,9 +94,19 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
   debounce_.setSingleShot(true);
   debounce_.setInterval(150);
   connect(&debounce_, &QTimer::timeout, this, &SpectrumView::start);
-  connect(&watcher_, &QFutureWatcher<std::vector<Output>>::finished, this, [this] {
+  poll_.setInterval(10);
+  connect(&poll_, &QTimer::timeout, this, [this] {
+    std::vector<Output> out;
+    {
+      const std::lock_guard<std::mutex> lock(result_mutex_);
+      if (!result_) return;
+      out = std::move(*result_);
+      result_.reset();
+    }
+    poll_.stop();
+    worker_.join();  // it has left its result: it is ending
     computing_ = false;
-    show_results(watcher_.result());
+    show_results(out);
     if (again_) {
       again_ = false;
       start();
@@ -111,7 +120,7 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
 }
 
 SpectrumView::~SpectrumView() {
-  watcher_.waitForFinished();
+  if (worker_.joinable()) worker_.join();  // at most one FFT of bounded length (kMaxSamples)
 }
 
 void SpectrumView::set_time_range(double t_lo_s, double t_hi_s) {
@@ -174,13 +183,15 @@ void SpectrumView::start() {
   const double floor_Hz = floor_->value();
   const double inf = std::numeric_limits<double>::infinity();
   computing_ = true;
-  watcher_.setFuture(QtConcurrent::run([in = std::move(in), window, floor_Hz, inf] {
+  worker_ = std::thread([this, in = std::move(in), window, floor_Hz, inf] {
     std::vector<Output> out;
     for (const auto& x : in)
       out.push_back(
           {x.id, x.name, x.colour, x.truncated, model::analyse_trace(x.t, x.x, -inf, inf, window, floor_Hz)});
-    return out;
-  }));
+    const std::lock_guard<std::mutex> lock(result_mutex_);
+    result_ = std::move(out);
+  });
+  poll_.start();
 }
 
 void SpectrumView::apply_axes() {

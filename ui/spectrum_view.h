@@ -7,13 +7,15 @@
 // the dock: the trace (any sample column, model::kSampleColumns), the window (model::kWindowNames),
 // amplitude [unit] or PSD [unit^2/Hz], log frequency and log magnitude axes, the peak floor [Hz].
 // Output: the plot, the peak table, peaks() (what the table shows) and the signal updated().
-// The computation is model::analyse_trace, as `smc-sim spectrum`; it runs on the thread pool
-// (QtConcurrent) on copies of the samples, debounced, so the UI thread never waits for an FFT; at most
+// The computation is model::analyse_trace, as `smc-sim spectrum`; it runs on a worker thread
+// on copies of the samples, debounced, so the UI thread never waits for an FFT; at most
 // kMaxSamples samples of a run are analysed (the first of the range; the table says so).
-#include <QFutureWatcher>
 #include <QTimer>
 #include <QWidget>
 #include <limits>
+#include <mutex>
+#include <optional>
+#include <thread>
 #include <vector>
 
 #include "model/spectrum.h"
@@ -101,9 +103,14 @@ class SpectrumView : public QWidget {
   QTableWidget* table_;
   QLabel* note_;
   QTimer debounce_;
-  QFutureWatcher<std::vector<Output>> watcher_;
-  // From start() until its results are shown: the future stops running before its finished() signal
-  // reaches this thread, so isRunning() alone would report a result not yet shown.
+  // One worker thread at a time computes; it leaves its result under the mutex and the UI thread
+  // collects it on poll_ (std::thread and std::mutex rather than QtConcurrent: the handover is then
+  // visible to ThreadSanitizer, which does not see inside Qt's futex-based synchronisation).
+  std::thread worker_;
+  std::mutex result_mutex_;
+  std::optional<std::vector<Output>> result_;  ///< guarded by result_mutex_
+  QTimer poll_;
+  // From start() until its results are shown.
   bool computing_ = false;
   bool again_ = false;  ///< inputs changed while computing
   std::vector<RunPeak> peaks_;
