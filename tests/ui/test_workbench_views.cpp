@@ -89,9 +89,11 @@ class TestWorkbenchViews : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(settled(w) && w.runs()->runs().back()->scenario.gains.hosm_W == 9.5, 20000);
     QTRY_VERIFY_WITH_TIMEOUT(!replots.isEmpty(), 5000);
     flush_events();
-    QCOMPARE(replots.count(), 1);  // one frame per edit: no resize, no frame without the live run
+    // No full replot (no resize, no frame of every graph): each frame redrew only the live run. A fast
+    // run ends within one frame; a slow build (the sanitizers) may show it part-way first.
     QCOMPARE(fig->full_replots(), full);
-    QCOMPARE(fig->live_replots(), live + 1);
+    QVERIFY(fig->live_replots() > live);
+    QCOMPARE(fig->live_replots() - live, static_cast<int>(replots.count()));
     // The picture composed from the kept buffers is the one a full replot draws.
     const QImage partial = fig->grab().toImage();
     fig->replot();
