@@ -94,24 +94,6 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
   debounce_.setSingleShot(true);
   debounce_.setInterval(150);
   connect(&debounce_, &QTimer::timeout, this, &SpectrumView::start);
-  poll_.setInterval(10);
-  connect(&poll_, &QTimer::timeout, this, [this] {
-    std::vector<Output> out;
-    {
-      const std::lock_guard<std::mutex> lock(result_mutex_);
-      if (!result_) return;
-      out = std::move(*result_);
-      result_.reset();
-    }
-    poll_.stop();
-    worker_.join();  // it has left its result: it is ending
-    computing_ = false;
-    show_results(out);
-    if (again_) {
-      again_ = false;
-      start();
-    }
-  });
   for (auto* c : {trace_, window_, scale_})
     connect(c, &QComboBox::currentIndexChanged, this, &SpectrumView::schedule);
   for (auto* c : {log_x_, log_y_}) connect(c, &QCheckBox::toggled, this, &SpectrumView::schedule);
@@ -119,9 +101,7 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
   apply_axes();
 }
 
-SpectrumView::~SpectrumView() {
-  if (worker_.joinable()) worker_.join();  // at most one FFT of bounded length (kMaxSamples)
-}
+SpectrumView::~SpectrumView() = default;  // waits for at most one FFT of bounded length (kMaxSamples)
 
 void SpectrumView::set_time_range(double t_lo_s, double t_hi_s) {
   if (t_lo_s == t_lo_ && t_hi_s == t_hi_) return;
@@ -143,7 +123,7 @@ void SpectrumView::schedule() {
 }
 
 bool SpectrumView::busy() const {
-  return debounce_.isActive() || computing_ || again_;
+  return debounce_.isActive() || fft_.running() || again_;
 }
 
 void SpectrumView::showEvent(QShowEvent* e) {
@@ -153,7 +133,7 @@ void SpectrumView::showEvent(QShowEvent* e) {
 
 void SpectrumView::start() {
   if (!isVisible()) return;  // a hidden dock computes nothing; showEvent() schedules it
-  if (computing_) {
+  if (fft_.running()) {
     again_ = true;
     return;
   }
@@ -182,16 +162,20 @@ void SpectrumView::start() {
   const auto window = static_cast<model::Window>(std::max(0, window_->currentIndex()));
   const double floor_Hz = floor_->value();
   const double inf = std::numeric_limits<double>::infinity();
-  computing_ = true;
-  worker_ = std::thread([this, in = std::move(in), window, floor_Hz, inf] {
+  auto work = [in = std::move(in), window, floor_Hz, inf](const auto&, const std::atomic<bool>&) {
     std::vector<Output> out;
     for (const auto& x : in)
       out.push_back(
           {x.id, x.name, x.colour, x.truncated, model::analyse_trace(x.t, x.x, -inf, inf, window, floor_Hz)});
-    const std::lock_guard<std::mutex> lock(result_mutex_);
-    result_ = std::move(out);
+    return out;
+  };
+  fft_.start(std::move(work), {}, [this](std::vector<Output> out) {
+    show_results(out);
+    if (again_) {
+      again_ = false;
+      start();
+    }
   });
-  poll_.start();
 }
 
 void SpectrumView::apply_axes() {

@@ -13,14 +13,13 @@
 #include <QTimer>
 #include <QWidget>
 #include <limits>
-#include <mutex>
-#include <optional>
-#include <thread>
+#include <variant>
 #include <vector>
 
 #include "model/spectrum.h"
 #include "ui/display_units.h"
 #include "ui/stacked_plot.h"
+#include "ui/worker_handoff.h"
 
 class QCheckBox;
 class QComboBox;
@@ -103,15 +102,8 @@ class SpectrumView : public QWidget {
   QTableWidget* table_;
   QLabel* note_;
   QTimer debounce_;
-  // One worker thread at a time computes; it leaves its result under the mutex and the UI thread
-  // collects it on poll_ (std::thread and std::mutex rather than QtConcurrent: the handover is then
-  // visible to ThreadSanitizer, which does not see inside Qt's futex-based synchronisation).
-  std::thread worker_;
-  std::mutex result_mutex_;
-  std::optional<std::vector<Output>> result_;  ///< guarded by result_mutex_
-  QTimer poll_;
-  // From start() until its results are shown.
-  bool computing_ = false;
+  // One FFT at a time, on a worker thread; results shown when it ends.
+  WorkerHandoff<std::monostate, std::vector<Output>> fft_{10};
   bool again_ = false;  ///< inputs changed while computing
   std::vector<RunPeak> peaks_;
 };

@@ -1,7 +1,7 @@
 #pragma once
 // A sweep run for the workbench: model::run_points() on a thread of its own (which spreads the points
-// over every core), its results handed to the UI thread by a 50 ms poll - the UI thread never waits
-// for a point, and there is no nested event loop.
+// over every core), its results handed to the UI thread by a 50 ms poll (ui/worker_handoff.h) - the
+// UI thread never waits for a point, and there is no nested event loop.
 //
 // Inputs: start(spec) (a spec read by model/sweep_spec.h), cancel(). Outputs: rows() - one per point
 // handed over, in point order (model::run_points keeps the order), the point and its result;
@@ -10,15 +10,12 @@
 // so "Save results..." writes the same bytes as `smc-sim sweep` for the same spec.
 #include <QElapsedTimer>
 #include <QObject>
-#include <QTimer>
-#include <atomic>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "model/sweep.h"
+#include "ui/worker_handoff.h"
 
 namespace smc::ui {
 
@@ -31,13 +28,13 @@ class SweepRunner : public QObject {
   };
 
   explicit SweepRunner(QObject* parent = nullptr);
-  ~SweepRunner() override;  ///< cancels and waits for the points under way (milliseconds)
+  ~SweepRunner() override = default;  ///< cancels and waits for the points under way (milliseconds)
 
   /// Starts the sweep (jobs 0: every core); false while one is running.
   bool start(model::SweepSpec spec, unsigned jobs = 0);
   /// Asks the run to stop: the points under way finish, then finished(true).
   void cancel();
-  bool running() const { return thread_.joinable(); }
+  bool running() const { return job_.running(); }
 
   /// The spec of the current or last sweep (null before the first).
   const model::SweepSpec* spec() const { return spec_.get(); }
@@ -57,18 +54,11 @@ class SweepRunner : public QObject {
   void finished(bool cancelled);
 
  private:
-  void poll();
-
   std::shared_ptr<const model::SweepSpec> spec_;
   std::vector<Row> rows_;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> done_{false};
-  std::mutex mutex_;
-  std::vector<Row> incoming_;  // guarded by mutex_
-  QTimer poll_;
   QElapsedTimer clock_;
   double elapsed_s_ = 0.0;
+  WorkerHandoff<Row, bool> job_{50};  // last: its thread is joined before the members above go
 };
 
 }  // namespace smc::ui

@@ -1,21 +1,18 @@
 #pragma once
 // A tuning run for the workbench: model::run_tuning() on a thread of its own with a WorkerPool of
 // `jobs` threads, its progress handed to the UI thread by a 100 ms poll (the UI thread never waits for
-// an evaluation; no nested event loop).
+// an evaluation; no nested event loop; ui/worker_handoff.h).
 //
 // Inputs: start(spec, jobs), cancel() (the tuning ends after the current generation). Outputs:
 // progress() - one entry per generation or polish step: evaluations, best cost and best gains so far;
 // progressed() after a poll that brought entries; finished() once the thread has ended, with result().
 #include <QObject>
-#include <QTimer>
-#include <atomic>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "model/tune.h"
+#include "ui/worker_handoff.h"
 
 namespace smc::ui {
 
@@ -30,11 +27,11 @@ class TuneRunner : public QObject {
   };
 
   explicit TuneRunner(QObject* parent = nullptr);
-  ~TuneRunner() override;  ///< cancels and waits for the current generation
+  ~TuneRunner() override = default;  ///< cancels and waits for the current generation
 
   bool start(model::TuneSpec spec, unsigned jobs = 0);  ///< false while one is running
-  void cancel() { stop_ = true; }
-  bool running() const { return thread_.joinable(); }
+  void cancel() { job_.request_stop(); }
+  bool running() const { return job_.running(); }
 
   const model::TuneSpec* spec() const { return spec_.get(); }
   const std::vector<Step>& progress() const { return steps_; }
@@ -46,18 +43,10 @@ class TuneRunner : public QObject {
   void finished();
 
  private:
-  void poll();
-
   std::shared_ptr<const model::TuneSpec> spec_;
   std::vector<Step> steps_;
   std::optional<model::TuneResult> result_;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> done_{false};
-  std::mutex mutex_;
-  std::vector<Step> incoming_;            // guarded by mutex_
-  std::optional<model::TuneResult> out_;  // written by the thread before done_
-  QTimer poll_;
+  WorkerHandoff<Step, model::TuneResult> job_{100};  // last: its thread is joined first
 };
 
 }  // namespace smc::ui
