@@ -30,28 +30,15 @@
 #include "ui/run_list_model.h"
 #include "ui/scenario_panel.h"
 
+#include "tests/support/workbench_input.h"
+
+using smc::test::settled;
+using smc::test::type_and_return;
+using smc::test::type_keys;
 using smc::ui::MainWindow;
 using smc::ui::ParamForm;
 
 namespace {
-
-// Keystrokes only: no Return, the field keeps the focus (an entry in progress).
-void type_keys(MainWindow& w, const char* key, const QString& text) {
-  QLineEdit* e = w.findChild<QLineEdit*>(QString::fromLatin1(key));
-  QVERIFY2(e, key);
-  e->selectAll();
-  QTest::keyClick(e, Qt::Key_Backspace);
-  QTest::keyClicks(e, text);
-}
-void type_and_return(MainWindow& w, const char* key, const QString& text) {
-  type_keys(w, key, text);
-  QTest::keyClick(w.findChild<QLineEdit*>(QString::fromLatin1(key)), Qt::Key_Return);
-}
-
-bool settled(MainWindow& w) {
-  const auto& rs = w.runs()->runs();
-  return !w.running() && (rs.empty() || rs.back()->complete);
-}
 
 // Sends a wheel event; true if the widget accepted it. QApplication passes an ignored wheel event
 // on to the parents only when it is spontaneous (from the window system), which a test cannot

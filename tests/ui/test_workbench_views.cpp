@@ -36,23 +36,13 @@
 #include "ui/target_panel.h"
 #include "ui/target_run_source.h"
 
+#include "tests/support/workbench_input.h"
+
+using smc::test::settled;
+using smc::test::type_and_return;
 using smc::ui::MainWindow;
 
 namespace {
-
-void type_and_return(MainWindow& w, const char* key, const QString& text) {
-  QLineEdit* e = w.findChild<QLineEdit*>(QString::fromLatin1(key));
-  QVERIFY2(e, key);
-  e->selectAll();
-  QTest::keyClick(e, Qt::Key_Backspace);
-  QTest::keyClicks(e, text);
-  QTest::keyClick(e, Qt::Key_Return);
-}
-
-bool settled(MainWindow& w) {
-  const auto& rs = w.runs()->runs();
-  return !w.running() && (rs.empty() || rs.back()->complete);
-}
 
 // Lets the queued replots (posted events, zero-time timers) run.
 void flush_events() {
