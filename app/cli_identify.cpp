@@ -11,11 +11,11 @@
 #include <iostream>
 #include <memory>
 
-#include "io/file.h"
 #include "app/cli.h"
 #include "app/scenario_args.h"
 #include "identify/identify.h"
 #include "io/csv.h"
+#include "io/file.h"
 #include "model/runner.h"
 #include "model/scenario_io.h"
 #include "model/sinks.h"
@@ -46,10 +46,12 @@ std::vector<std::string> run_tests(const IdentifyCliOptions& o, const model::Sce
     }
   std::vector<std::string> dirs;
   for (const auto& name : o.tests) {
-    std::size_t k = 1;
-    while (k < control::kIdentTestNames.count && name != control::kIdentTestNames.names[k]) ++k;
-    if (k >= control::kIdentTestNames.count) {
-      std::cerr << "error: --tests: '" << name << "' is not a test (dc, ac, no_load, coast)\n";
+    std::size_t k = 0;
+    if (!control::find_name(control::kIdentTestNames, name, k) || k == 0) {
+      std::cerr << "error: --tests: '" << name << "' is not a test (";
+      for (std::size_t i = 1; i < control::kIdentTestNames.count; ++i)
+        std::cerr << (i > 1 ? ", " : "") << control::kIdentTestNames.names[i];
+      std::cerr << ")\n";
       return {};
     }
     // The run as the user knows it (s, into run.json) and as the machine makes it (m, the samples).

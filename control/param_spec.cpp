@@ -1,7 +1,6 @@
 #include "control/param_spec.h"
 
 #include <cmath>
-#include <cstring>
 
 namespace smc::control {
 
@@ -15,20 +14,25 @@ ParamCheck check_param(const ParamSpec& spec, double value) noexcept {
   return ParamCheck::ok;
 }
 
-const char* param_value_name(const ParamSpec& spec, double value) noexcept {
-  if (spec.names == nullptr || !(value >= 0.0) || std::floor(value) != value) return nullptr;
-  const auto i = static_cast<std::size_t>(value);
-  return i < spec.names->count ? spec.names->names[i] : nullptr;
-}
-
-bool parse_param_name(const ParamSpec& spec, const char* name, double& value) noexcept {
-  if (spec.names == nullptr || name == nullptr) return false;
-  for (std::size_t i = 0; i < spec.names->count; ++i)
-    if (std::strcmp(spec.names->names[i], name) == 0) {
-      value = static_cast<double>(i);
+bool find_name(const ParamNames& n, std::string_view name, std::size_t& index) noexcept {
+  for (std::size_t i = 0; i < n.count; ++i)
+    if (name == n.names[i]) {
+      index = i;
       return true;
     }
   return false;
+}
+
+const char* param_value_name(const ParamSpec& spec, double value) noexcept {
+  if (spec.names == nullptr || !(value >= 0.0) || std::floor(value) != value) return nullptr;
+  return name_at(*spec.names, static_cast<std::size_t>(value));
+}
+
+bool parse_param_name(const ParamSpec& spec, const char* name, double& value) noexcept {
+  std::size_t i = 0;
+  if (spec.names == nullptr || name == nullptr || !find_name(*spec.names, name, i)) return false;
+  value = static_cast<double>(i);
+  return true;
 }
 
 const char* describe(ParamCheck check) noexcept {

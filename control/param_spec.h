@@ -10,6 +10,7 @@
 // range as text into a caller-supplied buffer (no heap: this header is target code). format_range is
 // defined in param_format.cpp, desktop only (snprintf): the firmware does not link it.
 #include <cstddef>
+#include <string_view>
 
 namespace smc::control {
 
@@ -18,6 +19,13 @@ struct ParamNames {
   const char* const* names;
   std::size_t count;
 };
+
+/// The name of value i; null past the end. The one index -> name lookup of every name list.
+constexpr const char* name_at(const ParamNames& n, std::size_t i) noexcept {
+  return i < n.count ? n.names[i] : nullptr;
+}
+/// The index of `name` (exact match); false when the list has no such name.
+bool find_name(const ParamNames& n, std::string_view name, std::size_t& index) noexcept;
 
 struct ParamSpec {
   const char* key;     ///< stable identifier used in files, CLI and protocol, e.g. "R_s_Ohm"

@@ -49,14 +49,14 @@ double sum(const std::vector<double>& v) {
 }  // namespace
 
 const char* window_name(Window w) noexcept {
-  const auto i = static_cast<std::size_t>(w);
-  return i < kWindowCount ? kWindowNames[i] : "?";
+  const char* name = control::name_at(kWindowNameList, static_cast<std::size_t>(w));
+  return name ? name : "?";
 }
 
 std::optional<Window> parse_window(std::string_view name) noexcept {
-  for (std::size_t i = 0; i < kWindowCount; ++i)
-    if (name == kWindowNames[i]) return static_cast<Window>(i);
-  return std::nullopt;
+  std::size_t i = 0;
+  if (!control::find_name(kWindowNameList, name, i)) return std::nullopt;
+  return static_cast<Window>(i);
 }
 
 std::vector<double> window_coefficients(Window w, std::size_t n) {

@@ -23,6 +23,8 @@
 #include <string_view>
 #include <vector>
 
+#include "control/param_spec.h"
+
 namespace smc::model {
 
 enum class Window : unsigned char { hann, hamming, blackman_harris, rectangular };
@@ -30,6 +32,7 @@ inline constexpr std::size_t kWindowCount = 4;
 /// The windows' names, indexed by the enum: the CLI's --window and the workbench's list.
 inline constexpr const char* kWindowNames[kWindowCount] = {"hann", "hamming", "blackman-harris",
                                                            "rectangular"};
+inline constexpr control::ParamNames kWindowNameList{kWindowNames, kWindowCount};
 /// Half width of each window's main lobe in bins of the data (fs/N): a peak is searched beyond it.
 inline constexpr double kWindowMainLobeBins[kWindowCount] = {2.0, 2.0, 4.0, 1.0};
 
