@@ -15,9 +15,8 @@ void Drive::configure(const DriveConfig& config) noexcept {
     cfg_.measurement_delay_ticks = kMaxMeasurementDelayTicks;
   gains_ = cfg_.gains;
   cl_ = derive_current_loop(cfg_.drive);
-  Tc_s_ = real_t(1) / cfg_.drive.f_current_Hz;
-  const long n = std::lround(cfg_.drive.position_divider);
-  n_pos_ = n < 1 ? 1u : static_cast<std::uint32_t>(n);
+  Tc_s_ = drive_period_s(cfg_.drive);
+  n_pos_ = drive_position_divider(cfg_.drive);
   T_pos_s_ = Tc_s_ * static_cast<real_t>(n_pos_);
   pos_phase_ = 0;
   pos_ticks_ = 0;
@@ -64,6 +63,14 @@ void Drive::ident_position_tick() noexcept {
   const real_t rest_sq = i_max * i_max - i_dse_cmd_A_ * i_dse_cmd_A_;
   i_qse_max_A_ = rest_sq > real_t(0) ? std::sqrt(rest_sq) : real_t(0);
   pc_out_ = PositionControllerOut{c.i_qse_A, real_t(0), false};
+}
+
+void fill_reference_samples(const DriveConfig& config, ReferenceSample* out, std::uint32_t count) noexcept {
+  const real_t Tc_s = drive_period_s(config.drive);
+  const std::uint32_t n_pos = drive_position_divider(config.drive);
+  for (std::uint32_t k = 0; k < count; ++k)
+    out[k] =
+        reference_at(config.reference, config.table, position_tick_time_s(config.t_start_s, k, n_pos, Tc_s));
 }
 
 const char* check_limits(const DriveLimits& l) noexcept {

@@ -66,7 +66,31 @@ struct DriveConfig {
   std::uint32_t ramp_ticks = 50;              ///< position ticks of the ramp 1 -> 0 (0: trip at once)
   DriveLimits limits{};                       ///< the target's hard limits (drive_limits.h)
   IdentParams ident{};  ///< an identification test in place of the position controller (ident_sequence.h)
+  /// Optional: the reference of position ticks 0 .. reference_sample_count - 1 evaluated beforehand
+  /// (fill_reference_samples(), the same numbers): a caller that runs many drives on one reference
+  /// shares them instead of evaluating it in each. Later ticks (or none given) are evaluated per tick.
+  /// Owned by the caller for the run.
+  const ReferenceSample* reference_samples = nullptr;
+  std::uint32_t reference_sample_count = 0;
 };
+
+/// The current-loop period Tc and the position divider N_pos a drive with these parameters runs at.
+inline real_t drive_period_s(const DriveParams& p) noexcept {
+  return real_t(1) / p.f_current_Hz;
+}
+inline std::uint32_t drive_position_divider(const DriveParams& p) noexcept {
+  const long n = std::lround(p.position_divider);
+  return n < 1 ? 1u : static_cast<std::uint32_t>(n);
+}
+/// The time of position tick k: t_start + (k N_pos) Tc, exactly as a simulation computes its time.
+inline real_t position_tick_time_s(real_t t_start_s, std::uint64_t k, std::uint32_t n_pos,
+                                   real_t Tc_s) noexcept {
+  return t_start_s + static_cast<real_t>(k * n_pos) * Tc_s;
+}
+
+/// out[k] = the reference a drive configured with `config` evaluates at position tick k, k < count
+/// (for DriveConfig::reference_samples).
+void fill_reference_samples(const DriveConfig& config, ReferenceSample* out, std::uint32_t count) noexcept;
 
 /// One gain set from the main loop to the control tick: the drive's active gains and this slot are
 /// the double buffer. The main loop owns the slot while it is empty, the tick while it is full.
@@ -276,9 +300,10 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
     meas_fifo_[meas_pos_] = now;
     if (++meas_pos_ == cfg_.measurement_delay_ticks) meas_pos_ = 0;
   }
-  // t = t_start + k Tc with k = the tick count, exactly as a simulation computes its time.
-  const real_t t = cfg_.t_start_s + static_cast<real_t>(pos_ticks_ * n_pos_) * Tc_s_;
-  ref_ = reference_at(cfg_.reference, cfg_.table, t);
+  ref_ = pos_ticks_ < cfg_.reference_sample_count
+             ? cfg_.reference_samples[pos_ticks_]
+             : reference_at(cfg_.reference, cfg_.table,
+                            position_tick_time_s(cfg_.t_start_s, pos_ticks_, n_pos_, Tc_s_));
   const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
                                  meas_.omega_rad_per_s};
   if (ident_) {

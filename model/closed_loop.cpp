@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <type_traits>
+#include <vector>
 
 #include "control/transforms.h"
 #include "model/metrics.h"
@@ -11,6 +12,48 @@
 namespace smc::model {
 
 using control::real_t;
+
+// The reference samples of the last few (reference, time base) pairs used on this thread (no locking:
+// one cache per thread), kept while a run holds them. Runs of a sweep over gains or the plant, and the
+// live workbench's re-runs, share one reference: it is evaluated once instead of in every run.
+struct ReferenceSamples {
+  control::ReferenceParams reference;
+  real_t t_start_s, Tc_s;
+  std::uint32_t n_pos;
+  std::vector<control::ReferenceSample> samples;
+};
+
+namespace {
+
+// Longer runs evaluate their reference per tick (a 2 s paper run has 10 001 samples, 240 kB).
+constexpr long kMaxSharedReferenceSamples = 1L << 17;
+
+bool same_reference(const control::ReferenceParams& a, const control::ReferenceParams& b) {
+  for (const auto& f : control::reference_param_table())
+    if (!(a.*f.field == b.*f.field)) return false;
+  return true;
+}
+
+std::shared_ptr<const ReferenceSamples> shared_reference_samples(const control::DriveConfig& dc, long count) {
+  if (count <= 0 || count > kMaxSharedReferenceSamples ||
+      control::reference_kind(dc.reference) == control::ReferenceKind::table)  // the table is the run's
+    return nullptr;
+  const real_t Tc_s = control::drive_period_s(dc.drive);
+  const std::uint32_t n_pos = control::drive_position_divider(dc.drive);
+  thread_local std::vector<std::shared_ptr<ReferenceSamples>> recent;
+  for (const auto& r : recent)
+    if (r->t_start_s == dc.t_start_s && r->Tc_s == Tc_s && r->n_pos == n_pos &&
+        r->samples.size() >= static_cast<std::size_t>(count) && same_reference(r->reference, dc.reference))
+      return r;
+  if (recent.size() >= 4) recent.erase(recent.begin());
+  auto r = std::make_shared<ReferenceSamples>(ReferenceSamples{dc.reference, dc.t_start_s, Tc_s, n_pos, {}});
+  r->samples.resize(static_cast<std::size_t>(count));
+  control::fill_reference_samples(dc, r->samples.data(), static_cast<std::uint32_t>(count));
+  recent.push_back(r);
+  return r;
+}
+
+}  // namespace
 
 control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTable* table,
                                   std::uint32_t watchdog_ticks, std::uint32_t ramp_ticks,
@@ -55,8 +98,13 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
 
-  const control::DriveConfig dc =
+  control::DriveConfig dc =
       drive_config(sc_, sc_.reference_table ? &table_view_ : nullptr, watchdog_ticks, ramp_ticks, limits);
+  reference_ = shared_reference_samples(dc, (ticks_total_ + n_pos_ - 1) / n_pos_);
+  if (reference_) {
+    dc.reference_samples = reference_->samples.data();
+    dc.reference_sample_count = static_cast<std::uint32_t>(reference_->samples.size());
+  }
   drive_.configure(dc);
   if (dc.prefluxed) {
     // At rest with the rotor flux built up along theta_e = 0: i_s = i*_dse, i_r = 0, i_m = i_s is an

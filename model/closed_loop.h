@@ -30,6 +30,7 @@
 namespace smc::model {
 
 class MetricsSink;
+struct ReferenceSamples;
 
 struct RunOutcome {
   enum class End { completed, stopped, diverged, tripped } end = End::completed;
@@ -167,6 +168,7 @@ class ClosedLoop {
   PlantState<double> x_{};
   EncoderSample enc_{};  ///< the encoder's last sample (taken on the drive's position ticks)
   control::ReferenceTable table_view_{};
+  std::shared_ptr<const ReferenceSamples> reference_;  ///< the run's reference, shared (closed_loop.cpp)
   bool inverter_saturated_ = false;
   bool ideal_current_sensors_ = true;
   bool ideal_encoder_ = true;
