@@ -43,6 +43,10 @@ void Drive::configure(const DriveConfig& config) noexcept {
   i_qse_max_A_ = rest_sq > real_t(0) ? std::sqrt(rest_sq) : real_t(0);
   i_trip_sq_ = l.i_trip_A * l.i_trip_A;
   v_max_sq_ = l.v_max_V * l.v_max_V;
+  constexpr DriveLimits kNone{};
+  limits_on_ = l.i_max_A != kNone.i_max_A || l.i_trip_A != kNone.i_trip_A || l.v_max_V != kNone.v_max_V ||
+               l.omega_max_rad_per_s != kNone.omega_max_rad_per_s || l.theta_min_rad != kNone.theta_min_rad ||
+               l.theta_max_rad != kNone.theta_max_rad || l.max_run_ticks != kNone.max_run_ticks;
   trip_ = DriveTrip::none;
   i_clamped_ = v_clamped_ = false;
   ext_current_ = false;

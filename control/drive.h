@@ -277,6 +277,7 @@ class Drive {
   real_t i_qse_max_A_ = 0;  ///< what i_max_A leaves for i*_qse next to i*_dse
   real_t i_trip_sq_ = 0;
   real_t v_max_sq_ = 0;
+  bool limits_on_ = false;  ///< some hard limit is finite (with none, every check above is false: skipped)
   bool i_clamped_ = false;
   bool v_clamped_ = false;
   bool ext_current_ = false;  ///< command_current() replaces the position controller
@@ -314,7 +315,7 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
   }
   if (scale != real_t(1)) pc_out_.i_qse_ref_A *= scale;
   // The hard current limit, after every gain and tunable limit (a no-op when infinite).
-  i_clamped_ = pc_out_.i_qse_ref_A > i_qse_max_A_ || pc_out_.i_qse_ref_A < -i_qse_max_A_;
+  i_clamped_ = limits_on_ && (pc_out_.i_qse_ref_A > i_qse_max_A_ || pc_out_.i_qse_ref_A < -i_qse_max_A_);
   if (i_clamped_) {
     pc_out_.i_qse_ref_A = pc_out_.i_qse_ref_A > 0 ? i_qse_max_A_ : -i_qse_max_A_;
     pc_out_.saturated = true;
@@ -344,10 +345,12 @@ inline void Drive::clamp_voltage() noexcept {
 }
 
 inline void Drive::tick(const DriveSensors& in) noexcept {
-  if (trip_ == DriveTrip::none &&
-      in.i_ds_A * in.i_ds_A + in.i_qs_A * in.i_qs_A > i_trip_sq_)  // every tick: the fastest trip
-    trip_ = DriveTrip::overcurrent;
-  if (pos_phase_ == 0 && trip_ == DriveTrip::none) check_position_limits(in);
+  if (limits_on_) {
+    if (trip_ == DriveTrip::none &&
+        in.i_ds_A * in.i_ds_A + in.i_qs_A * in.i_qs_A > i_trip_sq_)  // every tick: the fastest trip
+      trip_ = DriveTrip::overcurrent;
+    if (pos_phase_ == 0 && trip_ == DriveTrip::none) check_position_limits(in);
+  }
   if (trip_ != DriveTrip::none) {  // a hard-limit trip: no voltage from this tick on, until configure()
     vout_.v_ds_ref_V = vout_.v_qs_ref_V = real_t(0);
     pc_out_.i_qse_ref_A = real_t(0);
@@ -368,7 +371,7 @@ inline void Drive::tick(const DriveSensors& in) noexcept {
   const VectorControlIn vin{in.i_ds_A,    in.i_qs_A,           meas_.omega_rad_per_s,
                             i_dse_cmd_A_, pc_out_.i_qse_ref_A, in.v_dc_V};
   vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
-  clamp_voltage();
+  if (limits_on_) clamp_voltage();
   if (++pos_phase_ == n_pos_) pos_phase_ = 0;
 }
 

@@ -97,6 +97,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
     exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
+  load_active_ = load_has_torque(sc_.load);
+  v_limit_V_ = linear_limit_V(Modulation::space_vector, sc_.inverter.V_dc_V);
 
   control::DriveConfig dc =
       drive_config(sc_, sc_.reference_table ? &table_view_ : nullptr, watchdog_ticks, ramp_ticks, limits);
@@ -115,10 +117,9 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
 }
 
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
-  const double V_dc = sc_.inverter.V_dc_V;
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
   if (inverter_mode(sc_.inverter) == InverterMode::average) {
-    const auto avg = average_inverter(v_cmd, V_dc);
+    const auto avg = average_inverter_within(v_cmd, v_limit_V_);
     inverter_saturated_ = avg.saturated;
     u.v_ds_V = avg.v_V.d;
     u.v_qs_V = avg.v_V.q;
@@ -183,7 +184,9 @@ template <bool kRemote, class Sink>
                                        ? friction_terms(fric_, x0.omega_r_rad_per_s)
                                        : FrictionTerms<double>{};
   const double T_load =
-      load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_);
+      load_active_
+          ? load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_)
+          : 0.0;
   // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const bool delayed = delay_ticks_ != 0;
   if (delayed) advance_plant(command_V<kRemote>(), T_load, fr.total_N_m());  // 4.

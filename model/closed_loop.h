@@ -173,6 +173,8 @@ class ClosedLoop {
   bool ideal_current_sensors_ = true;
   bool ideal_encoder_ = true;
   long delay_ticks_ = 1;
+  bool load_active_ = false;  ///< load_has_torque(): else T_load is 0 without the call
+  double v_limit_V_ = 0.0;    ///< the average inverter's linear limit (V_dc fixed for the run)
   RunOutcome outcome_;
   bool done_ = false;
   RemoteDrive* remote_ = nullptr;

@@ -56,13 +56,7 @@ double linear_limit_V(Modulation m, double V_dc_V) noexcept {
 }
 
 AverageOut average_inverter(const control::DQ<double>& v_ref_V, double V_dc_V) noexcept {
-  const double limit = linear_limit_V(Modulation::space_vector, V_dc_V);
-  // Squared magnitudes: no sqrt (or hypot) on the common, unclipped path of every tick.
-  const double mag2 = v_ref_V.d * v_ref_V.d + v_ref_V.q * v_ref_V.q;
-  // Rounding tolerance: a reference computed on the circle must not be reported as clipped.
-  if (mag2 <= limit * limit * (1.0 + 2e-12)) return {v_ref_V, false};
-  const double k = limit / std::sqrt(mag2);
-  return {{k * v_ref_V.d, k * v_ref_V.q}, true};
+  return average_inverter_within(v_ref_V, linear_limit_V(Modulation::space_vector, V_dc_V));
 }
 
 PwmPeriod pwm_period(const InverterParams& p, const control::DQ<double>& v_ref_V,

@@ -11,6 +11,7 @@
 //   v_xN = V_dc (S_x - (S_a + S_b + S_c)/3),  (v_ds, v_qs) = clarke(v_aN, v_bN, v_cN).
 // Output: at most 7 constant-voltage segments covering [0, T] (no heap), and their period average.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -69,6 +70,18 @@ struct AverageOut {
 
 /// Average model: v* limited to |v| <= V_dc/sqrt(3) (the SVPWM linear range), direction kept.
 AverageOut average_inverter(const control::DQ<double>& v_ref_V, double V_dc_V) noexcept;
+
+/// The same with the limit given, limit_V = linear_limit_V(Modulation::space_vector, V_dc_V) (a caller
+/// that applies it every tick forms it once).
+inline AverageOut average_inverter_within(const control::DQ<double>& v_ref_V, double limit_V) noexcept {
+  // Squared magnitudes: no sqrt (or hypot) on the common, unclipped path of every tick.
+  const double mag2 = v_ref_V.d * v_ref_V.d + v_ref_V.q * v_ref_V.q;
+  // Rounding tolerance: a reference computed on the circle must not be reported as clipped.
+  if (mag2 <= limit_V * limit_V * (1.0 + 2e-12)) [[likely]]
+    return {v_ref_V, false};
+  const double k = limit_V / std::sqrt(mag2);
+  return {{k * v_ref_V.d, k * v_ref_V.q}, true};
+}
 
 struct PwmSegment {
   double t_end_s;  ///< end of the segment, measured from the start of the period

@@ -149,7 +149,7 @@ double load_torque_N_m(const LoadParams& p, const LoadProfile* profile, double t
     case static_cast<int>(LoadCondition::user_profile):
       return profile != nullptr ? profile->torque_at(t_s) : 0.0;
     default:
-      return 0.0;  // nominal and high inertia: no active torque
+      return 0.0;  // nominal and high inertia: no active torque (load_has_torque)
   }
 }
 

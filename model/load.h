@@ -92,5 +92,10 @@ double load_ramp(const LoadParams& p, double t_s);
 /// Load torque at t_s [N m]. A user-profile condition without a profile gives 0 (validate_load
 /// reports it).
 double load_torque_N_m(const LoadParams& p, const LoadProfile* profile, double t_s);
+/// false: load_torque_N_m() is 0 at every t (nominal and high inertia: no active torque).
+inline bool load_has_torque(const LoadParams& p) {
+  const int c = static_cast<int>(p.condition);
+  return c == static_cast<int>(LoadCondition::dc_load) || c == static_cast<int>(LoadCondition::user_profile);
+}
 
 }  // namespace smc::model

@@ -1,6 +1,8 @@
 // smc-sim sweep / merge / robust as a user runs them: the same bytes in results.csv whatever --jobs,
 // --shard + merge or an interruption and --resume; merge refuses shards of another spec; --point K agrees
-// with its row and with its printed smc-sim run command; a diverging point is a row; the robust report.
+// with its row and with its printed smc-sim run command (also for points spread over the benchmark's gain
+// grid, run after one another in one thread, as a sweep runs them); a diverging point is a row; the
+// robust report.
 #include <QDir>
 #include <QFile>
 #include <QJsonDocument>
@@ -203,7 +205,8 @@ class TestSmcSimSweep : public QObject {
     int checked = 0;
     for (qsizetype c = 0; c < header.size(); ++c) {
       if (!metrics.contains(QString(header[c]))) continue;
-      // run.json writes a metric that does not apply (the step metrics of a cosine run) as null, the row as nan.
+      // run.json writes a metric that does not apply (the step metrics of a cosine run) as null, the row as
+      // nan.
       const auto json_value = metrics[QString(header[c])];
       const double a = json_value.isNull() ? std::nan("") : json_value.toDouble(), b = row[c].toDouble();
       QVERIFY2(close_rel(a, b, 1e-9), qPrintable(QString("%1: %2 vs %3").arg(header[c]).arg(a).arg(b)));
@@ -211,6 +214,52 @@ class TestSmcSimSweep : public QObject {
     }
     QCOMPARE(checked, 15);  // every metric of run.json (11 + the 4 step-response metrics)
     QCOMPARE(run_smc_sim({"sweep", spec_, "--out", path("point"), "--point", "12"}).code, 2);
+  }
+
+  // Points of the benchmark preset spread over its W x lambda x rho grid, run in one shard (one thread:
+  // the later runs reuse what the first left in the thread's caches, the reference samples and the
+  // plant's tables): each row is the one --point K prints, and the printed smc-sim run command, a run
+  // of its own in a new process, gives its metrics to 1e-9 relative (the worst difference is printed).
+  void benchPointsAgreeWithTheirCommands() {
+    // 5/2347: points 5, 2352, 4699, 7046, 9393 - every W, lambda and rho index differs.
+    const auto shard = run_smc_sim(
+        {"sweep", "bench-gain-grid", "--out", path("bench"), "--shard", "5/2347", "--jobs", "1", "--quiet"});
+    QVERIFY2(shard.code == 0, qPrintable(shard.err));
+    const auto rows = lines(read_all(path("bench/results.csv")));
+    QCOMPARE(rows.size(), 6);
+    const auto header = rows[0].split(',');
+    double worst = 0.0;
+    int checked = 0;
+    for (qsizetype i = 1; i < rows.size(); ++i) {
+      const QString k = QString::fromUtf8(rows[i].left(rows[i].indexOf(',')));
+      const auto point =
+          run_smc_sim({"sweep", "bench-gain-grid", "--out", path("bench-point"), "--point", k});
+      QVERIFY2(point.code == 0, qPrintable(point.err));
+      const auto out = lines(point.out.toUtf8());
+      QCOMPARE(out.size(), 3);
+      QCOMPARE(out[1], rows[i]);  // the same bytes alone as in the shard
+      QVERIFY2(out[2].startsWith("# smc-sim run "), out[2].constData());
+      const auto run =
+          run_smc_sim(QStringList{"run"} + QString::fromUtf8(out[2].mid(14)).split(' ', Qt::SkipEmptyParts));
+      QVERIFY2(run.code == 0, qPrintable(run.err));
+      const auto metrics = read_json(path("bench-point/point-" + k + "/run.json"))["metrics"].toObject();
+      const auto row = rows[i].split(',');
+      for (qsizetype c = 0; c < header.size(); ++c) {
+        if (!metrics.contains(QString(header[c]))) continue;
+        const auto json_value = metrics[QString(header[c])];
+        const double a = json_value.isNull() ? std::nan("") : json_value.toDouble(), b = row[c].toDouble();
+        QVERIFY2(close_rel(a, b, 1e-9),
+                 qPrintable(QString("point %1 %2: %3 vs %4").arg(k, header[c]).arg(a).arg(b)));
+        if (a != b && !std::isnan(a))
+          worst = std::max(worst, std::abs(a - b) / std::max(std::abs(a), std::abs(b)));
+        ++checked;
+      }
+    }
+    QCOMPARE(checked, 5 * 15);
+    qInfo(
+        "bench-gain-grid points 5, 2352, 4699, 7046, 9393: worst relative difference of a metric from its "
+        "smc-sim run command: %g",
+        worst);
   }
 
   void divergingPointIsARow() {

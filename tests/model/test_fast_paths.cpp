@@ -2,13 +2,17 @@
 // the plant state against the full one, the exact stepper's complex form against the real 8x8
 // exponential (and a diverged speed seen through it), the stepper with the caller's friction, and
 // the metrics of a run with a bare MetricsSink (no samples built) against those of a run recording
-// samples.
+// samples, and the reference samples shared between runs against the reference evaluated per tick.
 #include <Eigen/Dense>
 #include <QTest>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <thread>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
+
+#include "control/drive.h"
 
 #include "model/exp_stepper.h"
 #include "model/experiments.h"
@@ -136,6 +140,59 @@ class TestFastPaths : public QObject {
     }
     QCOMPARE(metrics_only.metrics.samples, with_samples.metrics.samples);
     QCOMPARE(metrics_only.metrics.duration_s, with_samples.metrics.duration_s);
+  }
+
+  // A drive given its reference samples beforehand (DriveConfig::reference_samples, as the closed loop
+  // shares them between runs) computes what a drive evaluating its reference every tick does, to the
+  // bit, and past the given samples evaluates it again.
+  void givenReferenceSamplesAreTheSame() {
+    smc::control::DriveConfig plain =
+        drive_config(paper_scenario(ControllerKind::hosm, LoadCondition::nominal), nullptr);
+    plain.t_start_s = -0.0123;  // a pre-roll (a DC load's ramp): the samples' times include it
+    std::vector<smc::control::ReferenceSample> given(600);
+    smc::control::fill_reference_samples(plain, given.data(), static_cast<std::uint32_t>(given.size()));
+    smc::control::DriveConfig shared = plain;
+    shared.reference_samples = given.data();
+    shared.reference_sample_count = static_cast<std::uint32_t>(given.size());
+    smc::control::Drive a, b;
+    a.configure(plain);
+    b.configure(shared);
+    for (int k = 0; k < 3000; ++k) {  // 1500 position ticks: past the 600 given
+      const double t = 1e-4 * k;
+      const smc::control::DriveSensors in{2.0 * std::cos(300 * t), 2.0 * std::sin(300 * t), 0.9 * t, 0.9,
+                                          540.0};
+      a.tick(in);
+      b.tick(in);
+      const auto ra = a.reference(), rb = b.reference();
+      const auto ca = a.command(), cb = b.command();
+      QVERIFY2(std::memcmp(&ra, &rb, sizeof ra) == 0 && ca.d == cb.d && ca.q == cb.q,
+               qPrintable(QStringLiteral("tick %1").arg(k)));
+    }
+    QVERIFY(a.reference().theta_rad > 0.0);  // the cosine moved
+  }
+
+  // The closed loop keeps the reference samples per thread for the last few references: a run after
+  // runs of other references and lengths on its thread gets the metrics of the same run on a new thread
+  // (nothing kept), to the bit.
+  void sharedReferenceIsTheRunsOwn() {
+    Scenario a = paper_scenario(ControllerKind::hosm, LoadCondition::nominal);
+    a.sim.duration_s = 0.4;
+    Scenario b = a;
+    b.reference.cos_A_rad = 1.0;
+    b.sim.duration_s = 0.6;  // longer than a's samples
+    Scenario c = b;
+    c.gains.hosm_W = 12.0;  // another gain point on b's reference: shares b's samples
+    const auto metrics_of = [](const Scenario& s) { return run_scenario(s).metrics; };
+    metrics_of(a);
+    const Metrics b_after_a = metrics_of(b), c_after_b = metrics_of(c);
+    Metrics b_alone{}, c_alone{};
+    std::thread([&] { b_alone = metrics_of(b); }).join();
+    std::thread([&] { c_alone = metrics_of(c); }).join();
+    for (const auto& f : kMetricFields) {
+      QVERIFY2(std::memcmp(&(b_after_a.*f.field), &(b_alone.*f.field), sizeof(double)) == 0, f.key);
+      QVERIFY2(std::memcmp(&(c_after_b.*f.field), &(c_alone.*f.field), sizeof(double)) == 0, f.key);
+    }
+    QVERIFY(b_after_a.theta_err_max_rad != c_after_b.theta_err_max_rad);  // the gains matter
   }
 };
 
