@@ -241,9 +241,10 @@ class TestSmcSimSweep : public QObject {
       QVERIFY2(out[2].startsWith("# smc-sim run "), out[2].constData());
       const auto run =
           run_smc_sim(QStringList{"run"} + QString::fromUtf8(out[2].mid(14)).split(' ', Qt::SkipEmptyParts));
-      QVERIFY2(run.code == 0, qPrintable(run.err));
-      const auto metrics = read_json(path("bench-point/point-" + k + "/run.json"))["metrics"].toObject();
       const auto row = rows[i].split(',');
+      // An untracked point's run ends with exit code 4 (tracking lost), as its row says.
+      QVERIFY2(run.code == (row[5] == "untracked" ? 4 : 0), qPrintable(run.err));
+      const auto metrics = read_json(path("bench-point/point-" + k + "/run.json"))["metrics"].toObject();
       for (qsizetype c = 0; c < header.size(); ++c) {
         if (!metrics.contains(QString(header[c]))) continue;
         const auto json_value = metrics[QString(header[c])];
