@@ -13,6 +13,7 @@ smc_add_test(test_closed_loop SOURCES test_closed_loop.cpp LIBS smc_model smc_co
 smc_add_test(test_scenario_io SOURCES test_scenario_io.cpp LIBS smc_model smc_control)
 target_compile_definitions(test_scenario_io PRIVATE SMC_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/resources/scenarios")
 smc_add_test(test_fast_paths SOURCES test_fast_paths.cpp LIBS smc_model smc_control Eigen3::Eigen)
+set_tests_properties(test_fast_paths PROPERTIES LABELS threaded)  # one case runs on a new thread
 smc_add_test(test_embedded_plant SOURCES test_embedded_plant.cpp LIBS smc_model smc_control Eigen3::Eigen)
 target_include_directories(test_embedded_plant PRIVATE ${PROJECT_SOURCE_DIR})
 # The on-target build of the plant: cross-compiled for a Cortex-M4F when the compiler is installed.
