@@ -2,8 +2,8 @@
 #   "TARGET  PATH  [DEPENDS...]"
 # PATH is the folder (or single header) under the source root that TARGET's headers live in, included as
 # "PATH/...". DEPENDS are the libraries TARGET's sources and headers may include; they are linked PUBLIC,
-# so a library sees its dependencies' dependencies too. Direction: app -> ui -> {model, hardware} ->
-# {control, io}; identify (the fit, host-only) -> model. A new library is one line here plus
+# so a library sees its dependencies' dependencies too. Direction: app -> ui -> {identify, model,
+# hardware} -> {control, io}; identify (the fit, host-only) -> model. A new library is one line here plus
 # smc_layer_library(TARGET) after its add_library().
 #
 # Read by the build (smc_layer_library below: each library's PUBLIC include directory holds only its own
@@ -19,7 +19,7 @@ set(SMC_LAYERS
   "smc_model        model                 smc_control smc_io"
   "smc_identify     identify              smc_model smc_control smc_io"
   "smc_hardware     hardware              smc_protocol smc_key_auth smc_control smc_io"
-  "smc_ui           ui                    smc_model smc_hardware smc_control smc_io"
+  "smc_ui           ui                    smc_model smc_identify smc_hardware smc_control smc_io"
   # The firmware (cross-compiled, hardware/firmware/CMakeLists.txt; no target of this build): the target
   # code, and model/embedded_plant.h for the plant it simulates on the MCU.
   "smc_firmware     hardware/firmware     smc_target_core smc_protocol smc_model smc_control"

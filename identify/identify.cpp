@@ -161,7 +161,26 @@ double dc_test_resistance_Ohm(const RecordedRun& r) {
   return std::abs(di) > 1e-3 && std::isfinite(rs) && rs > 0 ? rs : 0.0;
 }
 
+// The caller's progress after each iteration; its false aborts the solve.
+struct ProgressCallback : ceres::IterationCallback {
+  explicit ProgressCallback(const std::function<bool(const FitProgress&)>& f) : report(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (report(FitProgress{pass, s.iteration, s.cost})) return ceres::SOLVER_CONTINUE;
+    cancelled = true;
+    return ceres::SOLVER_ABORT;
+  }
+  const std::function<bool(const FitProgress&)>& report;
+  int pass = 1;
+  bool cancelled = false;
+};
+
 }  // namespace
+
+std::optional<std::string> check_fit_keys(const std::vector<std::string>& keys, const model::PlantParams& start) {
+  auto resolved = resolve_fits(keys, start);
+  if (auto* e = std::get_if<std::string>(&resolved)) return *e;
+  return std::nullopt;
+}
 
 std::variant<IdentifyResult, std::string> identify_plant(const std::vector<RecordedRun>& runs,
                                                          const model::PlantParams& given_start,
@@ -244,8 +263,11 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.num_threads = 1;
+  ProgressCallback progress(options.progress);
+  if (options.progress) so.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  if (progress.cancelled) return Result{kFitCancelled};
   out.iterations = static_cast<int>(summary.iterations.size());
   if (options.reweight) {
     // Pass 2: each channel weighted by its own residual at pass 1's solution.
@@ -259,7 +281,9 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
         if (runs[j].has[c])
           inv_scale[j][c] = 1.0 / std::max(rms[c], 1e-9 * std::max(rms_of(runs[j].measured[c]), 1.0));
     }
+    progress.pass = 2;
     ceres::Solve(so, &problem, &summary);
+    if (progress.cancelled) return Result{kFitCancelled};
     out.iterations += static_cast<int>(summary.iterations.size());
   }
   out.termination = summary.BriefReport();

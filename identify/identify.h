@@ -23,6 +23,8 @@
 //   - R_r_Ohm is the rotor's own resistance; the referred RrEXT (N^2 RrEXT, when connected) is held;
 //   - R_c_Ohm (core loss) is held unless fitted (it needs a no-load run at speed);
 //   - J_kg_m2 and the friction terms need motion: a run whose speed never left zero cannot give them.
+#include <functional>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -32,11 +34,23 @@
 
 namespace smc::identify {
 
+/// One solver iteration, for a caller's progress display.
+struct FitProgress {
+  int pass = 1;       ///< 1, or 2 (the reweighted pass)
+  int iteration = 0;  ///< within the pass
+  double cost = 0;    ///< the solver's cost (half the weighted, robustified sum of squares)
+};
+
 struct IdentifyOptions {
   std::vector<std::string> fit;  ///< keys; empty: kDefaultFit
   int max_iterations = 40;       ///< per pass
   bool reweight = true;          ///< the second pass (channel weights from pass 1's residuals)
+  /// Called after each solver iteration (on the fitting thread); returning false ends the fit, which
+  /// then returns the error kFitCancelled.
+  std::function<bool(const FitProgress&)> progress;
 };
+
+inline constexpr const char* kFitCancelled = "the fit was cancelled";
 
 inline constexpr const char* kDefaultFit[] = {"R_s_Ohm", "L_ls_H", "L_m_H", "R_r_Ohm", "J_kg_m2"};
 
@@ -77,6 +91,11 @@ struct IdentifyResult {
 std::variant<IdentifyResult, std::string> identify_plant(const std::vector<RecordedRun>& runs,
                                                          const model::PlantParams& start,
                                                          const IdentifyOptions& options);
+
+/// The refusal of the first key of `keys` that cannot be fitted (not a plant key, a whole number,
+/// the leakage split, RrEXT, named twice, infinite at `start`), as identify_plant() gives it; none
+/// when every key may be fitted (the data may still refuse one: speed never left zero, ...).
+std::optional<std::string> check_fit_keys(const std::vector<std::string>& keys, const model::PlantParams& start);
 
 /// The scenario of identification test `test` on `base`'s drive and machine: ident.test set, the
 /// run as long as the test, and the dc and ac tests (at rest) started without flux.

@@ -33,6 +33,10 @@ add_library(smc_ui STATIC
   sweep_dock.cpp
   tune_runner.cpp
   tune_dock.cpp
+  ident_source.cpp
+  ident_runner.cpp
+  ident_dock.cpp
+  ident_dock_results.cpp
   telemetry_samples.cpp
   target_run_source.cpp
   target_panel.cpp

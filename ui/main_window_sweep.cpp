@@ -1,9 +1,11 @@
-// The Sweep and Tune docks in the window (issue 12 section 4): created here, tabbed with the Target dock,
-// listed in the View menu; a clicked point's scenario is simulated with samples through the window's queue
-// like any other run (SimQueue -> RunFeed).
+// The Sweep, Tune and Identify docks in the window (issues 12 and 11, section 4 each): created here,
+// tabbed with the Target dock, listed in the View menu; a clicked point's scenario is simulated with
+// samples through the window's queue like any other run (SimQueue -> RunFeed); the Identify dock's
+// "Tune on this model" opens the Tune dock with the identified scenario as its base.
 #include <QDockWidget>
 #include <QScrollArea>
 
+#include "ui/ident_dock.h"
 #include "ui/main_window.h"
 #include "ui/scenario_panel.h"
 #include "ui/sweep_dock.h"
@@ -24,12 +26,29 @@ void MainWindow::build_sweep() {
   auto* tune_dock = new QDockWidget(tr("Tune"), this);
   tune_dock->setObjectName("tuneDock");
   auto* tune_scroll = new QScrollArea(tune_dock);
-  tune_scroll->setWidget(new TuneDock(panel_, tune_dock));
+  auto* tune = new TuneDock(panel_, tune_dock);
+  tune_scroll->setWidget(tune);
   tune_scroll->setWidgetResizable(true);
   tune_dock->setWidget(tune_scroll);
   addDockWidget(Qt::RightDockWidgetArea, tune_dock);
   tabifyDockWidget(dock, tune_dock);
   tune_dock->hide();  // opened from View > Tune
+
+  auto* ident_dock = new QDockWidget(tr("Identify"), this);
+  ident_dock->setObjectName("identDock");
+  auto* ident_scroll = new QScrollArea(ident_dock);
+  auto* ident = new IdentDock(panel_, ident_dock);
+  ident_scroll->setWidget(ident);
+  ident_scroll->setWidgetResizable(true);
+  ident_dock->setWidget(ident_scroll);
+  addDockWidget(Qt::RightDockWidgetArea, ident_dock);
+  tabifyDockWidget(tune_dock, ident_dock);
+  ident_dock->hide();  // opened from View > Identify
+  connect(ident, &IdentDock::tuneOn, this, [tune, tune_dock](const model::Scenario& s) {
+    tune->set_base_scenario(s, tr("the identified model (Identify dock)"));
+    tune_dock->show();
+    tune_dock->raise();
+  });
 }
 
 }  // namespace smc::ui

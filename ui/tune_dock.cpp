@@ -13,6 +13,7 @@
 #include <QVBoxLayout>
 #include <fstream>
 
+#include "model/scenario_io.h"
 #include "model/scenario_keys.h"
 #include "ui/presets.h"
 #include "ui/scenario_panel.h"
@@ -48,6 +49,16 @@ TuneDock::TuneDock(ScenarioPanel* editor, QWidget* parent) : QWidget(parent), ed
     preset_->setItemData(preset_->count() - 1, p.description, Qt::ToolTipRole);
   }
   form->addRow(tr("Preset"), preset_);
+  auto* base = new QHBoxLayout;
+  base_label_ = new QLabel(tr("the preset's"), this);
+  base_label_->setObjectName("tuneBase");
+  base_label_->setWordWrap(true);
+  base_clear_ = new QPushButton(tr("Use the preset's"), this);
+  base_clear_->setObjectName("tuneBaseClear");
+  base_clear_->setEnabled(false);
+  base->addWidget(base_label_, 1);
+  base->addWidget(base_clear_);
+  form->addRow(tr("Base scenario"), base);
   budget_ = new QSpinBox(this);
   budget_->setRange(1, 1'000'000);
   budget_->setValue(3000);
@@ -98,6 +109,7 @@ TuneDock::TuneDock(ScenarioPanel* editor, QWidget* parent) : QWidget(parent), ed
   top->addWidget(plot_, 1);
 
   connect(preset_, &QComboBox::currentIndexChanged, this, &TuneDock::on_preset_changed);
+  connect(base_clear_, &QPushButton::clicked, this, &TuneDock::clear_base_scenario);
   connect(run_, &QPushButton::clicked, this, &TuneDock::run);
   connect(cancel_, &QPushButton::clicked, this, &TuneDock::cancel);
   connect(apply_, &QPushButton::clicked, this, [this] {
@@ -163,7 +175,20 @@ json TuneDock::spec_document() const {
       g["scale"] = gains_->item(r, kScaleCol)->text().trimmed().toStdString();
     }
   doc["optimizer"]["max_evaluations"] = budget_->value();
+  if (!base_override_.is_null()) doc["scenario"] = base_override_;
   return doc;
+}
+
+void TuneDock::set_base_scenario(const model::Scenario& s, const QString& label) {
+  base_override_ = model::scenario_to_json_value(s);
+  base_label_->setText(label);
+  base_clear_->setEnabled(true);
+}
+
+void TuneDock::clear_base_scenario() {
+  base_override_ = json();
+  base_label_->setText(tr("the preset's"));
+  base_clear_->setEnabled(false);
 }
 
 std::variant<model::TuneSpec, std::string> TuneDock::build_spec() const {

@@ -34,6 +34,11 @@ class TuneDock : public QWidget {
   void set_spec_document(const nlohmann::json& doc, const QString& base_dir = {});
   nlohmann::json spec_document() const;
   std::variant<model::TuneSpec, std::string> build_spec() const;
+  /// Tunes on `s` in place of the preset's scenario (any preset, until cleared; the Identify dock's
+  /// "Tune on this model"); `label` says where it comes from. clear_base_scenario(): the preset's again.
+  void set_base_scenario(const model::Scenario& s, const QString& label);
+  void clear_base_scenario();
+  bool has_base_scenario() const { return !base_override_.is_null(); }
   void set_jobs(unsigned jobs) { jobs_ = jobs; }
 
   bool run();  ///< false (and the message says why) if the spec is invalid or a tuning runs
@@ -63,9 +68,12 @@ class TuneDock : public QWidget {
   QLabel* status_;
   QLabel* best_;
   QLabel* message_;
+  QLabel* base_label_;
+  QPushButton* base_clear_;
   QCustomPlot* plot_;
   TuneRunner runner_;
   nlohmann::json doc_;  ///< the preset's document (the form replaces its gains and budget)
+  nlohmann::json base_override_;  ///< a scenario document in place of the preset's "scenario", or null
   QString base_dir_;
   unsigned jobs_ = 0;
 };
