@@ -176,7 +176,8 @@ struct ProgressCallback : ceres::IterationCallback {
 
 }  // namespace
 
-std::optional<std::string> check_fit_keys(const std::vector<std::string>& keys, const model::PlantParams& start) {
+std::optional<std::string> check_fit_keys(const std::vector<std::string>& keys,
+                                          const model::PlantParams& start) {
   auto resolved = resolve_fits(keys, start);
   if (auto* e = std::get_if<std::string>(&resolved)) return *e;
   return std::nullopt;

@@ -95,7 +95,8 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
 /// The refusal of the first key of `keys` that cannot be fitted (not a plant key, a whole number,
 /// the leakage split, RrEXT, named twice, infinite at `start`), as identify_plant() gives it; none
 /// when every key may be fitted (the data may still refuse one: speed never left zero, ...).
-std::optional<std::string> check_fit_keys(const std::vector<std::string>& keys, const model::PlantParams& start);
+std::optional<std::string> check_fit_keys(const std::vector<std::string>& keys,
+                                          const model::PlantParams& start);
 
 /// The scenario of identification test `test` on `base`'s drive and machine: ident.test set, the
 /// run as long as the test, and the dc and ac tests (at rest) started without flux.

@@ -31,7 +31,9 @@ namespace {
 
 constexpr int kKeyRole = Qt::UserRole;
 
-const char* test_name(control::IdentTest t) { return control::kIdentTestNames.names[static_cast<int>(t)]; }
+const char* test_name(control::IdentTest t) {
+  return control::kIdentTestNames.names[static_cast<int>(t)];
+}
 
 // The test a parameter row belongs to: its help begins with the test's name ("dc: first current
 // level"); none for the row that picks the test.
@@ -137,8 +139,8 @@ QWidget* IdentDock::build_source() {
 
   connect(source_, &QComboBox::currentIndexChanged, source_pages_, &QStackedWidget::setCurrentIndex);
   connect(browse, &QPushButton::clicked, this, [this] {
-    const QString d = QFileDialog::getExistingDirectory(this, tr("Folder of identification recordings"),
-                                                        folder_->text());
+    const QString d =
+        QFileDialog::getExistingDirectory(this, tr("Folder of identification recordings"), folder_->text());
     if (!d.isEmpty()) folder_->setText(d);
   });
   return box;
@@ -224,25 +226,37 @@ void IdentDock::refresh_default_fit() {
   QStringList keys;
   for (const char* k : identify::kDefaultFit) keys << QString("plant.") + k;
   const auto chosen = tests();
-  const auto turns = [&](control::IdentTest t) { return std::find(chosen.begin(), chosen.end(), t) != chosen.end(); };
+  const auto turns = [&](control::IdentTest t) {
+    return std::find(chosen.begin(), chosen.end(), t) != chosen.end();
+  };
   if (turns(control::IdentTest::no_load) || turns(control::IdentTest::coast))
-    keys << "plant.F_c_N_m" << "plant.F_v_N_m_s_per_rad";
+    keys << "plant.F_c_N_m"
+         << "plant.F_v_N_m_s_per_rad";
   set_fit_keys(keys);
   fit_touched_ = false;
 }
 
-void IdentDock::set_source(SourceKind kind) { source_->setCurrentIndex(static_cast<int>(kind)); }
+void IdentDock::set_source(SourceKind kind) {
+  source_->setCurrentIndex(static_cast<int>(kind));
+}
 
-IdentDock::SourceKind IdentDock::source() const { return static_cast<SourceKind>(source_->currentIndex()); }
+IdentDock::SourceKind IdentDock::source() const {
+  return static_cast<SourceKind>(source_->currentIndex());
+}
 
-void IdentDock::set_folder(const QString& dir) { folder_->setText(dir); }
+void IdentDock::set_folder(const QString& dir) {
+  folder_->setText(dir);
+}
 
-void IdentDock::set_hidden_machine(const QStringList& assignments) { machine_->setPlainText(assignments.join('\n')); }
+void IdentDock::set_hidden_machine(const QStringList& assignments) {
+  machine_->setPlainText(assignments.join('\n'));
+}
 
 void IdentDock::set_target_source(TargetSourceFactory factory, const QString& label) {
   target_factory_ = std::move(factory);
   target_label_->setText(label);
-  if (auto* m = qobject_cast<QStandardItemModel*>(source_->model())) m->item(2)->setEnabled(bool(target_factory_));
+  if (auto* m = qobject_cast<QStandardItemModel*>(source_->model()))
+    m->item(2)->setEnabled(bool(target_factory_));
 }
 
 void IdentDock::set_tests(const std::vector<control::IdentTest>& tests) {
@@ -322,7 +336,8 @@ bool IdentDock::run() {
   for (const QString& k : fit_keys()) options.fit.push_back(k.toStdString());
   options.max_iterations = iterations_->value();
   followed_test_ = 0;
-  runner_.start(std::get<std::shared_ptr<IdentSource>>(std::move(source)), std::move(request), std::move(options));
+  runner_.start(std::get<std::shared_ptr<IdentSource>>(std::move(source)), std::move(request),
+                std::move(options));
   {
     const QSignalBlocker block(trace_test_);
     trace_test_->clear();
@@ -344,7 +359,8 @@ void IdentDock::on_progress() {
     const double dur = st.test < traces.size() ? traces[st.test].duration_s : 0.0;
     const double frac = dur > 0 ? std::clamp(st.test_t_s / dur, 0.0, 1.0) : 0.0;
     progress_->setFormat(tr("tests %p%"));
-    progress_->setValue(static_cast<int>(1000.0 * (static_cast<double>(st.test) + frac) / static_cast<double>(n)));
+    progress_->setValue(
+        static_cast<int>(1000.0 * (static_cast<double>(st.test) + frac) / static_cast<double>(n)));
     const QString name = QString::fromUtf8(test_name(runner_.request().tests[std::min(st.test, n - 1)]));
     status_->setText(dur > 0 ? tr("test %1 of %2 (%3): %4 of %5 s")
                                    .arg(st.test + 1)

@@ -70,7 +70,7 @@ class IdentDock : public QWidget {
 
   /// The editor's scenario with the identified plant and drive estimates (none before a fit).
   std::optional<model::Scenario> identified() const;
-  QString accept();        ///< empty on success, else why not
+  QString accept();         ///< empty on success, else why not
   QString tune_on_model();  ///< emits tuneOn(identified()); empty on success
 
   void show_trace(int test_index, const QString& channel);  ///< what the plot shows

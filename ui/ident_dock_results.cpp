@@ -38,7 +38,9 @@ int response_channel(const std::string& test) {
   return 0;
 }
 
-QString number(double v, int digits = 6) { return QString::fromStdString(io::format_number(v, digits)); }
+QString number(double v, int digits = 6) {
+  return QString::fromStdString(io::format_number(v, digits));
+}
 
 QTableWidget* make_table(QWidget* parent, const QStringList& headers, const char* name) {
   auto* t = new QTableWidget(0, static_cast<int>(headers.size()), parent);
@@ -88,7 +90,8 @@ QWidget* IdentDock::build_results() {
   auto* simulated = plot_->addGraph();
   simulated->setName(tr("identified model"));
   simulated->setPen(QPen(QColor(0xd6, 0x27, 0x28), 1.2, Qt::DashLine));
-  auto* residual = plot_->addGraph(residual_rect->axis(QCPAxis::atBottom), residual_rect->axis(QCPAxis::atLeft));
+  auto* residual =
+      plot_->addGraph(residual_rect->axis(QCPAxis::atBottom), residual_rect->axis(QCPAxis::atLeft));
   residual->setName(tr("residual (model - measured)"));
   residual->setPen(QPen(QColor(0x2c, 0xa0, 0x2c), 1.0));
   residual_rect->axis(QCPAxis::atBottom)->setLabel(tr("t [s]"));
@@ -118,8 +121,9 @@ QWidget* IdentDock::build_results() {
   auto* buttons = new QHBoxLayout;
   accept_ = new QPushButton(tr("Accept"), box);
   accept_->setObjectName("identAccept");
-  accept_->setToolTip(tr("Put the identified plant and drive estimates into the scenario editor (Edit > Undo "
-                         "takes them back)"));
+  accept_->setToolTip(
+      tr("Put the identified plant and drive estimates into the scenario editor (Edit > Undo "
+         "takes them back)"));
   tune_ = new QPushButton(tr("Tune on this model"), box);
   tune_->setObjectName("identTune");
   tune_->setToolTip(tr("Open the Tune dock with the identified scenario as the tuning's base"));
@@ -162,7 +166,8 @@ void IdentDock::refresh_plot() {
   const auto c = static_cast<std::size_t>(std::max(0, trace_channel_->currentIndex()));
   for (int g = 0; g < plot_->graphCount(); ++g) plot_->graph(g)->data()->clear();
   residual_->clear();
-  if (k < 0 || static_cast<std::size_t>(k) >= traces.size()) return plot_->replot(QCustomPlot::rpQueuedReplot);
+  if (k < 0 || static_cast<std::size_t>(k) >= traces.size())
+    return plot_->replot(QCustomPlot::rpQueuedReplot);
   const auto& t = traces[static_cast<std::size_t>(k)];
   const std::size_t n = std::min(t.t_s.size(), t.measured[c].size());
   const QVector<double> time = to_vector(t.t_s, n);
@@ -187,10 +192,10 @@ void IdentDock::refresh_plot() {
   QStringList parts;
   for (const auto& ch : r->runs[static_cast<std::size_t>(k)].channels)
     if (ch.measured_rms > 0)
-      parts << QString("%1 %2 → %3").arg(QString::fromStdString(ch.channel), number(ch.initial_rms, 3),
-                                          number(ch.rms, 3));
-  residual_->setText(tr("Residual RMS of %1, start → identified: %2")
-                         .arg(QString::fromStdString(t.test), parts.join(", ")));
+      parts << QString("%1 %2 → %3")
+                   .arg(QString::fromStdString(ch.channel), number(ch.initial_rms, 3), number(ch.rms, 3));
+  residual_->setText(
+      tr("Residual RMS of %1, start → identified: %2").arg(QString::fromStdString(t.test), parts.join(", ")));
 }
 
 void IdentDock::refresh_estimates() {
@@ -201,14 +206,15 @@ void IdentDock::refresh_estimates() {
   for (const auto& p : r->params) {
     const int row = estimates_->rowCount();
     estimates_->insertRow(row);
-    const QString tip = tr("searched in [%1, %2] %3").arg(number(p.lower), number(p.upper), QString::fromStdString(p.unit));
+    const QString tip =
+        tr("searched in [%1, %2] %3").arg(number(p.lower), number(p.upper), QString::fromStdString(p.unit));
     const QStringList cells = {QString::fromStdString(p.key), number(p.initial),
                                number(p.value) + (p.at_bound ? tr(" (at bound)") : QString()),
                                number(p.standard_error, 2), QString::fromStdString(p.unit)};
     for (int col = 0; col < cells.size(); ++col) {
       auto* item = new QTableWidgetItem(cells[col]);
-      item->setToolTip(p.at_bound ? tip + tr(": the solution is on a bound, so its standard error means little")
-                                  : tip);
+      item->setToolTip(
+          p.at_bound ? tip + tr(": the solution is on a bound, so its standard error means little") : tip);
       if (p.at_bound) item->setForeground(QColor(0xb0, 0, 0));
       estimates_->setItem(row, col, item);
     }

@@ -131,7 +131,8 @@ void IdentRunner::work(std::shared_ptr<IdentSource> source, identify::IdentifyOp
         Trace t = trace_of(out.runs[k], control::kIdentTestNames.names[static_cast<int>(request_.tests[k])]);
         identify::ChannelData sim;
         std::string why;
-        identify::replay_run(out.runs[k], out.result->plant, sim, why);  // a short replay keeps what it reached
+        identify::replay_run(out.runs[k], out.result->plant, sim,
+                             why);  // a short replay keeps what it reached
         t.simulated = std::move(sim);
         out.traces.push_back(std::move(t));
       }

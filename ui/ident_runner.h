@@ -42,10 +42,10 @@ class IdentRunner : public QObject {
   enum class Phase { idle, acquiring, fitting, done, failed, cancelled };
   struct Status {
     Phase phase = Phase::idle;
-    std::size_t test = 0;     ///< the test under way (acquiring)
-    double test_t_s = 0;      ///< its latest sample's time
+    std::size_t test = 0;       ///< the test under way (acquiring)
+    double test_t_s = 0;        ///< its latest sample's time
     identify::FitProgress fit;  ///< the latest fit iteration (fitting)
-    int fit_iterations = 0;   ///< iterations so far, both passes
+    int fit_iterations = 0;     ///< iterations so far, both passes
   };
 
   explicit IdentRunner(QObject* parent = nullptr);

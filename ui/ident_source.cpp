@@ -13,7 +13,9 @@ namespace smc::ui {
 
 namespace {
 
-const char* test_name(control::IdentTest t) { return control::kIdentTestNames.names[static_cast<int>(t)]; }
+const char* test_name(control::IdentTest t) {
+  return control::kIdentTestNames.names[static_cast<int>(t)];
+}
 
 // Keeps every sample and hands them to the sink in batches (a few per plot refresh).
 class LiveSink : public model::SampleSink {
@@ -25,8 +27,7 @@ class LiveSink : public model::SampleSink {
   }
   void finish() override { flush(); }
   void flush() {
-    if (samples.size() > sent_)
-      sink_.test_samples(index_, std::span(samples).subspan(sent_));
+    if (samples.size() > sent_) sink_.test_samples(index_, std::span(samples).subspan(sent_));
     sent_ = samples.size();
   }
   std::vector<model::Sample> samples;
@@ -40,7 +41,8 @@ class LiveSink : public model::SampleSink {
 
 }  // namespace
 
-std::variant<model::Scenario, std::string> told_test_scenario(const IdentRequest& request, std::size_t index) {
+std::variant<model::Scenario, std::string> told_test_scenario(const IdentRequest& request,
+                                                              std::size_t index) {
   const control::IdentTest test = request.tests.at(index);
   const model::Scenario s = identify::ident_test_scenario(request.scenario, test);
   if (const auto errors = model::validate_scenario(s); !errors.empty())
@@ -69,7 +71,8 @@ std::string SimulatorIdentSource::acquire(const IdentRequest& request, IdentSink
     if (report.outcome.end != model::RunOutcome::End::completed)
       return std::string("test ") + name + " did not complete: " +
              (report.outcome.fault ? report.outcome.fault->message : std::string("stopped"));
-    sink.test_done(k, identify::recorded_run_from_samples(std::string(name) + " (simulator)", s, live.samples));
+    sink.test_done(k,
+                   identify::recorded_run_from_samples(std::string(name) + " (simulator)", s, live.samples));
   }
   return {};
 }

@@ -72,7 +72,7 @@ class TuneDock : public QWidget {
   QPushButton* base_clear_;
   QCustomPlot* plot_;
   TuneRunner runner_;
-  nlohmann::json doc_;  ///< the preset's document (the form replaces its gains and budget)
+  nlohmann::json doc_;            ///< the preset's document (the form replaces its gains and budget)
   nlohmann::json base_override_;  ///< a scenario document in place of the preset's "scenario", or null
   QString base_dir_;
   unsigned jobs_ = 0;

@@ -55,3 +55,7 @@ set_tests_properties(test_ui_sweep_dock PROPERTIES LABELS threaded)
 # The Tune panel (issue 12 section 4): a tuning on worker threads, its live curve, apply to the editor.
 smc_add_test(test_ui_tune_dock SOURCES test_tune_dock.cpp LIBS ${SMC_UI_TEST_LIBS} nlohmann_json::nlohmann_json)
 set_tests_properties(test_ui_tune_dock PROPERTIES LABELS threaded)
+# The Identify dock (issue 11 section 4): the tests and the fit on its worker thread, a hidden machine
+# recovered, Accept and Tune on this model, folders of recordings and their errors.
+smc_add_test(test_ui_ident_dock SOURCES test_ident_dock.cpp LIBS ${SMC_UI_TEST_LIBS} smc_identify)
+set_tests_properties(test_ui_ident_dock PROPERTIES LABELS threaded)
