@@ -1,6 +1,6 @@
 // smc-workbench: the GUI. A thin shell over smc::ui::MainWindow plus the automation hooks
-//   smc-workbench [--scenario FILE] [--session FILE] [--run | --run-all | --sweep PRESET]
-//   [--screenshot out.png] [--export DIR] [--quit]
+//   smc-workbench [--scenario FILE] [--session FILE] [--run | --run-all | --sweep PRESET |
+//   --identify sim|DIR [--machine-set group.key=value ...]] [--screenshot out.png] [--export DIR] [--quit]
 // which work headless (QT_QPA_PLATFORM=offscreen). Exit codes: 0 ok, 1 a file could not be
 // written, 2 bad input (or no display). --help and --version need no display.
 #include <QApplication>
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ui/exporter.h"
+#include "ui/ident_dock.h"
 #include "ui/main_window.h"
 #include "ui/sweep_dock.h"
 
@@ -89,8 +90,18 @@ int main(int argc, char** argv) {
                                  "Open the Sweep dock and run sweep preset NAME (resources/sweeps) at start; "
                                  "its summary goes to stdout.",
                                  "NAME");
+  const QCommandLineOption identify(
+      "identify",
+      "Open the Identify dock and run its tests and fit at start: SOURCE 'sim' (the simulator, on the "
+      "scenario's machine changed by --machine-set) or a folder of recordings (DIR/<test>/...); the "
+      "estimates go to stdout.",
+      "SOURCE");
+  const QCommandLineOption machine_set("machine-set",
+                                       "With --identify sim: the hidden machine differs from the scenario by "
+                                       "group.key=value, which the fit does not see (repeatable).",
+                                       "K=V");
   const QCommandLineOption quit("quit", "Quit when done.");
-  cli.addOptions({scenario, session, run, run_all, sweep, shot, exp, quit});
+  cli.addOptions({scenario, session, run, run_all, sweep, identify, machine_set, shot, exp, quit});
 
   // --help and --version print text: they need no window system (process() prints and exits).
   if (asks_only_for_text(argc, argv)) {
@@ -169,6 +180,40 @@ int main(int argc, char** argv) {
       fail("no sweep preset named " + cli.value(sweep), 2);
     else if (!dock->run())
       fail(dock->messageLabel()->text(), 2);
+  } else if (cli.isSet(identify)) {
+    auto* dock = w.findChild<smc::ui::IdentDock*>();
+    if (auto* d = w.findChild<QDockWidget*>("identDock")) {
+      d->show();
+      d->raise();
+      w.resizeDocks({d}, {620}, Qt::Horizontal);  // room for its plot and tables
+    }
+    const QString source = cli.value(identify);
+    if (source == "sim") {
+      dock->set_source(smc::ui::IdentDock::SourceKind::simulator);
+      dock->set_hidden_machine(cli.values(machine_set));
+    } else {
+      dock->set_source(smc::ui::IdentDock::SourceKind::folder);
+      dock->set_folder(source);
+    }
+    QObject::connect(
+        &dock->runner(), &smc::ui::IdentRunner::finished, &app,
+        [&, dock] {
+          const QString said = dock->messageLabel()->text();
+          if (const auto& r = dock->runner().result()) {
+            std::printf("identify %s: %s\n", qPrintable(source), qPrintable(said));
+            for (const auto& p : r->params)
+              std::printf("  %-26s %.6g +- %.2g %s%s\n", p.key.c_str(), p.value, p.standard_error,
+                          p.unit.c_str(), p.at_bound ? "  AT BOUND" : "");
+          } else {
+            // The folder or the data could not identify: the message says why.
+            std::fprintf(stderr, "smc-workbench: error: identify %s: %s\n", qPrintable(source),
+                         qPrintable(said));
+            code = 2;
+          }
+          QTimer::singleShot(0, &app, finish);  // after the layout requests the results posted
+        },
+        Qt::SingleShotConnection);
+    if (!dock->run()) fail(dock->messageLabel()->text(), 2);
   } else if (automated) {
     QTimer::singleShot(0, &app, finish);
   }

@@ -12,10 +12,12 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QStackedWidget>
 #include <QStandardItemModel>
+#include <QTabWidget>
 #include <QVBoxLayout>
 #include <algorithm>
 
@@ -58,23 +60,20 @@ std::vector<ParamRow> test_rows() {
 IdentDock::IdentDock(ScenarioPanel* editor, QWidget* parent) : QWidget(parent), editor_(editor) {
   setObjectName("identDockWidget");
   auto* top = new QVBoxLayout(this);
-  top->addWidget(build_source());
-  top->addWidget(build_tests());
-  top->addWidget(build_fit());
 
   auto* buttons = new QHBoxLayout;
   run_ = new QPushButton(tr("Run tests and fit"), this);
   run_->setObjectName("identRun");
   cancel_ = new QPushButton(tr("Cancel"), this);
   cancel_->setObjectName("identCancel");
-  buttons->addWidget(run_);
-  buttons->addWidget(cancel_);
-  top->addLayout(buttons);
   progress_ = new QProgressBar(this);
   progress_->setObjectName("identProgress");
   progress_->setRange(0, 1000);
   progress_->setValue(0);
-  top->addWidget(progress_);
+  buttons->addWidget(run_);
+  buttons->addWidget(cancel_);
+  buttons->addWidget(progress_, 1);
+  top->addLayout(buttons);
   status_ = new QLabel(this);
   status_->setObjectName("identStatus");
   status_->setWordWrap(true);
@@ -84,7 +83,21 @@ IdentDock::IdentDock(ScenarioPanel* editor, QWidget* parent) : QWidget(parent), 
   message_->setWordWrap(true);
   message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   top->addWidget(message_);
-  top->addWidget(build_results(), 1);
+  // What to run on one page, what came of it on the other (Run turns to it).
+  pages_ = new QTabWidget(this);
+  pages_->setObjectName("identPages");
+  auto* setup_scroll = new QScrollArea(pages_);
+  auto* setup = new QWidget(setup_scroll);
+  auto* sv = new QVBoxLayout(setup);
+  sv->addWidget(build_source());
+  sv->addWidget(build_tests());
+  sv->addWidget(build_fit());
+  sv->addStretch(1);
+  setup_scroll->setWidget(setup);
+  setup_scroll->setWidgetResizable(true);
+  pages_->addTab(setup_scroll, tr("Setup"));
+  pages_->addTab(build_results(), tr("Results"));
+  top->addWidget(pages_, 1);
 
   connect(run_, &QPushButton::clicked, this, &IdentDock::run);
   connect(cancel_, &QPushButton::clicked, this, &IdentDock::cancel);
@@ -344,6 +357,7 @@ bool IdentDock::run() {
     for (const auto t : chosen) trace_test_->addItem(QString::fromUtf8(test_name(t)));
   }
   set_message(tr("running the tests..."), false);
+  pages_->setCurrentIndex(1);
   refresh_estimates();
   refresh_diff();
   on_progress();

@@ -31,6 +31,7 @@ class QProgressBar;
 class QPushButton;
 class QSpinBox;
 class QStackedWidget;
+class QTabWidget;
 class QTableWidget;
 
 namespace smc::ui {
@@ -81,6 +82,7 @@ class IdentDock : public QWidget {
   QLabel* statusLabel() const { return status_; }
   QLabel* residualLabel() const { return residual_; }
   QProgressBar* progressBar() const { return progress_; }
+  QTabWidget* pages() const { return pages_; }
 
  signals:
   void tuneOn(const model::Scenario& s);
@@ -102,6 +104,7 @@ class IdentDock : public QWidget {
   std::variant<std::shared_ptr<IdentSource>, QString> make_source();
 
   ScenarioPanel* editor_;
+  QTabWidget* pages_ = nullptr;  ///< Setup, Results
   QComboBox* source_ = nullptr;
   QStackedWidget* source_pages_ = nullptr;
   QPlainTextEdit* machine_ = nullptr;

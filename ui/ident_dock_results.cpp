@@ -3,14 +3,16 @@
 // the editor's plant and drive against the identified scenario, Accept and "Tune on this model".
 #include <qcustomplot.h>
 #include <QComboBox>
-#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSignalBlocker>
+#include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "io/csv.h"
@@ -23,10 +25,14 @@ namespace smc::ui {
 
 namespace {
 
-const char* channel_unit(std::size_t c) {
+const char* unit_of(std::string_view channel) {
   for (const auto& col : model::kSampleColumns)
-    if (std::string_view(col.name) == identify::kFitChannels[c]) return col.unit;
+    if (channel == col.name) return col.unit;
   return "";
+}
+
+const char* channel_unit(std::size_t c) {
+  return unit_of(identify::kFitChannels[c]);
 }
 
 // The channel that shows a test's response: the voltage that drives the standstill tests' currents,
@@ -42,6 +48,13 @@ QString number(double v, int digits = 6) {
   return QString::fromStdString(io::format_number(v, digits));
 }
 
+// As tall as its rows (the page around it scrolls, not the table).
+void fit_height(QTableWidget* t) {
+  int h = t->horizontalHeader()->height() + 2 * t->frameWidth();
+  for (int r = 0; r < t->rowCount(); ++r) h += t->rowHeight(r);
+  t->setFixedHeight(std::max(h, t->horizontalHeader()->height() + 2 * t->frameWidth() + 24));
+}
+
 QTableWidget* make_table(QWidget* parent, const QStringList& headers, const char* name) {
   auto* t = new QTableWidget(0, static_cast<int>(headers.size()), parent);
   t->setObjectName(name);
@@ -49,7 +62,7 @@ QTableWidget* make_table(QWidget* parent, const QStringList& headers, const char
   t->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   t->verticalHeader()->setVisible(false);
   t->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  t->setMinimumHeight(120);
+  fit_height(t);
   return t;
 }
 
@@ -60,8 +73,11 @@ QVector<double> to_vector(const std::vector<double>& v, std::size_t n) {
 }  // namespace
 
 QWidget* IdentDock::build_results() {
-  auto* box = new QGroupBox(tr("Results"), this);
+  // The plot over the tables; the tables scroll.
+  auto* split = new QSplitter(Qt::Vertical, this);
+  auto* box = new QWidget(split);
   auto* v = new QVBoxLayout(box);
+  v->setContentsMargins(0, 0, 0, 0);
   auto* pick = new QHBoxLayout;
   trace_test_ = new QComboBox(box);
   trace_test_->setObjectName("identTraceTest");
@@ -77,10 +93,10 @@ QWidget* IdentDock::build_results() {
 
   plot_ = new QCustomPlot(box);
   plot_->setObjectName("identPlot");
-  plot_->setMinimumHeight(280);
+  plot_->setMinimumHeight(180);
   auto* residual_rect = new QCPAxisRect(plot_);
   plot_->plotLayout()->addElement(1, 0, residual_rect);
-  plot_->plotLayout()->setRowStretchFactor(1, 0.5);
+  plot_->plotLayout()->setRowStretchFactor(1, 0.45);
   auto* group = new QCPMarginGroup(plot_);
   plot_->axisRect(0)->setMarginGroup(QCP::msLeft | QCP::msRight, group);
   residual_rect->setMarginGroup(QCP::msLeft | QCP::msRight, group);
@@ -96,40 +112,55 @@ QWidget* IdentDock::build_results() {
   residual->setPen(QPen(QColor(0x2c, 0xa0, 0x2c), 1.0));
   residual_rect->axis(QCPAxis::atBottom)->setLabel(tr("t [s]"));
   residual_rect->axis(QCPAxis::atLeft)->setLabel(tr("residual"));
+  // The legend in a row of its own above the panels: it never hides a trace.
   plot_->legend->setVisible(true);
   plot_->legend->setFont(QFont(font().family(), 7));
-  plot_->axisRect(0)->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+  plot_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  plot_->legend->setBorderPen(Qt::NoPen);
+  plot_->plotLayout()->insertRow(0);
+  plot_->plotLayout()->addElement(0, 0, plot_->legend);
+  plot_->plotLayout()->setRowStretchFactor(0, 0.001);
+  for (auto* rect : {plot_->axisRect(0), residual_rect})
+    rect->axis(QCPAxis::atLeft)->ticker()->setTickCount(4);
   v->addWidget(plot_, 1);
   residual_ = new QLabel(box);
   residual_->setObjectName("identResidual");
-  residual_->setWordWrap(true);
   v->addWidget(residual_);
+  auto* tables_scroll = new QScrollArea(split);
+  auto* tables = new QWidget(tables_scroll);
+  v = new QVBoxLayout(tables);
 
-  v->addWidget(new QLabel(tr("Estimates"), box));
-  estimates_ = make_table(box, {tr("Parameter"), tr("Start"), tr("Estimate"), tr("Std. error"), tr("Unit")},
-                          "identEstimates");
+  v->addWidget(new QLabel(tr("Estimates"), tables));
+  estimates_ = make_table(
+      tables, {tr("Parameter"), tr("Start"), tr("Estimate"), tr("Std. error"), tr("Unit")}, "identEstimates");
   v->addWidget(estimates_);
-  notes_ = new QLabel(box);
+  notes_ = new QLabel(tables);
   notes_->setObjectName("identNotes");
   notes_->setWordWrap(true);
   notes_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   v->addWidget(notes_);
 
-  v->addWidget(new QLabel(tr("Changes to the editor's scenario"), box));
-  diff_ = make_table(box, {tr("Parameter"), tr("Editor"), tr("Identified")}, "identDiff");
+  v->addWidget(new QLabel(tr("Changes to the editor's scenario"), tables));
+  diff_ = make_table(tables, {tr("Parameter"), tr("Editor"), tr("Identified")}, "identDiff");
   v->addWidget(diff_);
   auto* buttons = new QHBoxLayout;
-  accept_ = new QPushButton(tr("Accept"), box);
+  accept_ = new QPushButton(tr("Accept"), tables);
   accept_->setObjectName("identAccept");
   accept_->setToolTip(
       tr("Put the identified plant and drive estimates into the scenario editor (Edit > Undo "
          "takes them back)"));
-  tune_ = new QPushButton(tr("Tune on this model"), box);
+  tune_ = new QPushButton(tr("Tune on this model"), tables);
   tune_->setObjectName("identTune");
   tune_->setToolTip(tr("Open the Tune dock with the identified scenario as the tuning's base"));
   buttons->addWidget(accept_);
   buttons->addWidget(tune_);
   v->addLayout(buttons);
+  tables_scroll->setWidget(tables);
+  tables_scroll->setWidgetResizable(true);
+  split->addWidget(box);
+  split->addWidget(tables_scroll);
+  split->setStretchFactor(0, 3);
+  split->setStretchFactor(1, 2);
 
   connect(trace_test_, &QComboBox::currentIndexChanged, this, [this](int k) {
     const auto& traces = runner_.traces();
@@ -150,7 +181,7 @@ QWidget* IdentDock::build_results() {
   connect(tune_, &QPushButton::clicked, this, [this] {
     if (const QString e = tune_on_model(); !e.isEmpty()) set_message(e, true);
   });
-  return box;
+  return split;
 }
 
 void IdentDock::show_trace(int test_index, const QString& channel) {
@@ -186,20 +217,25 @@ void IdentDock::refresh_plot() {
   plot_->axisRect(1)->axis(QCPAxis::atBottom)->setRange(plot_->axisRect(0)->axis(QCPAxis::atBottom)->range());
   plot_->replot(QCustomPlot::rpQueuedReplot);
 
-  // Each channel's residual RMS, from the start plant and from the identified one.
+  // The residual RMS from the start plant and from the identified one: the shown channel's, and
+  // every channel's in the tooltip.
   const auto& r = runner_.result();
   if (!r || static_cast<std::size_t>(k) >= r->runs.size()) return;
   QStringList parts;
-  for (const auto& ch : r->runs[static_cast<std::size_t>(k)].channels)
-    if (ch.measured_rms > 0)
-      parts << QString("%1 %2 → %3")
-                   .arg(QString::fromStdString(ch.channel), number(ch.initial_rms, 3), number(ch.rms, 3));
-  residual_->setText(
-      tr("Residual RMS of %1, start → identified: %2").arg(QString::fromStdString(t.test), parts.join(", ")));
+  for (const auto& ch : r->runs[static_cast<std::size_t>(k)].channels) {
+    if (ch.measured_rms <= 0) continue;
+    const QString line = tr("RMS residual of %1: start %2 → identified %3 %4")
+                             .arg(QString::fromStdString(ch.channel), number(ch.initial_rms, 3),
+                                  number(ch.rms, 3), unit_of(ch.channel));
+    parts << line;
+    if (ch.channel == identify::kFitChannels[c]) residual_->setText(line);
+  }
+  residual_->setToolTip(parts.join('\n'));
 }
 
 void IdentDock::refresh_estimates() {
   estimates_->setRowCount(0);
+  fit_height(estimates_);
   notes_->clear();
   const auto& r = runner_.result();
   if (!r) return;
@@ -219,6 +255,7 @@ void IdentDock::refresh_estimates() {
       estimates_->setItem(row, col, item);
     }
   }
+  fit_height(estimates_);
   QStringList notes;
   for (const auto& n : r->notes) notes << QString::fromStdString(n);
   notes_->setText(tr("σ = %1 (1: residuals as the channel weights expect). ").arg(number(r->sigma, 3)) +
@@ -235,6 +272,7 @@ std::optional<model::Scenario> IdentDock::identified() const {
 
 void IdentDock::refresh_diff() {
   diff_->setRowCount(0);
+  fit_height(diff_);
   const auto next = identified();
   if (!next) return;
   const model::Scenario now = editor_->scenario();
@@ -251,6 +289,7 @@ void IdentDock::refresh_diff() {
       diff_->setItem(row, col, item);
     }
   }
+  fit_height(diff_);
 }
 
 QString IdentDock::accept() {

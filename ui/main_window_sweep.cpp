@@ -36,11 +36,8 @@ void MainWindow::build_sweep() {
 
   auto* ident_dock = new QDockWidget(tr("Identify"), this);
   ident_dock->setObjectName("identDock");
-  auto* ident_scroll = new QScrollArea(ident_dock);
   auto* ident = new IdentDock(panel_, ident_dock);
-  ident_scroll->setWidget(ident);
-  ident_scroll->setWidgetResizable(true);
-  ident_dock->setWidget(ident_scroll);
+  ident_dock->setWidget(ident);  // its pages scroll themselves
   addDockWidget(Qt::RightDockWidgetArea, ident_dock);
   tabifyDockWidget(tune_dock, ident_dock);
   ident_dock->hide();  // opened from View > Identify

@@ -113,6 +113,15 @@ class TestWorkbenchCli : public QObject {
     QVERIFY2(bad.err.contains(QStringLiteral("no-such-preset")), qPrintable(bad.err));
   }
 
+  // --identify DIR: the Identify dock runs on the folder; a folder that is not one is named, exit 2.
+  void identify_names_a_bad_folder() {
+    QTemporaryDir dir;
+    const QString nowhere = dir.filePath(QStringLiteral("nowhere"));
+    const Result r = run({QStringLiteral("--identify"), nowhere, QStringLiteral("--quit")}, offscreen());
+    QCOMPARE(r.code, 2);
+    QVERIFY2(r.err.contains(nowhere + QStringLiteral("' is not a folder")), qPrintable(r.err));
+  }
+
   void help_and_version_need_no_display() {
     const Result help = run({QStringLiteral("--help")}, no_display());
     QCOMPARE(help.code, 0);
