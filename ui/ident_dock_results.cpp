@@ -239,18 +239,23 @@ void IdentDock::refresh_estimates() {
   notes_->clear();
   const auto& r = runner_.result();
   if (!r) return;
-  for (const auto& p : r->params) {
+  for (std::size_t k = 0; k < r->params.size(); ++k) {
+    const auto& p = r->params[k];
     const int row = estimates_->rowCount();
     estimates_->insertRow(row);
-    const QString tip =
+    QString tip =
         tr("searched in [%1, %2] %3").arg(number(p.lower), number(p.upper), QString::fromStdString(p.unit));
+    // Its correlations with the others (the standard errors are lower bounds: see identify.h).
+    for (std::size_t l = 0; l < r->params.size(); ++l)
+      if (l != k && k < r->correlation.size() && l < r->correlation[k].size())
+        tip += tr("\ncorrelation with %1: %2")
+                   .arg(QString::fromStdString(r->params[l].key), number(r->correlation[k][l], 3));
     const QStringList cells = {QString::fromStdString(p.key), number(p.initial),
                                number(p.value) + (p.at_bound ? tr(" (at bound)") : QString()),
                                number(p.standard_error, 2), QString::fromStdString(p.unit)};
     for (int col = 0; col < cells.size(); ++col) {
       auto* item = new QTableWidgetItem(cells[col]);
-      item->setToolTip(
-          p.at_bound ? tip + tr(": the solution is on a bound, so its standard error means little") : tip);
+      item->setToolTip(p.at_bound ? tr("on a bound: its standard error means little\n") + tip : tip);
       if (p.at_bound) item->setForeground(QColor(0xb0, 0, 0));
       estimates_->setItem(row, col, item);
     }

@@ -154,6 +154,8 @@ void TestIdentDock::recovers_a_hidden_machine_and_accepts_it() {
     QVERIFY2(std::abs(got - truth) <= 1e-3 * truth,
              qPrintable(QString("%1: %2 for %3").arg(t.key).arg(got).arg(truth)));
   }
+  QVERIFY2(table->item(0, 2)->toolTip().contains("correlation with plant.L_ls_H"),
+           qPrintable(table->item(0, 2)->toolTip()));
   // Each test's plot: measured, the identified model's replay, and the residual.
   const auto& traces = dock->runner().traces();
   QCOMPARE(traces.size(), std::size_t{3});
