@@ -5,9 +5,10 @@
 // (ui/ident_source.h): the embedded simulator, optionally on a hidden machine (group.key=value lines
 // the fit does not see, as `smc-sim identify --run-tests --machine-set`), a folder of recordings
 // (DIR/<test>/...), or a target once set_target_source() plugs one in. Run: the tests and the fit on
-// a worker thread (ui/ident_runner.h) with progress per test and per fit iteration and Cancel; the
-// plot shows the chosen test's channel live as it runs (or as it is loaded), then measured against
-// the identified plant's replay with the residual below it; the estimates with standard errors; the
+// a worker thread (ui/ident_runner.h) with progress per test and per fit iteration and Cancel, and
+// turns from the Setup page to the Results page: the plot shows the chosen test's channel live as it
+// runs (or as it is loaded), then measured against the identified plant's replay with the residual
+// below it; the estimates with standard errors (correlations in their tooltips); the
 // diff of the editor's plant and drive.est_* against the identified scenario
 // (identify::identified_scenario on the editor's scenario). Accept puts that scenario into the
 // editor through ScenarioPanel::setScenario (a committed edit: the window's Edit > Undo takes it
