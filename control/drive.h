@@ -202,7 +202,8 @@ class Drive {
   std::uint32_t position_divider() const noexcept { return n_pos_; }
 
   /// Identification and replay: from the next position tick on, i*_qse is `i_qse_ref_A` in place of
-  /// the position controller's (s = 0; the watchdog's ramp and the hard current limit still apply).
+  /// the position controller's or an identification test's (s = 0; the watchdog's ramp and the hard
+  /// current limit still apply; a test keeps giving i*_dse).
   /// Called between ticks by the code that ticks the drive, before each position tick with its
   /// value; release_current_command() (or configure()) returns the command to the controller.
   void command_current(real_t i_qse_ref_A) noexcept {
@@ -283,6 +284,9 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
                                  meas_.omega_rad_per_s};
   if (ident_) {
     ident_position_tick();
+    // A replay of a test's recording: the schedule gives i*_dse (and the end), the recording the
+    // i*_qse that the drive applied (the no_load speed loop acted on the measured, quantised speed).
+    if (ext_current_) pc_out_.i_qse_ref_A = ext_i_qse_A_;
   } else {
     pc_out_ = ext_current_ ? PositionControllerOut{ext_i_qse_A_, real_t(0), false}
                            : position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);

@@ -61,9 +61,9 @@ bool replay_run(const RecordedRun& run, const model::PlantParams& plant, Channel
   s.sim.duration_s = model::start_time_s(s) + (static_cast<double>(ticks) + 0.5) * T_pos;
   model::ClosedLoop loop(s);
   RecordedCommand command(run);
-  // An identification test's commands come from the drive's own schedule (the same code as ran);
-  // any other run's from the recording.
-  if (control::ident_test(s.ident) == control::IdentTest::none) loop.set_current_source(&command);
+  // i*_qse from the recording, also in an identification test (whose schedule still gives i*_dse):
+  // the no_load test's speed loop acted on the recorded, quantised speed, which the replay does not have.
+  loop.set_current_source(&command);
   RowSink sink(run, out);
   loop.advance(ticks, sink);
   if (loop.outcome().end == model::RunOutcome::End::diverged || out[0].size() != run.rows()) {
