@@ -8,6 +8,7 @@
 
 #include "identify/identify.h"
 #include "model/closed_loop.h"
+#include "model/sensors.h"
 #include "model/sinks.h"
 
 using namespace smc;
@@ -167,6 +168,31 @@ class TestIdentify : public QObject {
     QVERIFY(rel_err(std::get<identify::IdentifyResult>(r).plant.R_r_Ohm, truth.R_r_Ohm) < 1e-3);
     o.fit = {"J_kg_m2"};
     QVERIFY(std::holds_alternative<std::string>(identify::identify_plant(rest, model::PlantParams{}, o)));
+  }
+
+  // With a quantised encoder the no_load test's speed loop acts on a speed that steps 3.8 rad/s a
+  // count: the replay (ideal sensors) follows the recorded i*_qse, not its own speed loop, so with the
+  // machine's plant it stays within a few counts of the recorded angle.
+  void quantisedTestIsReplayedWithItsRecordedCommands() {
+    model::Scenario base = model::paper_scenario();
+    base.ident.nl_hold_s = 0.1;
+    base.ident.nl_speed2_rad_per_s = 30;
+    const model::Scenario told = identify::ident_test_scenario(base, control::IdentTest::no_load);
+    model::Scenario machine = told;
+    machine.plant = perturbed();
+    machine.sensors.encoder_lines = 2048;
+    machine.sensors.adc_bits = 12;
+    const auto run =
+        identify::recorded_run_from_samples("no_load", told, simulate(identify::on_machine(told, machine)));
+    identify::ChannelData sim;
+    std::string why;
+    QVERIFY2(identify::replay_run(run, machine.plant, sim, why), why.c_str());
+    double worst = 0;
+    for (std::size_t i = 0; i < run.rows(); ++i) worst = std::max(worst, std::abs(sim[0][i] - run.measured[0][i]));
+    const double count = model::encoder_count_rad(2048);
+    qInfo("no_load, quantised sensors: largest |theta_replay - theta_recorded| = %.3g rad (%.3g counts)", worst,
+          worst / count);
+    QVERIFY2(worst < 20 * count, qPrintable(QString::number(worst / count)));
   }
 
   void standstillCannotGiveTheInertia() {
