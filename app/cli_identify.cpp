@@ -6,16 +6,17 @@
 // machine (with the --machine-set changes, which the fit does not see), one DIR/<test>/samples.csv +
 // run.json each (the scenario as the user knows it), then fits them all.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
-#include "io/file.h"
 #include "app/cli.h"
 #include "app/scenario_args.h"
 #include "identify/identify.h"
 #include "io/csv.h"
+#include "io/file.h"
 #include "model/runner.h"
 #include "model/scenario_io.h"
 #include "model/sinks.h"
@@ -34,7 +35,28 @@ struct IdentifyCliOptions {
   bool run_tests = false;
   std::vector<std::string> tests{"dc", "ac", "no_load", "coast"};
   std::vector<std::string> machine_sets;
+  std::vector<std::string> noise;  ///< CHANNEL=SD
 };
+
+// --noise theta=1e-4: the configured white noise of each named channel; false after an error.
+bool parse_noise(const std::vector<std::string>& given, std::array<double, identify::kFitChannelCount>& sd) {
+  for (const auto& kv : given) {
+    const auto eq = kv.find('=');
+    const std::string name = kv.substr(0, eq);
+    std::size_t c = 0;
+    while (c < identify::kFitChannelCount && name != identify::kFitChannels[c]) ++c;
+    double v = 0;
+    if (eq == std::string::npos || c == identify::kFitChannelCount ||
+        !io::parse_number(std::string_view(kv).substr(eq + 1), v) || !std::isfinite(v) || v < 0) {
+      std::cerr << "error: --noise " << kv
+                << ": give CHANNEL=SD, a channel of theta, omega, i_dse, i_qse, v_dse, v_qse and a standard "
+                   "deviation >= 0 in its unit\n";
+      return false;
+    }
+    sd[c] = v;
+  }
+  return true;
+}
 
 // Runs each identification test on the machine; returns the run folders, or empty after an error.
 std::vector<std::string> run_tests(const IdentifyCliOptions& o, const model::Scenario& told) {
@@ -85,6 +107,8 @@ std::vector<std::string> run_tests(const IdentifyCliOptions& o, const model::Sce
 }
 
 int run_identify(const IdentifyCliOptions& o) {
+  std::array<double, identify::kFitChannelCount> noise_sd{};
+  if (!parse_noise(o.noise, noise_sd)) return 2;
   std::optional<model::Scenario> given;
   if (o.scenario_given) {
     given = resolve_scenario(o.scenario);
@@ -127,6 +151,7 @@ int run_identify(const IdentifyCliOptions& o) {
     opt.fit.emplace_back("F_v_N_m_s_per_rad");
   }
   opt.max_iterations = o.max_iterations;
+  opt.configured_noise_sd = noise_sd;
   // The start: the first run's plant (what the drive's scenario says the machine is).
   const model::Scenario& base = runs.front().scenario;
   auto result = identify::identify_plant(runs, base.plant, opt);
@@ -164,10 +189,15 @@ int run_identify(const IdentifyCliOptions& o) {
 
   std::printf("identified from %zu recording%s (%d iterations, %.3g s):\n", runs.size(),
               runs.size() == 1 ? "" : "s", r.iterations, r.wall_s);
+  const auto percent = [](double rel) {
+    return std::isfinite(rel) ? io::format_number(100.0 * rel, 2) + " %" : std::string("-");
+  };
   for (const auto& p : r.params)
-    std::printf("  %-26s %-12s +- %-10s %-9s (start %s)%s\n", p.key.c_str(),
+    std::printf("  %-26s %-12s +- %-10s %-9s (start %s)  bound %s (correlated %s)%s\n", p.key.c_str(),
                 io::format_number(p.value, 6).c_str(), io::format_number(p.standard_error, 2).c_str(),
-                p.unit.c_str(), io::format_number(p.initial, 6).c_str(), p.at_bound ? "  AT BOUND" : "");
+                p.unit.c_str(), io::format_number(p.initial, 6).c_str(), percent(p.crlb_relative).c_str(),
+                percent(p.crlb_correlated_relative).c_str(), p.at_bound ? "  AT BOUND" : "");
+  if (!r.crlb_note.empty()) std::printf("  %s\n", r.crlb_note.c_str());
   for (const auto& run : r.runs) {
     std::printf("  residual RMS of %s (start -> fit):", run.name.c_str());
     for (const auto& c : run.channels)
@@ -210,6 +240,11 @@ void add_identify_command(CLI::App& app, Runner& runner) {
                              "The scenario the recordings were run with (default: each run.json's); also "
                              "the base of DIR2/scenario.json");
   cmd->add_option("--set", o->scenario.sets, "Override a parameter of --scenario (repeatable)");
+  cmd->add_option(
+         "--noise", o->noise,
+         "White measurement noise of a channel beyond the sensors' quantisation, CHANNEL=SD in its unit "
+         "(theta, omega, i_dse, i_qse, v_dse, v_qse; repeatable): it enters the information bound")
+      ->delimiter(',');
   cmd->add_option("--max-iterations", o->max_iterations, "Solver iterations per pass")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));

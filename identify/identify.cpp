@@ -334,6 +334,58 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
                             io::format_number(out.correlation[k][l], 4) +
                             "): these recordings hardly tell them apart");
 
+  // The information bound: the Jacobian's rows back in the channels' units, weighted by the sensors'
+  // noise (information_bound.h) instead of the fit's weights.
+  std::vector<NoiseModel> noise(runs.size());
+  std::vector<std::array<double, kFitChannelCount>> tau(runs.size());
+  {
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    Eigen::MatrixXd Fc = F;
+    std::size_t row = 0;
+    bool any = false;
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      noise[j] = sensor_noise(runs[j].scenario, options.configured_noise_sd);
+      for (std::size_t c = 0; c < kFitChannelCount; ++c) {
+        tau[j][c] = 1.0;
+        if (!runs[j].has[c]) continue;
+        const auto rows_c = static_cast<Eigen::Index>(runs[j].rows());
+        const auto first = static_cast<Eigen::Index>(row);
+        row += runs[j].rows();
+        if (!noise[j][c].counted) continue;
+        // The residuals are (sim - meas) / s_c: s_c times them is the channel's own error.
+        const double s_c = 1.0 / inv_scale[j][c];
+        std::vector<double> e(runs[j].rows());
+        for (std::size_t i = 0; i < e.size(); ++i) e[i] = res[static_cast<std::size_t>(first) + i] * s_c;
+        tau[j][c] = integrated_autocorrelation(e);
+        const Eigen::MatrixXd Jc = J.middleRows(first, rows_c) * (s_c / noise[j][c].sd);
+        const Eigen::MatrixXd info = Jc.transpose() * Jc;
+        F += info;
+        Fc += info / tau[j][c];
+        any = true;
+      }
+    }
+    const auto bound = [&](const Eigen::MatrixXd& info, auto&& set) {
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(info);
+      if (ldlt.info() != Eigen::Success || !ldlt.isPositive() ||
+          ldlt.vectorD().minCoeff() <= 1e-14 * ldlt.vectorD().maxCoeff())
+        return false;
+      const Eigen::MatrixXd inv =
+          ldlt.solve(Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n)));
+      for (std::size_t k = 0; k < n; ++k) {
+        const auto K = static_cast<Eigen::Index>(k);
+        set(out.params[k],
+            std::sqrt(std::max(0.0, inv(K, K))) * fits[k].scale / std::abs(out.params[k].value));
+      }
+      return true;
+    };
+    if (!any)
+      out.crlb_note =
+          "no information bound: every channel is ideal (no quantisation, no configured noise) or derived";
+    else if (!bound(F, [](FittedParam& p, double v) { p.crlb_relative = v; }) ||
+             !bound(Fc, [](FittedParam& p, double v) { p.crlb_correlated_relative = v; }))
+      out.crlb_note = "no information bound: the measured channels do not determine every parameter";
+  }
+
   // What was tied or held.
   const auto fitted = [&](std::string_view key) {
     return std::any_of(fits.begin(), fits.end(), [&](const Fit& f) { return key == f.row->spec.key; });
@@ -358,7 +410,8 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
     RunResidual rr{runs[j].name, runs[j].rows(), {}};
     for (std::size_t c = 0; c < kFitChannelCount; ++c)
       if (runs[j].has[c])
-        rr.channels.push_back({kFitChannels[c], rms[c], initial_rms[j][c], rms_of(runs[j].measured[c])});
+        rr.channels.push_back({kFitChannels[c], rms[c], initial_rms[j][c], rms_of(runs[j].measured[c]),
+                               noise[j][c], tau[j][c]});
     out.runs.push_back(std::move(rr));
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -403,6 +456,11 @@ std::string identified_json(const IdentifyResult& r) {
                      {"initial", p.initial},  {"unit", p.unit},
                      {"lower", p.lower},      {"upper", p.upper},
                      {"at_bound", p.at_bound}};
+  for (const auto& p : r.params) {
+    const auto or_null = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; };
+    params[p.key]["crlb"] = or_null(p.crlb_relative);
+    params[p.key]["crlb_correlated"] = or_null(p.crlb_correlated_relative);
+  }
   o["parameters"] = params;
   nlohmann::ordered_json keys = nlohmann::ordered_json::array();
   for (const auto& p : r.params) keys.push_back(p.key);
@@ -413,12 +471,19 @@ std::string identified_json(const IdentifyResult& r) {
     j["recording"] = run.name;
     j["rows"] = run.rows;
     for (const auto& c : run.channels)
-      j[c.channel] = {{"rms", c.rms}, {"initial_rms", c.initial_rms}, {"measured_rms", c.measured_rms}};
+      j[c.channel] = {{"rms", c.rms},
+                      {"initial_rms", c.initial_rms},
+                      {"measured_rms", c.measured_rms},
+                      {"noise_sd", c.noise.sd},
+                      {"noise", c.noise.what},
+                      {"counted", c.noise.counted},
+                      {"tau", c.tau}};
     runs.push_back(j);
   }
   o["residual_rms"] = runs;
   o["sigma"] = r.sigma;
   o["notes"] = r.notes;
+  if (!r.crlb_note.empty()) o["crlb_note"] = r.crlb_note;
   o["solver"] = {{"iterations", r.iterations}, {"summary", r.termination}, {"wall_s", r.wall_s}};
   return o.dump(2) + "\n";
 }

@@ -17,16 +17,20 @@
 //   Uncertainty: Cov = sigma^2 (J^T J)^-1 at the solution, J without the loss, sigma^2 = |r|^2/(m-n);
 //   standard error sqrt(Cov_kk), correlation Cov_ij / sqrt(Cov_ii Cov_jj). Consecutive samples'
 //   errors are correlated in practice, so these are lower bounds of the true uncertainty.
+//   The information bound (information_bound.h): the Cramer-Rao bound from the same Jacobian with
+//   the sensors' noise model in place of the fit's weights.
 // Not identifiable from terminal data, so tied or held:
 //   - the leakage split: fitting L_ls_H moves L_lr_H with it at the start's ratio Llr/Lls (fitting
 //     L_lr_H is refused);
 //   - R_r_Ohm is the rotor's own resistance; the referred RrEXT (N^2 RrEXT, when connected) is held;
 //   - R_c_Ohm (core loss) is held unless fitted (it needs a no-load run at speed);
 //   - J_kg_m2 and the friction terms need motion: a run whose speed never left zero cannot give them.
+#include <cmath>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "identify/information_bound.h"
 #include "identify/recorded_run.h"
 #include "identify/replay.h"
 
@@ -36,6 +40,9 @@ struct IdentifyOptions {
   std::vector<std::string> fit;  ///< keys; empty: kDefaultFit
   int max_iterations = 40;       ///< per pass
   bool reweight = true;          ///< the second pass (channel weights from pass 1's residuals)
+  /// White measurement noise per channel (kFitChannels order, the channel's unit) beyond the sensors'
+  /// quantisation, e.g. from a data sheet: it enters the information bound.
+  std::array<double, kFitChannelCount> configured_noise_sd{};
 };
 
 inline constexpr const char* kDefaultFit[] = {"R_s_Ohm", "L_ls_H", "L_m_H", "R_r_Ohm", "J_kg_m2"};
@@ -45,6 +52,9 @@ struct FittedParam {
   std::string unit;  ///< "Ohm"
   double initial = 0, value = 0, standard_error = 0, lower = 0, upper = 0;
   bool at_bound = false;  ///< the solution lies on a bound (its standard error then means little)
+  /// The Cramer-Rao lower bound of the standard deviation relative to |value| (information_bound.h),
+  /// with white sensor errors and with the residuals' autocorrelation; NaN when not computed.
+  double crlb_relative = std::nan(""), crlb_correlated_relative = std::nan("");
 };
 
 struct ChannelResidual {
@@ -52,6 +62,8 @@ struct ChannelResidual {
   double rms = 0;          ///< RMS of sim - meas, in the channel's unit
   double initial_rms = 0;  ///< the same with the start plant
   double measured_rms = 0;
+  ChannelNoise noise;  ///< the channel's noise model (information_bound.h)
+  double tau = 1;      ///< the residuals' integrated autocorrelation at the solution
 };
 
 struct RunResidual {
@@ -70,6 +82,7 @@ struct IdentifyResult {
   int iterations = 0;
   std::string termination;  ///< the solver's summary line
   double wall_s = 0;
+  std::string crlb_note;  ///< why no bound was computed (empty when it was)
 };
 
 /// The fit (see the header comment). An error when a key is unknown, not fittable or cannot be
@@ -91,9 +104,11 @@ model::Scenario on_machine(const model::Scenario& s, const model::Scenario& mach
 model::Scenario identified_scenario(const model::Scenario& base, const IdentifyResult& r);
 
 /// identified.json: {"format": "smc-workbench-identification", "version": 1, "parameters": {key:
-/// {"value", "standard_error", "initial", "unit", "lower", "upper", "at_bound"}}, "correlation":
+/// {"value", "standard_error", "initial", "unit", "lower", "upper", "at_bound", "crlb",
+/// "crlb_correlated"}} (the bounds relative to |value|, null when not computed), "correlation":
 /// {"keys", "matrix"}, "residual_rms": [per run: {"recording", "rows", channel: {"rms",
-/// "initial_rms", "measured_rms"}}], "sigma", "notes", "solver": {...}}.
+/// "initial_rms", "measured_rms", "noise_sd", "noise", "counted", "tau"}}], "sigma", "notes",
+/// "solver": {...}}.
 std::string identified_json(const IdentifyResult& r);
 
 /// A run's residuals for plotting: t [s], then per fit channel <c>_meas, <c>_sim, <c>_res.

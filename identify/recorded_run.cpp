@@ -59,9 +59,17 @@ bool read_text(const fs::path& p, std::string& out, std::string& error) {
 
 double RecordedRun::max_abs_omega() const {
   double m = 0.0;
-  if (!has[1]) return m;
-  for (const double w : measured[1])
-    if (std::isfinite(w)) m = std::max(m, std::abs(w));
+  if (has[1]) {
+    for (const double w : measured[1])
+      if (std::isfinite(w)) m = std::max(m, std::abs(w));
+  } else if (has[0]) {
+    // Without a speed column: the angle's largest step between rows over its time.
+    const double T_pos = position_period_s(scenario);
+    for (std::size_t i = 1; i < rows(); ++i)
+      if (std::isfinite(measured[0][i]) && std::isfinite(measured[0][i - 1]))
+        m = std::max(m, std::abs(measured[0][i] - measured[0][i - 1]) /
+                            (static_cast<double>(tick[i] - tick[i - 1]) * T_pos));
+  }
   return m;
 }
 

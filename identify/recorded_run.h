@@ -40,7 +40,7 @@ struct RecordedRun {
   bool has_gaps = false;  ///< rows are not every position tick (decimated, or frames lost)
 
   std::size_t rows() const { return tick.size(); }
-  /// Largest |omega| recorded (0 without the channel).
+  /// Largest |omega| recorded (without the channel: of the angle's steps; 0 without either).
   double max_abs_omega() const;
 };
 

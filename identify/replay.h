@@ -11,8 +11,8 @@
 //   quantisation: encoder lines and ADC bits are noise to the fit) - is the code that ran. An identification
 //   test's recording (scenario.ident.test != none) is replayed with the drive's test schedule
 //   (control/ident_sequence.h) for i*_dse and the recorded i*_qse (the no_load test's speed loop
-//   acted on the measured, quantised speed, which the replay does not see). With the recording's own plant a simulated recording
-//   is reproduced exactly.
+//   acted on the measured, quantised speed, which the replay does not see). With the recording's own plant a
+//   simulated recording is reproduced exactly.
 #include <array>
 #include <string>
 #include <vector>

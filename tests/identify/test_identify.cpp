@@ -5,6 +5,7 @@
 // the estimates into drive.est_*.
 #include <QTest>
 #include <cmath>
+#include <random>
 
 #include "identify/identify.h"
 #include "model/closed_loop.h"
@@ -188,11 +189,56 @@ class TestIdentify : public QObject {
     std::string why;
     QVERIFY2(identify::replay_run(run, machine.plant, sim, why), why.c_str());
     double worst = 0;
-    for (std::size_t i = 0; i < run.rows(); ++i) worst = std::max(worst, std::abs(sim[0][i] - run.measured[0][i]));
+    for (std::size_t i = 0; i < run.rows(); ++i)
+      worst = std::max(worst, std::abs(sim[0][i] - run.measured[0][i]));
     const double count = model::encoder_count_rad(2048);
-    qInfo("no_load, quantised sensors: largest |theta_replay - theta_recorded| = %.3g rad (%.3g counts)", worst,
-          worst / count);
+    qInfo("no_load, quantised sensors: largest |theta_replay - theta_recorded| = %.3g rad (%.3g counts)",
+          worst, worst / count);
     QVERIFY2(worst < 20 * count, qPrintable(QString::number(worst / count)));
+  }
+
+  // The information bound against the spread of the estimates: the coast test's angle with white
+  // Gaussian noise of a known standard deviation (the only channel), fitted for J and Fv at six noise
+  // seeds; the bound is what an efficient estimator reaches, and least squares is efficient here.
+  void boundMatchesTheSpreadOverNoiseSeeds() {
+    model::Scenario base = model::paper_scenario();
+    base.ident.cd_accel_s = 0.15;
+    base.ident.cd_coast_s = 0.15;
+    const model::Scenario told = identify::ident_test_scenario(base, control::IdentTest::coast);
+    const auto clean = identify::recorded_run_from_samples("coast", told, simulate(told));
+    const double sd_rad = 2e-3;  // about ten counts of a 2048-line encoder
+    identify::IdentifyOptions o;
+    o.fit = {"J_kg_m2", "F_v_N_m_s_per_rad"};
+    o.configured_noise_sd[0] = sd_rad;
+    model::PlantParams start;
+    start.J_kg_m2 *= 1.1;
+    std::vector<double> J;
+    double bound = 0, bound_correlated = 0;
+    for (unsigned seed = 1; seed <= 6; ++seed) {
+      identify::RecordedRun run = clean;
+      for (std::size_t c = 1; c < identify::kFitChannelCount; ++c) run.has[c] = false;
+      std::mt19937 rng(seed);
+      std::normal_distribution<double> noise(0.0, sd_rad);
+      for (double& th : run.measured[0]) th += noise(rng);
+      auto r = identify::identify_plant({run}, start, o);
+      QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
+               std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
+      const auto& res = std::get<identify::IdentifyResult>(r);
+      J.push_back(res.plant.J_kg_m2 / model::PlantParams{}.J_kg_m2 - 1.0);
+      bound = res.params[0].crlb_relative;
+      bound_correlated = res.params[0].crlb_correlated_relative;
+      QVERIFY(std::isfinite(bound) && bound > 0);
+    }
+    double mean = 0, var = 0;
+    for (const double e : J) mean += e / static_cast<double>(J.size());
+    for (const double e : J) var += (e - mean) * (e - mean) / static_cast<double>(J.size() - 1);
+    const double spread = std::sqrt(var);
+    qInfo("J: spread of the estimates over 6 seeds %.3g, information bound %.3g (correlated %.3g), relative",
+          spread, bound, bound_correlated);
+    // Six seeds estimate a standard deviation to about +-30 %: a factor 2.5 either way is a failure.
+    QVERIFY2(spread > bound / 2.5 && spread < bound * 2.5, qPrintable(QString::number(spread / bound)));
+    // White errors: the residuals' autocorrelation changes the bound little.
+    QVERIFY(bound_correlated >= bound && bound_correlated < 1.5 * bound);
   }
 
   void standstillCannotGiveTheInertia() {
