@@ -15,6 +15,7 @@
 #include "app/cli.h"
 #include "app/scenario_args.h"
 #include "identify/identify.h"
+#include "identify/validate.h"
 #include "io/csv.h"
 #include "io/file.h"
 #include "model/runner.h"
@@ -35,7 +36,8 @@ struct IdentifyCliOptions {
   bool run_tests = false;
   std::vector<std::string> tests{"dc", "ac", "no_load", "coast"};
   std::vector<std::string> machine_sets;
-  std::vector<std::string> noise;  ///< CHANNEL=SD
+  std::vector<std::string> noise;     ///< CHANNEL=SD
+  std::vector<std::string> validate;  ///< recordings to compare before/after on
 };
 
 // --noise theta=1e-4: the configured white noise of each named channel; false after an error.
@@ -187,6 +189,30 @@ int run_identify(const IdentifyCliOptions& o) {
       return 1;
     }
 
+  // The before/after comparison on other recordings (or the same): each simulated as the drive ran
+  // it, with the plant it was given and with the identified one.
+  std::vector<identify::Validation> validations;
+  for (const auto& path : o.validate) {
+    auto rec = identify::load_recorded_run(path, given ? &*given : nullptr);
+    if (auto* e = std::get_if<std::string>(&rec)) {
+      std::cerr << "error: --validate: " << *e << "\n";
+      return 2;
+    }
+    const auto& vr = std::get<identify::RecordedRun>(rec);
+    auto v = identify::validate_run(vr, vr.scenario.plant, r.plant, noise_sd);
+    if (auto* e = std::get_if<std::string>(&v)) {
+      std::cerr << "error: --validate: " << *e << "\n";
+      return 2;
+    }
+    validations.push_back(std::get<identify::Validation>(std::move(v)));
+  }
+  if (!validations.empty())
+    if (auto e = write_file_atomic(dir / "validation.json", identify::validation_json(validations));
+        !e.empty()) {
+      std::cerr << "error: " << e << "\n";
+      return 1;
+    }
+
   std::printf("identified from %zu recording%s (%d iterations, %.3g s):\n", runs.size(),
               runs.size() == 1 ? "" : "s", r.iterations, r.wall_s);
   const auto percent = [](double rel) {
@@ -206,7 +232,20 @@ int run_identify(const IdentifyCliOptions& o) {
     std::printf("\n");
   }
   for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
-  std::printf("wrote %s/identified.json, scenario.json, residuals_*.csv\n", o.out_dir.c_str());
+  for (const auto& v : validations) {
+    std::printf(
+        "validation on %s (simulated as run; RMS of simulation - recording, before -> after; sensor "
+        "noise):\n",
+        v.recording.c_str());
+    for (const auto& c : v.channels)
+      std::printf("  %-9s %s -> %s  (sensor noise %s, in closed loop %s; the recording's RMS %s)\n",
+                  c.channel.c_str(), io::format_number(c.rms_before, 3).c_str(),
+                  io::format_number(c.rms_after, 3).c_str(), io::format_number(c.noise_sd, 3).c_str(),
+                  io::format_number(c.noise_floor, 3).c_str(), io::format_number(c.recorded_rms, 3).c_str());
+    for (const auto& n : v.notes) std::printf("  note: %s\n", n.c_str());
+  }
+  std::printf("wrote %s/identified.json, scenario.json, residuals_*.csv%s\n", o.out_dir.c_str(),
+              validations.empty() ? "" : ", validation.json");
   return 0;
 }
 
@@ -245,6 +284,11 @@ void add_identify_command(CLI::App& app, Runner& runner) {
          "White measurement noise of a channel beyond the sensors' quantisation, CHANNEL=SD in its unit "
          "(theta, omega, i_dse, i_qse, v_dse, v_qse; repeatable): it enters the information bound")
       ->delimiter(',');
+  cmd->add_option(
+      "--validate", o->validate,
+      "Then simulate this recording's run (its reference and controller) with the scenario's plant and "
+      "with the identified one, and report the RMS difference of theta_err and i_qse from the recording, "
+      "before and after (DIR2/validation.json; repeatable; its scenario as for the recordings)");
   cmd->add_option("--max-iterations", o->max_iterations, "Solver iterations per pass")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
