@@ -190,16 +190,18 @@ int run_identify(const IdentifyCliOptions& o) {
     }
 
   // The before/after comparison on other recordings (or the same): each simulated as the drive ran
-  // it, with the plant it was given and with the identified one.
+  // it (its run.json's scenario: reference, controller, drive; else --scenario's), with the plant the
+  // fit started from (what was known before) and with the identified one.
   std::vector<identify::Validation> validations;
   for (const auto& path : o.validate) {
-    auto rec = identify::load_recorded_run(path, given ? &*given : nullptr);
+    auto rec = identify::load_recorded_run(path, nullptr);
+    if (std::holds_alternative<std::string>(rec) && given) rec = identify::load_recorded_run(path, &*given);
     if (auto* e = std::get_if<std::string>(&rec)) {
       std::cerr << "error: --validate: " << *e << "\n";
       return 2;
     }
     const auto& vr = std::get<identify::RecordedRun>(rec);
-    auto v = identify::validate_run(vr, vr.scenario.plant, r.plant, noise_sd);
+    auto v = identify::validate_run(vr, base.plant, r.plant, noise_sd);
     if (auto* e = std::get_if<std::string>(&v)) {
       std::cerr << "error: --validate: " << *e << "\n";
       return 2;
@@ -286,9 +288,9 @@ void add_identify_command(CLI::App& app, Runner& runner) {
       ->delimiter(',');
   cmd->add_option(
       "--validate", o->validate,
-      "Then simulate this recording's run (its reference and controller) with the scenario's plant and "
-      "with the identified one, and report the RMS difference of theta_err and i_qse from the recording, "
-      "before and after (DIR2/validation.json; repeatable; its scenario as for the recordings)");
+      "Then simulate this recording's run (its run.json's scenario, else --scenario: reference, controller, "
+      "drive) with the plant the fit started from and with the identified one, and report the RMS difference "
+      "of theta_err and i_qse from the recording, before and after (DIR2/validation.json; repeatable)");
   cmd->add_option("--max-iterations", o->max_iterations, "Solver iterations per pass")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));

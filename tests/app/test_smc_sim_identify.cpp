@@ -8,6 +8,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <algorithm>
 #include <cmath>
 
 #include "model/scenario_io.h"
@@ -50,6 +51,9 @@ class TestSmcSimIdentify : public QObject {
     QVERIFY(std::abs(value("plant.L_m_H") / 0.05355 - 1) < 0.05);
     QVERIFY(std::abs(value("plant.J_kg_m2") / 0.12 - 1) < 0.03);
     QVERIFY(params["plant.R_r_Ohm"].toObject()["standard_error"].toDouble() > 0);
+    // Ideal sensors and no configured noise: no information bound, and a sentence that says so.
+    QVERIFY(params["plant.R_r_Ohm"].toObject()["crlb"].isNull());
+    QVERIFY(id["crlb_note"].toString().contains("ideal"));
     QCOMPARE(id["correlation"].toObject()["matrix"].toArray().size(), qsizetype{5});
     // scenario.json: the paper scenario with the identified plant and the drive's estimates from it.
     auto loaded = smc::model::load_scenario_file(dir_.filePath("fit/scenario.json").toStdString());
@@ -62,6 +66,44 @@ class TestSmcSimIdentify : public QObject {
     QFile res(dir_.filePath("fit/residuals_1.csv"));
     QVERIFY(res.open(QIODevice::ReadOnly));
     QVERIFY(res.readLine().startsWith("t [s],theta_meas [rad],theta_sim [rad],theta_res [rad]"));
+  }
+
+  // The before/after comparison ("Done when"): a quantised recording of the machine (2048-line
+  // encoder, 12-bit ADC) is fitted; another run of the same machine (another amplitude) is simulated
+  // as it ran with the paper's plant and with the identified one. After is far closer, at the
+  // closed-loop noise level; the information bound is in identified.json.
+  void validateComparesBeforeAndAfter() {
+    const QStringList machine{"--set", "plant.R_r_Ohm=0.975",      "--set", "plant.L_m_H=0.05355",
+                              "--set", "plant.J_kg_m2=0.12",       "--set", "sim.estimates_follow_plant=0",
+                              "--set", "drive.est_R_r_Ohm=1.5781", "--set", "sensors.encoder_lines=2048",
+                              "--set", "sensors.adc_bits=12"};
+    SimResult r = run_smc_sim(QStringList{"run", "paper"} + machine +
+                              QStringList{"--set", "sim.duration_s=1.3", "--out", dir_.filePath("qrec")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    r = run_smc_sim(QStringList{"run", "paper"} + machine +
+                    QStringList{"--set", "sim.duration_s=1", "--set", "reference.cos_A_rad=1.5", "--out",
+                                dir_.filePath("qval")});
+    QVERIFY2(r.code == 0, qPrintable(r.err));
+    r = run_smc_sim({"identify", dir_.filePath("qrec"), "--scenario", "paper", "--set",
+                     "sensors.encoder_lines=2048", "--set", "sensors.adc_bits=12", "--validate",
+                     dir_.filePath("qval"), "--out", dir_.filePath("qfit")});
+    QVERIFY2(r.code == 0, qPrintable(r.err + r.out));
+    QVERIFY2(r.out.contains("validation on"), qPrintable(r.out));
+    const QJsonObject v = read_json(dir_.filePath("qfit/validation.json"));
+    QCOMPARE(v["format"].toString(), QStringLiteral("smc-workbench-validation"));
+    const QJsonObject ch = v["runs"].toArray().first().toObject()["channels"].toObject();
+    for (const char* c : {"theta_err", "i_qse"}) {
+      const QJsonObject o = ch[c].toObject();
+      const double before = o["rms_before"].toDouble(), after = o["rms_after"].toDouble();
+      const double noise = std::max(o["noise_sd"].toDouble(), o["noise_floor"].toDouble());
+      qInfo("%s: RMS before %.3g, after %.3g, noise %.3g (sensor %.3g, closed loop %.3g)", c, before, after,
+            noise, o["noise_sd"].toDouble(), o["noise_floor"].toDouble());
+      QVERIFY2(after < before / 5, c);
+      QVERIFY2(after < 5 * noise, c);
+    }
+    const QJsonObject id = read_json(dir_.filePath("qfit/identified.json"));
+    const double bound = id["parameters"].toObject()["plant.J_kg_m2"].toObject()["crlb"].toDouble();
+    QVERIFY(bound > 0 && bound < 0.01);
   }
 
   // --run-tests: the standstill tests on a machine with another rotor resistance, then the fit.
@@ -89,6 +131,9 @@ class TestSmcSimIdentify : public QObject {
     const SimResult bad = run_smc_sim({"identify", "--run-tests", "--tests", "spin", "--out", out});
     QCOMPARE(bad.code, 2);
     QVERIFY2(bad.err.contains("'spin' is not a test"), qPrintable(bad.err));
+    const SimResult noise = run_smc_sim({"identify", "--run-tests", "--noise", "phase=1", "--out", out});
+    QCOMPARE(noise.code, 2);
+    QVERIFY2(noise.err.contains("--noise phase=1"), qPrintable(noise.err));
   }
 
   void badRequestsExitWith2() {
