@@ -74,7 +74,7 @@ double SimBackend::tick_Hz() const {
 }
 
 protocol::ParamSet SimBackend::initial_params() const {
-  return protocol::ParamSet{base_.gains, base_.drive, base_.reference};
+  return protocol::ParamSet{base_.gains, base_.drive, base_.reference, base_.ident};
 }
 
 protocol::ParamStatus SimBackend::check_write(protocol::ParamId id, double value) const {
@@ -93,6 +93,13 @@ protocol::CommandResult SimBackend::begin_run(const protocol::ParamSet& params, 
   s.drive = params.drive;
   s.reference = params.reference;
   s.controller = kind;
+  s.ident = params.ident;
+  if (const auto test = control::ident_test(s.ident); test != control::IdentTest::none) {
+    // An identification test: as long as the test (it ends by itself), started as the rule says
+    // (identify::ident_test_scenario makes the host's copy of this run the same way).
+    s.sim.duration_s = static_cast<double>(control::ident_duration_s(s.ident));
+    s.sim.initially_fluxed = control::ident_starts_fluxed(test) ? 1.0 : 0.0;
+  }
   last_errors_ = model::validate_scenario(s);
   if (!last_errors_.empty()) {
     for (const auto& e : last_errors_) std::cerr << "smc-target: run refused: " << e << "\n";

@@ -3,11 +3,12 @@
 // (model::ClosedLoop). Desktop code: it may allocate (a ClosedLoop per run).
 //
 // Inputs: a base scenario (plant, inverter, sensors, load, sim settings), and per run the host's
-//         ParamSet (gains, drive, reference) and controller kind, which replace the scenario's.
+//         ParamSet (gains, drive, reference, ident) and controller kind, which replace the scenario's.
 // Outputs: per tick the 12 telemetry channels of telemetry_channels() (model::Sample fields, float).
 // Behaviour: one position-controller tick of the simulation per tick() (a PIL run: one drive tick,
 //         control::Drive alone, per PIL_SENSORS, answered at once); the run ends when the
-//         scenario's duration is simulated (completed), the state diverges (non_finite_state) or
+//         scenario's duration is simulated (completed; an identification test, ident.test set: the
+//         test's length, ident_duration_s), the state diverges (non_finite_state) or
 //         the drive's watchdog trips (heartbeat_timeout).
 //         The current-loop rate and the position divider are fixed by the base scenario (they define
 //         the tick rate): writes that change them are refused with read_only.

@@ -68,6 +68,14 @@ inline IdentTest ident_test(const IdentParams& p) noexcept {
 /// The test's length [s] (0 for none).
 real_t ident_duration_s(const IdentParams& p) noexcept;
 
+/// Whether a run of the test starts with the rotor flux built up (the drive's prefluxed start): the
+/// standstill tests (dc, ac) start without flux, so their transients show the rotor circuit; the
+/// field-oriented ones (no_load, coast) and a normal run start fluxed. One rule for the simulator,
+/// the virtual target and the firmware, so a recording's scenario says how its run started.
+inline bool ident_starts_fluxed(IdentTest test) noexcept {
+  return test != IdentTest::dc && test != IdentTest::ac;
+}
+
 struct IdentState {
   real_t speed_integral_A = 0;  ///< no_load: the PI speed loop's integral
 };

@@ -369,7 +369,7 @@ model::Scenario ident_test_scenario(const model::Scenario& base, control::IdentT
   model::Scenario s = base;
   s.ident.test = static_cast<control::real_t>(static_cast<int>(test));
   s.sim.duration_s = static_cast<double>(control::ident_duration_s(s.ident));
-  s.sim.initially_fluxed = test == control::IdentTest::dc || test == control::IdentTest::ac ? 0.0 : 1.0;
+  s.sim.initially_fluxed = control::ident_starts_fluxed(test) ? 1.0 : 0.0;
   s.name = base.name + "-" + control::kIdentTestNames.names[static_cast<int>(test)];
   return s;
 }

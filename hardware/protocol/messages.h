@@ -28,7 +28,9 @@ namespace smc::protocol {
 /// heartbeat echoes; a STATUS busy answering START_RUN during a run carries that run's first tick;
 /// AUTH_CHALLENGE / AUTH_RESPONSE / AUTH_RESULT (auth.h), CLEAR_FAULT, the faults travel_limit and
 /// run_length, the result unauthenticated; STOP is accepted in every state and no longer clears a fault.
-inline constexpr std::uint16_t kProtocolVersion = 3;
+/// 4: the parameter table ident (3): an identification test (control/ident_sequence.h) that a run
+/// with ident.test set runs in place of the reference and the position controller, ending by itself.
+inline constexpr std::uint16_t kProtocolVersion = 4;
 inline constexpr std::size_t kFirmwareIdMax = 31;
 inline constexpr std::size_t kMaxChannels = 32;
 inline constexpr std::size_t kChannelNameMax = 15;

@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <span>
+#include <string_view>
 
 namespace smc::protocol {
 
@@ -81,6 +82,8 @@ const char* param_table_name(ParamTable table) noexcept {
       return "drive";
     case ParamTable::reference:
       return "reference";
+    case ParamTable::ident:
+      return "ident";
   }
   return "?";
 }
@@ -93,6 +96,8 @@ std::size_t param_table_size(ParamTable table) noexcept {
       return control::drive_param_table().size();
     case ParamTable::reference:
       return control::reference_param_table().size();
+    case ParamTable::ident:
+      return control::ident_param_table().size();
   }
   return 0;
 }
@@ -105,18 +110,47 @@ const control::ParamSpec* param_spec(ParamId id) noexcept {
       return spec_of(control::drive_param_table(), id.row);
     case ParamTable::reference:
       return spec_of(control::reference_param_table(), id.row);
+    case ParamTable::ident:
+      return spec_of(control::ident_param_table(), id.row);
   }
   return nullptr;
 }
 
+namespace {
+
+// The table a scenario group names ("gains" is the controller gains' group in scenario files).
+bool table_of_group(std::string_view group, ParamTable& table) noexcept {
+  if (group == "gains" || group == "controller_gains") {
+    table = ParamTable::controller_gains;
+    return true;
+  }
+  for (std::uint8_t t = 1; t < kParamTableCount; ++t)
+    if (group == param_table_name(static_cast<ParamTable>(t))) {
+      table = static_cast<ParamTable>(t);
+      return true;
+    }
+  return false;
+}
+
+}  // namespace
+
 bool find_param(const char* key, ParamId& id) noexcept {
   if (key == nullptr) return false;
-  for (std::uint8_t t = 0; t < kParamTableCount; ++t) {
+  std::string_view k(key);
+  std::uint8_t first = 0, last = kParamTableCount;  // the tables searched: [first, last)
+  if (const auto dot = k.find('.'); dot != std::string_view::npos) {
+    ParamTable table{};
+    if (!table_of_group(k.substr(0, dot), table)) return false;
+    first = static_cast<std::uint8_t>(table);
+    last = static_cast<std::uint8_t>(first + 1);
+    k = k.substr(dot + 1);
+  }
+  for (std::uint8_t t = first; t < last; ++t) {
     const auto table = static_cast<ParamTable>(t);
     const std::size_t rows = param_table_size(table);
     for (std::size_t r = 0; r < rows; ++r) {
       const ParamId candidate{table, static_cast<std::uint16_t>(r)};
-      if (std::strcmp(param_spec(candidate)->key, key) == 0) {
+      if (k == param_spec(candidate)->key) {
         id = candidate;
         return true;
       }
@@ -133,6 +167,8 @@ ParamStatus read_param(const ParamSet& set, ParamId id, double& value) noexcept 
       return read_row(control::drive_param_table(), set.drive, id.row, value);
     case ParamTable::reference:
       return read_row(control::reference_param_table(), set.reference, id.row, value);
+    case ParamTable::ident:
+      return read_row(control::ident_param_table(), set.ident, id.row, value);
   }
   return ParamStatus::unknown_table;
 }
@@ -145,6 +181,8 @@ ParamStatus write_param(ParamSet& set, ParamId id, double value) noexcept {
       return write_row(control::drive_param_table(), set.drive, id.row, value);
     case ParamTable::reference:
       return write_row(control::reference_param_table(), set.reference, id.row, value);
+    case ParamTable::ident:
+      return write_row(control::ident_param_table(), set.ident, id.row, value);
   }
   return ParamStatus::unknown_table;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Parameter ids of the link protocol and their resolution against control/'s tables.
 //
-// A parameter is addressed by (table, row): the table is one of the three target-side parameter
+// A parameter is addressed by (table, row): the table is one of the target-side parameter
 // tables and the row its index in that table's declaration order, so the id needs no list of its
 // own and the schema hash (schema.h) guarantees both ends index the same rows. ParamSet is the
 // target's complete writable state; write_param() validates a value against the row's range
@@ -11,6 +11,7 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
+#include "control/ident_sequence.h"
 #include "control/param_spec.h"
 #include "control/reference.h"
 
@@ -20,8 +21,9 @@ enum class ParamTable : std::uint8_t {
   controller_gains = 0,  ///< control::controller_gain_table()
   drive = 1,             ///< control::drive_param_table()
   reference = 2,         ///< control::reference_param_table()
+  ident = 3,             ///< control::ident_param_table(): an identification test (protocol 4)
 };
-inline constexpr std::size_t kParamTableCount = 3;
+inline constexpr std::size_t kParamTableCount = 4;
 
 struct ParamId {
   ParamTable table = ParamTable::controller_gains;  ///< any byte on the wire; resolved by param_spec()
@@ -47,13 +49,16 @@ inline constexpr std::uint8_t kParamStatusCount = 9;
 const char* describe(ParamStatus status) noexcept;
 ParamStatus to_param_status(control::ParamCheck check) noexcept;
 
-/// "controller_gains", "drive", "reference" ("?" otherwise).
+/// "controller_gains", "drive", "reference", "ident" ("?" otherwise).
 const char* param_table_name(ParamTable table) noexcept;
 /// Rows of the table, 0 for an unknown table.
 std::size_t param_table_size(ParamTable table) noexcept;
 /// The row's spec, nullptr for an unknown table or row.
 const control::ParamSpec* param_spec(ParamId id) noexcept;
-/// The id of the row whose key is `key` (first table first); false if none.
+/// The id of the row whose key is `key` (first table first); false if none. A key may name its table
+/// as the scenario files' group does ("ident.test", "gains.hosm_W", "drive.est_R_r_Ohm",
+/// "reference.ref_kind"): then only that table is searched (the ident table's keys need it where
+/// another table has the same key).
 bool find_param(const char* key, ParamId& id) noexcept;
 
 /// Everything a target holds that the host can read or write by id.
@@ -61,6 +66,7 @@ struct ParamSet {
   control::ControllerGains gains{};
   control::DriveParams drive{};
   control::ReferenceParams reference{};
+  control::IdentParams ident{};  ///< ident.test none: a normal run; else the drive runs that test
 };
 
 /// Reads the value at `id` into `value`; unknown_table / unknown_row leave `value` unchanged.

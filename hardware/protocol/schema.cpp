@@ -4,6 +4,7 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
+#include "control/ident_sequence.h"
 #include "control/reference.h"
 #include "hardware/protocol/params.h"
 
@@ -64,6 +65,7 @@ std::uint32_t schema_hash() noexcept {
   add_table(h, ParamTable::controller_gains, control::controller_gain_table());
   add_table(h, ParamTable::drive, control::drive_param_table());
   add_table(h, ParamTable::reference, control::reference_param_table());
+  add_table(h, ParamTable::ident, control::ident_param_table());
   h.names(kSchemaControllerKinds, control::kControllerCount);
   for (const auto kind : control::kAllControllerKinds) h.name(control::controller_name(kind));
   h.names(kSchemaReferenceKinds, control::kReferenceKindCount);

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "hardware/protocol/params.h"
 #include "hardware/protocol/schema.h"
 
 namespace {
@@ -108,7 +109,7 @@ class TestProtocolDoc : public QObject {
           {c[1], c[2], number(c[3]), number(c[4]), number(c[8]),
            static_cast<std::uint8_t>((yes(c[5]) ? 1 : 0) | (yes(c[6]) ? 2 : 0) | (yes(c[7]) ? 4 : 0))});
     }
-    QCOMPARE(tables.size(), 3);
+    QCOMPARE(tables.size(), static_cast<qsizetype>(smc::protocol::kParamTableCount));
     Fnv h;
     for (const auto& [section_byte, rows] : tables) {
       QVERIFY(!rows.isEmpty());

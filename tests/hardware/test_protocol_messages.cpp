@@ -72,7 +72,7 @@ void check_exact_length(const M& m) {
 
 Hello example_hello() {
   Hello h;
-  h.protocol_version = kProtocolVersion;
+  h.protocol_version = 3;  // the documented example frame (docs/protocol.md, example 5), fixed bytes
   h.role = Role::target;
   h.schema_hash = 0x12345678;
   h.tick_Hz = 10000;
@@ -478,6 +478,8 @@ class TestProtocolMessages : public QObject {
     QCOMPARE(check_hello(other, target), HandshakeResult::schema_mismatch);
     other = host;
     other.protocol_version = 2;  // a version-2 host cannot drive a version-3 target (no RUN_END)
+    QCOMPARE(check_hello(other, target), HandshakeResult::version_mismatch);
+    other.protocol_version = 3;  // nor a version-3 one a version-4 target (no ident table)
     QCOMPARE(check_hello(other, target), HandshakeResult::version_mismatch);
     QCOMPARE(check_hello(target, target), HandshakeResult::same_role);
     other = host;

@@ -11,6 +11,7 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
+#include "control/ident_sequence.h"
 #include "control/reference.h"
 #include "hardware/protocol/params.h"
 #include "hardware/protocol/schema.h"
@@ -20,9 +21,9 @@ using smc::control::ParamSpec;
 
 namespace {
 
-// A copy of the three tables (ParamSpec rows only), to be modified and hashed.
+// A copy of the tables (ParamSpec rows only), to be modified and hashed.
 struct Tables {
-  std::vector<ParamSpec> t[3];
+  std::vector<ParamSpec> t[kParamTableCount];
   std::vector<std::string> controllers, references;
 };
 
@@ -38,6 +39,7 @@ Tables builtin() {
   t.t[0] = specs(smc::control::controller_gain_table());
   t.t[1] = specs(smc::control::drive_param_table());
   t.t[2] = specs(smc::control::reference_param_table());
+  t.t[3] = specs(smc::control::ident_param_table());
   for (const auto k : smc::control::kAllControllerKinds)
     t.controllers.emplace_back(smc::control::controller_name(k));
   for (std::size_t k = 0; k < smc::control::kReferenceKindCount; ++k)
@@ -48,7 +50,7 @@ Tables builtin() {
 // The definition of docs/protocol.md, "Schema hash", applied to a copy.
 std::uint32_t hash_of(const Tables& t) {
   SchemaHasher h;
-  for (std::uint8_t i = 0; i < 3; ++i) {
+  for (std::uint8_t i = 0; i < kParamTableCount; ++i) {
     h.table(i, t.t[i].size());
     for (const ParamSpec& s : t.t[i]) h.row(s);
   }
@@ -176,7 +178,8 @@ class TestProtocolSchema : public QObject {
     QCOMPARE(param_table_size(ParamTable::controller_gains), smc::control::controller_gain_table().size());
     QCOMPARE(param_table_size(ParamTable::drive), smc::control::drive_param_table().size());
     QCOMPARE(param_table_size(ParamTable::reference), smc::control::reference_param_table().size());
-    QCOMPARE(param_table_size(static_cast<ParamTable>(3)), std::size_t{0});
+    QCOMPARE(param_table_size(ParamTable::ident), smc::control::ident_param_table().size());
+    QCOMPARE(param_table_size(static_cast<ParamTable>(kParamTableCount)), std::size_t{0});
     ParamId id;
     QVERIFY(find_param("hosm_W", id));
     QCOMPARE(id.table, ParamTable::controller_gains);
@@ -188,6 +191,18 @@ class TestProtocolSchema : public QObject {
     QCOMPARE(id.table, ParamTable::reference);
     QCOMPARE(id.row, std::uint16_t{2});
     QVERIFY(!find_param("no_such_key", id));
+    // The identification test's table (protocol 4), by its own key or with the scenario's group.
+    QVERIFY(find_param("dc_i2_A", id));
+    QCOMPARE(id.table, ParamTable::ident);
+    QVERIFY(find_param("ident.test", id));
+    QCOMPARE(id.table, ParamTable::ident);
+    QCOMPARE(id.row, std::uint16_t{0});
+    QVERIFY(find_param("gains.hosm_W", id));
+    QCOMPARE(id.table, ParamTable::controller_gains);
+    QVERIFY(find_param("drive.est_R_r_Ohm", id));
+    QCOMPARE(id.table, ParamTable::drive);
+    QVERIFY(!find_param("ident.hosm_W", id));  // a key of another table
+    QVERIFY(!find_param("plant.R_r_Ohm", id));  // not a target parameter
     QVERIFY(param_spec({ParamTable::drive, 9999}) == nullptr);
     QVERIFY(param_spec({static_cast<ParamTable>(9), 0}) == nullptr);
   }
@@ -220,6 +235,11 @@ class TestProtocolSchema : public QObject {
     QVERIFY(find_param("position_divider", div));
     QCOMPARE(write_param(set, div, 4.0), ParamStatus::ok);
     QCOMPARE(set.drive.position_divider, 4.0);
+    ParamId test;  // the identification test (table ident): an enumeration 0..4
+    QVERIFY(find_param("ident.test", test));
+    QCOMPARE(write_param(set, test, 5.0), ParamStatus::above_max);
+    QCOMPARE(write_param(set, test, 1.0), ParamStatus::ok);
+    QCOMPARE(smc::control::ident_test(set.ident), smc::control::IdentTest::dc);
     ParamId kind;
     QVERIFY(find_param("ref_kind", kind));
     QCOMPARE(write_param(set, kind, 6.0), ParamStatus::above_max);

@@ -62,7 +62,9 @@ protocol::CommandResult DriveBackend::begin_run(const protocol::ParamSet& params
   dc.reference = params.reference;
   dc.t_start_s = setup.mode == protocol::RunMode::pil ? 0.0f : t_start_s_;
   dc.measurement_delay_ticks = 0;
-  dc.prefluxed = true;
+  dc.ident = params.ident;
+  const control::IdentTest test = control::ident_test(params.ident);
+  dc.prefluxed = control::ident_starts_fluxed(test);
   dc.watchdog_ticks = setup.watchdog_ticks;
   dc.ramp_ticks = setup.ramp_ticks;
   dc.limits.i_max_A = kLimitCurrentA;
@@ -76,15 +78,21 @@ protocol::CommandResult DriveBackend::begin_run(const protocol::ParamSet& params
   drive_.configure(dc);
   mode_ = setup.mode;
   if (mode_ == protocol::RunMode::own_plant) {
-    // At rest with the rotor flux built up along theta_e = 0 at the drive's i*_dse (as the
-    // simulation starts).
+    // At rest, with the rotor flux built up along theta_e = 0 at the drive's i*_dse (as the
+    // simulation starts), or without flux for a standstill identification test.
     plant_.reset();
     model::PlantState<float> x{};
-    x.i.i_ds_A = params.drive.i_dse_ref_A;
-    model::settle_magnetising(x);
+    if (dc.prefluxed) {
+      x.i.i_ds_A = params.drive.i_dse_ref_A;
+      model::settle_magnetising(x);
+    }
     plant_.set_state(x);
   }
-  const double ticks = (duration_s_ - static_cast<double>(dc.t_start_s)) * f_current_Hz_;
+  // An identification test runs for its own length (it ends by itself), a normal run for the
+  // configured duration.
+  const double ticks = test != control::IdentTest::none
+                           ? static_cast<double>(control::ident_duration_s(params.ident)) * f_current_Hz_
+                           : (duration_s_ - static_cast<double>(dc.t_start_s)) * f_current_Hz_;
   ticks_total_ = ticks > 0.0 ? static_cast<std::uint32_t>(std::lround(ticks)) : 0u;
   tick_ = 0;
   done_ = false;
