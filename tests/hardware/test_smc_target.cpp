@@ -288,6 +288,50 @@ class TestSmcTarget : public QObject {
     QCOMPARE(p.stop(), 0);
   }
 
+  // Issue 11 (protocol 4): the host sets ident.* and starts a run; the target's drive runs the test
+  // (here dc, two 50 ms levels, at rest and without flux), the run ends by itself after the test's
+  // length (no duration_ticks), and its samples are the simulator's run of the same test.
+  void identificationTestRunsOverTheLink() {
+    TcpTarget target;
+    QCOMPARE(target.open({"--speed", "8"}), QString());
+    Client& c = *target.c;
+    const auto write = [&c](const char* key, double value) {
+      ParamId id{};
+      if (!find_param(key, id)) return false;
+      c.frames.clear();
+      ParamValue v;
+      return c.send(ParamWrite{id, value}) && c.wait_for(v, 2000) && v.status == ParamStatus::ok &&
+             v.value == value;
+    };
+    QVERIFY(write("ident.test", 1.0));  // dc
+    QVERIFY(write("ident.dc_step_s", 0.05));
+    const RunResult r = run(c, StartRun{1, 0, 0});
+    QVERIFY(r.ended);
+    QCOMPARE(r.end.state, TargetState::idle);
+    QCOMPARE(r.end.fault, FaultCode::none);
+    QCOMPARE(r.seq.lost(), std::uint64_t{0});
+    smc::model::Scenario s = smc::model::paper_scenario();
+    s.ident.test = static_cast<smc::control::real_t>(smc::control::IdentTest::dc);
+    s.ident.dc_step_s = 0.05;
+    s.sim.duration_s = static_cast<double>(smc::control::ident_duration_s(s.ident));
+    s.sim.initially_fluxed = 0.0;
+    const ChannelRun ref = simulate_channels(s);
+    QCOMPARE(ref.size(), std::size_t{500});
+    QString why;
+    QCOMPARE(compare_with_reference(r, r.start.tick, why, ref), ref.size());
+    QVERIFY2(why.isEmpty(), qPrintable(why));
+    // The test is what ran: i*_dse at the second level drives i_dse to 8 A (channel 8).
+    const auto& last = r.frames.back();
+    QVERIFY(std::abs(last.value(last.sample_count - 1, 8) - 8.0) < 0.1);
+    // Back to a normal run: the paper run again, as long as its scenario.
+    QVERIFY(write("ident.test", 0.0));
+    QVERIFY(write("hosm_W", kGainW));
+    const RunResult normal = run(c, StartRun{1, 0, 0});
+    QVERIFY(normal.ended);
+    QCOMPARE(compare_with_reference(normal, normal.start.tick, why), reference_run().size());
+    QCOMPARE(target.p.stop(), 0);
+  }
+
   void serialRunOverPty() {
     const QString socat = QStandardPaths::findExecutable("socat");
     if (socat.isEmpty())
