@@ -4,18 +4,20 @@
 // `smc-sim identify --run-tests [--tests dc,ac,no_load,coast] [--machine-set plant.K=V ...] --out DIR`
 // first runs the identification tests (control/ident_sequence.h) in the simulator on the scenario's
 // machine (with the --machine-set changes, which the fit does not see), one DIR/<test>/samples.csv +
-// run.json each (the scenario as the user knows it), then fits them all.
+// run.json each (the scenario as the user knows it), then fits them all. A folder of such test
+// folders (DIR, also smc-link identify's: DIR/<test>/recording.csv + run.json) may be given as one
+// input.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
-#include "io/file.h"
 #include "app/cli.h"
 #include "app/scenario_args.h"
 #include "identify/identify.h"
 #include "io/csv.h"
+#include "io/file.h"
 #include "model/runner.h"
 #include "model/scenario_io.h"
 #include "model/sinks.h"
@@ -84,13 +86,36 @@ std::vector<std::string> run_tests(const IdentifyCliOptions& o, const model::Sce
   return dirs;
 }
 
+// A folder of test folders (smc-link identify's or --run-tests' DIR: DIR/<test>/recording.csv or
+// samples.csv) stands for its test folders, in the tests' order; any other input stays as it is.
+std::vector<std::string> expand_test_folders(const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  for (const auto& in : inputs) {
+    std::error_code ec;
+    const fs::path dir(in);
+    const auto is_run = [&ec](const fs::path& d) {
+      return fs::exists(d / "samples.csv", ec) || fs::exists(d / "recording.csv", ec);
+    };
+    if (!fs::is_directory(dir, ec) || is_run(dir)) {
+      out.push_back(in);
+      continue;
+    }
+    const std::size_t before = out.size();
+    for (std::size_t k = 1; k < control::kIdentTestNames.count; ++k)
+      if (const fs::path d = dir / control::kIdentTestNames.names[k]; is_run(d)) out.push_back(d.string());
+    if (out.size() == before) out.push_back(in);  // not a folder of tests: load_recorded_run says why
+  }
+  return out;
+}
+
 int run_identify(const IdentifyCliOptions& o) {
   std::optional<model::Scenario> given;
   if (o.scenario_given) {
     given = resolve_scenario(o.scenario);
     if (!given) return 2;
   }
-  std::vector<std::string> inputs = o.inputs;
+  std::vector<std::string> inputs = expand_test_folders(o.inputs);
   if (o.run_tests) {
     if (!inputs.empty()) {
       std::cerr << "error: --run-tests makes its own recordings: give no recordings with it\n";
@@ -118,9 +143,11 @@ int run_identify(const IdentifyCliOptions& o) {
   }
   identify::IdentifyOptions opt;
   opt.fit = o.fit;
-  // The tests that turn the shaft also give the friction (Coulomb and viscous, at two speeds).
-  if (opt.fit.empty() && o.run_tests && std::any_of(o.tests.begin(), o.tests.end(), [](const std::string& t) {
-        return t == "no_load" || t == "coast";
+  // The tests that turn the shaft also give the friction (Coulomb and viscous, at two speeds):
+  // whether run here (--run-tests) or recorded on a target (smc-link identify), their scenario says so.
+  if (opt.fit.empty() && std::any_of(runs.begin(), runs.end(), [](const identify::RecordedRun& r) {
+        const auto t = control::ident_test(r.scenario.ident);
+        return t == control::IdentTest::no_load || t == control::IdentTest::coast;
       })) {
     for (const char* k : identify::kDefaultFit) opt.fit.emplace_back(k);
     opt.fit.emplace_back("F_c_N_m");
@@ -190,8 +217,9 @@ void add_identify_command(CLI::App& app, Runner& runner) {
       "(values, standard errors, correlations, residual RMS), DIR2/scenario.json (the scenario with the "
       "estimates, plant and drive.est_*) and DIR2/residuals_N.csv");
   cmd->add_option("recordings", o->inputs,
-                  "Run folders (smc-sim run: samples.csv + run.json) or recordings (CSV; smc-link run's "
-                  "recording.csv needs --scenario)");
+                  "Run folders (smc-sim run: samples.csv + run.json; smc-link identify's DIR/<test>: "
+                  "recording.csv + run.json), a folder of test folders (--run-tests' or smc-link identify's "
+                  "DIR), or recordings (CSV; smc-link run's recording.csv needs --scenario)");
   cmd->add_flag(
       "--run-tests", o->run_tests,
       "Run the identification tests in the simulator first (DIR/<test>/samples.csv + run.json), then fit");

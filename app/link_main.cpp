@@ -9,6 +9,9 @@
 //                                                upload the scenario's gains, run, record DIR/recording.csv
 //   smc-link pil ENDPOINT [SCENARIO | --paper] [--duration S] [--out DIR]
 //                                                processor-in-the-loop runs compared with the host simulation
+//   smc-link identify ENDPOINT [SCENARIO] [--tests dc,ac,no_load,coast] [--set ident.K=V] --out DIR
+//                                                the identification tests on the target, one recording
+//                                                (DIR/<test>/recording.csv + run.json) each
 // ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Link timeouts: --silence-timeout-ms, ...
 // (LinkOptions). Exit codes: 0 done, 1 link/target failure, 2 usage, 3 a run ended with samples missing (or
 // its end not confirmed by the target); `run` writes DIR/run.json, the run's report, in every case but usage.
@@ -24,8 +27,10 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "app/link_identify.h"
 #include "app/link_pil.h"
 #include "app/scenario_args.h"
+#include "hardware/ident_session.h"
 #include "hardware/protocol/params.h"
 #include "hardware/target_link.h"
 #include "hardware/target_stats.h"
@@ -48,6 +53,7 @@ struct Args {
   LinkOptions link;               ///< the timeouts below; connect/handshake from connect_timeout_s
   int handshake_timeout_ms = -1;  ///< -1: connect_timeout_s
   bool reconnect = false;
+  std::vector<std::string> tests{"dc", "ac", "no_load", "coast"};  ///< identify: which, in order
 };
 
 // Exit code of a run that ended but whose samples are not all accounted for.
@@ -340,6 +346,47 @@ int cmd_run(const Args& a) {
   });
 }
 
+// `identify`: the tests one after the other (hardware::IdentSession); exit 0 when every test is
+// recorded complete, 3 when one ended with samples missing, 1 for a fault, a refusal or a lost link.
+int cmd_identify(const Args& a) {
+  const auto s = app::resolve_scenario(a.scenario);
+  if (!s) return 2;
+  auto made = app::make_ident_plan(*s, a.tests, a.out);
+  if (const auto* e = std::get_if<std::string>(&made)) {
+    std::fprintf(stderr, "smc-link: %s\n", e->c_str());
+    return 2;
+  }
+  const IdentPlan plan = std::get<IdentPlan>(std::move(made));
+  return with_link(a, [plan](TargetLink& l, auto done) {
+    auto* session = new IdentSession(l, &l);  // deleted with the link
+    QObject::connect(session, &IdentSession::test_started, [](int i, int n, const QString& name) {
+      std::fprintf(stderr, "smc-link: test %s (%d of %d)\n", qPrintable(name), i + 1, n);
+    });
+    QObject::connect(session, &IdentSession::test_finished, [](int, const IdentTestResult& r) {
+      std::printf("test %s: %s, %llu samples -> %s\n", qPrintable(r.name), qPrintable(r.summary.end),
+                  static_cast<unsigned long long>(r.summary.samples), qPrintable(r.dir));
+    });
+    QObject::connect(session, &IdentSession::finished, [plan, done](const QVector<IdentTestResult>& r) {
+      std::printf("recorded %lld tests in %s; fit them with: smc-sim identify %s --out FIT\n",
+                  static_cast<long long>(r.size()), qPrintable(plan.out_dir), qPrintable(plan.out_dir));
+      done(0);
+    });
+    QObject::connect(
+        session, &IdentSession::failed, [done](const QString& why, const QVector<IdentTestResult>& r) {
+          std::fprintf(stderr, "smc-link: identify stopped: %s\n", qPrintable(why));
+          for (const auto& t : r)
+            std::fprintf(stderr, "smc-link: kept %s (%s, %llu samples)\n", qPrintable(t.dir),
+                         qPrintable(t.summary.end), static_cast<unsigned long long>(t.summary.samples));
+          const bool only_missing = !r.isEmpty() && !r.back().summary.complete() &&
+                                    (r.back().summary.end.startsWith(QLatin1String("completed")) ||
+                                     r.back().summary.end.startsWith(QLatin1String("stopped"))) &&
+                                    r.back().summary.recording_error.isEmpty();
+          done(only_missing ? kExitIncomplete : 1);
+        });
+    session->start(plan);
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -356,13 +403,17 @@ int main(int argc, char** argv) {
   auto* set = cli.add_subcommand("set", "Write parameters (KEY=VALUE), each read back; all or nothing");
   auto* run =
       cli.add_subcommand("run", "Upload a scenario's gains, run it on the target, record the telemetry");
-  for (auto* c : {info, get, set, run}) {
+  auto* identify = cli.add_subcommand(
+      "identify",
+      "Run the identification tests on the target one after the other, each recorded at the loop rate to "
+      "DIR/<test>/recording.csv with DIR/<test>/run.json (the scenario): smc-sim identify DIR fits them");
+  for (auto* c : {info, get, set, run, identify}) {
     c->add_option("endpoint", a.endpoint, "/dev/ttyACM0[@baud][+rtscts] or host:port")->required();
     c->add_option("--connect-timeout", a.connect_timeout_s,
                   "Seconds to wait for the connection and handshake")
         ->capture_default_str()
         ->check(CLI::Range(1, 600));
-    c->add_option("--key-file", a.key_file,
+    c->add_option("--key-file,--key", a.key_file,
                   "Pre-shared key of a target started with --key-file (64-128 hex digits, mode 0600)");
     c->add_option("--handshake-timeout-ms", a.handshake_timeout_ms,
                   "Wait for the target's HELLO this long (default: --connect-timeout)")
@@ -400,6 +451,11 @@ int main(int argc, char** argv) {
   run->add_option("--out", a.out, "Folder for recording.csv")->required();
   run->add_option("--decimation", a.decimation, "Control ticks per telemetry sample");
   run->add_flag("--drive", a.drive, "Also upload the drive parameters (only while idle)");
+  app::add_scenario_options(identify, a.scenario);
+  identify->add_option("--out", a.out, "Folder for one sub-folder per test")->required();
+  identify->add_option("--tests", a.tests, "Which tests, comma-separated, in this order")
+      ->delimiter(',')
+      ->capture_default_str();
   app::PilArgs pil_args;
   auto* pil = cli.add_subcommand(
       "pil",
@@ -426,5 +482,6 @@ int main(int argc, char** argv) {
   if (*get) return cmd_get(a);
   if (*set) return cmd_set(a);
   if (*pil) return app::run_pil(pil_args);
+  if (*identify) return cmd_identify(a);
   return cmd_run(a);
 }

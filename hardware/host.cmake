@@ -11,6 +11,7 @@ add_library(smc_hardware STATIC
   target_link_runs.cpp
   target_stats.cpp
   link_thread.cpp
+  ident_session.cpp
 )
 set_target_properties(smc_hardware PROPERTIES AUTOMOC ON)
 smc_layer_library(smc_hardware)

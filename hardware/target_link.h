@@ -177,6 +177,8 @@ struct RunSummary {
 /// Every row of the chosen tables of `set` as assignments (e.g. all controller gains of a scenario).
 QVector<ParamAssignment> param_assignments(const protocol::ParamSet& set, bool gains, bool drive,
                                            bool reference);
+/// Every row of one table of `set` (e.g. the ident.* rows of an identification test).
+QVector<ParamAssignment> table_assignments(const protocol::ParamSet& set, protocol::ParamTable table);
 
 class TargetLink : public QObject {
   Q_OBJECT

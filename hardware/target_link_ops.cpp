@@ -38,18 +38,21 @@ QString num(double v) {
 
 }  // namespace
 
+QVector<ParamAssignment> table_assignments(const ParamSet& set, ParamTable table) {
+  QVector<ParamAssignment> out;
+  for (std::size_t row = 0; row < param_table_size(table); ++row) {
+    const ParamId id{table, static_cast<std::uint16_t>(row)};
+    double v = 0.0;
+    if (read_param(set, id, v) == ParamStatus::ok) out.push_back({id, v});
+  }
+  return out;
+}
+
 QVector<ParamAssignment> param_assignments(const ParamSet& set, bool gains, bool drive, bool reference) {
   QVector<ParamAssignment> out;
-  const auto add = [&](ParamTable table) {
-    for (std::size_t row = 0; row < param_table_size(table); ++row) {
-      const ParamId id{table, static_cast<std::uint16_t>(row)};
-      double v = 0.0;
-      if (read_param(set, id, v) == ParamStatus::ok) out.push_back({id, v});
-    }
-  };
-  if (gains) add(ParamTable::controller_gains);
-  if (drive) add(ParamTable::drive);
-  if (reference) add(ParamTable::reference);
+  if (gains) out += table_assignments(set, ParamTable::controller_gains);
+  if (drive) out += table_assignments(set, ParamTable::drive);
+  if (reference) out += table_assignments(set, ParamTable::reference);
   return out;
 }
 

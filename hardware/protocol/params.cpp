@@ -140,10 +140,11 @@ bool find_param(const char* key, ParamId& id) noexcept {
   std::uint8_t first = 0, last = kParamTableCount;  // the tables searched: [first, last)
   if (const auto dot = k.find('.'); dot != std::string_view::npos) {
     ParamTable table{};
-    if (!table_of_group(k.substr(0, dot), table)) return false;
+    // Not substr(): it may throw, and target code has no exceptions.
+    if (!table_of_group(std::string_view(k.data(), dot), table)) return false;
     first = static_cast<std::uint8_t>(table);
     last = static_cast<std::uint8_t>(first + 1);
-    k = k.substr(dot + 1);
+    k = std::string_view(k.data() + dot + 1, k.size() - dot - 1);
   }
   for (std::uint8_t t = first; t < last; ++t) {
     const auto table = static_cast<ParamTable>(t);

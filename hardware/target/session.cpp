@@ -329,6 +329,9 @@ CommandResult TargetSession::on_start(const protocol::StartRun& m) noexcept {
   sup.mode = m.mode;
   const CommandResult r = backend_.begin_run(params_, kind_, sup);
   if (r != CommandResult::ok) return r;
+  // An identification test (table ident) is one run's: the run took it, the next run is a normal one
+  // unless the host sets a test again (a host whose sequence broke off leaves no test behind).
+  params_.ident.test = control::real_t(0);
   state_ = TargetState::running;
   fault_ = FaultCode::none;
   mode_ = m.mode;

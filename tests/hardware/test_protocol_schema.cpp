@@ -201,7 +201,7 @@ class TestProtocolSchema : public QObject {
     QCOMPARE(id.table, ParamTable::controller_gains);
     QVERIFY(find_param("drive.est_R_r_Ohm", id));
     QCOMPARE(id.table, ParamTable::drive);
-    QVERIFY(!find_param("ident.hosm_W", id));  // a key of another table
+    QVERIFY(!find_param("ident.hosm_W", id));   // a key of another table
     QVERIFY(!find_param("plant.R_r_Ohm", id));  // not a target parameter
     QVERIFY(param_spec({ParamTable::drive, 9999}) == nullptr);
     QVERIFY(param_spec({static_cast<ParamTable>(9), 0}) == nullptr);

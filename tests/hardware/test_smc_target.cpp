@@ -323,8 +323,14 @@ class TestSmcTarget : public QObject {
     // The test is what ran: i*_dse at the second level drives i_dse to 8 A (channel 8).
     const auto& last = r.frames.back();
     QVERIFY(std::abs(last.value(last.sample_count - 1, 8) - 8.0) < 0.1);
-    // Back to a normal run: the paper run again, as long as its scenario.
-    QVERIFY(write("ident.test", 0.0));
+    // The test was that run's: the target set ident.test back to none, so the next run is the paper
+    // run again, as long as its scenario.
+    ParamId test{};
+    QVERIFY(find_param("ident.test", test));
+    c.frames.clear();
+    ParamValue held;
+    QVERIFY(c.send(ParamRead{test}) && c.wait_for(held, 2000));
+    QCOMPARE(held.value, 0.0);
     QVERIFY(write("hosm_W", kGainW));
     const RunResult normal = run(c, StartRun{1, 0, 0});
     QVERIFY(normal.ended);

@@ -1,0 +1,55 @@
+#include "app/link_identify.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
+#include "identify/identify.h"
+#include "model/scenario_io.h"
+
+namespace smc::app {
+
+std::variant<hardware::IdentPlan, std::string> make_ident_plan(const model::Scenario& told,
+                                                               const std::vector<std::string>& tests,
+                                                               const std::string& out_dir) {
+  using Result = std::variant<hardware::IdentPlan, std::string>;
+  hardware::IdentPlan plan;
+  plan.out_dir = QString::fromStdString(out_dir);
+  // The drive's estimates as the host's scenario resolves them: what the run.json scenarios say the
+  // drive used (SimBackend and the firmware use what was written).
+  protocol::ParamSet common;
+  common.gains = told.gains;
+  common.drive = model::effective_drive(told);
+  plan.common = hardware::param_assignments(common, true, true, false);
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    const std::string& name = tests[i];
+    std::size_t k = 1;
+    while (k < control::kIdentTestNames.count && name != control::kIdentTestNames.names[k]) ++k;
+    if (k >= control::kIdentTestNames.count)
+      return Result{"--tests: '" + name + "' is not a test (dc, ac, no_load, coast)"};
+    if (std::find(tests.begin(), tests.begin() + static_cast<long>(i), name) !=
+        tests.begin() + static_cast<long>(i))
+      return Result{"--tests: '" + name + "' is given twice (its folder would be written over)"};
+    const model::Scenario s = identify::ident_test_scenario(told, static_cast<control::IdentTest>(k));
+    if (const auto errors = model::validate_scenario(s); !errors.empty())
+      return Result{"test " + name + ": " + errors.front()};
+    hardware::IdentTestPlan t;
+    t.name = QString::fromStdString(name);
+    protocol::ParamSet p;
+    p.ident = s.ident;
+    t.params = hardware::table_assignments(p, protocol::ParamTable::ident);
+    t.run.controller = s.controller;
+    t.run.reference = s.reference;
+    nlohmann::ordered_json doc;
+    doc["format"] = "smc-link identification run";
+    doc["version"] = 1;
+    doc["test"] = name;
+    doc["scenario"] = nlohmann::ordered_json::parse(model::scenario_to_json(s));
+    t.run_json = QByteArray::fromStdString(doc.dump(4));
+    plan.tests.push_back(std::move(t));
+  }
+  if (plan.tests.empty()) return Result{"--tests: no test given"};
+  return Result{std::move(plan)};
+}
+
+}  // namespace smc::app
