@@ -18,6 +18,12 @@ if(TARGET smc-target)
   target_compile_definitions(test_smc_link PRIVATE SMC_TARGET_EXE="$<TARGET_FILE:smc-target>" SMC_LINK_EXE="$<TARGET_FILE:smc-link>"
                              SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
   add_dependencies(test_smc_link smc-target smc-link)
+  # Identification over the link (issue 11): smc-link identify against a hidden machine, then smc-sim identify.
+  smc_add_test(test_link_identify SOURCES test_link_identify.cpp LIBS ${SMC_LINK_LIBS})
+  target_compile_definitions(test_link_identify PRIVATE SMC_TARGET_EXE="$<TARGET_FILE:smc-target>"
+                             SMC_LINK_EXE="$<TARGET_FILE:smc-link>" SMC_SIM_EXE="$<TARGET_FILE:smc-sim>"
+                             SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
+  add_dependencies(test_link_identify smc-target smc-link smc-sim)
   # Real-time runs against a process: keep them off each other's CPU.
-  set_tests_properties(test_link_pty test_link_tcp test_smc_link PROPERTIES RUN_SERIAL TRUE)
+  set_tests_properties(test_link_pty test_link_tcp test_smc_link test_link_identify PROPERTIES RUN_SERIAL TRUE)
 endif()

@@ -1,0 +1,152 @@
+// Identification over the link (issue 11, sections 1 and 5): smc-target runs with a machine the host
+// does not know (`--set plant.*`: Rs +10 %, Rr +30 %, Lm -15 %, J x2, friction x1.5), `smc-link
+// identify` runs the four tests on it over TCP and records each, and `smc-sim identify DIR` fits the
+// folder from the paper's values: Rs and Rr within 3 %, Lm within 5 % (J is printed). And a test that
+// faults (overspeed in no_load) stops the sequence with its reason, keeping what was recorded.
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTest>
+#include <cmath>
+
+#include "hardware/telemetry_recorder.h"
+#include "link_fixture.h"
+
+using namespace smc;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  QString out, err;
+};
+
+Result run_exe(const QString& exe, const QStringList& args) {
+  QProcess p;
+  p.start(exe, args);
+  Result r;
+  if (!p.waitForFinished(120000)) {
+    p.kill();
+    p.waitForFinished();
+    r.err = QStringLiteral("timed out");
+    return r;
+  }
+  r.code = p.exitStatus() == QProcess::NormalExit ? p.exitCode() : -1;
+  r.out = QString::fromUtf8(p.readAllStandardOutput());
+  r.err = QString::fromUtf8(p.readAllStandardError());
+  return r;
+}
+
+QJsonObject read_json(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  return QJsonDocument::fromJson(f.readAll()).object();
+}
+
+// The hidden machine: the paper's (Rs 0.55, Rr 0.75, Lm 0.063, J 0.06, Fc 0.0085, Fs 0.0085,
+// Fv 0.000656) perturbed. The host's scenario stays the paper's.
+constexpr double kRs = 0.605, kRr = 0.975, kLm = 0.05355, kJ = 0.12;
+
+}  // namespace
+
+class TestLinkIdentify : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void identifyOverTcpRecoversAHiddenMachine() {
+    test::LinkFixture fx{true};
+    const QStringList hidden = {QStringLiteral("--set"), QStringLiteral("plant.R_s_Ohm=%1").arg(kRs),
+                                QStringLiteral("--set"), QStringLiteral("plant.R_r_Ohm=%1").arg(kRr),
+                                QStringLiteral("--set"), QStringLiteral("plant.L_m_H=%1").arg(kLm),
+                                QStringLiteral("--set"), QStringLiteral("plant.J_kg_m2=%1").arg(kJ),
+                                QStringLiteral("--set"), QStringLiteral("plant.F_c_N_m=0.01275"),
+                                QStringLiteral("--set"), QStringLiteral("plant.F_s_N_m=0.01275"),
+                                QStringLiteral("--set"), QStringLiteral("plant.F_v_N_m_s_per_rad=0.000984")};
+    QCOMPARE(fx.start(QStringList{QStringLiteral("--speed"), QStringLiteral("8")} + hidden), QString());
+    const QString dir = fx.dir() + QStringLiteral("/tests");
+    const Result link =
+        run_exe(QStringLiteral(SMC_LINK_EXE),
+                {QStringLiteral("identify"), fx.endpoint().to_string(), QStringLiteral("--out"), dir});
+    QVERIFY2(link.code == 0,
+             qPrintable(QStringLiteral("exit %1\n%2%3").arg(link.code).arg(link.err, link.out)));
+    // Each test: a complete recording at the loop rate and the scenario the host knows.
+    const struct {
+      const char* name;
+      std::size_t samples;
+    } tests[] = {{"dc", 2000}, {"ac", 8334}, {"no_load", 5500}, {"coast", 4000}};
+    for (const auto& t : tests) {
+      const QString sub = dir + QLatin1Char('/') + QLatin1String(t.name);
+      hardware::Recording rec;
+      QString err;
+      QVERIFY2(hardware::read_recording(sub + QStringLiteral("/recording.csv"), rec, err), qPrintable(err));
+      QCOMPARE(rec.ticks.size(), t.samples);
+      const QJsonObject run = read_json(sub + QStringLiteral("/run.json"));
+      QCOMPARE(run.value(QStringLiteral("test")).toString(), QString::fromLatin1(t.name));
+      QVERIFY(run.value(QStringLiteral("link")).toObject().value(QStringLiteral("complete")).toBool());
+      // The host's scenario, not the hidden machine's.
+      QCOMPARE(run.value(QStringLiteral("scenario"))
+                   .toObject()
+                   .value(QStringLiteral("plant"))
+                   .toObject()
+                   .value(QStringLiteral("R_r_Ohm"))
+                   .toDouble(),
+               0.75);
+    }
+    const QString fit = fx.dir() + QStringLiteral("/fit");
+    const Result sim =
+        run_exe(QStringLiteral(SMC_SIM_EXE), {QStringLiteral("identify"), dir, QStringLiteral("--out"), fit});
+    QVERIFY2(sim.code == 0, qPrintable(sim.err + sim.out));
+    qInfo("%s", qPrintable(sim.out));
+    const QJsonObject p =
+        read_json(fit + QStringLiteral("/identified.json")).value(QStringLiteral("parameters")).toObject();
+    const auto value = [&p](const char* key) {
+      return p.value(QLatin1String(key)).toObject().value(QStringLiteral("value")).toDouble(std::nan(""));
+    };
+    const auto rel = [](double got, double truth) { return std::abs(got / truth - 1.0); };
+    const double Rs = value("plant.R_s_Ohm"), Rr = value("plant.R_r_Ohm"), Lm = value("plant.L_m_H"),
+                 J = value("plant.J_kg_m2");
+    qInfo("recovered: Rs %.6g (%+.2f %%), Rr %.6g (%+.2f %%), Lm %.6g (%+.2f %%), J %.6g (%+.2f %%)", Rs,
+          100 * (Rs / kRs - 1), Rr, 100 * (Rr / kRr - 1), Lm, 100 * (Lm / kLm - 1), J, 100 * (J / kJ - 1));
+    QVERIFY2(rel(Rs, kRs) < 0.03, qPrintable(QStringLiteral("Rs %1").arg(Rs)));
+    QVERIFY2(rel(Rr, kRr) < 0.03, qPrintable(QStringLiteral("Rr %1").arg(Rr)));
+    QVERIFY2(rel(Lm, kLm) < 0.05, qPrintable(QStringLiteral("Lm %1").arg(Lm)));
+    QVERIFY(std::isfinite(J));
+  }
+
+  // The no_load test asks for 60 rad/s; a target limited to 30 rad/s trips (overspeed): the sequence
+  // stops there with the fault named, the coast test is not run, and the recordings are kept.
+  void aFaultStopsTheSequenceKeepingTheRecordings() {
+    test::LinkFixture fx{true};
+    QCOMPARE(fx.start({QStringLiteral("--speed"), QStringLiteral("8"),
+                       QStringLiteral("--limit-speed-rad-per-s"), QStringLiteral("30")}),
+             QString());
+    const QString dir = fx.dir() + QStringLiteral("/tests");
+    const Result r =
+        run_exe(QStringLiteral(SMC_LINK_EXE),
+                {QStringLiteral("identify"), fx.endpoint().to_string(), QStringLiteral("--tests"),
+                 QStringLiteral("dc,no_load,coast"), QStringLiteral("--set"),
+                 QStringLiteral("ident.dc_step_s=0.05"), QStringLiteral("--out"), dir});
+    QVERIFY2(r.code == 1, qPrintable(QStringLiteral("exit %1\n%2%3").arg(r.code).arg(r.err, r.out)));
+    QVERIFY2(r.err.contains(QStringLiteral("identify stopped: test no_load ended fault: overspeed")),
+             qPrintable(r.err));
+    QVERIFY2(r.out.contains(QStringLiteral("test dc: completed, 500 samples")), qPrintable(r.out));
+    hardware::Recording rec;
+    QString err;
+    QVERIFY2(hardware::read_recording(dir + QStringLiteral("/no_load/recording.csv"), rec, err),
+             qPrintable(err));
+    QVERIFY(!rec.ticks.empty());
+    const QJsonObject run = read_json(dir + QStringLiteral("/no_load/run.json"));
+    QCOMPARE(run.value(QStringLiteral("link")).toObject().value(QStringLiteral("end")).toString(),
+             QStringLiteral("fault: overspeed"));
+    QVERIFY(!QFile::exists(dir + QStringLiteral("/coast")));
+    // The target is left with no test set (the run consumed it).
+    const Result get =
+        run_exe(QStringLiteral(SMC_LINK_EXE),
+                {QStringLiteral("get"), fx.endpoint().to_string(), QStringLiteral("ident.test")});
+    QVERIFY2(get.out.contains(QStringLiteral("test = 0")), qPrintable(get.out + get.err));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestLinkIdentify)
+#include "test_link_identify.moc"
