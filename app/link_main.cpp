@@ -12,6 +12,10 @@
 //   smc-link identify ENDPOINT [SCENARIO] [--tests dc,ac,no_load,coast] [--set ident.K=V] --out DIR
 //                                                the identification tests on the target, one recording
 //                                                (DIR/<test>/recording.csv + run.json) each
+//   smc-link upload-estimates ENDPOINT FIT/scenario.json
+//                                                the drive's machine estimates (drive.est_*, from which the
+//                                                target derives the current-loop gains and the slip gain),
+//                                                each read back; all or nothing
 // ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Link timeouts: --silence-timeout-ms, ...
 // (LinkOptions). Exit codes: 0 done, 1 link/target failure, 2 usage, 3 a run ended with samples missing (or
 // its end not confirmed by the target); `run` writes DIR/run.json, the run's report, in every case but usage.
@@ -30,6 +34,7 @@
 #include "app/link_identify.h"
 #include "app/link_pil.h"
 #include "app/scenario_args.h"
+#include "control/vector_control.h"
 #include "hardware/ident_session.h"
 #include "hardware/protocol/params.h"
 #include "hardware/target_link.h"
@@ -387,6 +392,34 @@ int cmd_identify(const Args& a) {
   });
 }
 
+// `upload-estimates`: the scenario's drive estimates (as its drive resolves them: from the plant when
+// sim.estimates_follow_plant, which smc-sim identify's scenario.json has) written with read-back;
+// TargetLink::apply_params restores every value written when one is refused or reads back otherwise.
+int cmd_upload_estimates(const Args& a) {
+  const auto s = app::resolve_scenario(a.scenario);
+  if (!s) return 2;
+  protocol::ParamSet set;
+  set.drive = model::effective_drive(*s);
+  QVector<ParamAssignment> values;
+  for (const auto& v : table_assignments(set, protocol::ParamTable::drive))
+    if (QString::fromLatin1(protocol::param_spec(v.id)->key).startsWith(QLatin1String("est_")))
+      values.push_back(v);
+  const control::CurrentLoopGains g = control::derive_current_loop(set.drive);
+  return with_link(a, [values, g](TargetLink& l, auto done) {
+    QObject::connect(&l, &TargetLink::upload_finished, [values, g, done](const UploadResult& r) {
+      report_upload(r);
+      if (!r.ok) return done(1);
+      for (const auto& v : values) std::printf("%s = %.9g\n", protocol::param_spec(v.id)->key, v.value);
+      std::printf(
+          "current loop (derived on the target): Kp %.6g V/A, Ki %.6g V/(A s), slip gain Rr^/Lr^ %.6g 1/s\n",
+          static_cast<double>(g.Kp_V_per_A), static_cast<double>(g.Ki_V_per_A_s),
+          static_cast<double>(g.slip_gain_per_s));
+      done(0);
+    });
+    l.apply_params(values);
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -407,7 +440,11 @@ int main(int argc, char** argv) {
       "identify",
       "Run the identification tests on the target one after the other, each recorded at the loop rate to "
       "DIR/<test>/recording.csv with DIR/<test>/run.json (the scenario): smc-sim identify DIR fits them");
-  for (auto* c : {info, get, set, run, identify}) {
+  auto* upload = cli.add_subcommand(
+      "upload-estimates",
+      "Write a scenario's drive estimates drive.est_* (e.g. smc-sim identify's FIT/scenario.json) with "
+      "read-back, all or nothing; the target derives the current-loop gains and the slip gain from them");
+  for (auto* c : {info, get, set, run, identify, upload}) {
     c->add_option("endpoint", a.endpoint, "/dev/ttyACM0[@baud][+rtscts] or host:port")->required();
     c->add_option("--connect-timeout", a.connect_timeout_s,
                   "Seconds to wait for the connection and handshake")
@@ -456,6 +493,8 @@ int main(int argc, char** argv) {
   identify->add_option("--tests", a.tests, "Which tests, comma-separated, in this order")
       ->delimiter(',')
       ->capture_default_str();
+  upload->add_option("scenario", a.scenario.scenario, "Scenario JSON file (or 'paper')")->required();
+  upload->add_option("--set", a.scenario.sets, "Override a parameter of the scenario (repeatable)");
   app::PilArgs pil_args;
   auto* pil = cli.add_subcommand(
       "pil",
@@ -483,5 +522,6 @@ int main(int argc, char** argv) {
   if (*set) return cmd_set(a);
   if (*pil) return app::run_pil(pil_args);
   if (*identify) return cmd_identify(a);
+  if (*upload) return cmd_upload_estimates(a);
   return cmd_run(a);
 }

@@ -1,7 +1,8 @@
 // Identification over the link (issue 11, sections 1 and 5): smc-target runs with a machine the host
 // does not know (`--set plant.*`: Rs +10 %, Rr +30 %, Lm -15 %, J x2, friction x1.5), `smc-link
 // identify` runs the four tests on it over TCP and records each, and `smc-sim identify DIR` fits the
-// folder from the paper's values: Rs and Rr within 3 %, Lm within 5 % (J is printed). And a test that
+// folder from the paper's values: Rs and Rr within 3 %, Lm within 5 % (J is printed); `smc-link
+// upload-estimates` writes the fit's drive estimates with read-back (section 3). And a test that
 // faults (overspeed in no_load) stops the sequence with its reason, keeping what was recorded.
 #include <QFile>
 #include <QJsonDocument>
@@ -9,9 +10,12 @@
 #include <QProcess>
 #include <QTest>
 #include <cmath>
+#include <variant>
 
 #include "hardware/telemetry_recorder.h"
+#include "io/file.h"
 #include "link_fixture.h"
+#include "model/scenario_io.h"
 
 using namespace smc;
 
@@ -112,6 +116,30 @@ class TestLinkIdentify : public QObject {
     QVERIFY2(rel(Rr, kRr) < 0.03, qPrintable(QStringLiteral("Rr %1").arg(Rr)));
     QVERIFY2(rel(Lm, kLm) < 0.05, qPrintable(QStringLiteral("Lm %1").arg(Lm)));
     QVERIFY(std::isfinite(J));
+
+    // Section 3: the estimates go to the target's drive with read-back, and read back as written.
+    const Result up =
+        run_exe(QStringLiteral(SMC_LINK_EXE), {QStringLiteral("upload-estimates"), fx.endpoint().to_string(),
+                                               fit + QStringLiteral("/scenario.json")});
+    QVERIFY2(up.code == 0, qPrintable(up.err + up.out));
+    QVERIFY2(up.err.contains(QStringLiteral("6 parameters written and read back")), qPrintable(up.err));
+    std::string text, error;
+    QVERIFY(io::read_file((fit + QStringLiteral("/scenario.json")).toStdString(), text, error));
+    const auto parsed = model::scenario_from_json(text);
+    QVERIFY(std::holds_alternative<model::Scenario>(parsed));
+    const control::DriveParams want = model::effective_drive(std::get<model::Scenario>(parsed));
+    const Result got =
+        run_exe(QStringLiteral(SMC_LINK_EXE), {QStringLiteral("get"), fx.endpoint().to_string(),
+                                               QStringLiteral("est_R_r_Ohm"), QStringLiteral("est_L_m_H")});
+    QVERIFY2(got.code == 0, qPrintable(got.err));
+    QVERIFY2(got.out.contains(
+                 QStringLiteral("est_R_r_Ohm = %1").arg(static_cast<double>(want.est_R_r_Ohm), 0, 'g', 17)),
+             qPrintable(got.out));
+    QVERIFY2(got.out.contains(
+                 QStringLiteral("est_L_m_H = %1").arg(static_cast<double>(want.est_L_m_H), 0, 'g', 17)),
+             qPrintable(got.out));
+    QVERIFY(std::abs(static_cast<double>(want.est_L_m_H) / kLm - 1) <
+            0.05);  // the identified one, not the paper's
   }
 
   // The no_load test asks for 60 rad/s; a target limited to 30 rad/s trips (overspeed): the sequence
