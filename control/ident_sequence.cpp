@@ -57,19 +57,25 @@ real_t ident_duration_s(const IdentParams& p) noexcept {
 
 IdentCommand ident_step(const IdentParams& p, IdentState& s, real_t t, real_t omega_meas_rad_per_s,
                         real_t dt_s, real_t i_dse_A, const IdentSpeedLoop& loop) noexcept {
-  IdentCommand c{real_t(0), real_t(0), t >= ident_duration_s(p)};
+  // The schedule's steps are compared at the middle of the tick (tm): a boundary that falls on a tick
+  // in exact arithmetic (the default levels do) then lands on the same tick in float and in double,
+  // so the firmware's test and the host's replay of it switch on the same tick.
+  const real_t tm = t + real_t(0.5) * dt_s;
+  IdentCommand c{real_t(0), real_t(0), tm >= ident_duration_s(p)};
   if (c.done) return c;
   switch (ident_test(p)) {
     case IdentTest::dc:
-      c.i_dse_A = t < p.dc_step_s ? p.dc_i1_A : p.dc_i2_A;
+      c.i_dse_A = tm < p.dc_step_s ? p.dc_i1_A : p.dc_i2_A;
       break;
     case IdentTest::ac: {
       // Each frequency for `cycles` whole periods, starting at a zero crossing.
       real_t f = p.ac_f1_Hz;
+      real_t t_seg = tm;  // tm from the start of the frequency's segment
       for (const real_t fk : {p.ac_f1_Hz, p.ac_f2_Hz, p.ac_f3_Hz}) {
         f = fk;
         const real_t span = p.ac_cycles / fk;
-        if (t < span) break;
+        if (t_seg < span) break;
+        t_seg -= span;
         t -= span;
       }
       c.i_dse_A = p.ac_i_A * std::sin(kTwoPi * f * t);
@@ -84,7 +90,7 @@ IdentCommand ident_step(const IdentParams& p, IdentState& s, real_t t, real_t om
     }
     case IdentTest::coast:
       c.i_dse_A = i_dse_A;
-      c.i_qse_A = t < p.cd_accel_s ? p.cd_i_A : real_t(0);
+      c.i_qse_A = tm < p.cd_accel_s ? p.cd_i_A : real_t(0);
       break;
     case IdentTest::none:
       break;

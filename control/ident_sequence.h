@@ -91,7 +91,9 @@ struct IdentSpeedLoop {
 };
 
 /// The test's commands at time t_s from its start (`i_dse_A`: the drive's flux current, for the
-/// field-oriented tests). dt_s: the position-tick period (the speed loop's integration step).
+/// field-oriented tests). dt_s: the position-tick period (the speed loop's integration step); the
+/// schedule's steps (levels, frequencies, the end) are taken at t_s + dt_s/2, so a step that falls
+/// on a tick falls on the same tick in single and double precision.
 IdentCommand ident_step(const IdentParams& p, IdentState& s, real_t t_s, real_t omega_meas_rad_per_s,
                         real_t dt_s, real_t i_dse_A, const IdentSpeedLoop& loop) noexcept;
 

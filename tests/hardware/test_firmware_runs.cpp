@@ -121,6 +121,50 @@ class TestFirmwareRuns : public QObject {
     QCOMPARE(s.state, TargetState::idle);
   }
 
+  // Issue 11 (protocol 4): an identification test set over the link runs on the MCU's drive - dc,
+  // two 50 ms levels, started without flux - and ends by itself after 0.1 s (not the firmware's
+  // 400 ms run); its d-axis current follows the host's double-precision run of the same test.
+  void identificationTestRunsOnTheMcu() {
+    Client& c = *client_;
+    for (const auto& [key, value] : {std::pair{"ident.test", 1.0}, std::pair{"ident.dc_step_s", 0.05}}) {
+      ParamId id{};
+      QVERIFY(find_param(key, id));
+      c.frames.clear();
+      ParamValue v;
+      QVERIFY(c.send(ParamWrite{id, value}) && c.wait_for(v, 2000));
+      QCOMPARE(v.status, ParamStatus::ok);
+      QCOMPARE(v.value, static_cast<double>(static_cast<float>(value)));
+    }
+    const RunResult r = run(c, StartRun{4, 0, 0}, true, 20000);
+    QVERIFY(r.ended);
+    QCOMPARE(r.end.state, TargetState::idle);  // completed
+    QCOMPARE(r.seq.lost(), std::uint64_t{0});
+    auto sc = smc::model::paper_scenario(smc::control::ControllerKind::hosm);
+    sc.ident.test = static_cast<smc::control::real_t>(smc::control::IdentTest::dc);
+    sc.ident.dc_step_s = 0.05;
+    sc.sim.duration_s = static_cast<double>(smc::control::ident_duration_s(sc.ident));
+    sc.sim.initially_fluxed = 0.0;
+    smc::model::ClosedLoop loop(sc);
+    smc::model::RecorderSink rec;
+    loop.run(rec);
+    constexpr std::size_t kIdse = 8;
+    std::size_t n = 0;
+    double di_max = 0;
+    for (const auto& t : r.frames)
+      for (std::size_t i = 0; i < t.sample_count; ++i, ++n) {
+        const std::size_t k = static_cast<std::size_t>(t.tick + i * t.decimation - r.start.tick);
+        QVERIFY(k < rec.samples.size());
+        di_max = std::max(di_max, std::abs(t.value(i, kIdse) - rec.samples[k].i_dse_A));
+      }
+    QCOMPARE(n, rec.samples.size() / 4);  // 500 position ticks at decimation 4
+    const Telemetry& last = r.frames.back();
+    qInfo(
+        "dc test on the MCU: %zu samples, i_dse %.4f A at the end (I2 = 8 A), max |d i_dse| %.2e A vs the "
+        "host",
+        n, static_cast<double>(last.value(last.sample_count - 1, kIdse)), di_max);
+    QVERIFY(di_max < 0.01);
+  }
+
   void pilRunAgreesWithTheHost() {
     client_.reset();  // the PIL client opens its own connection (QEMU takes one client at a time)
     smc::app::PilClient pil;
