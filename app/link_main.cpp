@@ -9,6 +9,13 @@
 //                                                upload the scenario's gains, run, record DIR/recording.csv
 //   smc-link pil ENDPOINT [SCENARIO | --paper] [--duration S] [--out DIR]
 //                                                processor-in-the-loop runs compared with the host simulation
+//   smc-link identify ENDPOINT [SCENARIO] [--tests dc,ac,no_load,coast] [--set ident.K=V] --out DIR
+//                                                the identification tests on the target, one recording
+//                                                (DIR/<test>/recording.csv + run.json) each
+//   smc-link upload-estimates ENDPOINT FIT/scenario.json
+//                                                the drive's machine estimates (drive.est_*, from which the
+//                                                target derives the current-loop gains and the slip gain),
+//                                                each read back; all or nothing
 // ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Link timeouts: --silence-timeout-ms, ...
 // (LinkOptions). Exit codes: 0 done, 1 link/target failure, 2 usage, 3 a run ended with samples missing (or
 // its end not confirmed by the target); `run` writes DIR/run.json, the run's report, in every case but usage.
@@ -24,8 +31,11 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "app/link_identify.h"
 #include "app/link_pil.h"
 #include "app/scenario_args.h"
+#include "control/vector_control.h"
+#include "hardware/ident_session.h"
 #include "hardware/protocol/params.h"
 #include "hardware/target_link.h"
 #include "hardware/target_stats.h"
@@ -48,6 +58,7 @@ struct Args {
   LinkOptions link;               ///< the timeouts below; connect/handshake from connect_timeout_s
   int handshake_timeout_ms = -1;  ///< -1: connect_timeout_s
   bool reconnect = false;
+  std::vector<std::string> tests{"dc", "ac", "no_load", "coast"};  ///< identify: which, in order
 };
 
 // Exit code of a run that ended but whose samples are not all accounted for.
@@ -340,6 +351,75 @@ int cmd_run(const Args& a) {
   });
 }
 
+// `identify`: the tests one after the other (hardware::IdentSession); exit 0 when every test is
+// recorded complete, 3 when one ended with samples missing, 1 for a fault, a refusal or a lost link.
+int cmd_identify(const Args& a) {
+  const auto s = app::resolve_scenario(a.scenario);
+  if (!s) return 2;
+  auto made = app::make_ident_plan(*s, a.tests, a.out);
+  if (const auto* e = std::get_if<std::string>(&made)) {
+    std::fprintf(stderr, "smc-link: %s\n", e->c_str());
+    return 2;
+  }
+  const IdentPlan plan = std::get<IdentPlan>(std::move(made));
+  return with_link(a, [plan](TargetLink& l, auto done) {
+    auto* session = new IdentSession(l, &l);  // deleted with the link
+    QObject::connect(session, &IdentSession::test_started, [](int i, int n, const QString& name) {
+      std::fprintf(stderr, "smc-link: test %s (%d of %d)\n", qPrintable(name), i + 1, n);
+    });
+    QObject::connect(session, &IdentSession::test_finished, [](int, const IdentTestResult& r) {
+      std::printf("test %s: %s, %llu samples -> %s\n", qPrintable(r.name), qPrintable(r.summary.end),
+                  static_cast<unsigned long long>(r.summary.samples), qPrintable(r.dir));
+    });
+    QObject::connect(session, &IdentSession::finished, [plan, done](const QVector<IdentTestResult>& r) {
+      std::printf("recorded %lld tests in %s; fit them with: smc-sim identify %s --out FIT\n",
+                  static_cast<long long>(r.size()), qPrintable(plan.out_dir), qPrintable(plan.out_dir));
+      done(0);
+    });
+    QObject::connect(
+        session, &IdentSession::failed, [done](const QString& why, const QVector<IdentTestResult>& r) {
+          std::fprintf(stderr, "smc-link: identify stopped: %s\n", qPrintable(why));
+          for (const auto& t : r)
+            std::fprintf(stderr, "smc-link: kept %s (%s, %llu samples)\n", qPrintable(t.dir),
+                         qPrintable(t.summary.end), static_cast<unsigned long long>(t.summary.samples));
+          const bool only_missing = !r.isEmpty() && !r.back().summary.complete() &&
+                                    (r.back().summary.end.startsWith(QLatin1String("completed")) ||
+                                     r.back().summary.end.startsWith(QLatin1String("stopped"))) &&
+                                    r.back().summary.recording_error.isEmpty();
+          done(only_missing ? kExitIncomplete : 1);
+        });
+    session->start(plan);
+  });
+}
+
+// `upload-estimates`: the scenario's drive estimates (as its drive resolves them: from the plant when
+// sim.estimates_follow_plant, which smc-sim identify's scenario.json has) written with read-back;
+// TargetLink::apply_params restores every value written when one is refused or reads back otherwise.
+int cmd_upload_estimates(const Args& a) {
+  const auto s = app::resolve_scenario(a.scenario);
+  if (!s) return 2;
+  protocol::ParamSet set;
+  set.drive = model::effective_drive(*s);
+  QVector<ParamAssignment> values;
+  for (const auto& v : table_assignments(set, protocol::ParamTable::drive))
+    if (QString::fromLatin1(protocol::param_spec(v.id)->key).startsWith(QLatin1String("est_")))
+      values.push_back(v);
+  const control::CurrentLoopGains g = control::derive_current_loop(set.drive);
+  return with_link(a, [values, g](TargetLink& l, auto done) {
+    QObject::connect(&l, &TargetLink::upload_finished, [values, g, done](const UploadResult& r) {
+      report_upload(r);
+      if (!r.ok) return done(1);
+      for (const auto& v : values) std::printf("%s = %.9g\n", protocol::param_spec(v.id)->key, v.value);
+      std::printf(
+          "current loop (derived on the target): Kp %.6g V/A, Ki %.6g V/(A s), slip gain Rr^/Lr^ %.6g 1/s\n",
+          static_cast<double>(g.Kp_V_per_A), static_cast<double>(g.Ki_V_per_A_s),
+          static_cast<double>(g.slip_gain_per_s));
+      done(0);
+    });
+    l.apply_params(values);
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -356,13 +436,21 @@ int main(int argc, char** argv) {
   auto* set = cli.add_subcommand("set", "Write parameters (KEY=VALUE), each read back; all or nothing");
   auto* run =
       cli.add_subcommand("run", "Upload a scenario's gains, run it on the target, record the telemetry");
-  for (auto* c : {info, get, set, run}) {
+  auto* identify = cli.add_subcommand(
+      "identify",
+      "Run the identification tests on the target one after the other, each recorded at the loop rate to "
+      "DIR/<test>/recording.csv with DIR/<test>/run.json (the scenario): smc-sim identify DIR fits them");
+  auto* upload = cli.add_subcommand(
+      "upload-estimates",
+      "Write a scenario's drive estimates drive.est_* (e.g. smc-sim identify's FIT/scenario.json) with "
+      "read-back, all or nothing; the target derives the current-loop gains and the slip gain from them");
+  for (auto* c : {info, get, set, run, identify, upload}) {
     c->add_option("endpoint", a.endpoint, "/dev/ttyACM0[@baud][+rtscts] or host:port")->required();
     c->add_option("--connect-timeout", a.connect_timeout_s,
                   "Seconds to wait for the connection and handshake")
         ->capture_default_str()
         ->check(CLI::Range(1, 600));
-    c->add_option("--key-file", a.key_file,
+    c->add_option("--key-file,--key", a.key_file,
                   "Pre-shared key of a target started with --key-file (64-128 hex digits, mode 0600)");
     c->add_option("--handshake-timeout-ms", a.handshake_timeout_ms,
                   "Wait for the target's HELLO this long (default: --connect-timeout)")
@@ -400,6 +488,13 @@ int main(int argc, char** argv) {
   run->add_option("--out", a.out, "Folder for recording.csv")->required();
   run->add_option("--decimation", a.decimation, "Control ticks per telemetry sample");
   run->add_flag("--drive", a.drive, "Also upload the drive parameters (only while idle)");
+  app::add_scenario_options(identify, a.scenario);
+  identify->add_option("--out", a.out, "Folder for one sub-folder per test")->required();
+  identify->add_option("--tests", a.tests, "Which tests, comma-separated, in this order")
+      ->delimiter(',')
+      ->capture_default_str();
+  upload->add_option("scenario", a.scenario.scenario, "Scenario JSON file (or 'paper')")->required();
+  upload->add_option("--set", a.scenario.sets, "Override a parameter of the scenario (repeatable)");
   app::PilArgs pil_args;
   auto* pil = cli.add_subcommand(
       "pil",
@@ -426,5 +521,7 @@ int main(int argc, char** argv) {
   if (*get) return cmd_get(a);
   if (*set) return cmd_set(a);
   if (*pil) return app::run_pil(pil_args);
+  if (*identify) return cmd_identify(a);
+  if (*upload) return cmd_upload_estimates(a);
   return cmd_run(a);
 }
