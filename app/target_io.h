@@ -31,6 +31,9 @@ inline constexpr int kExitIoError = 1;      ///< cannot open / bind, or the seri
 inline constexpr int kExitBadInput = 2;     ///< bad options or scenario
 inline constexpr int kExitClosedAfter = 3;  ///< --close-after-ms: the link was cut on purpose
 
+/// Ticks the virtual target's triggered capture holds (pre + post at most; protocol/capture.h).
+inline constexpr std::size_t kCaptureSamples = 8192;
+
 struct LinkOptions {
   std::string serial_path;  ///< either this ...
   int tcp_port = -1;        ///< ... or this (0: any free port)
@@ -106,6 +109,7 @@ class OutputQueue final : public target::ByteSink {
               std::size_t end_of_run_keep_bytes = SIZE_MAX);
 
   bool write(std::span<const std::uint8_t> frame, bool droppable) override;
+  std::size_t backlog() const override { return size(); }
 
   /// The next bytes to send: the rest of the frame in progress, else the next reply's, else the next
   /// telemetry frame's (up to the ring's wrap). Empty: nothing queued.

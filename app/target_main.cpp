@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "app/scenario_args.h"
 #include "app/target_backend.h"
@@ -242,6 +243,9 @@ int main(int argc, char** argv) {
   // No run without an authenticated session beyond loopback; with a key, never without one.
   config.auth = &key;
   config.auth_required = key.has_key() || !loopback;
+  // The triggered capture's ring: kCaptureSamples ticks of every channel (1.6 s at 5 kHz, 384 KiB).
+  std::vector<float> capture_ring(app::kCaptureSamples * backend.channels().channel_count);
+  config.capture_storage = capture_ring;
   if (!loopback && !key.has_key())
     std::cerr << "smc-target: WARNING: listening on " << link.bind_address
               << ", beyond loopback, without --key-file: anyone who reaches this port can connect.\n"
@@ -261,12 +265,12 @@ int main(int argc, char** argv) {
   const int code = app::run_target_link(link, session, queue, tick_Hz);
   const auto& c = session.counters();
   std::cerr << "smc-target: " << c.runs << " runs, " << c.telemetry_sent << " telemetry frames sent, "
-            << c.telemetry_dropped << " dropped (queue full), " << queue.replies_refused()
-            << " replies refused, " << queue.telemetry_trimmed() << " trimmed at a run's end, "
-            << queue.clients_dropped() << " clients dropped for not reading, " << c.auth_ok
-            << " authentications, " << c.auth_refused << " refused, " << c.unauthenticated
-            << " commands refused unauthenticated, " << session.decoder_counters().crc_errors
-            << " CRC errors in, " << queue.bytes_dropped() << " bytes dropped and " << queue.bytes_corrupted()
-            << " corrupted on purpose" << std::endl;
+            << c.telemetry_dropped << " dropped (queue full), " << c.captures << " captures in "
+            << c.capture_frames << " CAPTURE_DATA frames, " << queue.replies_refused() << " replies refused, "
+            << queue.telemetry_trimmed() << " trimmed at a run's end, " << queue.clients_dropped()
+            << " clients dropped for not reading, " << c.auth_ok << " authentications, " << c.auth_refused
+            << " refused, " << c.unauthenticated << " commands refused unauthenticated, "
+            << session.decoder_counters().crc_errors << " CRC errors in, " << queue.bytes_dropped()
+            << " bytes dropped and " << queue.bytes_corrupted() << " corrupted on purpose" << std::endl;
   return code;
 }

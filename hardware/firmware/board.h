@@ -52,6 +52,8 @@ std::uint32_t cycles() noexcept;
 std::size_t uart_write(std::span<const std::uint8_t> bytes) noexcept;
 /// Main loop only. Room in the TX ring [bytes].
 std::size_t uart_tx_free() noexcept;
+/// Main loop only. Bytes in the TX ring not yet handed to the UART (the session's backlog).
+std::size_t uart_tx_pending() noexcept;
 /// Main loop only. Moves up to out.size() received bytes out of the RX ring (filled by the RX
 /// interrupt); returns the count.
 std::size_t uart_read(std::span<std::uint8_t> out) noexcept;

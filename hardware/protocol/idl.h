@@ -17,6 +17,7 @@
 
 #include "control/controller_params.h"
 #include "hardware/protocol/auth.h"
+#include "hardware/protocol/capture.h"
 #include "hardware/protocol/message_list.h"
 #include "hardware/protocol/messages.h"
 #include "hardware/protocol/params.h"
@@ -114,6 +115,11 @@ SMC_ENUM_INFO(FaultCode, "none", "heartbeat_timeout", "overcurrent", "overspeed"
 SMC_ENUM_INFO(CommandResult, "ok", "invalid_value", "busy", "faulted", "not_ready", "unknown_message",
               "malformed", "unauthenticated");
 SMC_ENUM_INFO(AuthVerdict, "ok", "refused", "no_challenge", "no_key");
+SMC_ENUM_INFO(CaptureEdge, "rising", "falling", "either");
+SMC_ENUM_INFO(CaptureMode, "single", "normal", "auto");
+SMC_ENUM_INFO(CaptureAction, "disarm", "force", "query");
+SMC_ENUM_INFO(CaptureState, "idle", "armed", "triggered", "transferring");
+SMC_ENUM_INFO(CaptureCause, "none", "level", "forced", "timeout");
 #undef SMC_ENUM_INFO
 template <>
 struct EnumInfo<control::ControllerKind> {
@@ -127,6 +133,13 @@ static_assert(EnumInfo<RunMode>::count == kRunModeCount);
 static_assert(EnumInfo<FaultCode>::count == kFaultCodeCount);
 static_assert(EnumInfo<CommandResult>::count == kCommandResultCount);
 static_assert(EnumInfo<AuthVerdict>::count == kAuthVerdictCount);
+static_assert(EnumInfo<CaptureEdge>::count == kCaptureEdgeCount);
+static_assert(EnumInfo<CaptureMode>::count == kCaptureModeCount);
+static_assert(EnumInfo<CaptureAction>::count == kCaptureActionCount);
+static_assert(EnumInfo<CaptureState>::count == kCaptureStateCount);
+static_assert(EnumInfo<CaptureCause>::count == kCaptureCauseCount);
+static_assert(static_cast<std::size_t>(CaptureCause::timeout) + 1 == kCaptureCauseCount);
+static_assert(static_cast<std::size_t>(CaptureState::transferring) + 1 == kCaptureStateCount);
 static_assert(static_cast<std::size_t>(FaultCode::run_length) + 1 == EnumInfo<FaultCode>::count);
 static_assert(static_cast<std::size_t>(CommandResult::unauthenticated) + 1 == EnumInfo<CommandResult>::count);
 static_assert(static_cast<std::size_t>(TargetState::faulted) + 1 == EnumInfo<TargetState>::count);
@@ -330,6 +343,59 @@ struct Layout<PilCommand> {
                                             field("flags", &PilCommand::flags)};
   static constexpr const char* tail = "";
   static constexpr const char* rule = "flags: bits 0..3 only (below)";
+};
+
+template <>
+struct Layout<CaptureArm> {
+  static constexpr auto fields = std::tuple{field("channel", &CaptureArm::channel),
+                                            field("level", &CaptureArm::level, "the channel's"),
+                                            field("edge", &CaptureArm::edge),
+                                            field("mode", &CaptureArm::mode),
+                                            field("pre_samples", &CaptureArm::pre_samples, "samples"),
+                                            field("post_samples", &CaptureArm::post_samples, "samples"),
+                                            field("auto_ticks", &CaptureArm::auto_ticks, "ticks")};
+  static constexpr const char* tail = "";
+  static constexpr const char* rule = "post_samples ≥ 1; mode auto: auto_ticks ≥ 1; level finite";
+};
+template <>
+struct Layout<CaptureCommand> {
+  static constexpr auto fields = std::tuple{field("action", &CaptureCommand::action)};
+  static constexpr const char* tail = "";
+  static constexpr const char* rule = "";
+};
+template <>
+struct Layout<CaptureStatus> {
+  static constexpr auto fields =
+      std::tuple{field("answers", &CaptureStatus::answers),
+                 field("result", &CaptureStatus::result),
+                 field("state", &CaptureStatus::state),
+                 field("mode", &CaptureStatus::mode),
+                 field("edge", &CaptureStatus::edge),
+                 field("channel", &CaptureStatus::channel),
+                 field("level", &CaptureStatus::level, "the channel's"),
+                 field("capture", &CaptureStatus::capture),
+                 field("capacity_samples", &CaptureStatus::capacity_samples, "samples"),
+                 field("pre_samples", &CaptureStatus::pre_samples, "samples"),
+                 field("post_samples", &CaptureStatus::post_samples, "samples"),
+                 field("trigger_tick", &CaptureStatus::trigger_tick, "ticks"),
+                 field("cause", &CaptureStatus::cause),
+                 field("sent_samples", &CaptureStatus::sent_samples, "samples")};
+  static constexpr const char* tail = "";
+  static constexpr const char* rule = "answers: the type answered, 0 unsolicited";
+};
+template <>
+struct Layout<CaptureData> {
+  static constexpr auto fields = std::tuple{field("capture", &CaptureData::capture),
+                                            field("trigger_tick", &CaptureData::trigger_tick, "ticks"),
+                                            field("pre_samples", &CaptureData::pre_samples, "samples"),
+                                            field("total_samples", &CaptureData::total_samples, "samples"),
+                                            field("offset", &CaptureData::offset, "samples"),
+                                            field("cause", &CaptureData::cause),
+                                            field("channels", &CaptureData::channel_count),
+                                            field("samples", &CaptureData::sample_count)};
+  static constexpr const char* tail = "channels × samples f32, sample-major";
+  static constexpr const char* rule =
+      "channels 1..32; samples ≥ 1; channels × samples ≤ 250; pre < total; offset + samples ≤ total";
 };
 
 // ---- The field codec ------------------------------------------------------------------------------

@@ -23,9 +23,13 @@
   X(0x24, pil_sensors, PilSensors, "PIL_SENSORS", host, "PIL_COMMAND")                           \
   X(0x25, get_stats, GetStats, "GET_STATS", host, "STATS")                                       \
   X(0x26, clear_fault, ClearFault, "CLEAR_FAULT", host, "STATUS")                                \
+  X(0x27, capture_arm, CaptureArm, "CAPTURE_ARM", host, "CAPTURE_STATUS")                        \
+  X(0x28, capture_command, CaptureCommand, "CAPTURE_COMMAND", host, "CAPTURE_STATUS")            \
   X(0x30, status, Status, "STATUS", target, "")                                                  \
   X(0x31, stats, TargetStats, "STATS", target, "")                                               \
   X(0x32, run_end, RunEnd, "RUN_END", target, "")                                                \
+  X(0x33, capture_status, CaptureStatus, "CAPTURE_STATUS", target, "")                           \
   X(0x40, telemetry_header, TelemetryHeader, "TELEMETRY_HEADER", target, "")                     \
   X(0x41, telemetry, Telemetry, "TELEMETRY", target, "")                                         \
-  X(0x42, pil_command, PilCommand, "PIL_COMMAND", target, "")
+  X(0x42, pil_command, PilCommand, "PIL_COMMAND", target, "")                                    \
+  X(0x43, capture_data, CaptureData, "CAPTURE_DATA", target, "")

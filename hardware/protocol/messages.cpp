@@ -137,6 +137,32 @@ bool operator==(const Telemetry& a, const Telemetry& b) noexcept {
   return true;
 }
 
+bool operator==(const CaptureData& a, const CaptureData& b) noexcept {
+  if (a.capture != b.capture || a.trigger_tick != b.trigger_tick || a.pre_samples != b.pre_samples ||
+      a.total_samples != b.total_samples || a.offset != b.offset || a.cause != b.cause ||
+      a.channel_count != b.channel_count || a.sample_count != b.sample_count)
+    return false;
+  const std::size_t n = std::size_t{a.channel_count} * a.sample_count;
+  if (n > kMaxCaptureDataValues) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::bit_cast<std::uint32_t>(a.values[i]) != std::bit_cast<std::uint32_t>(b.values[i])) return false;
+  return true;
+}
+
+const char* describe(CaptureState state) noexcept {
+  switch (state) {
+    case CaptureState::idle:
+      return "idle";
+    case CaptureState::armed:
+      return "armed";
+    case CaptureState::triggered:
+      return "triggered";
+    case CaptureState::transferring:
+      return "transferring";
+  }
+  return "?";
+}
+
 // ---- The codecs: each message's Layout<M>::fields (idl.h) in order; what a Layout's `rule` refuses
 // beyond the field types is valid() below; the variable tails are the write_message / read_message
 // overloads further down.
@@ -151,6 +177,10 @@ bool valid(const StartRun& m) noexcept {
 }
 bool valid(const PilCommand& m) noexcept {
   return (m.flags & ~kPilFlagsMask) == 0;
+}
+bool valid(const CaptureArm& m) noexcept {
+  return m.post_samples >= 1 && std::isfinite(m.level) &&
+         (m.mode != CaptureMode::automatic || m.auto_ticks >= 1);
 }
 bool valid(const AuthChallenge& m) noexcept {
   return (m.flags & ~kAuthFlagsMask) == 0;
@@ -243,6 +273,33 @@ void read_message(Reader& r, Telemetry& m) noexcept {
     r.fail();
     return;
   }
+  for (std::size_t i = 0; i < n; ++i) m.values[i] = r.f32();
+}
+
+// CAPTURE_DATA: the fixed fields, then channels x samples f32, sample-major.
+bool valid_shape(const CaptureData& m) noexcept {
+  const std::size_t n = std::size_t{m.channel_count} * m.sample_count;
+  return m.channel_count >= 1 && m.channel_count <= kMaxChannels && m.sample_count >= 1 &&
+         n <= kMaxCaptureDataValues && m.pre_samples < m.total_samples &&
+         std::size_t{m.offset} + m.sample_count <= m.total_samples;
+}
+void write_message(Writer& w, const CaptureData& m) noexcept {
+  if (!valid_shape(m)) {
+    w.fail();
+    return;
+  }
+  codec::write_fields(w, m);
+  const std::size_t n = std::size_t{m.channel_count} * m.sample_count;
+  for (std::size_t i = 0; i < n; ++i) w.f32(m.values[i]);
+}
+void read_message(Reader& r, CaptureData& m) noexcept {
+  codec::read_fields(r, m);
+  if (!r.ok() || !valid_shape(m) || r.remaining() != 4 * std::size_t{m.channel_count} * m.sample_count) {
+    m.channel_count = m.sample_count = 0;
+    r.fail();
+    return;
+  }
+  const std::size_t n = std::size_t{m.channel_count} * m.sample_count;
   for (std::size_t i = 0; i < n; ++i) m.values[i] = r.f32();
 }
 

@@ -41,7 +41,8 @@ TargetSession::TargetSession(const TargetConfig& config, TargetBackend& backend,
       sink_(sink),
       decoder_(config.frame_timeout_us),
       params_(initial),
-      kind_(initial_kind) {
+      kind_(initial_kind),
+      capture_(config.capture_storage) {
   hello_.role = protocol::Role::target;
   hello_.schema_hash = protocol::schema_hash();
   hello_.tick_Hz = config_.tick_Hz;
@@ -210,6 +211,36 @@ void TargetSession::command(const protocol::GetStats&) noexcept {
   send(st);
 }
 
+void TargetSession::command(const protocol::CaptureArm& m) noexcept {
+  if (!gate(MsgType::capture_arm, true)) return;
+  send_capture_status(type_byte(MsgType::capture_arm), capture_.arm(m, backend_.channels()));
+}
+
+void TargetSession::command(const protocol::CaptureCommand& m) noexcept {
+  if (!gate(MsgType::capture_command, true)) return;
+  send_capture_status(type_byte(MsgType::capture_command), capture_.command(m.action));
+}
+
+void TargetSession::send_capture_status(std::uint8_t answers, CommandResult result) noexcept {
+  protocol::CaptureStatus s;
+  capture_.status(s);
+  s.answers = answers;
+  s.result = result;
+  s.capacity_samples = static_cast<std::uint16_t>(capture_.capacity(backend_.channels().channel_count));
+  if (s.state == protocol::CaptureState::transferring && answers == 0) ++counters_.captures;
+  send(s);
+}
+
+void TargetSession::transfer_capture() noexcept {
+  if (capture_.state() != protocol::CaptureState::transferring || sink_.backlog() > kCaptureBacklogBytes)
+    return;
+  if (!capture_.next_frame(capture_frame_)) return;
+  // Droppable: a sink with no room refuses it whole, and the same frame is offered on a later tick.
+  if (!send(capture_frame_, true)) return;
+  ++counters_.capture_frames;
+  if (capture_.frame_sent()) send_capture_status(0, CommandResult::ok);  // done: idle or armed again
+}
+
 void TargetSession::on_hello(const protocol::Hello& theirs) noexcept {
   // Always answered, so a mismatched host learns why; only a matching HELLO unlocks commands.
   handshaken_ = protocol::check_hello(hello_, theirs) == protocol::HandshakeResult::ok;
@@ -346,6 +377,7 @@ CommandResult TargetSession::on_start(const protocol::StartRun& m) noexcept {
   batch_.decimation = m.decimation;
   batch_.sample_count = 0;
   ++counters_.runs;
+  capture_.on_run_start();
   return CommandResult::ok;
 }
 
@@ -383,10 +415,12 @@ void TargetSession::end_run(FaultCode fault) noexcept {
   run_end_.fault = fault_;
   send(run_end_);
   run_end_repeats_left_ = protocol::kRunEndRepeats;
+  if (capture_.on_run_end()) send_capture_status(0, CommandResult::ok);  // complete, shorter
 }
 
 void TargetSession::on_tick(std::uint64_t /*now_us*/) noexcept {
   const std::uint64_t this_tick = tick_++;
+  transfer_capture();  // idle or not: a capture outlives its run
   if (state_ != TargetState::running) return;
   if (mode_ == protocol::RunMode::pil) {  // the host's PIL_SENSORS tick the drive, not the clock
     if (gains_staged_ && backend_.post_gains(params_.gains)) gains_staged_ = false;
@@ -401,6 +435,8 @@ void TargetSession::on_tick(std::uint64_t /*now_us*/) noexcept {
   const std::size_t channels = batch_.channel_count;
   FaultCode fault = FaultCode::none;
   const bool more = backend_.tick(std::span<float>(values_.data(), channels), fault);
+  if (capture_.on_sample(std::span<const float>(values_.data(), channels), this_tick))
+    send_capture_status(0, CommandResult::ok);  // triggered, or complete
   if (run_ticks_ % decimation_ == 0) {
     if (batch_.sample_count == 0) batch_.tick = this_tick;
     last_sample_tick_ = this_tick;
@@ -448,6 +484,7 @@ void TargetSession::on_link_lost() noexcept {
   authenticated_ = false;
   challenge_live_ = false;
   run_end_repeats_left_ = 0;
+  capture_.reset();
   decoder_.reset();
 }
 

@@ -15,7 +15,9 @@
 //          them at its next tick boundary), controller and reference selection, runs with decimated, batched
 //          telemetry, STOP, faults. The heartbeat watchdog and its torque ramp are the drive's
 //          (control::DriveSupervisor): the session feeds it on every HEARTBEAT and ends the run when the
-//          drive reports heartbeat_timeout.
+//          drive reports heartbeat_timeout. Triggered capture (capture.h): every tick of an own-plant
+//          run goes to the capture; a complete capture is sent as CAPTURE_DATA, at most one frame a
+//          tick and only while the sink's backlog is at most kCaptureBacklogBytes (TELEMETRY first).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -27,6 +29,7 @@
 #include "hardware/protocol/frame.h"
 #include "hardware/protocol/messages.h"
 #include "hardware/protocol/params.h"
+#include "hardware/target/capture.h"
 
 namespace smc::target {
 
@@ -38,6 +41,9 @@ class ByteSink {
   /// taken; a sink whose memory is bounded may refuse one when full (whole, return false), and the
   /// session counts it (replies_refused) - a host that does not read its replies loses some.
   virtual bool write(std::span<const std::uint8_t> frame, bool droppable) = 0;
+  /// Bytes queued and not yet on the wire (a sink that cannot tell: 0). The session sends capture
+  /// data only while this is small, so a capture never delays telemetry or replies by much.
+  virtual std::size_t backlog() const { return 0; }
 
  protected:
   ~ByteSink() = default;  // never deleted through this interface (no heap on a target)
@@ -99,7 +105,14 @@ struct TargetConfig {
   /// the host's frames are at most 99 bytes (9 ms at 115,200 baud), and a truncated one must not
   /// hold the heartbeats behind it past the watchdog (50 + one heartbeat period < 200 ms).
   std::uint64_t frame_timeout_us = 50000;
+  /// The triggered capture's ring (capture.h), owned by the caller: capacity() = size / channels
+  /// samples. Empty: this target has no capture (CAPTURE_ARM answered invalid_value).
+  std::span<float> capture_storage{};
 };
+
+/// A CAPTURE_DATA frame goes out only while the sink holds at most this many bytes (one largest
+/// frame): the capture takes the link's spare time, telemetry and replies never wait behind it.
+inline constexpr std::size_t kCaptureBacklogBytes = protocol::kMaxFrameSize;
 
 /// Counters of the session (the decoder's are in decoder_counters()).
 struct SessionCounters {
@@ -118,6 +131,8 @@ struct SessionCounters {
   std::uint64_t auth_refused = 0;       ///< AUTH_RESPONSEs refused (wrong MAC, no challenge, no key)
   std::uint64_t unauthenticated = 0;    ///< commands refused with STATUS unauthenticated
   std::uint64_t run_end_repeats = 0;    ///< RUN_END copies sent after HEARTBEAT echoes
+  std::uint64_t captures = 0;           ///< captures completed (their transfer began)
+  std::uint64_t capture_frames = 0;     ///< CAPTURE_DATA frames taken by the sink
 };
 
 class TargetSession {
@@ -155,6 +170,7 @@ class TargetSession {
   const protocol::DecoderCounters& decoder_counters() const noexcept { return decoder_.counters(); }
   const SessionCounters& counters() const noexcept { return counters_; }
   const TargetConfig& config() const noexcept { return config_; }
+  const Capture& capture() const noexcept { return capture_; }
 
  private:
   void handle(const protocol::Frame& frame) noexcept;
@@ -173,6 +189,11 @@ class TargetSession {
   void command(const protocol::AuthResponse& m) noexcept;
   void command(const protocol::PilSensors& m) noexcept;
   void command(const protocol::GetStats& m) noexcept;
+  void command(const protocol::CaptureArm& m) noexcept;
+  void command(const protocol::CaptureCommand& m) noexcept;
+  void send_capture_status(std::uint8_t answers, protocol::CommandResult result) noexcept;
+  /// Sends the next CAPTURE_DATA if one is due and the sink has room for it (once per tick).
+  void transfer_capture() noexcept;
   void on_hello(const protocol::Hello& theirs) noexcept;
   void on_auth_response(const protocol::AuthResponse& m) noexcept;
   bool has_key() const noexcept { return config_.auth != nullptr && config_.auth->has_key(); }
@@ -223,6 +244,8 @@ class TargetSession {
   std::array<float, protocol::kMaxChannels> values_{};
   protocol::Telemetry batch_{};
   SessionCounters counters_;
+  Capture capture_;
+  protocol::CaptureData capture_frame_{};
   std::array<std::uint8_t, protocol::kMaxFrameSize> out_{};
 };
 

@@ -3,5 +3,6 @@
 include(${CMAKE_CURRENT_LIST_DIR}/../../cmake/smc_sources.cmake)
 smc_source_list(SMC_TARGET_CORE
   TARGET
+    capture.cpp
     session.cpp
 )

@@ -42,7 +42,15 @@ constexpr control::DriveParams kDriveDefaults{};  // (GCC 12 does not fold Drive
 static_assert(kDriveDefaults.f_current_Hz == control::real_t(kControlHz));
 static_assert(kDriveDefaults.position_divider == control::real_t(kPositionDivider));
 
-constexpr target::TargetConfig kConfig{SMC_FIRMWARE_ID, kTickHz, 200000, kTickHz / 100};
+// The triggered capture's ring: kCaptureSamples ticks (205 ms at 5 kHz) of the 12 channels, 48 KiB.
+constexpr std::size_t kCaptureSamples = 1024;
+float g_capture[kCaptureSamples * fw::kTelemetryChannelCount];
+
+constexpr target::TargetConfig kConfig{.firmware_id = SMC_FIRMWARE_ID,
+                                       .tick_Hz = kTickHz,
+                                       .watchdog_us = 200000,
+                                       .ramp_ticks = kTickHz / 100,
+                                       .capture_storage = std::span<float>(g_capture)};
 static_assert(sizeof(SMC_FIRMWARE_ID) - 1 <= protocol::kFirmwareIdMax);
 
 fw::DriveBackend g_backend(kControlHz, kPositionDivider);

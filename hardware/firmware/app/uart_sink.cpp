@@ -24,4 +24,8 @@ bool UartSink::write(std::span<const std::uint8_t> frame, bool droppable) noexce
   return true;
 }
 
+std::size_t UartSink::backlog() const noexcept {
+  return board::uart_tx_pending();
+}
+
 }  // namespace smc::fw

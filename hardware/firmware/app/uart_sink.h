@@ -12,6 +12,7 @@ namespace smc::fw {
 class UartSink final : public target::ByteSink {
  public:
   bool write(std::span<const std::uint8_t> frame, bool droppable) noexcept override;
+  std::size_t backlog() const noexcept override;
 
   std::uint32_t telemetry_dropped() const noexcept { return telemetry_dropped_; }
   std::uint32_t waits() const noexcept { return waits_; }  ///< times a frame had to wait for room

@@ -87,6 +87,10 @@ std::size_t uart_tx_free() noexcept {
   return g_tx.free();
 }
 
+std::size_t uart_tx_pending() noexcept {
+  return g_tx.size();
+}
+
 std::size_t uart_read(std::span<std::uint8_t> out) noexcept {
   return g_rx.pop(out);
 }
