@@ -7,11 +7,15 @@
 //   smc-link set ENDPOINT KEY=VALUE...           write with read-back (all or nothing)
 //   smc-link run ENDPOINT [SCENARIO] [--controller ..] [--set ..] --out DIR
 //                                                upload the scenario's gains, run, record DIR/recording.csv
+//   smc-link capture ENDPOINT [SCENARIO] --channel NAME --level X [--edge rising] --pre N --post M
+//                [--mode single] --out DIR      the same run with the target's triggered capture armed:
+//                                                DIR/capture.csv, every tick around the trigger, t = 0 at it
 //   smc-link pil ENDPOINT [SCENARIO | --paper] [--duration S] [--out DIR]
 //                                                processor-in-the-loop runs compared with the host simulation
 // ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Link timeouts: --silence-timeout-ms, ...
 // (LinkOptions). Exit codes: 0 done, 1 link/target failure, 2 usage, 3 a run ended with samples missing (or
-// its end not confirmed by the target); `run` writes DIR/run.json, the run's report, in every case but usage.
+// its end not confirmed by the target, or a capture with samples missing), 4 (capture) no capture: no
+// trigger during the run; `run` writes DIR/run.json, the run's report, in every case but usage.
 #include <CLI/CLI.hpp>
 #include <QCoreApplication>
 #include <QDir>
@@ -24,6 +28,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "app/link_capture.h"
 #include "app/link_pil.h"
 #include "app/scenario_args.h"
 #include "hardware/protocol/params.h"
@@ -48,6 +53,8 @@ struct Args {
   LinkOptions link;               ///< the timeouts below; connect/handshake from connect_timeout_s
   int handshake_timeout_ms = -1;  ///< -1: connect_timeout_s
   bool reconnect = false;
+  bool capture = false;  ///< `capture`: the run with a triggered capture armed
+  CaptureRequest trigger;
 };
 
 // Exit code of a run that ended but whose samples are not all accounted for.
@@ -289,11 +296,23 @@ int cmd_run(const Args& a) {
   req.decimation = static_cast<std::uint16_t>(a.decimation);
   req.recording_path = QString::fromStdString(a.out) + QStringLiteral("/recording.csv");
   const QString out_dir = QString::fromStdString(a.out);
-  return with_link(a, [values, req, out_dir](TargetLink& l, auto done) {
-    QObject::connect(&l, &TargetLink::upload_finished, [&l, req, done](const UploadResult& r) {
+  const bool capture = a.capture;
+  const CaptureRequest trigger = a.trigger;
+  return with_link(a, [values, req, out_dir, capture, trigger](TargetLink& l, auto done_link) {
+    // With a capture: armed before the run starts, and the end waits for the captures still coming.
+    auto cap = std::make_shared<app::CaptureRun>();
+    if (capture) cap->connect(l, out_dir, trigger, [&l, req] { l.start_run(req); }, done_link);
+    const auto done = [cap, capture, done_link](int code) {
+      if (capture && cap->armed() && code != 1) return cap->run_ended(code);
+      done_link(code);
+    };
+    QObject::connect(&l, &TargetLink::upload_finished, [&l, req, done, capture, trigger](const UploadResult& r) {
       report_upload(r);
       if (!r.ok) return done(1);
-      l.start_run(req);
+      if (capture)
+        l.arm_capture(trigger);  // the run starts once the target took it (CaptureRun)
+      else
+        l.start_run(req);
     });
     QObject::connect(&l, &TargetLink::command_failed, [done](const QString& why) {
       std::fprintf(stderr, "smc-link: %s\n", qPrintable(why));
@@ -356,7 +375,11 @@ int main(int argc, char** argv) {
   auto* set = cli.add_subcommand("set", "Write parameters (KEY=VALUE), each read back; all or nothing");
   auto* run =
       cli.add_subcommand("run", "Upload a scenario's gains, run it on the target, record the telemetry");
-  for (auto* c : {info, get, set, run}) {
+  auto* capture = cli.add_subcommand(
+      "capture",
+      "Run a scenario as `run` does, with the target's triggered capture armed: every control tick "
+      "around the trigger (not decimated) to DIR/capture.csv, t = 0 at the trigger");
+  for (auto* c : {info, get, set, run, capture}) {
     c->add_option("endpoint", a.endpoint, "/dev/ttyACM0[@baud][+rtscts] or host:port")->required();
     c->add_option("--connect-timeout", a.connect_timeout_s,
                   "Seconds to wait for the connection and handshake")
@@ -400,6 +423,32 @@ int main(int argc, char** argv) {
   run->add_option("--out", a.out, "Folder for recording.csv")->required();
   run->add_option("--decimation", a.decimation, "Control ticks per telemetry sample");
   run->add_flag("--drive", a.drive, "Also upload the drive parameters (only while idle)");
+  app::add_scenario_options(capture, a.scenario);
+  capture->add_option("--out", a.out, "Folder for capture.csv (capture-N.csv in modes normal and auto), "
+                                      "recording.csv and run.json")
+      ->required();
+  capture->add_option("--decimation", a.decimation, "Control ticks per telemetry sample (not the capture's)");
+  capture->add_flag("--drive", a.drive, "Also upload the drive parameters");
+  std::string trigger_channel, edge = "rising", mode = "single";
+  capture->add_option("--channel", trigger_channel, "The trigger channel (smc-link info lists them)")->required();
+  capture->add_option("--level", a.trigger.level, "Trigger level, in the channel's unit")->required();
+  capture->add_option("--edge", edge, "rising, falling or either")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"rising", "falling", "either"}));
+  capture->add_option("--pre", a.trigger.pre_samples, "Samples before the trigger sample")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65534));
+  capture->add_option("--post", a.trigger.post_samples, "Samples from the trigger sample on (>= 1)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 65535));
+  capture->add_option("--mode", mode,
+                      "single (one capture), normal (re-armed after each), auto (normal, and forced after "
+                      "--auto-ticks without a trigger)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"single", "normal", "auto"}));
+  capture->add_option("--auto-ticks", a.trigger.auto_ticks,
+                      "Mode auto: ticks armed without a trigger before a capture is forced")
+      ->check(CLI::Range(1u, 0xFFFFFFFFu));
   app::PilArgs pil_args;
   auto* pil = cli.add_subcommand(
       "pil",
@@ -426,5 +475,17 @@ int main(int argc, char** argv) {
   if (*get) return cmd_get(a);
   if (*set) return cmd_set(a);
   if (*pil) return app::run_pil(pil_args);
+  if (*capture) {
+    a.capture = true;
+    a.trigger.channel = QString::fromStdString(trigger_channel);
+    a.trigger.edge = edge == "falling" ? protocol::CaptureEdge::falling
+                     : edge == "either" ? protocol::CaptureEdge::either
+                                        : protocol::CaptureEdge::rising;
+    a.trigger.mode = mode == "normal" ? protocol::CaptureMode::normal
+                     : mode == "auto" ? protocol::CaptureMode::automatic
+                                      : protocol::CaptureMode::single;
+    if (a.trigger.mode == protocol::CaptureMode::automatic && a.trigger.auto_ticks == 0)
+      a.trigger.auto_ticks = 5000;  // a second at 5 kHz
+  }
   return cmd_run(a);
 }

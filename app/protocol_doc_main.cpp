@@ -153,6 +153,11 @@ std::string enums_section() {
   o << "| `FaultCode` | " << enum_values<FaultCode>() << " |\n";
   o << "| `CommandResult` | " << enum_values<CommandResult>() << " |\n";
   o << "| `AuthVerdict` | " << enum_values<AuthVerdict>() << " |\n";
+  o << "| `CaptureEdge` | " << enum_values<CaptureEdge>() << " |\n";
+  o << "| `CaptureMode` | " << enum_values<CaptureMode>() << " |\n";
+  o << "| `CaptureAction` | " << enum_values<CaptureAction>() << " |\n";
+  o << "| `CaptureState` | " << enum_values<CaptureState>() << " |\n";
+  o << "| `CaptureCause` | " << enum_values<CaptureCause>() << " |\n";
   return o.str();
 }
 

@@ -9,6 +9,8 @@ add_library(smc_hardware STATIC
   target_link_ops.cpp
   target_link_auth.cpp
   target_link_runs.cpp
+  target_link_capture.cpp
+  target_capture.cpp
   target_stats.cpp
   link_thread.cpp
 )

@@ -51,6 +51,10 @@ void register_types() {
     qRegisterMetaType<RunSummary>();
     qRegisterMetaType<Status>();
     qRegisterMetaType<TargetStats>();
+    qRegisterMetaType<CaptureStatus>();
+    qRegisterMetaType<CaptureAction>();
+    qRegisterMetaType<CaptureRequest>();
+    qRegisterMetaType<CaptureResult>();
     return true;
   }();
   (void)once;
@@ -155,6 +159,7 @@ void TargetLink::go_down(const QString& reason) {
   decoder_.reset();
   if (run_active_) finish_run(QStringLiteral("link lost: %1").arg(reason));
   if (op_ != Op::none) fail_op(QStringLiteral("link lost: %1").arg(reason));
+  end_capture(QStringLiteral("link lost: %1").arg(reason));
   outstanding_.reset();
   hb_in_flight_.clear();
   reset_stats();
@@ -245,6 +250,8 @@ void TargetLink::on_frame(const Frame& frame) {
       deliver(rx_header_->telemetry);  // the two large ones decode into buffers allocated once
     } else if constexpr (std::is_same_v<M, TelemetryHeader>) {
       deliver(rx_header_->header);
+    } else if constexpr (std::is_same_v<M, CaptureData>) {
+      deliver(rx_header_->capture);
     } else {
       M m;
       deliver(m);
@@ -360,6 +367,7 @@ void TargetLink::on_tick() {
   recorder_.flush_if_due(now);
   if (state_ != LinkState::disconnected && state_ != LinkState::connecting) {
     check_run_end_deadline(now);
+    check_capture(now);
   }
   switch (state_) {
     case LinkState::disconnected:

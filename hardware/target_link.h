@@ -30,6 +30,13 @@
 // stats_unavailable() says so; one that stays silent gets stats_unavailable() after a few polls (and
 // is still asked: an answer resumes stats_received()).
 //
+// Triggered capture (target_capture.h, target_link_capture.cpp): arm_capture / capture_command go
+// beside the request queue, like GET_STATS (their answer, CAPTURE_STATUS, has a type of its own),
+// retried after request_timeout_ms up to request_retries times; every CAPTURE_STATUS is emitted as
+// capture_status(); the CAPTURE_DATA frames of a capture are put together and emitted as
+// capture_received() once all came, or when the target's transfer is over (a later CAPTURE_STATUS)
+// and run_end_timeout_ms passed without the rest, or at a link loss - then with the missing ones marked.
+//
 // Parameter upload (apply_params): optional local validation against the same tables (nothing
 // sent if a value is out of range), then every current value is read, every new value written and
 // its read-back compared; on a refusal or mismatch the values already written are restored, so
@@ -51,6 +58,7 @@
 #include "hardware/protocol/frame.h"
 #include "hardware/protocol/messages.h"
 #include "hardware/protocol/sequence.h"
+#include "hardware/target_capture.h"
 #include "hardware/telemetry_recorder.h"
 
 namespace smc::hardware {
@@ -208,6 +216,11 @@ class TargetLink : public QObject {
   /// Tests: stop sending heartbeats (the target's watchdog must then act).
   void set_heartbeats_enabled(bool enabled) { heartbeats_enabled_ = enabled; }
   void request_inspector_dump() { emit inspector_dump_ready(inspector_.hex_dump()); }
+  /// Arms the target's capture (CAPTURE_ARM); refused here (capture_failed) when the channel is not
+  /// the target's or a count is out of range.
+  void arm_capture(const smc::hardware::CaptureRequest& request);
+  /// CAPTURE_COMMAND: disarm, force or query.
+  void capture_command(smc::protocol::CaptureAction action);
 
  signals:
   void state_changed(smc::hardware::LinkState state, const QString& reason);
@@ -226,6 +239,12 @@ class TargetLink : public QObject {
   void stats_unavailable(const QString& why);
   void command_failed(const QString& message);
   void inspector_dump_ready(const QString& text);
+  /// Every CAPTURE_STATUS (answers and unsolicited changes of state).
+  void capture_status(const smc::protocol::CaptureStatus& status);
+  /// A capture arrived (complete, or with the samples that did not marked: CaptureResult::received).
+  void capture_received(const smc::hardware::CaptureResult& capture);
+  /// CAPTURE_ARM / CAPTURE_COMMAND refused (by the host's check or the target) or unanswered.
+  void capture_failed(const QString& why);
 
  private:
   struct Upload;
@@ -260,6 +279,13 @@ class TargetLink : public QObject {
   void on_message(const protocol::TargetStats& st);
   void on_stats_refused(const protocol::Status& st);
   void on_message(const protocol::RunEnd& e);
+  void on_message(const protocol::CaptureStatus& st);
+  void on_message(const protocol::CaptureData& d);
+  void on_capture_refused(const protocol::Status& st);
+  void send_capture(const QByteArray& frame, std::uint8_t type);
+  void check_capture(qint64 now_ms);
+  void deliver_capture(const CaptureResult& c);
+  void end_capture(const QString& why);  ///< the link is gone: hand back what came, forget the request
   void end_of_run_seen(const QString& end, LinkState next);
   void check_run_end_deadline(qint64 now_ms);
   std::uint32_t frame_samples() const;  ///< samples per TELEMETRY frame of the run requested
@@ -335,6 +361,19 @@ class TargetLink : public QObject {
   LinkState run_end_next_ = LinkState::ready;
   std::uint32_t last_run_end_ = 0;    ///< run number of the last RUN_END taken (repeats ignored)
   std::uint64_t run_tick_floor_ = 0;  ///< SET_REFERENCE's answer tick: the run starts at or after it
+
+  // Triggered capture.
+  struct CapturePending {
+    QByteArray frame;
+    std::uint8_t type = 0;
+    int attempts = 0;
+    qint64 since_ms = 0;
+  };
+  std::optional<CapturePending> capture_pending_;
+  CaptureAssembler capture_asm_;
+  qint64 capture_deadline_ms_ = -1;  ///< the transfer is over: what has not come by then is missing
+  QString capture_trigger_;          ///< "theta_ref rising 0.5 (single)" of the last CAPTURE_STATUS
+  int capture_capacity_ = 0;         ///< the target's, from its last CAPTURE_STATUS (0: not known)
 };
 
 }  // namespace smc::hardware
@@ -350,3 +389,7 @@ Q_DECLARE_METATYPE(smc::hardware::RunRequest)
 Q_DECLARE_METATYPE(smc::hardware::RunSummary)
 Q_DECLARE_METATYPE(smc::protocol::Status)
 Q_DECLARE_METATYPE(smc::protocol::TargetStats)
+Q_DECLARE_METATYPE(smc::protocol::CaptureStatus)
+Q_DECLARE_METATYPE(smc::protocol::CaptureAction)
+Q_DECLARE_METATYPE(smc::hardware::CaptureRequest)
+Q_DECLARE_METATYPE(smc::hardware::CaptureResult)

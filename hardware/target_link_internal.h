@@ -10,6 +10,7 @@ namespace smc::hardware {
 struct TargetLink::RxBuffers {
   protocol::TelemetryHeader header;
   protocol::Telemetry telemetry;
+  protocol::CaptureData capture;
 };
 
 struct TargetLink::Upload {

@@ -181,6 +181,9 @@ void TargetLink::on_message(const RunEnd& e) {
 void TargetLink::on_message(const Status& st) {
   emit status_received(st);
   if (st.answers == static_cast<std::uint8_t>(MsgType::get_stats)) return on_stats_refused(st);
+  if (st.answers == static_cast<std::uint8_t>(MsgType::capture_arm) ||
+      st.answers == static_cast<std::uint8_t>(MsgType::capture_command))
+    return on_capture_refused(st);
   if (outstanding_ && st.answers == outstanding_->type && st.answers != 0) {
     switch (op_) {
       case Op::run_start:

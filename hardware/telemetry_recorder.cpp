@@ -52,7 +52,7 @@ QString recorded_unit(const QString& unit) {
 
 bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChannel>& channels,
                              std::uint32_t tick_Hz, const QString& firmware_id, std::uint64_t first_tick,
-                             std::uint64_t expected_samples) {
+                             std::uint64_t expected_samples, const QString& note) {
   close();
   error_.clear();
   path_ = path;
@@ -93,7 +93,12 @@ bool TelemetryRecorder::open(const QString& path, const std::vector<RecordedChan
   QByteArray header = "# smc-workbench hardware recording, format " + QByteArray::number(kRecordingFormat) +
                       ", firmware \"" + json_escaped(firmware_id.toUtf8()) + "\", tick_Hz " +
                       QByteArray::number(tick_Hz_) + ", first_tick " +
-                      QByteArray::number(qulonglong{first_tick}) + "\ntick,t [s]";
+                      QByteArray::number(qulonglong{first_tick});
+  if (!note.isEmpty()) {
+    QByteArray n = note.toUtf8();
+    header += ", " + n.replace('\n', ' ').replace('\r', ' ');  // one line, whatever it holds
+  }
+  header += "\ntick,t [s]";
   for (const auto& c : channels)
     header += "," + QByteArray::fromStdString(io::csv_field(
                         (c.name + QStringLiteral(" [") + recorded_unit(c.unit) + ']').toStdString()));

@@ -7,6 +7,7 @@
 //
 // Format 2 (CSV, like the simulator's samples.csv):
 //   # smc-workbench hardware recording, format 2, firmware "smc-target 0.2.0", tick_Hz 5000, first_tick 12345
+//     [, more fields: a capture adds , capture 1, trigger "theta_ref rising 0.5", pre 100, post 400]
 //   tick,t [s],theta_ref [rad],theta [rad],...       <- one column per telemetry channel
 //   12345,0.0000000,0.1,...                          <- t = (tick - first_tick) / tick_Hz
 //   # end "completed", confirmed 1, samples_expected 10000, samples_received 10000, samples_missing 0,
@@ -66,8 +67,11 @@ class TelemetryRecorder {
   /// Creates (truncates) the file and writes the header; false with error() set on failure.
   /// `first_tick`: the run's first sample, t = 0. `expected_samples`: 0 when unknown. Refuses (false,
   /// error() naming the free and the needed bytes) when the file system has too little free space.
+  /// `note`: more "key value" fields for the first line after first_tick (a capture's trigger; the
+  /// reader skips them, so every reader of format 2 reads the file).
   bool open(const QString& path, const std::vector<RecordedChannel>& channels, std::uint32_t tick_Hz,
-            const QString& firmware_id, std::uint64_t first_tick, std::uint64_t expected_samples = 0);
+            const QString& firmware_id, std::uint64_t first_tick, std::uint64_t expected_samples = 0,
+            const QString& note = {});
   /// Writes the end line (call once, before close()).
   void write_end(const RecordingEnd& end);
   /// Appends samples: sample i at tick first_tick + i * decimation, values sample-major. A write
