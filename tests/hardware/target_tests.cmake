@@ -2,6 +2,8 @@
 # target smc-target as a process over TCP and a pty (test_smc_target). Included by CMakeLists.txt here.
 smc_add_test(test_target_session SOURCES test_target_session.cpp LIBS smc_target_core smc_protocol smc_control)
 smc_add_test(test_target_run SOURCES test_target_run.cpp LIBS smc_target_core smc_protocol smc_control)
+# The triggered capture (hardware/target/capture.h) through the session.
+smc_add_test(test_target_capture SOURCES test_target_capture.cpp LIBS smc_target_core smc_protocol smc_control)
 smc_add_test(test_target_run_end SOURCES test_target_run_end.cpp LIBS smc_target_core smc_protocol smc_control)
 smc_add_test(test_smc_target SOURCES test_smc_target.cpp LIBS Qt6::Core smc_protocol smc_model smc_control)
 target_compile_definitions(test_smc_target PRIVATE SMC_TARGET_PATH="$<TARGET_FILE:smc-target>")
