@@ -14,10 +14,19 @@ if(TARGET smc-target)
     add_dependencies(test_link_${kind} smc-target)
   endforeach()
   target_compile_definitions(test_link_tcp PRIVATE SMC_LINK_TCP=1)
+  # The triggered capture end to end (the link's API, smc-target's capture), over both links.
+  foreach(kind pty tcp)
+    smc_add_test(test_capture_${kind} SOURCES test_capture_link.cpp LIBS ${SMC_LINK_LIBS})
+    target_compile_definitions(test_capture_${kind} PRIVATE SMC_TARGET_EXE="$<TARGET_FILE:smc-target>"
+                               SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
+    add_dependencies(test_capture_${kind} smc-target)
+  endforeach()
+  target_compile_definitions(test_capture_tcp PRIVATE SMC_LINK_TCP=1)
   smc_add_test(test_smc_link SOURCES test_smc_link.cpp LIBS ${SMC_LINK_LIBS})
   target_compile_definitions(test_smc_link PRIVATE SMC_TARGET_EXE="$<TARGET_FILE:smc-target>" SMC_LINK_EXE="$<TARGET_FILE:smc-link>"
                              SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
   add_dependencies(test_smc_link smc-target smc-link)
   # Real-time runs against a process: keep them off each other's CPU.
-  set_tests_properties(test_link_pty test_link_tcp test_smc_link PROPERTIES RUN_SERIAL TRUE)
+  set_tests_properties(test_link_pty test_link_tcp test_smc_link test_capture_pty test_capture_tcp
+                       PROPERTIES RUN_SERIAL TRUE)
 endif()
