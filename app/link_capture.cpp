@@ -8,8 +8,9 @@ namespace smc::app {
 
 using protocol::CaptureState;
 
-void CaptureRun::connect(hardware::TargetLink& link, const QString& out_dir, const hardware::CaptureRequest& request,
-                         std::function<void()> on_armed, std::function<void(int)> done) {
+void CaptureRun::connect(hardware::TargetLink& link, const QString& out_dir,
+                         const hardware::CaptureRequest& request, std::function<void()> on_armed,
+                         std::function<void(int)> done) {
   link_ = &link;
   out_dir_ = out_dir;
   request_ = request;
@@ -41,19 +42,20 @@ void CaptureRun::on_capture(const hardware::CaptureResult& c) {
   received_ = std::max(received_, c.id);
   announced_ = std::max(announced_, c.id);
   const bool single = request_.mode == protocol::CaptureMode::single;
-  const QString name = single && written_ == 0 ? QStringLiteral("capture.csv")
-                                                : QStringLiteral("capture-%1.csv").arg(c.id);
+  const QString name =
+      single && written_ == 0 ? QStringLiteral("capture.csv") : QStringLiteral("capture-%1.csv").arg(c.id);
   const QString path = QDir(out_dir_).filePath(name);
-  if (const QString err = hardware::write_capture_csv(path, c, link_->channels(), link_->target()); !err.isEmpty()) {
+  if (const QString err = hardware::write_capture_csv(path, c, link_->channels(), link_->target());
+      !err.isEmpty()) {
     std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
     failed_ = true;
     return;
   }
   ++written_;
   if (!c.complete()) ++incomplete_;
-  std::printf("capture %u (%s) at target tick %llu: %d samples (%d before the trigger), %d missing, %s\n", c.id,
-              hardware::describe(c.cause), static_cast<unsigned long long>(c.trigger_tick), c.total_samples,
-              c.pre_samples, c.total_samples - c.received_samples, qPrintable(path));
+  std::printf("capture %u (%s) at target tick %llu: %d samples (%d before the trigger), %d missing, %s\n",
+              c.id, hardware::describe(c.cause), static_cast<unsigned long long>(c.trigger_tick),
+              c.total_samples, c.pre_samples, c.total_samples - c.received_samples, qPrintable(path));
   std::fflush(stdout);
 }
 
@@ -68,7 +70,8 @@ void CaptureRun::poll() {
   const bool coming = triggered_ || announced_ > received_;
   const qint64 t = since_end_.elapsed();
   if ((!coming && t >= kGraceMs) || t >= kWaitMs) {
-    if (coming) std::fprintf(stderr, "smc-link: a capture did not arrive within %d ms of the run's end\n", kWaitMs);
+    if (coming)
+      std::fprintf(stderr, "smc-link: a capture did not arrive within %d ms of the run's end\n", kWaitMs);
     finish(failed_ ? 1 : run_code_ != 0 ? run_code_ : written_ == 0 ? 4 : incomplete_ > 0 ? 3 : 0);
   }
 }

@@ -301,19 +301,22 @@ int cmd_run(const Args& a) {
   return with_link(a, [values, req, out_dir, capture, trigger](TargetLink& l, auto done_link) {
     // With a capture: armed before the run starts, and the end waits for the captures still coming.
     auto cap = std::make_shared<app::CaptureRun>();
-    if (capture) cap->connect(l, out_dir, trigger, [&l, req] { l.start_run(req); }, done_link);
+    if (capture)
+      cap->connect(
+          l, out_dir, trigger, [&l, req] { l.start_run(req); }, done_link);
     const auto done = [cap, capture, done_link](int code) {
       if (capture && cap->armed() && code != 1) return cap->run_ended(code);
       done_link(code);
     };
-    QObject::connect(&l, &TargetLink::upload_finished, [&l, req, done, capture, trigger](const UploadResult& r) {
-      report_upload(r);
-      if (!r.ok) return done(1);
-      if (capture)
-        l.arm_capture(trigger);  // the run starts once the target took it (CaptureRun)
-      else
-        l.start_run(req);
-    });
+    QObject::connect(&l, &TargetLink::upload_finished,
+                     [&l, req, done, capture, trigger](const UploadResult& r) {
+                       report_upload(r);
+                       if (!r.ok) return done(1);
+                       if (capture)
+                         l.arm_capture(trigger);  // the run starts once the target took it (CaptureRun)
+                       else
+                         l.start_run(req);
+                     });
     QObject::connect(&l, &TargetLink::command_failed, [done](const QString& why) {
       std::fprintf(stderr, "smc-link: %s\n", qPrintable(why));
       done(1);
@@ -424,13 +427,16 @@ int main(int argc, char** argv) {
   run->add_option("--decimation", a.decimation, "Control ticks per telemetry sample");
   run->add_flag("--drive", a.drive, "Also upload the drive parameters (only while idle)");
   app::add_scenario_options(capture, a.scenario);
-  capture->add_option("--out", a.out, "Folder for capture.csv (capture-N.csv in modes normal and auto), "
-                                      "recording.csv and run.json")
+  capture
+      ->add_option("--out", a.out,
+                   "Folder for capture.csv (capture-N.csv in modes normal and auto), "
+                   "recording.csv and run.json")
       ->required();
   capture->add_option("--decimation", a.decimation, "Control ticks per telemetry sample (not the capture's)");
   capture->add_flag("--drive", a.drive, "Also upload the drive parameters");
   std::string trigger_channel, edge = "rising", mode = "single";
-  capture->add_option("--channel", trigger_channel, "The trigger channel (smc-link info lists them)")->required();
+  capture->add_option("--channel", trigger_channel, "The trigger channel (smc-link info lists them)")
+      ->required();
   capture->add_option("--level", a.trigger.level, "Trigger level, in the channel's unit")->required();
   capture->add_option("--edge", edge, "rising, falling or either")
       ->capture_default_str()
@@ -441,13 +447,15 @@ int main(int argc, char** argv) {
   capture->add_option("--post", a.trigger.post_samples, "Samples from the trigger sample on (>= 1)")
       ->capture_default_str()
       ->check(CLI::Range(1, 65535));
-  capture->add_option("--mode", mode,
-                      "single (one capture), normal (re-armed after each), auto (normal, and forced after "
-                      "--auto-ticks without a trigger)")
+  capture
+      ->add_option("--mode", mode,
+                   "single (one capture), normal (re-armed after each), auto (normal, and forced after "
+                   "--auto-ticks without a trigger)")
       ->capture_default_str()
       ->check(CLI::IsMember({"single", "normal", "auto"}));
-  capture->add_option("--auto-ticks", a.trigger.auto_ticks,
-                      "Mode auto: ticks armed without a trigger before a capture is forced")
+  capture
+      ->add_option("--auto-ticks", a.trigger.auto_ticks,
+                   "Mode auto: ticks armed without a trigger before a capture is forced")
       ->check(CLI::Range(1u, 0xFFFFFFFFu));
   app::PilArgs pil_args;
   auto* pil = cli.add_subcommand(
@@ -478,7 +486,7 @@ int main(int argc, char** argv) {
   if (*capture) {
     a.capture = true;
     a.trigger.channel = QString::fromStdString(trigger_channel);
-    a.trigger.edge = edge == "falling" ? protocol::CaptureEdge::falling
+    a.trigger.edge = edge == "falling"  ? protocol::CaptureEdge::falling
                      : edge == "either" ? protocol::CaptureEdge::either
                                         : protocol::CaptureEdge::rising;
     a.trigger.mode = mode == "normal" ? protocol::CaptureMode::normal

@@ -56,8 +56,8 @@ protocol::CaptureArm capture_arm_of(const CaptureRequest& r, const QVector<QStri
   return m;
 }
 
-bool CaptureAssembler::add(const protocol::CaptureData& d, const QVector<float>& scales, const QString& trigger,
-                           CaptureResult& finished) {
+bool CaptureAssembler::add(const protocol::CaptureData& d, const QVector<float>& scales,
+                           const QString& trigger, CaptureResult& finished) {
   bool handed = false;
   if (active_ && d.capture != current_.id) handed = take(finished);  // a newer capture: the old one ends
   if (!active_) {
@@ -133,20 +133,22 @@ QString write_capture_csv(const QString& path, const CaptureResult& c, const QVe
   }
   RecordingEnd end;
   const int missing = c.total_samples - c.received_samples;
-  end.end = missing == 0 ? QStringLiteral("completed")
-                         : QStringLiteral("capture incomplete: %1 of %2 samples missing")
-                               .arg(missing)
-                               .arg(c.total_samples);
+  end.end =
+      missing == 0
+          ? QStringLiteral("completed")
+          : QStringLiteral("capture incomplete: %1 of %2 samples missing").arg(missing).arg(c.total_samples);
   end.confirmed = true;  // the frames say how many samples the capture has
   end.samples_expected = static_cast<std::uint64_t>(c.total_samples);
   end.samples_received = static_cast<std::uint64_t>(c.received_samples);
   end.samples_missing = static_cast<std::uint64_t>(missing);
   const int per_frame = static_cast<int>(protocol::max_capture_samples_per_frame(c.channel_count));
-  end.frames_expected = per_frame > 0 ? static_cast<std::uint64_t>((c.total_samples + per_frame - 1) / per_frame) : 0;
+  end.frames_expected =
+      per_frame > 0 ? static_cast<std::uint64_t>((c.total_samples + per_frame - 1) / per_frame) : 0;
   int frames_lost = 0;  // frames of the fixed layout with no sample received
   for (int f = 0; per_frame > 0 && f * per_frame < c.total_samples; ++f) {
     bool any = false;
-    for (int s = f * per_frame; s < std::min(c.total_samples, (f + 1) * per_frame); ++s) any = any || c.received[s];
+    for (int s = f * per_frame; s < std::min(c.total_samples, (f + 1) * per_frame); ++s)
+      any = any || c.received[s];
     if (!any) ++frames_lost;
   }
   end.frames_lost = static_cast<std::uint64_t>(frames_lost);

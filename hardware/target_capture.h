@@ -51,7 +51,9 @@ struct CaptureResult {
   QVector<float> scales;     ///< per channel
   QString trigger;           ///< "theta_ref rising 0.5" (from the last CAPTURE_STATUS), for the file
   bool complete() const { return total_samples > 0 && received_samples == total_samples; }
-  std::uint64_t tick(int sample) const { return trigger_tick - static_cast<std::uint64_t>(pre_samples) + sample; }
+  std::uint64_t tick(int sample) const {
+    return trigger_tick - static_cast<std::uint64_t>(pre_samples) + sample;
+  }
   /// Physical value (wire x scale).
   double value(int sample, int channel) const {
     return static_cast<double>(wire[sample * channel_count + channel]) * static_cast<double>(scales[channel]);

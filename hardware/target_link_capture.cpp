@@ -18,8 +18,8 @@ QVector<QString> channel_names(const QVector<ChannelInfo>& channels) {
 }
 
 QString trigger_text(const CaptureStatus& st, const QVector<ChannelInfo>& channels) {
-  const QString name = st.channel < channels.size() ? channels[st.channel].name
-                                                    : QStringLiteral("channel %1").arg(st.channel);
+  const QString name =
+      st.channel < channels.size() ? channels[st.channel].name : QStringLiteral("channel %1").arg(st.channel);
   return QStringLiteral("%1 %2 %3 (%4)")
       .arg(name, QString::fromUtf8(EnumInfo<CaptureEdge>::values[static_cast<int>(st.edge)]))
       .arg(static_cast<double>(st.level), 0, 'g', 9)
@@ -30,7 +30,8 @@ QString trigger_text(const CaptureStatus& st, const QVector<ChannelInfo>& channe
 
 void TargetLink::arm_capture(const CaptureRequest& request) {
   if (state_ != LinkState::ready && state_ != LinkState::running && state_ != LinkState::faulted) {
-    emit capture_failed(QStringLiteral("cannot arm a capture: the link is %1").arg(QString::fromUtf8(describe(state_))));
+    emit capture_failed(
+        QStringLiteral("cannot arm a capture: the link is %1").arg(QString::fromUtf8(describe(state_))));
     return;
   }
   const QVector<QString> names = channel_names(channels_);
@@ -43,7 +44,8 @@ void TargetLink::arm_capture(const CaptureRequest& request) {
 
 void TargetLink::capture_command(CaptureAction action) {
   if (state_ != LinkState::ready && state_ != LinkState::running && state_ != LinkState::faulted) {
-    emit capture_failed(QStringLiteral("no capture command: the link is %1").arg(QString::fromUtf8(describe(state_))));
+    emit capture_failed(
+        QStringLiteral("no capture command: the link is %1").arg(QString::fromUtf8(describe(state_))));
     return;
   }
   send_capture(frame_of(CaptureCommand{action}), static_cast<std::uint8_t>(MsgType::capture_command));
@@ -59,8 +61,9 @@ void TargetLink::on_capture_refused(const Status& st) {
   // A STATUS naming a capture command: the target would not take it (no handshake, not authenticated,
   // or an older target that does not know it).
   if (capture_pending_ && capture_pending_->type == st.answers) capture_pending_.reset();
-  emit capture_failed(QStringLiteral("the target refused %1: %2")
-                          .arg(QString::fromUtf8(message_name(st.answers)), QString::fromUtf8(describe(st.result))));
+  emit capture_failed(
+      QStringLiteral("the target refused %1: %2")
+          .arg(QString::fromUtf8(message_name(st.answers)), QString::fromUtf8(describe(st.result))));
 }
 
 void TargetLink::on_message(const CaptureStatus& st) {
@@ -77,7 +80,8 @@ void TargetLink::on_message(const CaptureStatus& st) {
   // The transfer of the capture being put together is over (a later state, or a newer capture): what
   // has not come within run_end_timeout_ms is missing (a reply can overtake the last data frames).
   if (capture_asm_.active() &&
-      (st.capture > capture_asm_.id() || (st.capture == capture_asm_.id() && st.state != CaptureState::transferring)) &&
+      (st.capture > capture_asm_.id() ||
+       (st.capture == capture_asm_.id() && st.state != CaptureState::transferring)) &&
       capture_deadline_ms_ < 0)
     capture_deadline_ms_ = now_ms() + options_.run_end_timeout_ms;
   emit capture_status(st);

@@ -18,6 +18,8 @@ struct Receiver {
   void on(const Stop&) {}
   void on(const PilSensors&) {}
   void on(const ClearFault&) {}
+  void on(const CaptureArm&) {}
+  void on(const CaptureCommand&) {}
 #ifdef SMC_PROBE_COMPLETE
   void on(const GetStats&) {}
 #endif

@@ -55,7 +55,8 @@ class TestCaptureLink : public QObject {
     link = std::make_unique<TargetLink>();
     link->connect_to(fx->endpoint(), LinkOptions{});
     (void)QTest::qWaitFor(
-        [this] { return link->state() == LinkState::ready || link->state() == LinkState::disconnected; }, 40000);
+        [this] { return link->state() == LinkState::ready || link->state() == LinkState::disconnected; },
+        40000);
     return link->state() == LinkState::ready;
   }
 
@@ -82,7 +83,8 @@ class TestCaptureLink : public QObject {
 
  private slots:
   void init() {
-    if (!kTcp && !test::LinkFixture::have_socat()) QSKIP("socat is not installed (scripts/deps.sh installs it)");
+    if (!kTcp && !test::LinkFixture::have_socat())
+      QSKIP("socat is not installed (scripts/deps.sh installs it)");
     fx = std::make_unique<test::LinkFixture>(kTcp);
   }
   void cleanup() {
@@ -136,7 +138,8 @@ class TestCaptureLink : public QObject {
     for (int k = 0; k < c.total_samples; ++k) {
       const auto it = telemetry.find(c.tick(k));
       if (it == telemetry.end()) continue;
-      for (int ch = 0; ch < c.channel_count; ++ch) QCOMPARE(c.value(k, ch), it->second[static_cast<std::size_t>(ch)]);
+      for (int ch = 0; ch < c.channel_count; ++ch)
+        QCOMPARE(c.value(k, ch), it->second[static_cast<std::size_t>(ch)]);
       ++matched;
     }
     QCOMPARE(matched, 50);  // one in ten of the capture's ticks is a telemetry sample
@@ -156,7 +159,8 @@ class TestCaptureLink : public QObject {
     QVERIFY(rec.end && rec.end->end == QLatin1String("completed") && rec.end->samples_missing == 0);
     QFile f(path);
     QVERIFY(f.open(QIODevice::ReadOnly));
-    QVERIFY(f.readLine().contains("capture 1, trigger \"theta_ref rising 0.5 (single)\", cause level, pre 100"));
+    QVERIFY(
+        f.readLine().contains("capture 1, trigger \"theta_ref rising 0.5 (single)\", cause level, pre 100"));
   }
 
   void refusals_name_the_field() {

@@ -72,7 +72,7 @@ void check_exact_length(const M& m) {
 
 Hello example_hello() {
   Hello h;
-  h.protocol_version = kProtocolVersion;
+  h.protocol_version = 3;  // docs/protocol.md's example 5 (the layout is version 4's too)
   h.role = Role::target;
   h.schema_hash = 0x12345678;
   h.tick_Hz = 10000;
@@ -306,6 +306,60 @@ class TestProtocolMessages : public QObject {
     QCOMPARE(t.value(1, 1), 2.0f);
   }
 
+  void captureMessages() {
+    CaptureArm a;
+    a.channel = 4;
+    a.level = -0.25f;
+    a.edge = CaptureEdge::either;
+    a.mode = CaptureMode::automatic;
+    a.pre_samples = 100;
+    a.post_samples = 400;
+    a.auto_ticks = 5000;
+    check_round_trip(a);
+    check_exact_length(a);
+    QCOMPARE(payload_of(a).size(), std::size_t{15});
+    check_round_trip(CaptureCommand{CaptureAction::force});
+    check_exact_length(CaptureCommand{CaptureAction::query});
+    QCOMPARE(decode_payload<CaptureCommand>({3}), DecodeStatus::malformed);  // no action 3
+    CaptureStatus st;
+    st.answers = 0x27;
+    st.state = CaptureState::transferring;
+    st.cause = CaptureCause::timeout;
+    st.capture = 7;
+    st.capacity_samples = 8192;
+    st.trigger_tick = 0x0102030405060708ull;
+    st.sent_samples = 40;
+    check_round_trip(st);
+    check_exact_length(st);
+    Bytes p = payload_of(st);
+    p[2] = 4;  // state: no such
+    QCOMPARE(decode_payload<CaptureStatus>(p), DecodeStatus::malformed);
+    CaptureData d;
+    d.capture = 2;
+    d.trigger_tick = 1000;
+    d.pre_samples = 10;
+    d.total_samples = 30;
+    d.offset = 20;
+    d.cause = CaptureCause::level;
+    d.channel_count = 12;
+    d.sample_count = 10;
+    for (std::size_t i = 0; i < 120; ++i) d.values[i] = static_cast<float>(i) - 0.5f;
+    check_round_trip(d);
+    check_exact_length(d);
+    QCOMPARE(payload_of(d).size(), kCaptureDataFixedBytes + 480);
+    QCOMPARE(max_capture_samples_per_frame(12), std::size_t{20});
+    d.sample_count = 20;
+    QCOMPARE(encode(d), Bytes{});  // offset + samples beyond total
+    d.sample_count = 10;
+    d.pre_samples = 30;
+    QCOMPARE(encode(d), Bytes{});  // the trigger sample beyond the capture
+    d.pre_samples = 10;
+    d.offset = 0;
+    d.sample_count = 21;  // 252 values > 250
+    d.total_samples = 30;
+    QCOMPARE(encode(d), Bytes{});
+  }
+
   void exactPayloadLengths() {
     check_exact_length(example_hello());
     check_exact_length(Heartbeat{3});
@@ -347,11 +401,11 @@ class TestProtocolMessages : public QObject {
       ++visited;
       QVERIFY2(right_type, message_name(type));
       const bool documented_h_to_t =  // docs/protocol.md, "Order of checks", 1.
-          type <= 0x02 || type == 0x04 || type == 0x10 || type == 0x11 || (type >= 0x20 && type <= 0x26);
+          type <= 0x02 || type == 0x04 || type == 0x10 || type == 0x11 || (type >= 0x20 && type <= 0x28);
       QCOMPARE(to_target, documented_h_to_t);
     }
     QCOMPARE(visited, static_cast<int>(kMessageCount));
-    QCOMPARE(kMessageCount, std::size_t{21});
+    QCOMPARE(kMessageCount, std::size_t{25});
   }
 
   void malformedPayloadsAreRefused() {

@@ -25,8 +25,10 @@ std::array<std::uint8_t, N> counting(std::uint8_t from) {
   return a;
 }
 
+// docs/protocol.md's examples 5 and 12 are version-3 HELLOs (the layout is version 4's too).
 Hello doc_target_hello() {
   Hello h;
+  h.protocol_version = 3;
   h.role = Role::target;
   h.schema_hash = 0x12345678;
   h.tick_Hz = 10000;
@@ -36,6 +38,7 @@ Hello doc_target_hello() {
 
 Hello doc_host_hello() {
   Hello h;
+  h.protocol_version = 3;
   h.role = Role::host;
   h.schema_hash = 0x12345678;
   h.firmware_id.assign("smc-workbench");

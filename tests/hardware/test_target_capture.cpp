@@ -13,7 +13,9 @@ namespace {
 // kCaptureBacklogBytes).
 class BacklogSink final : public ByteSink {
  public:
-  bool write(std::span<const std::uint8_t> frame, bool droppable) override { return inner.write(frame, droppable); }
+  bool write(std::span<const std::uint8_t> frame, bool droppable) override {
+    return inner.write(frame, droppable);
+  }
   std::size_t backlog() const override { return backlog_bytes; }
   LoopbackSink inner;
   std::size_t backlog_bytes = 0;
@@ -81,7 +83,8 @@ std::vector<M> take_all(LoopbackSink& sink) {
     const Captured c = sink.frames.front();
     sink.frames.pop_front();
     M m;
-    if (c.type == static_cast<std::uint8_t>(M::kType) && decode_message(Frame{c.type, c.payload}, m) == DecodeStatus::ok)
+    if (c.type == static_cast<std::uint8_t>(M::kType) &&
+        decode_message(Frame{c.type, c.payload}, m) == DecodeStatus::ok)
       out.push_back(m);
   }
   return out;
@@ -249,7 +252,8 @@ class TestTargetCapture : public QObject {
     QCOMPARE(st.answers, static_cast<std::uint8_t>(MsgType::capture_arm));
     QCOMPARE(st.result, CommandResult::not_ready);
     r.handshake();
-    QCOMPARE(r.arm(arm_on(3, 1.0f, CaptureEdge::rising, 1, 1)).result, CommandResult::invalid_value);  // 3 channels
+    QCOMPARE(r.arm(arm_on(3, 1.0f, CaptureEdge::rising, 1, 1)).result,
+             CommandResult::invalid_value);  // 3 channels
     const CaptureStatus big = r.arm(arm_on(0, 1.0f, CaptureEdge::rising, kRingSamples, 1));
     QCOMPARE(big.result, CommandResult::invalid_value);
     QCOMPARE(big.capacity_samples, std::uint16_t{kRingSamples});
@@ -279,7 +283,7 @@ class TestTargetCapture : public QObject {
     r.ticks(300);
     QCOMPARE(r.session.capture().state(), CaptureState::transferring);
     QCOMPARE(r.sink.inner.count(MsgType::capture_data), std::size_t{0});  // held back
-    QVERIFY(r.sink.inner.count(MsgType::telemetry) > 0);                 // telemetry is not
+    QVERIFY(r.sink.inner.count(MsgType::telemetry) > 0);                  // telemetry is not
     r.sink.backlog_bytes = 0;
     r.sink.inner.frames.clear();
     r.session.on_tick(r.now_us);  // at most one CAPTURE_DATA a tick
