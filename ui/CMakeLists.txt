@@ -36,6 +36,7 @@ add_library(smc_ui STATIC
   telemetry_samples.cpp
   target_run_source.cpp
   target_panel.cpp
+  target_capture_box.cpp
   target_stats_view.cpp
 )
 smc_layer_library(smc_ui)

@@ -23,6 +23,7 @@
 #include "hardware/transport.h"
 #include "ui/run_feed.h"
 #include "ui/scenario_panel.h"
+#include "ui/target_capture_box.h"
 #include "ui/target_run_source.h"
 #include "ui/target_stats_view.h"
 #include "ui/telemetry_samples.h"
@@ -259,6 +260,10 @@ void TargetPanel::build_ui() {
   run_label_->setWordWrap(true);
   rf->addRow(run_label_);
   top->addWidget(run);
+  capture_ = new CaptureBox(
+      *link_, feed_, [this] { return scenario_->scenario(); }, &TargetPanel::recordings_dir, this);
+  connect(capture_, &CaptureBox::message, this, &TargetPanel::message);
+  top->addWidget(capture_);
   auto* par = new QGroupBox(tr("Parameters"), this);
   auto* pv = new QVBoxLayout(par);
   with_drive_ = new QCheckBox(tr("Include drive parameters"), par);

@@ -7,7 +7,8 @@
 //   ui/target_stats_view.h, from stats_received); the raw byte inspector (every 500 ms while shown);
 //   "Apply gains to target" (the scenario's controller gains, optionally the drive parameters,
 //   written with read-back; the driver rolls back on a refusal); Start / Stop a hardware run
-//   (the scenario's controller and reference, a decimation, a per-run CSV recording).
+//   (the scenario's controller and reference, a decimation, a per-run CSV recording); the target's
+//   triggered capture (Capture group, ui/target_capture_box.h: every tick around a trigger, shown as a run).
 //
 // A hardware run's bookkeeping is TargetRunSource's (ui/target_run_source.h), a SampleSource given
 // to the window's RunFeed: the run reaches the run list, plots and metrics as a simulated one does.
@@ -45,6 +46,7 @@ class ScenarioPanel;
 class TargetRunSource;
 
 class TargetStatsView;
+class CaptureBox;
 
 /// A one-line label showing its whole text when it fits, else elided in the middle (both ends of
 /// a path stay readable), the whole text in its tooltip.
@@ -120,6 +122,7 @@ class TargetPanel : public QWidget {
   QLabel* counterLabel(const QString& key) const;  ///< "bytes_rx", "crc_errors", "rtt", ...
   QPlainTextEdit* inspector() const { return inspector_; }
   TargetStatsView* statsView() const { return stats_; }
+  CaptureBox* captureBox() const { return capture_; }
 
  signals:
   void message(const QString& text, int timeout_ms);  ///< for the status bar
@@ -172,6 +175,7 @@ class TargetPanel : public QWidget {
   std::vector<std::pair<QString, QLabel*>> counter_labels_;
   QPlainTextEdit* inspector_;
   TargetStatsView* stats_;
+  CaptureBox* capture_;
 };
 
 }  // namespace smc::ui

@@ -26,6 +26,7 @@
 #include "ui/run_feed.h"
 #include "ui/run_list_model.h"
 #include "ui/scenario_panel.h"
+#include "ui/target_capture_box.h"
 #include "ui/target_panel.h"
 #include "ui/target_run_source.h"
 #include "ui/target_stats_view.h"
@@ -273,6 +274,55 @@ class TestTargetPanel : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(p->state(), LinkState::disconnected, 5000);
     QVERIFY(p->stateLabel()->text().contains("disconnected"));
     QVERIFY(p->connectButton()->isEnabled());
+  }
+
+  // The Capture group: armed on theta_ref, a run with telemetry decimated by 10; the capture (every
+  // tick around the trigger) is written to the recordings folder and shown as a run beside the HW run.
+  void a_capture_is_shown_as_a_run_with_every_tick() {
+    smc::test::LinkFixture fx(true);
+    QCOMPARE(fx.start({QStringLiteral("--speed"), QStringLiteral("4"), QStringLiteral("--watchdog-ms"),
+                       QStringLiteral("2000")}),
+             QString());
+    MainWindow w(false);
+    w.set_quiet(true);
+    w.show();
+    TargetPanel* p = w.targetPanel();
+    smc::ui::CaptureBox* cap = p->captureBox();
+    QVERIFY(cap);
+    QVERIFY(!cap->armButton()->isEnabled());  // no link yet
+    QVERIFY(connect_panel(p, QStringLiteral("127.0.0.1:%1").arg(fx.endpoint().tcp_port)));
+    QTRY_VERIFY_WITH_TIMEOUT(cap->channelCombo()->count() == 12, 5000);
+    QCOMPARE(cap->channelCombo()->currentText(), QStringLiteral("theta_ref"));
+    cap->levelSpin()->setValue(0.5);
+    cap->preSpin()->setValue(100);
+    cap->postSpin()->setValue(400);
+    QVERIFY(cap->armButton()->isEnabled());
+    QTest::mouseClick(cap->armButton(), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(cap->statusLabel()->text().contains("armed"), 5000);
+    QVERIFY(cap->forceButton()->isEnabled());
+    p->decimationSpin()->setValue(10);
+    QSignalSpy shown(cap, &smc::ui::CaptureBox::captureShown);
+    QSignalSpy begun(w.runFeed(), &smc::ui::RunFeed::runBegun);
+    QVERIFY(p->start_hardware_run());
+    QTRY_VERIFY_WITH_TIMEOUT(!shown.isEmpty(), 20000);
+    const QString path = shown.first().at(0).toString();
+    QVERIFY2(path.startsWith(p->recordings_dir()) && path.contains("capture-"), qPrintable(path));
+    QVERIFY2(cap->statusLabel()->text().contains("500 samples"), qPrintable(cap->statusLabel()->text()));
+    QCOMPARE(begun.size(), 2);  // the HW run, then the capture
+    const smc::ui::Run* rec = w.runs()->find(begun.at(1).at(1).toInt());
+    QVERIFY(rec);
+    QVERIFY2(rec->name.startsWith("REC capture-"), qPrintable(rec->name));
+    QCOMPARE(rec->samples.size(), std::size_t{500});
+    const double t0 = smc::model::start_time_s(w.scenarioPanel()->scenario());
+    const double dt = 1.0 / 5000.0;  // every tick: the HW run's telemetry has every tenth
+    for (std::size_t k = 1; k < rec->samples.size(); ++k)
+      QVERIFY(std::abs(rec->samples[k].t_s - rec->samples[k - 1].t_s - dt) < 1e-9);
+    QVERIFY(std::abs(rec->samples[100].t_s - t0) < 1e-12);  // t = 0 at the trigger
+    QVERIFY(rec->samples[99].theta_ref_rad < 0.5 && rec->samples[100].theta_ref_rad >= 0.5);
+    QTRY_VERIFY_WITH_TIMEOUT(p->hardware_run() < 0, 20000);
+    const smc::ui::Run* hw = w.runs()->find(begun.at(0).at(1).toInt());
+    QVERIFY(hw && hw->samples.size() > 1);
+    QVERIFY(std::abs(hw->samples[1].t_s - hw->samples[0].t_s - 10 * dt) < 1e-9);
   }
 
   void a_run_ended_by_a_lost_link_is_kept_with_the_reason() {
