@@ -107,6 +107,7 @@ CaptureBox::CaptureBox(hardware::LinkThread& link, RunFeed& feed, std::function<
             for (const auto& c : channels) channel_->addItem(c.name);
             const int i = channel_->findText(was.isEmpty() ? QStringLiteral("theta_ref") : was);
             if (i >= 0) channel_->setCurrentIndex(i);
+            update_buttons();
           });
   connect(l, &hardware::TargetLink::state_changed, this, [this](LinkState s, const QString&) {
     state_ = s;
