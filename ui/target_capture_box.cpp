@@ -116,7 +116,8 @@ CaptureBox::CaptureBox(hardware::LinkThread& link, RunFeed& feed, std::function<
   });
   connect(l, &hardware::TargetLink::capture_status, this, &CaptureBox::on_status);
   connect(l, &hardware::TargetLink::capture_received, this, &CaptureBox::on_capture);
-  connect(l, &hardware::TargetLink::capture_failed, this, [this](const QString& why) { show_text(why, false); });
+  connect(l, &hardware::TargetLink::capture_failed, this,
+          [this](const QString& why) { show_text(why, false); });
   connect(arm_, &QPushButton::clicked, this, &CaptureBox::arm);
   connect(force_, &QPushButton::clicked, this, &CaptureBox::force);
   connect(disarm_, &QPushButton::clicked, this, &CaptureBox::disarm);
@@ -135,7 +136,8 @@ bool CaptureBox::arm() {
   r.mode = static_cast<protocol::CaptureMode>(mode_->currentIndex());
   r.pre_samples = pre_->value();
   r.post_samples = post_->value();
-  r.auto_ticks = info_.tick_Hz > 0 ? info_.tick_Hz : 5000;  // auto: a capture after a second without a trigger
+  r.auto_ticks =
+      info_.tick_Hz > 0 ? info_.tick_Hz : 5000;  // auto: a capture after a second without a trigger
   QVector<QString> names;
   for (const auto& c : channels_) names.push_back(c.name);
   if (const QString bad = hardware::check_capture_request(r, names, 0); !bad.isEmpty()) {
