@@ -11,6 +11,8 @@ add_executable(smc-sim
   cli_tune.cpp
   cli_sweep.cpp
   cli_spectrum.cpp
+  cli_freqresp.cpp
+  sample_table.cpp
   scenario_args.cpp
 )
 target_link_libraries(smc-sim PRIVATE smc_identify smc_model smc_control smc_io nlohmann_json::nlohmann_json CLI11::CLI11 smc_warnings)

@@ -33,6 +33,7 @@ void print_eq8_check(const model::Scenario& s, double gamma_uncertainty);
 /// `sweep`, `merge` and `robust` (app/cli_sweep.cpp).
 void add_sweep_commands(CLI::App& app, Runner& runner);
 void add_spectrum_command(CLI::App& app, Runner& runner);
+void add_freqresp_command(CLI::App& app, Runner& runner);
 
 /// Applies "key=value" overrides to the plant; returns false (after printing why) on any error.
 bool apply_plant_overrides(model::PlantParams& p, const std::vector<std::string>& sets);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "app/cli.h"
+#include "app/sample_table.h"
 #include "io/csv.h"
 #include "io/file.h"
 #include "model/spectrum.h"
@@ -36,35 +37,6 @@ struct SpectrumOptions {
   std::string out;
 };
 
-struct Column {
-  std::string name, unit;
-};
-
-// "i_qse_ref [A]" -> {"i_qse_ref", "A"}; the unit is what follows the last " [".
-Column split_header(std::string_view cell) {
-  cell = io::trim(cell);
-  const auto at = cell.rfind(" [");
-  if (at == std::string_view::npos || cell.back() != ']') return {std::string(cell), {}};
-  return {std::string(cell.substr(0, at)), std::string(cell.substr(at + 2, cell.size() - at - 3))};
-}
-
-// The name with its unit as in the metrics' keys: "rad/s" -> "rad_per_s", "N m" -> "N_m".
-std::string column_key(const Column& c) {
-  if (c.unit.empty() || c.unit == "-") return c.name;
-  std::string u;
-  for (std::size_t i = 0; i < c.unit.size(); ++i) {
-    if (c.unit[i] == '/')
-      u += "_per_";
-    else if (c.unit[i] == ' ')
-      u += '_';
-    else
-      u += c.unit[i];
-  }
-  return c.name + "_" + u;
-}
-
-constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{4} << 30;
-
 int run_spectrum(const SpectrumOptions& o) {
   const auto window = model::parse_window(o.window);
   if (!window) {
@@ -77,90 +49,22 @@ int run_spectrum(const SpectrumOptions& o) {
     std::cerr << "error: --from (" << o.from_s << " s) must be before --to (" << o.to_s << " s)\n";
     return 2;
   }
-  std::filesystem::path path(o.input);
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) path /= "samples.csv";
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec) {
-    std::cerr << "error: cannot read '" << path.string() << "': " << ec.message() << "\n";
+  SampleTable table;
+  if (const std::string e = read_sample_table(o.input, {o.signal}, {"--signal"}, table); !e.empty()) {
+    std::cerr << "error: " << e << "\n";
     return 2;
   }
-  if (size > kMaxInputBytes) {
-    std::cerr << "error: '" << path.string() << "' is larger than 4 GiB\n";
-    return 2;
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  if (!in) {
-    std::cerr << "error: cannot read '" << path.string() << "'\n";
-    return 2;
-  }
-  const std::string text = buf.str();
-  io::CsvReader reader(text);
-  io::CsvRecord rec;
-  if (!reader.next(rec)) {
-    std::cerr << "error: " << path.string() << ": "
-              << (reader.error() ? reader.error()->text() : std::string("no header")) << "\n";
-    return 2;
-  }
-  std::vector<Column> cols;
-  for (const auto& f : rec.fields) cols.push_back(split_header(f));
-  std::size_t t_col = cols.size(), x_col = cols.size();
-  for (std::size_t i = 0; i < cols.size(); ++i) {
-    if (cols[i].name == "t") t_col = i;
-    if (x_col == cols.size() && (cols[i].name == o.signal || column_key(cols[i]) == o.signal)) x_col = i;
-  }
-  if (t_col == cols.size()) {
-    std::cerr << "error: " << path.string() << ": no time column \"t [s]\" in the header\n";
-    return 2;
-  }
-  if (x_col == cols.size()) {
-    std::cerr << "error: --signal '" << o.signal << "' is not a column of " << path.string() << "; columns:";
-    for (const auto& c : cols) std::cerr << ' ' << column_key(c);
-    std::cerr << "\n";
-    return 2;
-  }
-  std::vector<double> t, x;
-  while (reader.next(rec)) {
-    if (rec.fields.size() <= std::max(t_col, x_col)) {
-      if (!rec.terminated) break;  // a last row cut short (a recording of a crashed run)
-      std::cerr << "error: " << path.string() << ": line " << rec.line << " has " << rec.fields.size()
-                << " fields, the header " << cols.size() << "\n";
-      return 2;
-    }
-    double tv = 0, xv = 0;
-    if (!io::parse_number(rec.fields[t_col], tv) || !io::parse_number(rec.fields[x_col], xv)) {
-      if (!rec.terminated) break;
-      std::cerr << "error: " << path.string() << ": line " << rec.line << ": not a number in column "
-                << (io::parse_number(rec.fields[t_col], tv) ? x_col : t_col) + 1 << "\n";
-      return 2;
-    }
-    if (!t.empty() && !(tv > t.back())) {
-      std::cerr << "error: " << path.string() << ": line " << rec.line << ": t = " << tv
-                << " s does not increase\n";
-      return 2;
-    }
-    if (!std::isfinite(xv)) {
-      std::cerr << "error: " << path.string() << ": line " << rec.line << ": " << column_key(cols[x_col])
-                << " is not finite\n";
-      return 2;
-    }
-    t.push_back(tv);
-    x.push_back(xv);
-  }
-  if (reader.error()) {
-    std::cerr << "error: " << path.string() << ": " << reader.error()->text() << "\n";
-    return 2;
-  }
+  const TableColumn& col = table.columns[0];
+  const std::vector<double>& t = table.t_s;
+  const std::vector<double>& x = table.values[0];
   const auto r = model::analyse_trace(t, x, o.from_s, o.to_s, *window, o.min_frequency_Hz);
   const auto& s = r.spectrum;
   if (s.f_Hz.empty()) {
-    std::cerr << "error: fewer than 8 samples of " << column_key(cols[x_col]) << " between " << o.from_s
-              << " and " << o.to_s << " s\n";
+    std::cerr << "error: fewer than 8 samples of " << col.key() << " between " << o.from_s << " and "
+              << o.to_s << " s\n";
     return 2;
   }
-  const std::string unit = cols[x_col].unit.empty() ? std::string("-") : cols[x_col].unit;
+  const std::string unit = col.unit.empty() ? std::string("-") : col.unit;
   if (!o.out.empty()) {
     std::string csv;
     io::CsvWriter head(csv);
@@ -177,7 +81,7 @@ int run_spectrum(const SpectrumOptions& o) {
     }
   }
   std::printf("%s [%s], %s window, %.6g .. %.6g s (%zu samples at %.6g Hz, resolution %.4g Hz): ",
-              cols[x_col].name.c_str(), unit.c_str(), model::window_name(*window), r.t_first_s, r.t_last_s,
+              col.name.c_str(), unit.c_str(), model::window_name(*window), r.t_first_s, r.t_last_s,
               s.n_samples, s.fs_Hz, s.resolution_Hz);
   if (!r.peak.found) {
     std::printf("no peak at or above %.6g Hz\n", o.min_frequency_Hz);

@@ -30,6 +30,7 @@
 #include "hardware/target_link.h"
 #include "hardware/target_stats.h"
 #include "hardware/transport.h"
+#include "model/scenario_io.h"
 
 using namespace smc;
 using namespace smc::hardware;
@@ -235,7 +236,9 @@ int cmd_set(const Args& a) {
 }
 
 // DIR/run.json: the run's report (format "smc-link run report", version 1), for scripts.
-QString write_report(const QString& path, const RunSummary& r, const LinkCounters& c, int exit_code) {
+// `scenario`: the run's (its excitation and rates are what `smc-sim freqresp` reads next to the recording).
+QString write_report(const QString& path, const RunSummary& r, const LinkCounters& c, int exit_code,
+                     const std::string& scenario_json) {
   nlohmann::ordered_json o;
   o["format"] = "smc-link run report";
   o["version"] = 1;
@@ -261,6 +264,7 @@ QString write_report(const QString& path, const RunSummary& r, const LinkCounter
   o["longest_silence_ms"] = c.rx_gap_max_ms;
   o["recording"] = r.recording_path.toStdString();
   if (!r.recording_error.isEmpty()) o["recording_error"] = r.recording_error.toStdString();
+  o["scenario"] = nlohmann::ordered_json::parse(scenario_json);
   const QByteArray text = QByteArray::fromStdString(o.dump(4) + "\n");
   QFile f(path);
   if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(text) != text.size())
@@ -282,14 +286,16 @@ int cmd_run(const Args& a) {
   protocol::ParamSet set;
   set.gains = s->gains;
   set.drive = model::effective_drive(*s);  // the estimates the scenario's own drive uses
-  const auto values = param_assignments(set, true, a.drive, false);
+  set.excite = s->excite;                  // off unless the scenario excites (then freqresp reads it)
+  const auto values = param_assignments(set, true, a.drive, false, true);
   RunRequest req;
   req.controller = s->controller;
   req.reference = s->reference;
   req.decimation = static_cast<std::uint16_t>(a.decimation);
   req.recording_path = QString::fromStdString(a.out) + QStringLiteral("/recording.csv");
   const QString out_dir = QString::fromStdString(a.out);
-  return with_link(a, [values, req, out_dir](TargetLink& l, auto done) {
+  const std::string scenario_json = model::scenario_to_json(*s);
+  return with_link(a, [values, req, out_dir, scenario_json](TargetLink& l, auto done) {
     QObject::connect(&l, &TargetLink::upload_finished, [&l, req, done](const UploadResult& r) {
       report_upload(r);
       if (!r.ok) return done(1);
@@ -303,7 +309,7 @@ int cmd_run(const Args& a) {
       std::fprintf(stderr, "smc-link: run started at target tick %llu\n",
                    static_cast<unsigned long long>(tick));
     });
-    QObject::connect(&l, &TargetLink::run_finished, [&l, done, out_dir](const RunSummary& r) {
+    QObject::connect(&l, &TargetLink::run_finished, [&l, done, out_dir, scenario_json](const RunSummary& r) {
       const auto& c = l.counters();
       const bool target_ok =
           r.end.startsWith(QLatin1String("completed")) || r.end.startsWith(QLatin1String("stopped"));
@@ -329,7 +335,7 @@ int cmd_run(const Args& a) {
           u(c.crc_errors), u(c.length_errors), u(c.resyncs), u(c.frame_timeouts), c.rtt_ms, c.rtt_max_ms,
           c.rx_gap_max_ms, qPrintable(r.recording_path));
       if (!r.recording_error.isEmpty()) std::fprintf(stderr, "smc-link: %s\n", qPrintable(r.recording_error));
-      if (const QString err = write_report(out_dir + QStringLiteral("/run.json"), r, c, code);
+      if (const QString err = write_report(out_dir + QStringLiteral("/run.json"), r, c, code, scenario_json);
           !err.isEmpty()) {
         std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
         return done(1);

@@ -218,7 +218,7 @@ bool PilClient::start(const model::Scenario& s) {
   if (!handshaken_ && !handshake()) return false;
   // Upload every parameter the run depends on, each read back (the drive's estimates resolved as
   // the host's simulation resolves them).
-  protocol::ParamSet want{s.gains, model::effective_drive(s), s.reference};
+  protocol::ParamSet want{s.gains, model::effective_drive(s), s.reference, s.excite};
   for (std::size_t t = 0; t < protocol::kParamTableCount; ++t) {
     const auto table = static_cast<protocol::ParamTable>(t);
     for (std::uint16_t row = 0; row < protocol::param_table_size(table); ++row) {

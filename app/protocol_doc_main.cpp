@@ -142,8 +142,9 @@ std::string enums_section() {
   o << "| Enum (u8) | Values (any other byte: malformed) |\n|---|---|\n";
   o << "| `Role` | " << enum_values<Role>() << " |\n";
   o << "| `ParamTable` | ";
-  for (std::size_t t = 0; t < kParamTableCount; ++t)
-    o << (t ? ", " : "") << t << " " << param_table_name(static_cast<ParamTable>(t));
+  for (std::size_t t = 0, n = 0; t < kParamTableCount; ++t)
+    if (param_table_size(static_cast<ParamTable>(t)) != 0)  // an unassigned id is no table
+      o << (n++ ? ", " : "") << t << " " << param_table_name(static_cast<ParamTable>(t));
   o << " (any byte travels: an unknown one is answered `unknown_table`) |\n";
   o << "| `ParamStatus` | " << enum_values<ParamStatus>() << " |\n";
   o << "| `ControllerKind` | 0.." << EnumInfo<smc::control::ControllerKind>::count - 1
@@ -168,6 +169,7 @@ std::string params_section() {
   for (std::size_t t = 0; t < kParamTableCount; ++t) {
     const auto table = static_cast<ParamTable>(t);
     const std::size_t rows = param_table_size(table);
+    if (rows == 0) continue;  // an unassigned id
     o << (t ? "\n" : "") << "**Table " << t << " `" << param_table_name(table) << "`** (section byte " << t
       << ", " << rows << " rows):\n\n";
     o << "| row | key | unit | min | max | min incl. | max incl. | integer | default | values |\n";

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   smc::app::add_identify_command(app, runner);
   smc::app::add_tune_command(app, runner);
   smc::app::add_spectrum_command(app, runner);
+  smc::app::add_freqresp_command(app, runner);
   smc::app::add_dol_command(app, runner);
   smc::app::add_steady_command(app, runner);
   smc::app::add_params_command(app, runner);

@@ -74,7 +74,7 @@ double SimBackend::tick_Hz() const {
 }
 
 protocol::ParamSet SimBackend::initial_params() const {
-  return protocol::ParamSet{base_.gains, base_.drive, base_.reference};
+  return protocol::ParamSet{base_.gains, base_.drive, base_.reference, base_.excite};
 }
 
 protocol::ParamStatus SimBackend::check_write(protocol::ParamId id, double value) const {
@@ -92,6 +92,7 @@ protocol::CommandResult SimBackend::begin_run(const protocol::ParamSet& params, 
   s.gains = params.gains;
   s.drive = params.drive;
   s.reference = params.reference;
+  s.excite = params.excite;
   s.controller = kind;
   last_errors_ = model::validate_scenario(s);
   if (!last_errors_.empty()) {

@@ -51,6 +51,9 @@ void Drive::configure(const DriveConfig& config) noexcept {
   ident_ = ident_test(cfg_.ident) != IdentTest::none;
   ident_done_ = false;
   ident_state_ = IdentState{};
+  excite_ = excite_signal(cfg_.excite) != ExciteSignal::off;
+  excite_state_ = ExciteState{};
+  excite_A_ = real_t(0);
   ident_loop_ = IdentSpeedLoop{cfg_.gains.ppi_KPS_A_s_per_rad, cfg_.gains.ppi_KIS_A_per_rad};
 }
 

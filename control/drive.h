@@ -27,6 +27,9 @@
 // Identification (DriveConfig::ident.test != none): on position ticks the test's schedule
 //   (ident_sequence.h) gives i*_dse and i*_qse in place of the reference and the position
 //   controller; the supervision, the hard limits and the current loops are the same.
+// Frequency response (DriveConfig::excite.signal != off): on position ticks the excitation d
+//   (excitation.h) is added to the position controller's i*_qse, before the watchdog's ramp and the
+//   hard current limit; excitation_A() is the last d.
 // No heap, no exceptions, no clock reads: the tick count is the drive's clock.
 #include <atomic>
 #include <cmath>
@@ -35,6 +38,7 @@
 #include "control/controller_params.h"
 #include "control/drive_limits.h"
 #include "control/drive_params.h"
+#include "control/excitation.h"
 #include "control/ident_sequence.h"
 #include "control/position_controller.h"
 #include "control/reference.h"
@@ -65,7 +69,8 @@ struct DriveConfig {
   std::uint32_t watchdog_ticks = 0;           ///< position ticks without a feed before the ramp; 0: off
   std::uint32_t ramp_ticks = 50;              ///< position ticks of the ramp 1 -> 0 (0: trip at once)
   DriveLimits limits{};                       ///< the target's hard limits (drive_limits.h)
-  IdentParams ident{};  ///< an identification test in place of the position controller (ident_sequence.h)
+  IdentParams ident{};    ///< an identification test in place of the position controller (ident_sequence.h)
+  ExciteParams excite{};  ///< a frequency-response excitation added to i*_qse (excitation.h)
 };
 
 /// One gain set from the main loop to the control tick: the drive's active gains and this slot are
@@ -179,6 +184,8 @@ class Drive {
   real_t i_dse_ref_A() const noexcept { return i_dse_cmd_A_; }  ///< the drive's, or the test's
   /// An identification test (DriveConfig::ident) has run its course: the run should end.
   bool ident_done() const noexcept { return ident_done_; }
+  /// The excitation added to i*_qse on the last position tick [A] (0 without one).
+  real_t excitation_A() const noexcept { return excite_A_; }
   const ControllerGains& gains() const noexcept { return gains_; }
   ControllerKind kind() const noexcept { return cfg_.kind; }
   real_t command_scale() const noexcept { return supervisor_.scale(); }
@@ -262,6 +269,9 @@ class Drive {
   bool ident_done_ = false;
   IdentState ident_state_{};
   IdentSpeedLoop ident_loop_{};
+  bool excite_ = false;  ///< an excitation is configured
+  ExciteState excite_state_{};
+  real_t excite_A_ = 0;
 };
 
 // Inline: the simulation calls these 10 000 times per simulated second and inlines them into its tick.
@@ -286,6 +296,10 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
   } else {
     pc_out_ = ext_current_ ? PositionControllerOut{ext_i_qse_A_, real_t(0), false}
                            : position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
+    if (excite_ && !ext_current_) {  // a replayed command holds its excitation already
+      excite_A_ = excitation_at(cfg_.excite, excite_state_, t, T_pos_s_);
+      pc_out_.i_qse_ref_A += excite_A_;
+    }
   }
   if (scale != real_t(1)) pc_out_.i_qse_ref_A *= scale;
   // The hard current limit, after every gain and tunable limit (a no-op when infinite).

@@ -6,6 +6,7 @@ smc_source_list(SMC_CONTROL
     controller_params.cpp
     drive.cpp
     drive_params.cpp
+    excitation.cpp
     gain_check.cpp
     ident_sequence.cpp
     param_spec.cpp

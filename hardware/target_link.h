@@ -174,9 +174,10 @@ struct RunSummary {
   }
 };
 
-/// Every row of the chosen tables of `set` as assignments (e.g. all controller gains of a scenario).
+/// Every row of the chosen tables of `set` as assignments (e.g. all controller gains of a scenario;
+/// `excite`: the excitation's table, which a run's upload sends so that an earlier one is switched off).
 QVector<ParamAssignment> param_assignments(const protocol::ParamSet& set, bool gains, bool drive,
-                                           bool reference);
+                                           bool reference, bool excite = false);
 
 class TargetLink : public QObject {
   Q_OBJECT

@@ -38,7 +38,8 @@ QString num(double v) {
 
 }  // namespace
 
-QVector<ParamAssignment> param_assignments(const ParamSet& set, bool gains, bool drive, bool reference) {
+QVector<ParamAssignment> param_assignments(const ParamSet& set, bool gains, bool drive, bool reference,
+                                           bool excite) {
   QVector<ParamAssignment> out;
   const auto add = [&](ParamTable table) {
     for (std::size_t row = 0; row < param_table_size(table); ++row) {
@@ -50,6 +51,7 @@ QVector<ParamAssignment> param_assignments(const ParamSet& set, bool gains, bool
   if (gains) add(ParamTable::controller_gains);
   if (drive) add(ParamTable::drive);
   if (reference) add(ParamTable::reference);
+  if (excite) add(ParamTable::excite);
   return out;
 }
 

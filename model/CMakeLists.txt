@@ -7,6 +7,7 @@ add_library(smc_model STATIC
   scenario.cpp
   closed_loop.cpp
   metrics.cpp
+  freq_response.cpp
   spectrum.cpp
   sinks.cpp
   scenario_io.cpp

@@ -28,6 +28,7 @@ control::DriveConfig drive_config(const Scenario& s, const control::ReferenceTab
   dc.ramp_ticks = ramp_ticks;
   dc.limits = limits;
   dc.ident = s.ident;
+  dc.excite = s.excite;
   return dc;
 }
 

@@ -42,6 +42,13 @@ std::vector<std::string> validate_scenario(const Scenario& s) {
   append(e, "reference", control::reference_param_table(), s.reference);
   append(e, "sim", sim_param_table(), s.sim);
   append(e, "ident", control::ident_param_table(), s.ident);
+  append(e, "excite", control::excite_param_table(), s.excite);
+  if (e.empty()) {
+    const double T_pos =
+        static_cast<double>(s.drive.position_divider) / static_cast<double>(s.drive.f_current_Hz);
+    if (const char* why = control::check_excite(s.excite, static_cast<control::real_t>(T_pos)); *why)
+      e.emplace_back(why);
+  }
   if (control::reference_kind(s.reference) == control::ReferenceKind::table && !s.reference_table)
     e.push_back("reference.ref_kind = table needs a reference table");
   // The exact stepper integrates one current-loop period; RK4 must divide it.

@@ -8,6 +8,7 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
+#include "control/excitation.h"
 #include "control/ident_sequence.h"
 #include "control/reference.h"
 #include "model/inverter.h"
@@ -66,6 +67,9 @@ struct Scenario {
   /// An identification test in place of the reference and the position controller (ident.test =
   /// none: a normal run). Written to a file only when a test is chosen.
   control::IdentParams ident;
+  /// A frequency-response excitation added to i*_qse (excite.signal = off: none). Written to a file
+  /// only when one is chosen.
+  control::ExciteParams excite;
 };
 
 /// The paper scenario (spec section 6) with the given controller and load condition.

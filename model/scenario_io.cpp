@@ -211,6 +211,8 @@ std::variant<Scenario, std::string> from_doc(json doc) {
       err = group_from_json("sim", sim_param_table(), value, s.sim, by_symbol);
     } else if (key == "ident") {
       err = group_from_json("ident", control::ident_param_table(), value, s.ident, by_symbol);
+    } else if (key == "excite") {
+      err = group_from_json("excite", control::excite_param_table(), value, s.excite, by_symbol);
     } else if (key == "load_profile") {
       std::string e;
       const auto csv = rows_to_csv(value, "load_profile", 2, 2, e);
@@ -326,6 +328,8 @@ json scenario_to_json_value(const Scenario& s) {
   // Only an identification test's scenario has the group (every other document stays as it was).
   if (control::ident_test(s.ident) != control::IdentTest::none)
     doc["ident"] = group_to_json(control::ident_param_table(), s.ident);
+  if (control::excite_signal(s.excite) != control::ExciteSignal::off)
+    doc["excite"] = group_to_json(control::excite_param_table(), s.excite);
   if (s.load_profile) {
     json rows = json::array();
     for (const auto& p : s.load_profile->points) rows.push_back({p.t_s, p.T_N_m});
@@ -392,6 +396,7 @@ std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view
   // Build a one-key document over the current scenario and read it back through the same path.
   json doc = json::parse(scenario_to_json(s));
   if (!doc.contains("ident")) doc["ident"] = group_to_json(control::ident_param_table(), s.ident);
+  if (!doc.contains("excite")) doc["excite"] = group_to_json(control::excite_param_table(), s.excite);
   std::string group, key;
   const auto dot = path.find('.');
   if (dot != std::string::npos) {
@@ -400,7 +405,7 @@ std::optional<std::string> apply_scenario_override(Scenario& s, std::string_view
   } else {
     int hits = 0;
     for (const char* g :
-         {"plant", "inverter", "sensors", "load", "drive", "gains", "reference", "sim", "ident"})
+         {"plant", "inverter", "sensors", "load", "drive", "gains", "reference", "sim", "ident", "excite"})
       if (doc[g].contains(path)) {
         group = g;
         ++hits;

@@ -57,6 +57,7 @@ std::string scenario_json_schema() {
       {"reference", group_schema(control::reference_param_table())},
       {"sim", group_schema(sim_param_table())},
       {"ident", group_schema(control::ident_param_table())},
+      {"excite", group_schema(control::excite_param_table())},
       {"load_profile",
        {{"type", "array"},
         {"items", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 2}, {"maxItems", 2}}}}},

@@ -18,6 +18,7 @@ add_library(smc_ui STATIC
   metrics_table.cpp
   display_units.cpp
   spectrum_view.cpp
+  freq_response_view.cpp
   plot_panels.cpp
   small_multiples.cpp
   exporter.cpp

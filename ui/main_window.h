@@ -29,6 +29,7 @@ class MetricsTable;
 class CursorPanel;
 class TargetPanel;
 class SpectrumView;
+class FreqResponseView;
 class RunFeed;
 class RecordingSource;
 
@@ -58,6 +59,7 @@ class MainWindow : public QMainWindow {
   QAction* visibleRangeAction() const { return visible_range_; }
   QMenu* presetsMenu() const { return presets_menu_; }
   SpectrumView* spectrumView() const { return spectrum_; }
+  FreqResponseView* freqResponseView() const { return freq_; }
   /// View > Units: angles in deg, speeds in rpm - in the plots, cursors, metrics, spectrum and CSV export.
   const DisplayUnits& displayUnits() const { return units_; }
   void set_display_units(const DisplayUnits& units);
@@ -123,9 +125,9 @@ class MainWindow : public QMainWindow {
   void build_edit_menu();  ///< main_window_edit.cpp: undo / redo of gain edits and Clear
   void record_edit();      ///< a committed editor change -> an undo command
   void build_target();     ///< the Target dock, its menu and its wiring to the run list and plots
-  /// main_window_analysis.cpp: the Spectrum dock, View > Units, the Help menu.
+  /// main_window_analysis.cpp: the Spectrum and Frequency response docks, View > Units, the Help menu.
   void build_analysis();
-  void build_sweep();      ///< main_window_sweep.cpp: the Sweep and Tune docks
+  void build_sweep();  ///< main_window_sweep.cpp: the Sweep and Tune docks
   void start(const model::Scenario& s, bool live, const QString& name = {}, QColor colour = {});
   void on_finished(int id, const RunEnd& end);
   void on_scenario_changed();
@@ -173,6 +175,7 @@ class MainWindow : public QMainWindow {
  private:
   QString last_error_;
   SpectrumView* spectrum_ = nullptr;
+  FreqResponseView* freq_ = nullptr;
   DisplayUnits units_;
   QAction* degrees_ = nullptr;
   QAction* rpm_ = nullptr;

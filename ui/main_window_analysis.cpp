@@ -1,7 +1,8 @@
 // MainWindow: the analysis around the plots - the Spectrum dock (ui/spectrum_view.h) fed with the runs
-// and the visible time range; View > Units (deg, rpm) pushed to every view that shows a value; and the
-// Help menu: keyboard shortcuts, About, and what eq. 8's verdict means. Dialogs are non-modal (show(),
-// no nested event loop).
+// and the visible time range; the Frequency response dock (ui/freq_response_view.h), whose Run
+// simulates the editor's scenario with its excitation as any run; View > Units (deg, rpm) pushed to every
+// view that shows a value; and the Help menu: keyboard shortcuts, About, and what eq. 8's verdict means.
+// Dialogs are non-modal (show(), no nested event loop).
 #include <QAction>
 #include <QDialog>
 #include <QDockWidget>
@@ -18,6 +19,7 @@
 #include <algorithm>
 
 #include "ui/cursors.h"
+#include "ui/freq_response_view.h"
 #include "ui/main_window.h"
 #include "ui/metrics_table.h"
 #include "ui/plot_panels.h"
@@ -135,11 +137,43 @@ void MainWindow::build_analysis() {
   const auto x = plots_->main_figure()->x_range();
   spectrum_->set_time_range(x.lower, x.upper);
 
+  // The Frequency response dock, tabbed with the two above.
+  auto* fd = new QDockWidget(tr("Frequency response"), this);
+  fd->setObjectName("freqResponseDock");
+  freq_ = new FreqResponseView(runs_, fd);
+  auto* fscroll = new QScrollArea(fd);
+  fscroll->setWidget(freq_);
+  fscroll->setWidgetResizable(true);
+  fscroll->setFrameShape(QFrame::NoFrame);
+  fd->setWidget(fscroll);
+  addDockWidget(Qt::BottomDockWidgetArea, fd);
+  tabifyDockWidget(sd, fd);
+  if (auto* md = findChild<QDockWidget*>("metricsDock")) md->raise();
+  connect(&runs_, &RunListModel::runChanged, freq_, &FreqResponseView::schedule);
+  connect(&runs_, &RunListModel::runAdded, freq_, &FreqResponseView::schedule);
+  connect(&runs_, &RunListModel::rowsRemoved, freq_, &FreqResponseView::schedule);
+  connect(freq_, &FreqResponseView::runRequested, this, [this](const control::ExciteParams& e) {
+    if (!panel_->valid())
+      return error(tr("Frequency response"), tr("The scenario is invalid: fix it first."));
+    model::Scenario s = panel_->scenario();
+    s.excite = e;
+    // Long enough for the whole excitation (and a little after it).
+    s.sim.duration_s = std::max(s.sim.duration_s, static_cast<double>(e.start_s + e.sweep_s) + 0.05);
+    if (const auto errs = model::validate_scenario(s); !errs.empty())
+      return error(tr("Frequency response"), QString::fromStdString(errs.front()));
+    start(s, false,
+          QStringLiteral("FR %1 %2")
+              .arg(QString::fromUtf8(control::kExciteLoopNameList[static_cast<int>(control::excite_loop(e))]),
+                   QString::fromUtf8(
+                       control::kExciteSignalNameList[static_cast<int>(control::excite_signal(e))])));
+  });
+
   QMenu* view = nullptr;
   for (QAction* a : menuBar()->actions())
     if (a->menu() && a->text() == tr("&View")) view = a->menu();
   if (!view) view = menuBar()->addMenu(tr("&View"));
   view->addAction(sd->toggleViewAction());
+  view->addAction(fd->toggleViewAction());
   QMenu* units = view->addMenu(tr("Units"));
   units->setObjectName("unitsMenu");
   degrees_ = units->addAction(tr("Angles in degrees"));

@@ -464,7 +464,8 @@ void TargetPanel::apply_gains() {
   set.gains = s.gains;
   set.drive = model::effective_drive(s);  // the estimates the scenario's own drive uses
   set.reference = s.reference;
-  apply_params(hardware::param_assignments(set, true, with_drive_->isChecked(), false));
+  set.excite = s.excite;  // off unless the scenario excites: switches an earlier excitation off
+  apply_params(hardware::param_assignments(set, true, with_drive_->isChecked(), false, true));
 }
 
 void TargetPanel::apply_params(const QVector<hardware::ParamAssignment>& values, bool validate_locally) {

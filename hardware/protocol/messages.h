@@ -28,7 +28,8 @@ namespace smc::protocol {
 /// heartbeat echoes; a STATUS busy answering START_RUN during a run carries that run's first tick;
 /// AUTH_CHALLENGE / AUTH_RESPONSE / AUTH_RESULT (auth.h), CLEAR_FAULT, the faults travel_limit and
 /// run_length, the result unauthenticated; STOP is accepted in every state and no longer clears a fault.
-inline constexpr std::uint16_t kProtocolVersion = 3;
+/// 4: the parameter table 4 `excite` (control/excitation.h: a frequency-response excitation).
+inline constexpr std::uint16_t kProtocolVersion = 4;
 inline constexpr std::size_t kFirmwareIdMax = 31;
 inline constexpr std::size_t kMaxChannels = 32;
 inline constexpr std::size_t kChannelNameMax = 15;

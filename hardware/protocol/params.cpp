@@ -81,6 +81,8 @@ const char* param_table_name(ParamTable table) noexcept {
       return "drive";
     case ParamTable::reference:
       return "reference";
+    case ParamTable::excite:
+      return "excite";
   }
   return "?";
 }
@@ -93,6 +95,8 @@ std::size_t param_table_size(ParamTable table) noexcept {
       return control::drive_param_table().size();
     case ParamTable::reference:
       return control::reference_param_table().size();
+    case ParamTable::excite:
+      return control::excite_param_table().size();
   }
   return 0;
 }
@@ -105,6 +109,8 @@ const control::ParamSpec* param_spec(ParamId id) noexcept {
       return spec_of(control::drive_param_table(), id.row);
     case ParamTable::reference:
       return spec_of(control::reference_param_table(), id.row);
+    case ParamTable::excite:
+      return spec_of(control::excite_param_table(), id.row);
   }
   return nullptr;
 }
@@ -113,7 +119,7 @@ bool find_param(const char* key, ParamId& id) noexcept {
   if (key == nullptr) return false;
   for (std::uint8_t t = 0; t < kParamTableCount; ++t) {
     const auto table = static_cast<ParamTable>(t);
-    const std::size_t rows = param_table_size(table);
+    const std::size_t rows = param_table_size(table);  // 0 for an unassigned id
     for (std::size_t r = 0; r < rows; ++r) {
       const ParamId candidate{table, static_cast<std::uint16_t>(r)};
       if (std::strcmp(param_spec(candidate)->key, key) == 0) {
@@ -133,6 +139,8 @@ ParamStatus read_param(const ParamSet& set, ParamId id, double& value) noexcept 
       return read_row(control::drive_param_table(), set.drive, id.row, value);
     case ParamTable::reference:
       return read_row(control::reference_param_table(), set.reference, id.row, value);
+    case ParamTable::excite:
+      return read_row(control::excite_param_table(), set.excite, id.row, value);
   }
   return ParamStatus::unknown_table;
 }
@@ -145,6 +153,8 @@ ParamStatus write_param(ParamSet& set, ParamId id, double value) noexcept {
       return write_row(control::drive_param_table(), set.drive, id.row, value);
     case ParamTable::reference:
       return write_row(control::reference_param_table(), set.reference, id.row, value);
+    case ParamTable::excite:
+      return write_row(control::excite_param_table(), set.excite, id.row, value);
   }
   return ParamStatus::unknown_table;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Parameter ids of the link protocol and their resolution against control/'s tables.
 //
-// A parameter is addressed by (table, row): the table is one of the three target-side parameter
+// A parameter is addressed by (table, row): the table is one of the target-side parameter
 // tables and the row its index in that table's declaration order, so the id needs no list of its
 // own and the schema hash (schema.h) guarantees both ends index the same rows. ParamSet is the
 // target's complete writable state; write_param() validates a value against the row's range
@@ -11,6 +11,7 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
+#include "control/excitation.h"
 #include "control/param_spec.h"
 #include "control/reference.h"
 
@@ -20,8 +21,12 @@ enum class ParamTable : std::uint8_t {
   controller_gains = 0,  ///< control::controller_gain_table()
   drive = 1,             ///< control::drive_param_table()
   reference = 2,         ///< control::reference_param_table()
+  // 3: reserved (identification, issue 11)
+  excite = 4,  ///< control::excite_param_table()
 };
-inline constexpr std::size_t kParamTableCount = 3;
+/// One past the highest table id: a loop over 0 .. kParamTableCount - 1 meets the unassigned ids as
+/// tables of 0 rows (param_table_size()).
+inline constexpr std::size_t kParamTableCount = 5;
 
 struct ParamId {
   ParamTable table = ParamTable::controller_gains;  ///< any byte on the wire; resolved by param_spec()
@@ -47,7 +52,7 @@ inline constexpr std::uint8_t kParamStatusCount = 9;
 const char* describe(ParamStatus status) noexcept;
 ParamStatus to_param_status(control::ParamCheck check) noexcept;
 
-/// "controller_gains", "drive", "reference" ("?" otherwise).
+/// "controller_gains", "drive", "reference", "excite" ("?" otherwise).
 const char* param_table_name(ParamTable table) noexcept;
 /// Rows of the table, 0 for an unknown table.
 std::size_t param_table_size(ParamTable table) noexcept;
@@ -61,6 +66,7 @@ struct ParamSet {
   control::ControllerGains gains{};
   control::DriveParams drive{};
   control::ReferenceParams reference{};
+  control::ExciteParams excite{};  ///< the frequency-response excitation (off unless written)
 };
 
 /// Reads the value at `id` into `value`; unknown_table / unknown_row leave `value` unchanged.

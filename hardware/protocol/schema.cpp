@@ -64,6 +64,7 @@ std::uint32_t schema_hash() noexcept {
   add_table(h, ParamTable::controller_gains, control::controller_gain_table());
   add_table(h, ParamTable::drive, control::drive_param_table());
   add_table(h, ParamTable::reference, control::reference_param_table());
+  add_table(h, ParamTable::excite, control::excite_param_table());
   h.names(kSchemaControllerKinds, control::kControllerCount);
   for (const auto kind : control::kAllControllerKinds) h.name(control::controller_name(kind));
   h.names(kSchemaReferenceKinds, control::kReferenceKindCount);

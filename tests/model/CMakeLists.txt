@@ -38,3 +38,4 @@ target_compile_definitions(test_sweep_spec PRIVATE SMC_SCENARIOS_DIR="${PROJECT_
                            SMC_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/resources/sweeps")
 smc_add_test(test_spectrum SOURCES test_spectrum.cpp LIBS smc_model)
 smc_add_test(test_step_metrics SOURCES test_step_metrics.cpp LIBS smc_model smc_control)
+smc_add_test(test_freq_response SOURCES test_freq_response.cpp LIBS smc_model smc_control)

@@ -60,6 +60,7 @@ protocol::CommandResult DriveBackend::begin_run(const protocol::ParamSet& params
   dc.kind = kind;
   dc.gains = params.gains;
   dc.reference = params.reference;
+  dc.excite = params.excite;
   dc.t_start_s = setup.mode == protocol::RunMode::pil ? 0.0f : t_start_s_;
   dc.measurement_delay_ticks = 0;
   dc.prefluxed = true;
