@@ -203,7 +203,9 @@ FreqResponse analyse_loop(control::ExciteLoop loop, std::span<const double> t_s,
   }
   const std::size_t n = std::min({t_s.size(), i_qse_ref_A.size(), i_qse_A.size(), omega_rad_per_s.size()});
   const double lo = std::max(o.from_s, static_cast<double>(p.start_s));
-  const double hi = std::min(o.to_s, static_cast<double>(p.start_s + p.sweep_s));
+  // With a tail after the excitation's end: the loop's response to its last samples (a tenth of the
+  // excitation's length, d = 0 there), which a window ending with d would cut off.
+  const double hi = std::min(o.to_s, static_cast<double>(p.start_s + p.sweep_s * control::real_t(1.1)));
   const auto t = t_s.first(n);
   const auto first = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), lo) - t.begin());
   const auto last = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), hi) - t.begin());

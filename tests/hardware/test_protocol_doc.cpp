@@ -108,7 +108,7 @@ class TestProtocolDoc : public QObject {
           {c[1], c[2], number(c[3]), number(c[4]), number(c[8]),
            static_cast<std::uint8_t>((yes(c[5]) ? 1 : 0) | (yes(c[6]) ? 2 : 0) | (yes(c[7]) ? 4 : 0))});
     }
-    QCOMPARE(tables.size(), 3);
+    QCOMPARE(tables.size(), 4);  // ids 0, 1, 2 and 4 (3 is reserved)
     Fnv h;
     for (const auto& [section_byte, rows] : tables) {
       QVERIFY(!rows.isEmpty());

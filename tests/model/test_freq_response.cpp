@@ -46,7 +46,7 @@ control::ExciteParams prbs(int order, int bit_ticks) {
 
 std::vector<double> times(double span_s) {
   std::vector<double> t;
-  for (long k = 0; k * kTpos < span_s; ++k) t.push_back(static_cast<double>(k) * kTpos);
+  for (long k = 0; static_cast<double>(k) * kTpos < span_s; ++k) t.push_back(static_cast<double>(k) * kTpos);
   return t;
 }
 
@@ -66,16 +66,22 @@ double lag_bandwidth(double a) {
   return lo;
 }
 
-void check_points(const model::FreqResponse& r, const std::vector<cd>& want_T,
-                  const std::vector<cd>& want_L) {
+// check_L false: T alone (a PRBS's line spectrum, every 1/period, leaks into the bins between its lines
+// by about a degree: enough for L = T / (1 - T) near the crossover, not for T).
+void check_points(const model::FreqResponse& r, const std::vector<cd>& want_T, const std::vector<cd>& want_L,
+                  bool check_L = true) {
   std::size_t used = 0;
   for (std::size_t k = 0; k < r.f_Hz.size(); ++k) {
     if (!r.coherent[k]) continue;
     ++used;
-    const auto msg = qPrintable(QStringLiteral("f = %1 Hz").arg(r.f_Hz[k]));
+    const QByteArray text = QStringLiteral("f = %1 Hz").arg(r.f_Hz[k]).toUtf8();
+    const char* msg = text.constData();
     QVERIFY2(std::abs(model::gain_dB(r.T[k]) - model::gain_dB(want_T[k])) < 0.5, msg);
     QVERIFY2(std::abs(std::remainder(model::phase_deg(r.T[k]) - model::phase_deg(want_T[k]), 360.0)) < 5.0,
              msg);
+    // L from T (current: T / (1 - T)) or S (speed: 1 / S - 1) where |L| is large magnifies their
+    // error |L| times: L is checked where |L| < 10 dB, around the crossover the margins are read at.
+    if (!check_L || std::abs(want_L[k]) > 3.2) continue;
     QVERIFY2(std::abs(model::gain_dB(r.L[k]) - model::gain_dB(want_L[k])) < 0.5, msg);
     QVERIFY2(std::abs(std::remainder(model::phase_deg(r.L[k]) - model::phase_deg(want_L[k]), 360.0)) < 5.0,
              msg);
@@ -156,7 +162,7 @@ class TestFreqResponse : public QObject {
 
   void scenarioCarriesTheGroupOnlyWhenOn() {
     model::Scenario s = model::paper_scenario();
-    QVERIFY(!model::scenario_to_json(s).contains("\"excite\""));
+    QVERIFY(model::scenario_to_json(s).find("\"excite\"") == std::string::npos);
     QVERIFY(!model::apply_scenario_override(s, "excite.signal=prbs"));
     QVERIFY(!model::apply_scenario_override(s, "excite.prbs_order=7"));
     const std::string text = model::scenario_to_json(s);
@@ -168,9 +174,9 @@ class TestFreqResponse : public QObject {
     QVERIFY(e && e->find("excite.prbs_order") != std::string::npos);
     QVERIFY(!model::apply_scenario_override(s, "excite.f0_Hz=100"));
     QVERIFY(!model::apply_scenario_override(s, "excite.f1_Hz=50"));
-    QVERIFY(model::validate_scenario(s).empty());  // PRBS: f0/f1 unused
-    QVERIFY(!model::apply_scenario_override(s, "excite.signal=chirp"));
-    QVERIFY(!model::validate_scenario(s).empty());  // chirp: f1 below f0
+    QVERIFY(model::validate_scenario(s).empty());                                       // PRBS: f0/f1 unused
+    const auto chirp_error = model::apply_scenario_override(s, "excite.signal=chirp");  // f1 below f0
+    QVERIFY(chirp_error && chirp_error->find("excite.f1_Hz") != std::string::npos);
   }
 
   void currentLoopOfAKnownLagReadsBack_data() {
@@ -196,7 +202,7 @@ class TestFreqResponse : public QObject {
       T.push_back(lag(a, f));
       L.push_back(T.back() / (1.0 - T.back()));
     }
-    check_points(fr, T, L);
+    check_points(fr, T, L, signal == 1);
     QVERIFY(fr.bandwidth.found);
     QVERIFY2(std::abs(fr.bandwidth.f_Hz - lag_bandwidth(a)) < fr.resolution_Hz,
              qPrintable(QStringLiteral("%1 vs %2 Hz").arg(fr.bandwidth.f_Hz).arg(lag_bandwidth(a))));
@@ -232,7 +238,8 @@ class TestFreqResponse : public QObject {
     check_points(fr, T, L);
     for (std::size_t n = 0; n < fr.f_Hz.size(); ++n)
       if (fr.coherent[n])
-        QVERIFY(std::abs(model::gain_dB(fr.G[n]) - model::gain_dB(lag(a, fr.f_Hz[n]))) < 0.5);
+        QVERIFY2(std::abs(model::gain_dB(fr.G[n]) - model::gain_dB(lag(a, fr.f_Hz[n]))) < 0.5,
+                 qPrintable(QStringLiteral("f = %1 Hz: %2 dB").arg(fr.f_Hz[n]).arg(model::gain_dB(fr.G[n]))));
     const double theta = 2 * std::asin(k / 2);
     QVERIFY(fr.phase_margin.found);
     QVERIFY(std::abs(fr.phase_margin.f_Hz - theta / (2 * std::numbers::pi * kTpos)) < fr.resolution_Hz);
