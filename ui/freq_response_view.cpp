@@ -117,24 +117,6 @@ FreqResponseView::FreqResponseView(const RunListModel& runs, QWidget* parent) : 
   debounce_.setSingleShot(true);
   debounce_.setInterval(150);
   connect(&debounce_, &QTimer::timeout, this, &FreqResponseView::start);
-  poll_.setInterval(10);
-  connect(&poll_, &QTimer::timeout, this, [this] {
-    std::vector<Output> out;
-    {
-      const std::lock_guard<std::mutex> lock(result_mutex_);
-      if (!result_) return;
-      out = std::move(*result_);
-      result_.reset();
-    }
-    poll_.stop();
-    worker_.join();  // it has left its result: it is ending
-    computing_ = false;
-    show_results(out);
-    if (again_) {
-      again_ = false;
-      start();
-    }
-  });
   for (auto* c : {loop_, signal_, show_})
     connect(c, &QComboBox::currentIndexChanged, this, &FreqResponseView::schedule);
   for (auto* s : {amplitude_, f0_, f1_})
@@ -142,9 +124,7 @@ FreqResponseView::FreqResponseView(const RunListModel& runs, QWidget* parent) : 
   connect(run_, &QPushButton::clicked, this, [this] { emit runRequested(excitation()); });
 }
 
-FreqResponseView::~FreqResponseView() {
-  if (worker_.joinable()) worker_.join();
-}
+FreqResponseView::~FreqResponseView() = default;  // worker_ stops between runs and joins
 
 control::ExciteParams FreqResponseView::excitation() const {
   control::ExciteParams p;
@@ -166,7 +146,7 @@ void FreqResponseView::schedule() {
 }
 
 bool FreqResponseView::busy() const {
-  return debounce_.isActive() || computing_ || again_;
+  return debounce_.isActive() || worker_.running() || again_;
 }
 
 void FreqResponseView::showEvent(QShowEvent* e) {
@@ -176,7 +156,7 @@ void FreqResponseView::showEvent(QShowEvent* e) {
 
 void FreqResponseView::start() {
   if (!isVisible()) return;
-  if (computing_) {
+  if (worker_.running()) {
     again_ = true;
     return;
   }
@@ -190,16 +170,22 @@ void FreqResponseView::start() {
                   model::position_period_s(r->scenario)});
   }
   const control::ExciteLoop loop = this->loop();
-  computing_ = true;
-  worker_ = std::thread([this, in = std::move(in), loop] {
+  auto work = [in = std::move(in), loop](const auto&, const std::atomic<bool>& stop) {
     std::vector<Output> out;
-    for (const auto& x : in)
+    for (const auto& x : in) {
+      if (stop) break;  // the dock is closing: its destructor waits for at most one run's analysis
       out.push_back(
           {x.id, x.name, x.colour, model::analyse_samples(loop, x.samples, x.excite, x.T_pos_s, {})});
-    const std::lock_guard<std::mutex> lock(result_mutex_);
-    result_ = std::move(out);
+    }
+    return out;
+  };
+  worker_.start(std::move(work), {}, [this](std::vector<Output> out) {
+    show_results(out);
+    if (again_) {
+      again_ = false;
+      start();
+    }
   });
-  poll_.start();
 }
 
 void FreqResponseView::show_results(const std::vector<Output>& out) {

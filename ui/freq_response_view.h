@@ -15,13 +15,12 @@
 // debounced, so the UI thread never waits for it.
 #include <QTimer>
 #include <QWidget>
-#include <mutex>
-#include <optional>
-#include <thread>
+#include <variant>
 #include <vector>
 
 #include "control/excitation.h"
 #include "model/freq_response.h"
+#include "ui/worker_handoff.h"
 
 class QComboBox;
 class QDoubleSpinBox;
@@ -94,14 +93,9 @@ class FreqResponseView : public QWidget {
   QTableWidget* table_;
   QLabel* note_;
   QTimer debounce_;
-  // As the Spectrum dock: one std::thread computes, leaves its result under the mutex, and the UI
-  // thread collects it on poll_ (a handover ThreadSanitizer can see).
-  std::thread worker_;
-  std::mutex result_mutex_;
-  std::optional<std::vector<Output>> result_;  ///< guarded by result_mutex_
-  QTimer poll_;
-  bool computing_ = false;
-  bool again_ = false;
+  // One analysis at a time, on a worker thread; results shown when it ends (as the Spectrum dock).
+  WorkerHandoff<std::monostate, std::vector<Output>> worker_{10};
+  bool again_ = false;  ///< inputs changed while computing
   std::vector<RunResult> results_;
 };
 
