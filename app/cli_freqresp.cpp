@@ -119,6 +119,15 @@ int run_freqresp(const FreqRespOptions& o) {
     std::cerr << "\n";
     return 2;
   }
+  if (!(o.min_coherence >= 0.0 && o.min_coherence <= 1.0)) {
+    std::cerr << "error: --min-coherence " << o.min_coherence << " is outside [0, 1]\n";
+    return 2;
+  }
+  if (o.segment != 0 && (o.segment < model::kMinFreqResponseSegment || (o.segment & (o.segment - 1)) != 0)) {
+    std::cerr << "error: --segment " << o.segment << " is not a power of two of at least "
+              << model::kMinFreqResponseSegment << " (or 0: about N/4)\n";
+    return 2;
+  }
   const bool simulate = is_scenario_input(o.input);
   const auto s = base_scenario(o, simulate);
   if (!s) return 2;
@@ -206,9 +215,10 @@ void add_freqresp_command(CLI::App& app, Runner& runner) {
   std::string windows;
   for (const char* n : model::kWindowNames) windows += std::string(windows.empty() ? "" : ", ") + n;
   cmd->add_option("--window", o->window, "Welch window: " + windows)->capture_default_str();
-  cmd->add_option("--segment", o->segment, "Samples per Welch segment, a power of two (default: about N/4)");
-  cmd->add_option("--min-coherence", o->min_coherence, "Points below this coherence are flagged and not used")
-      ->check(CLI::Range(0.0, 1.0))
+  cmd->add_option("--segment", o->segment,
+                  "Samples per Welch segment, a power of two >= 64 (default 0: about N/4)");
+  cmd->add_option("--min-coherence", o->min_coherence,
+                  "Points below this coherence (0..1) are flagged and not used")
       ->capture_default_str();
   cmd->add_option("--from", o->from_s,
                   "Start of the analysed time range [s] (default: the excitation's start)");

@@ -9,7 +9,7 @@
 namespace smc::model {
 namespace {
 
-constexpr std::size_t kMinSegment = 64;
+constexpr std::size_t kMinSegment = kMinFreqResponseSegment;
 constexpr std::size_t kMaxAutoSegment = 16384;
 
 std::size_t floor_pow2(std::size_t n) {

@@ -35,6 +35,9 @@
 
 namespace smc::model {
 
+/// The shortest Welch segment [samples] (32 bins: fewer cannot place a bandwidth or a crossover).
+inline constexpr std::size_t kMinFreqResponseSegment = 64;
+
 struct FreqResponseOptions {
   std::size_t segment = 0;  ///< samples per Welch segment (0: a power of two near a quarter of the data)
   Window window = Window::hann;

@@ -38,3 +38,8 @@ set_tests_properties(test_smc_sim_sweep PROPERTIES LABELS threaded)
 smc_add_test(test_smc_sim_analysis SOURCES test_smc_sim_analysis.cpp LIBS Qt6::Core)
 target_compile_definitions(test_smc_sim_analysis PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
 add_dependencies(test_smc_sim_analysis smc-sim)
+# smc-sim freqresp (issue 13): a known lag from a CSV, the paper's current loop, the same numbers as
+# model/freq_response in-process, refusals by option name.
+smc_add_test(test_smc_sim_freqresp SOURCES test_smc_sim_freqresp.cpp LIBS Qt6::Core smc_model smc_control)
+target_compile_definitions(test_smc_sim_freqresp PRIVATE SMC_SIM_PATH="$<TARGET_FILE:smc-sim>")
+add_dependencies(test_smc_sim_freqresp smc-sim)
