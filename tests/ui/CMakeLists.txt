@@ -49,6 +49,9 @@ target_compile_definitions(test_ui_session_compact PRIVATE
 smc_add_test(test_ui_analysis SOURCES test_analysis.cpp LIBS ${SMC_UI_TEST_LIBS})
 target_compile_definitions(test_ui_analysis PRIVATE SMC_VERSION="${PROJECT_VERSION}")
 set_tests_properties(test_ui_analysis PROPERTIES LABELS threaded)  # the spectrum on the thread pool
+# The Frequency response dock (issue 13): Run, the Bode plots, the table equal to model::analyse_samples.
+smc_add_test(test_ui_freq_response_dock SOURCES test_freq_response_dock.cpp LIBS ${SMC_UI_TEST_LIBS})
+set_tests_properties(test_ui_freq_response_dock PROPERTIES LABELS threaded)  # the simulation and analysis threads
 # The Sweep dock (issue 12 section 4): sweeps run on worker threads, their plots, cancel, points as runs.
 smc_add_test(test_ui_sweep_dock SOURCES test_sweep_dock.cpp LIBS ${SMC_UI_TEST_LIBS} nlohmann_json::nlohmann_json)
 set_tests_properties(test_ui_sweep_dock PROPERTIES LABELS threaded)
