@@ -112,13 +112,8 @@ nlohmann::ordered_json crossing_json(const model::Crossing& c, const char* unit)
 }
 
 int run_freqresp(const FreqRespOptions& o) {
-  const auto window = model::parse_window(o.window);
-  if (!window) {
-    std::cerr << "error: --window '" << o.window << "' is not a window; use one of:";
-    for (const char* n : model::kWindowNames) std::cerr << ' ' << n;
-    std::cerr << "\n";
-    return 2;
-  }
+  const auto window = window_option(o.window);
+  if (!window) return 2;
   if (!(o.min_coherence >= 0.0 && o.min_coherence <= 1.0)) {
     std::cerr << "error: --min-coherence " << o.min_coherence << " is outside [0, 1]\n";
     return 2;

@@ -38,13 +38,8 @@ struct SpectrumOptions {
 };
 
 int run_spectrum(const SpectrumOptions& o) {
-  const auto window = model::parse_window(o.window);
-  if (!window) {
-    std::cerr << "error: --window '" << o.window << "' is not a window; use one of:";
-    for (const char* n : model::kWindowNames) std::cerr << ' ' << n;
-    std::cerr << "\n";
-    return 2;
-  }
+  const auto window = window_option(o.window);
+  if (!window) return 2;
   if (!(o.from_s < o.to_s)) {
     std::cerr << "error: --from (" << o.from_s << " s) must be before --to (" << o.to_s << " s)\n";
     return 2;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <iostream>
 #include <sstream>
 #include <string_view>
 
@@ -130,6 +131,16 @@ std::string read_sample_table(const std::string& input, const std::vector<std::s
   }
   if (reader.error()) return cat({name, ": ", reader.error()->text()});
   return "";
+}
+
+std::optional<model::Window> window_option(const std::string& name) {
+  const auto window = model::parse_window(name);
+  if (!window) {
+    std::cerr << "error: --window '" << name << "' is not a window; use one of:";
+    for (const char* n : model::kWindowNames) std::cerr << ' ' << n;
+    std::cerr << "\n";
+  }
+  return window;
 }
 
 }  // namespace smc::app

@@ -7,8 +7,11 @@
 // Output: the time column "t [s]" and the wanted columns, rows in file order (t must increase); a last
 // row cut short (a recording of a crashed run) is dropped. Errors name the file, line and column.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "model/spectrum.h"
 
 namespace smc::app {
 
@@ -30,5 +33,9 @@ struct SampleTable {
 /// or the error (one line, without "error: ").
 std::string read_sample_table(const std::string& input, const std::vector<std::string>& wanted,
                               const std::vector<std::string>& labels, SampleTable& out);
+
+/// The --window option of the analysis subcommands (model::kWindowNames); an unknown name: nullopt,
+/// after printing the error with the names allowed.
+std::optional<model::Window> window_option(const std::string& name);
 
 }  // namespace smc::app
