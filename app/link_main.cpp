@@ -45,6 +45,7 @@
 #include "hardware/target_link.h"
 #include "hardware/target_stats.h"
 #include "hardware/transport.h"
+#include "model/scenario_io.h"
 
 using namespace smc;
 using namespace smc::hardware;
@@ -253,7 +254,9 @@ int cmd_set(const Args& a) {
 }
 
 // DIR/run.json: the run's report (format "smc-link run report", version 1), for scripts.
-QString write_report(const QString& path, const RunSummary& r, const LinkCounters& c, int exit_code) {
+// `scenario`: the run's (its excitation and rates are what `smc-sim freqresp` reads next to the recording).
+QString write_report(const QString& path, const RunSummary& r, const LinkCounters& c, int exit_code,
+                     const std::string& scenario_json) {
   nlohmann::ordered_json o;
   o["format"] = "smc-link run report";
   o["version"] = 1;
@@ -279,6 +282,7 @@ QString write_report(const QString& path, const RunSummary& r, const LinkCounter
   o["longest_silence_ms"] = c.rx_gap_max_ms;
   o["recording"] = r.recording_path.toStdString();
   if (!r.recording_error.isEmpty()) o["recording_error"] = r.recording_error.toStdString();
+  o["scenario"] = nlohmann::ordered_json::parse(scenario_json);
   const QByteArray text = QByteArray::fromStdString(o.dump(4) + "\n");
   QFile f(path);
   if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(text) != text.size())
@@ -300,7 +304,8 @@ int cmd_run(const Args& a) {
   protocol::ParamSet set;
   set.gains = s->gains;
   set.drive = model::effective_drive(*s);  // the estimates the scenario's own drive uses
-  const auto values = param_assignments(set, true, a.drive, false);
+  set.excite = s->excite;                  // off unless the scenario excites (then freqresp reads it)
+  const auto values = param_assignments(set, true, a.drive, false, true);
   RunRequest req;
   req.controller = s->controller;
   req.reference = s->reference;
@@ -309,7 +314,8 @@ int cmd_run(const Args& a) {
   const QString out_dir = QString::fromStdString(a.out);
   const bool capture = a.capture;
   const CaptureRequest trigger = a.trigger;
-  return with_link(a, [values, req, out_dir, capture, trigger](TargetLink& l, auto done_link) {
+  const std::string scenario_json = model::scenario_to_json(*s);
+  return with_link(a, [values, req, out_dir, capture, trigger, scenario_json](TargetLink& l, auto done_link) {
     // With a capture: armed before the run starts, and the end waits for the captures still coming.
     auto cap = std::make_shared<app::CaptureRun>();
     if (capture)
@@ -336,7 +342,7 @@ int cmd_run(const Args& a) {
       std::fprintf(stderr, "smc-link: run started at target tick %llu\n",
                    static_cast<unsigned long long>(tick));
     });
-    QObject::connect(&l, &TargetLink::run_finished, [&l, done, out_dir](const RunSummary& r) {
+    QObject::connect(&l, &TargetLink::run_finished, [&l, done, out_dir, scenario_json](const RunSummary& r) {
       const auto& c = l.counters();
       const bool target_ok =
           r.end.startsWith(QLatin1String("completed")) || r.end.startsWith(QLatin1String("stopped"));
@@ -362,7 +368,7 @@ int cmd_run(const Args& a) {
           u(c.crc_errors), u(c.length_errors), u(c.resyncs), u(c.frame_timeouts), c.rtt_ms, c.rtt_max_ms,
           c.rx_gap_max_ms, qPrintable(r.recording_path));
       if (!r.recording_error.isEmpty()) std::fprintf(stderr, "smc-link: %s\n", qPrintable(r.recording_error));
-      if (const QString err = write_report(out_dir + QStringLiteral("/run.json"), r, c, code);
+      if (const QString err = write_report(out_dir + QStringLiteral("/run.json"), r, c, code, scenario_json);
           !err.isEmpty()) {
         std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
         return done(1);

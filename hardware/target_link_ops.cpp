@@ -48,11 +48,13 @@ QVector<ParamAssignment> table_assignments(const ParamSet& set, ParamTable table
   return out;
 }
 
-QVector<ParamAssignment> param_assignments(const ParamSet& set, bool gains, bool drive, bool reference) {
+QVector<ParamAssignment> param_assignments(const ParamSet& set, bool gains, bool drive, bool reference,
+                                           bool excite) {
   QVector<ParamAssignment> out;
   if (gains) out += table_assignments(set, ParamTable::controller_gains);
   if (drive) out += table_assignments(set, ParamTable::drive);
   if (reference) out += table_assignments(set, ParamTable::reference);
+  if (excite) out += table_assignments(set, ParamTable::excite);
   return out;
 }
 

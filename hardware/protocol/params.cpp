@@ -84,6 +84,8 @@ const char* param_table_name(ParamTable table) noexcept {
       return "reference";
     case ParamTable::ident:
       return "ident";
+    case ParamTable::excite:
+      return "excite";
   }
   return "?";
 }
@@ -98,6 +100,8 @@ std::size_t param_table_size(ParamTable table) noexcept {
       return control::reference_param_table().size();
     case ParamTable::ident:
       return control::ident_param_table().size();
+    case ParamTable::excite:
+      return control::excite_param_table().size();
   }
   return 0;
 }
@@ -112,6 +116,8 @@ const control::ParamSpec* param_spec(ParamId id) noexcept {
       return spec_of(control::reference_param_table(), id.row);
     case ParamTable::ident:
       return spec_of(control::ident_param_table(), id.row);
+    case ParamTable::excite:
+      return spec_of(control::excite_param_table(), id.row);
   }
   return nullptr;
 }
@@ -148,7 +154,7 @@ bool find_param(const char* key, ParamId& id) noexcept {
   }
   for (std::uint8_t t = first; t < last; ++t) {
     const auto table = static_cast<ParamTable>(t);
-    const std::size_t rows = param_table_size(table);
+    const std::size_t rows = param_table_size(table);  // 0 for an unassigned id
     for (std::size_t r = 0; r < rows; ++r) {
       const ParamId candidate{table, static_cast<std::uint16_t>(r)};
       if (k == param_spec(candidate)->key) {
@@ -170,6 +176,8 @@ ParamStatus read_param(const ParamSet& set, ParamId id, double& value) noexcept 
       return read_row(control::reference_param_table(), set.reference, id.row, value);
     case ParamTable::ident:
       return read_row(control::ident_param_table(), set.ident, id.row, value);
+    case ParamTable::excite:
+      return read_row(control::excite_param_table(), set.excite, id.row, value);
   }
   return ParamStatus::unknown_table;
 }
@@ -184,6 +192,8 @@ ParamStatus write_param(ParamSet& set, ParamId id, double value) noexcept {
       return write_row(control::reference_param_table(), set.reference, id.row, value);
     case ParamTable::ident:
       return write_row(control::ident_param_table(), set.ident, id.row, value);
+    case ParamTable::excite:
+      return write_row(control::excite_param_table(), set.excite, id.row, value);
   }
   return ParamStatus::unknown_table;
 }

@@ -11,6 +11,7 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
+#include "control/excitation.h"
 #include "control/ident_sequence.h"
 #include "control/param_spec.h"
 #include "control/reference.h"
@@ -21,9 +22,10 @@ enum class ParamTable : std::uint8_t {
   controller_gains = 0,  ///< control::controller_gain_table()
   drive = 1,             ///< control::drive_param_table()
   reference = 2,         ///< control::reference_param_table()
-  ident = 3,             ///< control::ident_param_table(): an identification test (protocol 4)
+  ident = 3,             ///< control::ident_param_table(): an identification test (protocol 5)
+  excite = 4,            ///< control::excite_param_table(): the frequency-response excitation (protocol 4)
 };
-inline constexpr std::size_t kParamTableCount = 4;
+inline constexpr std::size_t kParamTableCount = 5;
 
 struct ParamId {
   ParamTable table = ParamTable::controller_gains;  ///< any byte on the wire; resolved by param_spec()
@@ -49,7 +51,7 @@ inline constexpr std::uint8_t kParamStatusCount = 9;
 const char* describe(ParamStatus status) noexcept;
 ParamStatus to_param_status(control::ParamCheck check) noexcept;
 
-/// "controller_gains", "drive", "reference", "ident" ("?" otherwise).
+/// "controller_gains", "drive", "reference", "ident", "excite" ("?" otherwise).
 const char* param_table_name(ParamTable table) noexcept;
 /// Rows of the table, 0 for an unknown table.
 std::size_t param_table_size(ParamTable table) noexcept;
@@ -66,7 +68,8 @@ struct ParamSet {
   control::ControllerGains gains{};
   control::DriveParams drive{};
   control::ReferenceParams reference{};
-  control::IdentParams ident{};  ///< ident.test none: a normal run; else the drive runs that test
+  control::IdentParams ident{};    ///< ident.test none: a normal run; else the drive runs that test
+  control::ExciteParams excite{};  ///< the frequency-response excitation (off unless written)
 };
 
 /// Reads the value at `id` into `value`; unknown_table / unknown_row leave `value` unchanged.
