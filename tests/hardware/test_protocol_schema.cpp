@@ -11,7 +11,6 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
-#include "control/excitation.h"
 #include "control/reference.h"
 #include "hardware/protocol/params.h"
 #include "hardware/protocol/schema.h"
@@ -21,10 +20,9 @@ using smc::control::ParamSpec;
 
 namespace {
 
-// A copy of the four tables (ParamSpec rows only), to be modified and hashed; kSections their ids.
-constexpr std::uint8_t kSections[] = {0, 1, 2, 4};
+// A copy of the three tables (ParamSpec rows only), to be modified and hashed.
 struct Tables {
-  std::vector<ParamSpec> t[4];
+  std::vector<ParamSpec> t[3];
   std::vector<std::string> controllers, references;
 };
 
@@ -40,7 +38,6 @@ Tables builtin() {
   t.t[0] = specs(smc::control::controller_gain_table());
   t.t[1] = specs(smc::control::drive_param_table());
   t.t[2] = specs(smc::control::reference_param_table());
-  t.t[3] = specs(smc::control::excite_param_table());
   for (const auto k : smc::control::kAllControllerKinds)
     t.controllers.emplace_back(smc::control::controller_name(k));
   for (std::size_t k = 0; k < smc::control::kReferenceKindCount; ++k)
@@ -51,8 +48,8 @@ Tables builtin() {
 // The definition of docs/protocol.md, "Schema hash", applied to a copy.
 std::uint32_t hash_of(const Tables& t) {
   SchemaHasher h;
-  for (std::size_t i = 0; i < 4; ++i) {
-    h.table(kSections[i], t.t[i].size());
+  for (std::uint8_t i = 0; i < 3; ++i) {
+    h.table(i, t.t[i].size());
     for (const ParamSpec& s : t.t[i]) h.row(s);
   }
   h.names(kSchemaControllerKinds, t.controllers.size());
@@ -106,7 +103,7 @@ class TestProtocolSchema : public QObject {
     const std::uint32_t h0 = hash_of(base);
     const std::string new_key = "x_renamed", new_unit = "furlong";
     int checked = 0;
-    for (int ti = 0; ti < 4; ++ti) {
+    for (int ti = 0; ti < 3; ++ti) {
       for (std::size_t r = 0; r < base.t[ti].size(); ++r) {
         for (int field = 0; field < 8; ++field) {
           Tables m = base;
