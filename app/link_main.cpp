@@ -7,11 +7,22 @@
 //   smc-link set ENDPOINT KEY=VALUE...           write with read-back (all or nothing)
 //   smc-link run ENDPOINT [SCENARIO] [--controller ..] [--set ..] --out DIR
 //                                                upload the scenario's gains, run, record DIR/recording.csv
+//   smc-link capture ENDPOINT [SCENARIO] --channel NAME --level X [--edge rising] --pre N --post M
+//                [--mode single] --out DIR      the same run with the target's triggered capture armed:
+//                                                DIR/capture.csv, every tick around the trigger, t = 0 at it
 //   smc-link pil ENDPOINT [SCENARIO | --paper] [--duration S] [--out DIR]
 //                                                processor-in-the-loop runs compared with the host simulation
+//   smc-link identify ENDPOINT [SCENARIO] [--tests dc,ac,no_load,coast] [--set ident.K=V] --out DIR
+//                                                the identification tests on the target, one recording
+//                                                (DIR/<test>/recording.csv + run.json) each
+//   smc-link upload-estimates ENDPOINT FIT/scenario.json
+//                                                the drive's machine estimates (drive.est_*, from which the
+//                                                target derives the current-loop gains and the slip gain),
+//                                                each read back; all or nothing
 // ENDPOINT: /dev/ttyACM0[@baud][+rtscts] or host:port. Link timeouts: --silence-timeout-ms, ...
 // (LinkOptions). Exit codes: 0 done, 1 link/target failure, 2 usage, 3 a run ended with samples missing (or
-// its end not confirmed by the target); `run` writes DIR/run.json, the run's report, in every case but usage.
+// its end not confirmed by the target, or a capture with samples missing), 4 (capture) no capture: no
+// trigger during the run; `run` writes DIR/run.json, the run's report, in every case but usage.
 #include <CLI/CLI.hpp>
 #include <QCoreApplication>
 #include <QDir>
@@ -24,8 +35,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "app/link_capture.h"
+#include "app/link_identify.h"
 #include "app/link_pil.h"
 #include "app/scenario_args.h"
+#include "control/vector_control.h"
+#include "hardware/ident_session.h"
 #include "hardware/protocol/params.h"
 #include "hardware/target_link.h"
 #include "hardware/target_stats.h"
@@ -49,6 +64,9 @@ struct Args {
   LinkOptions link;               ///< the timeouts below; connect/handshake from connect_timeout_s
   int handshake_timeout_ms = -1;  ///< -1: connect_timeout_s
   bool reconnect = false;
+  std::vector<std::string> tests{"dc", "ac", "no_load", "coast"};  ///< identify: which, in order
+  bool capture = false;  ///< `capture`: the run with a triggered capture armed
+  CaptureRequest trigger;
 };
 
 // Exit code of a run that ended but whose samples are not all accounted for.
@@ -294,13 +312,28 @@ int cmd_run(const Args& a) {
   req.decimation = static_cast<std::uint16_t>(a.decimation);
   req.recording_path = QString::fromStdString(a.out) + QStringLiteral("/recording.csv");
   const QString out_dir = QString::fromStdString(a.out);
+  const bool capture = a.capture;
+  const CaptureRequest trigger = a.trigger;
   const std::string scenario_json = model::scenario_to_json(*s);
-  return with_link(a, [values, req, out_dir, scenario_json](TargetLink& l, auto done) {
-    QObject::connect(&l, &TargetLink::upload_finished, [&l, req, done](const UploadResult& r) {
-      report_upload(r);
-      if (!r.ok) return done(1);
-      l.start_run(req);
-    });
+  return with_link(a, [values, req, out_dir, capture, trigger, scenario_json](TargetLink& l, auto done_link) {
+    // With a capture: armed before the run starts, and the end waits for the captures still coming.
+    auto cap = std::make_shared<app::CaptureRun>();
+    if (capture)
+      cap->connect(
+          l, out_dir, trigger, [&l, req] { l.start_run(req); }, done_link);
+    const auto done = [cap, capture, done_link](int code) {
+      if (capture && cap->armed() && code != 1) return cap->run_ended(code);
+      done_link(code);
+    };
+    QObject::connect(&l, &TargetLink::upload_finished,
+                     [&l, req, done, capture, trigger](const UploadResult& r) {
+                       report_upload(r);
+                       if (!r.ok) return done(1);
+                       if (capture)
+                         l.arm_capture(trigger);  // the run starts once the target took it (CaptureRun)
+                       else
+                         l.start_run(req);
+                     });
     QObject::connect(&l, &TargetLink::command_failed, [done](const QString& why) {
       std::fprintf(stderr, "smc-link: %s\n", qPrintable(why));
       done(1);
@@ -346,6 +379,75 @@ int cmd_run(const Args& a) {
   });
 }
 
+// `identify`: the tests one after the other (hardware::IdentSession); exit 0 when every test is
+// recorded complete, 3 when one ended with samples missing, 1 for a fault, a refusal or a lost link.
+int cmd_identify(const Args& a) {
+  const auto s = app::resolve_scenario(a.scenario);
+  if (!s) return 2;
+  auto made = app::make_ident_plan(*s, a.tests, a.out);
+  if (const auto* e = std::get_if<std::string>(&made)) {
+    std::fprintf(stderr, "smc-link: %s\n", e->c_str());
+    return 2;
+  }
+  const IdentPlan plan = std::get<IdentPlan>(std::move(made));
+  return with_link(a, [plan](TargetLink& l, auto done) {
+    auto* session = new IdentSession(l, &l);  // deleted with the link
+    QObject::connect(session, &IdentSession::test_started, [](int i, int n, const QString& name) {
+      std::fprintf(stderr, "smc-link: test %s (%d of %d)\n", qPrintable(name), i + 1, n);
+    });
+    QObject::connect(session, &IdentSession::test_finished, [](int, const IdentTestResult& r) {
+      std::printf("test %s: %s, %llu samples -> %s\n", qPrintable(r.name), qPrintable(r.summary.end),
+                  static_cast<unsigned long long>(r.summary.samples), qPrintable(r.dir));
+    });
+    QObject::connect(session, &IdentSession::finished, [plan, done](const QVector<IdentTestResult>& r) {
+      std::printf("recorded %lld tests in %s; fit them with: smc-sim identify %s --out FIT\n",
+                  static_cast<long long>(r.size()), qPrintable(plan.out_dir), qPrintable(plan.out_dir));
+      done(0);
+    });
+    QObject::connect(
+        session, &IdentSession::failed, [done](const QString& why, const QVector<IdentTestResult>& r) {
+          std::fprintf(stderr, "smc-link: identify stopped: %s\n", qPrintable(why));
+          for (const auto& t : r)
+            std::fprintf(stderr, "smc-link: kept %s (%s, %llu samples)\n", qPrintable(t.dir),
+                         qPrintable(t.summary.end), static_cast<unsigned long long>(t.summary.samples));
+          const bool only_missing = !r.isEmpty() && !r.back().summary.complete() &&
+                                    (r.back().summary.end.startsWith(QLatin1String("completed")) ||
+                                     r.back().summary.end.startsWith(QLatin1String("stopped"))) &&
+                                    r.back().summary.recording_error.isEmpty();
+          done(only_missing ? kExitIncomplete : 1);
+        });
+    session->start(plan);
+  });
+}
+
+// `upload-estimates`: the scenario's drive estimates (as its drive resolves them: from the plant when
+// sim.estimates_follow_plant, which smc-sim identify's scenario.json has) written with read-back;
+// TargetLink::apply_params restores every value written when one is refused or reads back otherwise.
+int cmd_upload_estimates(const Args& a) {
+  const auto s = app::resolve_scenario(a.scenario);
+  if (!s) return 2;
+  protocol::ParamSet set;
+  set.drive = model::effective_drive(*s);
+  QVector<ParamAssignment> values;
+  for (const auto& v : table_assignments(set, protocol::ParamTable::drive))
+    if (QString::fromLatin1(protocol::param_spec(v.id)->key).startsWith(QLatin1String("est_")))
+      values.push_back(v);
+  const control::CurrentLoopGains g = control::derive_current_loop(set.drive);
+  return with_link(a, [values, g](TargetLink& l, auto done) {
+    QObject::connect(&l, &TargetLink::upload_finished, [values, g, done](const UploadResult& r) {
+      report_upload(r);
+      if (!r.ok) return done(1);
+      for (const auto& v : values) std::printf("%s = %.9g\n", protocol::param_spec(v.id)->key, v.value);
+      std::printf(
+          "current loop (derived on the target): Kp %.6g V/A, Ki %.6g V/(A s), slip gain Rr^/Lr^ %.6g 1/s\n",
+          static_cast<double>(g.Kp_V_per_A), static_cast<double>(g.Ki_V_per_A_s),
+          static_cast<double>(g.slip_gain_per_s));
+      done(0);
+    });
+    l.apply_params(values);
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -362,13 +464,25 @@ int main(int argc, char** argv) {
   auto* set = cli.add_subcommand("set", "Write parameters (KEY=VALUE), each read back; all or nothing");
   auto* run =
       cli.add_subcommand("run", "Upload a scenario's gains, run it on the target, record the telemetry");
-  for (auto* c : {info, get, set, run}) {
+  auto* identify = cli.add_subcommand(
+      "identify",
+      "Run the identification tests on the target one after the other, each recorded at the loop rate to "
+      "DIR/<test>/recording.csv with DIR/<test>/run.json (the scenario): smc-sim identify DIR fits them");
+  auto* upload = cli.add_subcommand(
+      "upload-estimates",
+      "Write a scenario's drive estimates drive.est_* (e.g. smc-sim identify's FIT/scenario.json) with "
+      "read-back, all or nothing; the target derives the current-loop gains and the slip gain from them");
+  auto* capture = cli.add_subcommand(
+      "capture",
+      "Run a scenario as `run` does, with the target's triggered capture armed: every control tick "
+      "around the trigger (not decimated) to DIR/capture.csv, t = 0 at the trigger");
+  for (auto* c : {info, get, set, run, identify, upload, capture}) {
     c->add_option("endpoint", a.endpoint, "/dev/ttyACM0[@baud][+rtscts] or host:port")->required();
     c->add_option("--connect-timeout", a.connect_timeout_s,
                   "Seconds to wait for the connection and handshake")
         ->capture_default_str()
         ->check(CLI::Range(1, 600));
-    c->add_option("--key-file", a.key_file,
+    c->add_option("--key-file,--key", a.key_file,
                   "Pre-shared key of a target started with --key-file (64-128 hex digits, mode 0600)");
     c->add_option("--handshake-timeout-ms", a.handshake_timeout_ms,
                   "Wait for the target's HELLO this long (default: --connect-timeout)")
@@ -406,6 +520,44 @@ int main(int argc, char** argv) {
   run->add_option("--out", a.out, "Folder for recording.csv")->required();
   run->add_option("--decimation", a.decimation, "Control ticks per telemetry sample");
   run->add_flag("--drive", a.drive, "Also upload the drive parameters (only while idle)");
+  app::add_scenario_options(identify, a.scenario);
+  identify->add_option("--out", a.out, "Folder for one sub-folder per test")->required();
+  identify->add_option("--tests", a.tests, "Which tests, comma-separated, in this order")
+      ->delimiter(',')
+      ->capture_default_str();
+  upload->add_option("scenario", a.scenario.scenario, "Scenario JSON file (or 'paper')")->required();
+  upload->add_option("--set", a.scenario.sets, "Override a parameter of the scenario (repeatable)");
+  app::add_scenario_options(capture, a.scenario);
+  capture
+      ->add_option("--out", a.out,
+                   "Folder for capture.csv (capture-N.csv in modes normal and auto), "
+                   "recording.csv and run.json")
+      ->required();
+  capture->add_option("--decimation", a.decimation, "Control ticks per telemetry sample (not the capture's)");
+  capture->add_flag("--drive", a.drive, "Also upload the drive parameters");
+  std::string trigger_channel, edge = "rising", mode = "single";
+  capture->add_option("--channel", trigger_channel, "The trigger channel (smc-link info lists them)")
+      ->required();
+  capture->add_option("--level", a.trigger.level, "Trigger level, in the channel's unit")->required();
+  capture->add_option("--edge", edge, "rising, falling or either")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"rising", "falling", "either"}));
+  capture->add_option("--pre", a.trigger.pre_samples, "Samples before the trigger sample")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65534));
+  capture->add_option("--post", a.trigger.post_samples, "Samples from the trigger sample on (>= 1)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 65535));
+  capture
+      ->add_option("--mode", mode,
+                   "single (one capture), normal (re-armed after each), auto (normal, and forced after "
+                   "--auto-ticks without a trigger)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"single", "normal", "auto"}));
+  capture
+      ->add_option("--auto-ticks", a.trigger.auto_ticks,
+                   "Mode auto: ticks armed without a trigger before a capture is forced")
+      ->check(CLI::Range(1u, 0xFFFFFFFFu));
   app::PilArgs pil_args;
   auto* pil = cli.add_subcommand(
       "pil",
@@ -432,5 +584,19 @@ int main(int argc, char** argv) {
   if (*get) return cmd_get(a);
   if (*set) return cmd_set(a);
   if (*pil) return app::run_pil(pil_args);
+  if (*identify) return cmd_identify(a);
+  if (*upload) return cmd_upload_estimates(a);
+  if (*capture) {
+    a.capture = true;
+    a.trigger.channel = QString::fromStdString(trigger_channel);
+    a.trigger.edge = edge == "falling"  ? protocol::CaptureEdge::falling
+                     : edge == "either" ? protocol::CaptureEdge::either
+                                        : protocol::CaptureEdge::rising;
+    a.trigger.mode = mode == "normal" ? protocol::CaptureMode::normal
+                     : mode == "auto" ? protocol::CaptureMode::automatic
+                                      : protocol::CaptureMode::single;
+    if (a.trigger.mode == protocol::CaptureMode::automatic && a.trigger.auto_ticks == 0)
+      a.trigger.auto_ticks = 5000;  // a second at 5 kHz
+  }
   return cmd_run(a);
 }

@@ -68,6 +68,14 @@ inline IdentTest ident_test(const IdentParams& p) noexcept {
 /// The test's length [s] (0 for none).
 real_t ident_duration_s(const IdentParams& p) noexcept;
 
+/// Whether a run of the test starts with the rotor flux built up (the drive's prefluxed start): the
+/// standstill tests (dc, ac) start without flux, so their transients show the rotor circuit; the
+/// field-oriented ones (no_load, coast) and a normal run start fluxed. One rule for the simulator,
+/// the virtual target and the firmware, so a recording's scenario says how its run started.
+inline bool ident_starts_fluxed(IdentTest test) noexcept {
+  return test != IdentTest::dc && test != IdentTest::ac;
+}
+
 struct IdentState {
   real_t speed_integral_A = 0;  ///< no_load: the PI speed loop's integral
 };
@@ -83,7 +91,9 @@ struct IdentSpeedLoop {
 };
 
 /// The test's commands at time t_s from its start (`i_dse_A`: the drive's flux current, for the
-/// field-oriented tests). dt_s: the position-tick period (the speed loop's integration step).
+/// field-oriented tests). dt_s: the position-tick period (the speed loop's integration step); the
+/// schedule's steps (levels, frequencies, the end) are taken at t_s + dt_s/2, so a step that falls
+/// on a tick falls on the same tick in single and double precision.
 IdentCommand ident_step(const IdentParams& p, IdentState& s, real_t t_s, real_t omega_meas_rad_per_s,
                         real_t dt_s, real_t i_dse_A, const IdentSpeedLoop& loop) noexcept;
 

@@ -161,7 +161,27 @@ double dc_test_resistance_Ohm(const RecordedRun& r) {
   return std::abs(di) > 1e-3 && std::isfinite(rs) && rs > 0 ? rs : 0.0;
 }
 
+// The caller's progress after each iteration; its false aborts the solve.
+struct ProgressCallback : ceres::IterationCallback {
+  explicit ProgressCallback(const std::function<bool(const FitProgress&)>& f) : report(f) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    if (report(FitProgress{pass, s.iteration, s.cost})) return ceres::SOLVER_CONTINUE;
+    cancelled = true;
+    return ceres::SOLVER_ABORT;
+  }
+  const std::function<bool(const FitProgress&)>& report;
+  int pass = 1;
+  bool cancelled = false;
+};
+
 }  // namespace
+
+std::optional<std::string> check_fit_keys(const std::vector<std::string>& keys,
+                                          const model::PlantParams& start) {
+  auto resolved = resolve_fits(keys, start);
+  if (auto* e = std::get_if<std::string>(&resolved)) return *e;
+  return std::nullopt;
+}
 
 std::variant<IdentifyResult, std::string> identify_plant(const std::vector<RecordedRun>& runs,
                                                          const model::PlantParams& given_start,
@@ -244,8 +264,11 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.num_threads = 1;
+  ProgressCallback progress(options.progress);
+  if (options.progress) so.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  if (progress.cancelled) return Result{kFitCancelled};
   out.iterations = static_cast<int>(summary.iterations.size());
   if (options.reweight) {
     // Pass 2: each channel weighted by its own residual at pass 1's solution.
@@ -259,7 +282,9 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
         if (runs[j].has[c])
           inv_scale[j][c] = 1.0 / std::max(rms[c], 1e-9 * std::max(rms_of(runs[j].measured[c]), 1.0));
     }
+    progress.pass = 2;
     ceres::Solve(so, &problem, &summary);
+    if (progress.cancelled) return Result{kFitCancelled};
     out.iterations += static_cast<int>(summary.iterations.size());
   }
   out.termination = summary.BriefReport();
@@ -334,6 +359,58 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
                             io::format_number(out.correlation[k][l], 4) +
                             "): these recordings hardly tell them apart");
 
+  // The information bound: the Jacobian's rows back in the channels' units, weighted by the sensors'
+  // noise (information_bound.h) instead of the fit's weights.
+  std::vector<NoiseModel> noise(runs.size());
+  std::vector<std::array<double, kFitChannelCount>> tau(runs.size());
+  {
+    Eigen::MatrixXd F = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    Eigen::MatrixXd Fc = F;
+    std::size_t row = 0;
+    bool any = false;
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      noise[j] = sensor_noise(runs[j].scenario, options.configured_noise_sd);
+      for (std::size_t c = 0; c < kFitChannelCount; ++c) {
+        tau[j][c] = 1.0;
+        if (!runs[j].has[c]) continue;
+        const auto rows_c = static_cast<Eigen::Index>(runs[j].rows());
+        const auto first = static_cast<Eigen::Index>(row);
+        row += runs[j].rows();
+        if (!noise[j][c].counted) continue;
+        // The residuals are (sim - meas) / s_c: s_c times them is the channel's own error.
+        const double s_c = 1.0 / inv_scale[j][c];
+        std::vector<double> e(runs[j].rows());
+        for (std::size_t i = 0; i < e.size(); ++i) e[i] = res[static_cast<std::size_t>(first) + i] * s_c;
+        tau[j][c] = integrated_autocorrelation(e);
+        const Eigen::MatrixXd Jc = J.middleRows(first, rows_c) * (s_c / noise[j][c].sd);
+        const Eigen::MatrixXd info = Jc.transpose() * Jc;
+        F += info;
+        Fc += info / tau[j][c];
+        any = true;
+      }
+    }
+    const auto bound = [&](const Eigen::MatrixXd& info, auto&& set) {
+      Eigen::LDLT<Eigen::MatrixXd> ldlt(info);
+      if (ldlt.info() != Eigen::Success || !ldlt.isPositive() ||
+          ldlt.vectorD().minCoeff() <= 1e-14 * ldlt.vectorD().maxCoeff())
+        return false;
+      const Eigen::MatrixXd inv =
+          ldlt.solve(Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n)));
+      for (std::size_t k = 0; k < n; ++k) {
+        const auto K = static_cast<Eigen::Index>(k);
+        set(out.params[k],
+            std::sqrt(std::max(0.0, inv(K, K))) * fits[k].scale / std::abs(out.params[k].value));
+      }
+      return true;
+    };
+    if (!any)
+      out.crlb_note =
+          "no information bound: every channel is ideal (no quantisation, no configured noise) or derived";
+    else if (!bound(F, [](FittedParam& p, double v) { p.crlb_relative = v; }) ||
+             !bound(Fc, [](FittedParam& p, double v) { p.crlb_correlated_relative = v; }))
+      out.crlb_note = "no information bound: the measured channels do not determine every parameter";
+  }
+
   // What was tied or held.
   const auto fitted = [&](std::string_view key) {
     return std::any_of(fits.begin(), fits.end(), [&](const Fit& f) { return key == f.row->spec.key; });
@@ -358,7 +435,8 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
     RunResidual rr{runs[j].name, runs[j].rows(), {}};
     for (std::size_t c = 0; c < kFitChannelCount; ++c)
       if (runs[j].has[c])
-        rr.channels.push_back({kFitChannels[c], rms[c], initial_rms[j][c], rms_of(runs[j].measured[c])});
+        rr.channels.push_back({kFitChannels[c], rms[c], initial_rms[j][c], rms_of(runs[j].measured[c]),
+                               noise[j][c], tau[j][c]});
     out.runs.push_back(std::move(rr));
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -369,7 +447,7 @@ model::Scenario ident_test_scenario(const model::Scenario& base, control::IdentT
   model::Scenario s = base;
   s.ident.test = static_cast<control::real_t>(static_cast<int>(test));
   s.sim.duration_s = static_cast<double>(control::ident_duration_s(s.ident));
-  s.sim.initially_fluxed = test == control::IdentTest::dc || test == control::IdentTest::ac ? 0.0 : 1.0;
+  s.sim.initially_fluxed = control::ident_starts_fluxed(test) ? 1.0 : 0.0;
   s.name = base.name + "-" + control::kIdentTestNames.names[static_cast<int>(test)];
   return s;
 }
@@ -403,6 +481,11 @@ std::string identified_json(const IdentifyResult& r) {
                      {"initial", p.initial},  {"unit", p.unit},
                      {"lower", p.lower},      {"upper", p.upper},
                      {"at_bound", p.at_bound}};
+  for (const auto& p : r.params) {
+    const auto or_null = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr; };
+    params[p.key]["crlb"] = or_null(p.crlb_relative);
+    params[p.key]["crlb_correlated"] = or_null(p.crlb_correlated_relative);
+  }
   o["parameters"] = params;
   nlohmann::ordered_json keys = nlohmann::ordered_json::array();
   for (const auto& p : r.params) keys.push_back(p.key);
@@ -413,12 +496,19 @@ std::string identified_json(const IdentifyResult& r) {
     j["recording"] = run.name;
     j["rows"] = run.rows;
     for (const auto& c : run.channels)
-      j[c.channel] = {{"rms", c.rms}, {"initial_rms", c.initial_rms}, {"measured_rms", c.measured_rms}};
+      j[c.channel] = {{"rms", c.rms},
+                      {"initial_rms", c.initial_rms},
+                      {"measured_rms", c.measured_rms},
+                      {"noise_sd", c.noise.sd},
+                      {"noise", c.noise.what},
+                      {"counted", c.noise.counted},
+                      {"tau", c.tau}};
     runs.push_back(j);
   }
   o["residual_rms"] = runs;
   o["sigma"] = r.sigma;
   o["notes"] = r.notes;
+  if (!r.crlb_note.empty()) o["crlb_note"] = r.crlb_note;
   o["solver"] = {{"iterations", r.iterations}, {"summary", r.termination}, {"wall_s", r.wall_s}};
   return o.dump(2) + "\n";
 }

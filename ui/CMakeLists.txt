@@ -34,9 +34,14 @@ add_library(smc_ui STATIC
   sweep_dock.cpp
   tune_runner.cpp
   tune_dock.cpp
+  ident_source.cpp
+  ident_runner.cpp
+  ident_dock.cpp
+  ident_dock_results.cpp
   telemetry_samples.cpp
   target_run_source.cpp
   target_panel.cpp
+  target_capture_box.cpp
   target_stats_view.cpp
 )
 smc_layer_library(smc_ui)

@@ -28,8 +28,12 @@ namespace smc::protocol {
 /// heartbeat echoes; a STATUS busy answering START_RUN during a run carries that run's first tick;
 /// AUTH_CHALLENGE / AUTH_RESPONSE / AUTH_RESULT (auth.h), CLEAR_FAULT, the faults travel_limit and
 /// run_length, the result unauthenticated; STOP is accepted in every state and no longer clears a fault.
-/// 4: the parameter table 4 `excite` (control/excitation.h: a frequency-response excitation).
-inline constexpr std::uint16_t kProtocolVersion = 4;
+/// 4 (issue 13): triggered capture on the target: CAPTURE_ARM / CAPTURE_COMMAND / CAPTURE_STATUS /
+/// CAPTURE_DATA (capture.h); the parameter table excite (4): the drive's chirp/PRBS injection.
+/// 5 (issue 11): the parameter table ident (3): an identification test (control/ident_sequence.h)
+/// that a run with ident.test set runs in place of the reference and the position controller, ending
+/// by itself.
+inline constexpr std::uint16_t kProtocolVersion = 5;
 inline constexpr std::size_t kFirmwareIdMax = 31;
 inline constexpr std::size_t kMaxChannels = 32;
 inline constexpr std::size_t kChannelNameMax = 15;

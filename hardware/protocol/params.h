@@ -12,6 +12,7 @@
 #include "control/controller_params.h"
 #include "control/drive_params.h"
 #include "control/excitation.h"
+#include "control/ident_sequence.h"
 #include "control/param_spec.h"
 #include "control/reference.h"
 
@@ -21,11 +22,9 @@ enum class ParamTable : std::uint8_t {
   controller_gains = 0,  ///< control::controller_gain_table()
   drive = 1,             ///< control::drive_param_table()
   reference = 2,         ///< control::reference_param_table()
-  // 3: reserved (identification, issue 11)
-  excite = 4,  ///< control::excite_param_table()
+  ident = 3,             ///< control::ident_param_table(): an identification test (protocol 5)
+  excite = 4,            ///< control::excite_param_table(): the frequency-response excitation (protocol 4)
 };
-/// One past the highest table id: a loop over 0 .. kParamTableCount - 1 meets the unassigned ids as
-/// tables of 0 rows (param_table_size()).
 inline constexpr std::size_t kParamTableCount = 5;
 
 struct ParamId {
@@ -52,13 +51,16 @@ inline constexpr std::uint8_t kParamStatusCount = 9;
 const char* describe(ParamStatus status) noexcept;
 ParamStatus to_param_status(control::ParamCheck check) noexcept;
 
-/// "controller_gains", "drive", "reference", "excite" ("?" otherwise).
+/// "controller_gains", "drive", "reference", "ident", "excite" ("?" otherwise).
 const char* param_table_name(ParamTable table) noexcept;
 /// Rows of the table, 0 for an unknown table.
 std::size_t param_table_size(ParamTable table) noexcept;
 /// The row's spec, nullptr for an unknown table or row.
 const control::ParamSpec* param_spec(ParamId id) noexcept;
-/// The id of the row whose key is `key` (first table first); false if none.
+/// The id of the row whose key is `key` (first table first); false if none. A key may name its table
+/// as the scenario files' group does ("ident.test", "gains.hosm_W", "drive.est_R_r_Ohm",
+/// "reference.ref_kind"): then only that table is searched (the ident table's keys need it where
+/// another table has the same key).
 bool find_param(const char* key, ParamId& id) noexcept;
 
 /// Everything a target holds that the host can read or write by id.
@@ -66,6 +68,7 @@ struct ParamSet {
   control::ControllerGains gains{};
   control::DriveParams drive{};
   control::ReferenceParams reference{};
+  control::IdentParams ident{};    ///< ident.test none: a normal run; else the drive runs that test
   control::ExciteParams excite{};  ///< the frequency-response excitation (off unless written)
 };
 
