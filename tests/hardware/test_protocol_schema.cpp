@@ -11,6 +11,7 @@
 
 #include "control/controller_params.h"
 #include "control/drive_params.h"
+#include "control/excitation.h"
 #include "control/ident_sequence.h"
 #include "control/reference.h"
 #include "hardware/protocol/params.h"
@@ -40,6 +41,7 @@ Tables builtin() {
   t.t[1] = specs(smc::control::drive_param_table());
   t.t[2] = specs(smc::control::reference_param_table());
   t.t[3] = specs(smc::control::ident_param_table());
+  t.t[4] = specs(smc::control::excite_param_table());
   for (const auto k : smc::control::kAllControllerKinds)
     t.controllers.emplace_back(smc::control::controller_name(k));
   for (std::size_t k = 0; k < smc::control::kReferenceKindCount; ++k)
@@ -105,7 +107,7 @@ class TestProtocolSchema : public QObject {
     const std::uint32_t h0 = hash_of(base);
     const std::string new_key = "x_renamed", new_unit = "furlong";
     int checked = 0;
-    for (int ti = 0; ti < 3; ++ti) {
+    for (std::size_t ti = 0; ti < kParamTableCount; ++ti) {
       for (std::size_t r = 0; r < base.t[ti].size(); ++r) {
         for (int field = 0; field < 8; ++field) {
           Tables m = base;
