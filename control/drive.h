@@ -312,10 +312,9 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
     meas_fifo_[meas_pos_] = now;
     if (++meas_pos_ == cfg_.measurement_delay_ticks) meas_pos_ = 0;
   }
-  ref_ = pos_ticks_ < cfg_.reference_sample_count
-             ? cfg_.reference_samples[pos_ticks_]
-             : reference_at(cfg_.reference, cfg_.table,
-                            position_tick_time_s(cfg_.t_start_s, pos_ticks_, n_pos_, Tc_s_));
+  const real_t t = position_tick_time_s(cfg_.t_start_s, pos_ticks_, n_pos_, Tc_s_);
+  ref_ = pos_ticks_ < cfg_.reference_sample_count ? cfg_.reference_samples[pos_ticks_]
+                                                  : reference_at(cfg_.reference, cfg_.table, t);
   const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
                                  meas_.omega_rad_per_s};
   if (ident_) {
