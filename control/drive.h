@@ -326,7 +326,6 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
     pc_out_ = ext_current_ ? PositionControllerOut{ext_i_qse_A_, real_t(0), false}
                            : position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
     if (excite_ && !ext_current_) {  // a replayed command holds its excitation already
-      const real_t t = position_tick_time_s(cfg_.t_start_s, pos_ticks_, n_pos_, Tc_s_);
       excite_A_ = excitation_at(cfg_.excite, excite_state_, t, T_pos_s_);
       pc_out_.i_qse_ref_A += excite_A_;
     }
