@@ -25,106 +25,28 @@
 // trigger during the run; `run` writes DIR/run.json, the run's report, in every case but usage.
 #include <CLI/CLI.hpp>
 #include <QCoreApplication>
-#include <QDir>
-#include <QElapsedTimer>
-#include <QFile>
 #include <QTimer>
 #include <cstdio>
 #include <functional>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 
-#include "app/link_capture.h"
-#include "app/link_identify.h"
+#include "app/link_cli.h"
 #include "app/link_pil.h"
 #include "app/scenario_args.h"
-#include "control/vector_control.h"
-#include "hardware/ident_session.h"
 #include "hardware/protocol/params.h"
 #include "hardware/target_link.h"
 #include "hardware/target_stats.h"
 #include "hardware/transport.h"
-#include "model/scenario_io.h"
 
 using namespace smc;
 using namespace smc::hardware;
 
 namespace {
 
-struct Args {
-  std::string endpoint;
-  std::vector<std::string> items;  // keys or key=value
-  app::ScenarioArgs scenario;
-  std::string out;
-  int decimation = 1;
-  bool drive = false;
-  int connect_timeout_s = 10;
-  std::string key_file;           ///< the link's pre-shared key (hardware/key_auth.h); empty: none
-  LinkOptions link;               ///< the timeouts below; connect/handshake from connect_timeout_s
-  int handshake_timeout_ms = -1;  ///< -1: connect_timeout_s
-  bool reconnect = false;
-  std::vector<std::string> tests{"dc", "ac", "no_load", "coast"};  ///< identify: which, in order
-  bool capture = false;  ///< `capture`: the run with a triggered capture armed
-  CaptureRequest trigger;
-};
-
-// Exit code of a run that ended but whose samples are not all accounted for.
-constexpr int kExitIncomplete = 3;
-
-// Runs `body` once the link is ready; every path ends the event loop with an exit code.
-int with_link(const Args& a, std::function<void(TargetLink&, std::function<void(int)>)> body) {
-  LinkEndpoint ep;
-  QString err;
-  if (!parse_endpoint(QString::fromStdString(a.endpoint), ep, err)) {
-    std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
-    return 2;
-  }
-  LinkOptions o = a.link;
-  o.handshake_timeout_ms = a.handshake_timeout_ms > 0 ? a.handshake_timeout_ms : a.connect_timeout_s * 1000;
-  o.connect_timeout_ms = a.connect_timeout_s * 1000;
-  o.auto_reconnect = a.reconnect;
-  o.key_file = QString::fromStdString(a.key_file);
-  if (const QString bad = check_link_options(o); !bad.isEmpty()) {
-    std::fprintf(stderr, "smc-link: %s\n", qPrintable(bad));
-    return 2;
-  }
-  TargetLink link;
-  int code = 1;
-  bool started = false;
-  bool finished = false;
-  const auto done = [&](int c) {
-    if (finished) return;
-    finished = true;
-    code = c;
-    QTimer::singleShot(0, [] { QCoreApplication::exit(0); });
-  };
-  // --reconnect: until the first handshake, a failed or lost connection is tried again (the link's
-  // backoff) for --connect-timeout in all; once the command is under way a loss ends it (exit 1),
-  // and a run is never started again.
-  if (a.reconnect)
-    QTimer::singleShot(a.connect_timeout_s * 1000, &link, [&] {
-      if (!started) {
-        std::fprintf(stderr, "smc-link: no connection within %d s\n", a.connect_timeout_s);
-        done(1);
-      }
-    });
-  QObject::connect(&link, &TargetLink::state_changed, [&](LinkState s, const QString& why) {
-    if (s == LinkState::ready && !started) {
-      started = true;
-      std::fprintf(stderr, "smc-link: connected to %s (%s)\n", qPrintable(ep.to_string()), qPrintable(why));
-      body(link, done);
-    } else if (s == LinkState::disconnected) {
-      std::fprintf(stderr, "smc-link: disconnected: %s\n", qPrintable(why));
-      if (!a.reconnect || started) done(1);
-    }
-  });
-  link.connect_to(ep, o);
-  QCoreApplication::exec();
-  QObject::disconnect(&link, nullptr, nullptr, nullptr);
-  link.disconnect_from();
-  return code;
-}
+using Args = app::LinkArgs;
+using app::report_upload;
+using app::with_link;
 
 bool lookup(const std::string& key, protocol::ParamId& id) {
   if (protocol::find_param(key.c_str(), id)) return true;
@@ -220,10 +142,6 @@ int cmd_get(const Args& a) {
   });
 }
 
-void report_upload(const UploadResult& r) {
-  std::fprintf(stderr, "smc-link: %s\n", qPrintable(r.message));
-}
-
 int cmd_set(const Args& a) {
   QVector<ParamAssignment> values;
   for (const auto& item : a.items) {
@@ -248,201 +166,6 @@ int cmd_set(const Args& a) {
     QObject::connect(&l, &TargetLink::upload_finished, [done](const UploadResult& r) {
       report_upload(r);
       done(r.ok ? 0 : 1);
-    });
-    l.apply_params(values);
-  });
-}
-
-// DIR/run.json: the run's report (format "smc-link run report", version 1), for scripts.
-// `scenario`: the run's (its excitation and rates are what `smc-sim freqresp` reads next to the recording).
-QString write_report(const QString& path, const RunSummary& r, const LinkCounters& c, int exit_code,
-                     const std::string& scenario_json) {
-  nlohmann::ordered_json o;
-  o["format"] = "smc-link run report";
-  o["version"] = 1;
-  o["end"] = r.end.toStdString();
-  o["complete"] = r.complete();
-  o["end_confirmed"] = r.end_confirmed;
-  o["exit_code"] = exit_code;
-  o["samples_received"] = r.samples;
-  if (r.end_confirmed) {
-    o["samples_expected"] = r.samples_expected;
-    o["samples_missing"] = r.samples_missing;
-    o["frames_expected"] = r.frames_expected;
-    o["last_tick"] = r.last_tick;
-  }
-  o["frames_lost"] = r.lost_frames;
-  o["first_tick"] = r.first_tick;
-  o["decimation"] = r.decimation;
-  o["tick_Hz"] = r.tick_Hz;
-  o["crc_errors"] = c.crc_errors;
-  o["header_errors"] = c.length_errors;
-  o["frame_timeouts"] = c.frame_timeouts;
-  o["rtt_max_ms"] = c.rtt_max_ms;
-  o["longest_silence_ms"] = c.rx_gap_max_ms;
-  o["recording"] = r.recording_path.toStdString();
-  if (!r.recording_error.isEmpty()) o["recording_error"] = r.recording_error.toStdString();
-  o["scenario"] = nlohmann::ordered_json::parse(scenario_json);
-  const QByteArray text = QByteArray::fromStdString(o.dump(4) + "\n");
-  QFile f(path);
-  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) || f.write(text) != text.size())
-    return QStringLiteral("cannot write %1: %2").arg(path, f.errorString());
-  return {};
-}
-
-int cmd_run(const Args& a) {
-  const auto s = app::resolve_scenario(a.scenario);
-  if (!s) return 2;
-  if (a.decimation < 1 || a.decimation > 65535) {
-    std::fprintf(stderr, "smc-link: --decimation must be in 1..65535\n");
-    return 2;
-  }
-  if (!QDir().mkpath(QString::fromStdString(a.out))) {
-    std::fprintf(stderr, "smc-link: cannot create %s\n", a.out.c_str());
-    return 1;
-  }
-  protocol::ParamSet set;
-  set.gains = s->gains;
-  set.drive = model::effective_drive(*s);  // the estimates the scenario's own drive uses
-  set.excite = s->excite;                  // off unless the scenario excites (then freqresp reads it)
-  const auto values = param_assignments(set, true, a.drive, false, true);
-  RunRequest req;
-  req.controller = s->controller;
-  req.reference = s->reference;
-  req.decimation = static_cast<std::uint16_t>(a.decimation);
-  req.recording_path = QString::fromStdString(a.out) + QStringLiteral("/recording.csv");
-  const QString out_dir = QString::fromStdString(a.out);
-  const bool capture = a.capture;
-  const CaptureRequest trigger = a.trigger;
-  const std::string scenario_json = model::scenario_to_json(*s);
-  return with_link(a, [values, req, out_dir, capture, trigger, scenario_json](TargetLink& l, auto done_link) {
-    // With a capture: armed before the run starts, and the end waits for the captures still coming.
-    auto cap = std::make_shared<app::CaptureRun>();
-    if (capture)
-      cap->connect(
-          l, out_dir, trigger, [&l, req] { l.start_run(req); }, done_link);
-    const auto done = [cap, capture, done_link](int code) {
-      if (capture && cap->armed() && code != 1) return cap->run_ended(code);
-      done_link(code);
-    };
-    QObject::connect(&l, &TargetLink::upload_finished,
-                     [&l, req, done, capture, trigger](const UploadResult& r) {
-                       report_upload(r);
-                       if (!r.ok) return done(1);
-                       if (capture)
-                         l.arm_capture(trigger);  // the run starts once the target took it (CaptureRun)
-                       else
-                         l.start_run(req);
-                     });
-    QObject::connect(&l, &TargetLink::command_failed, [done](const QString& why) {
-      std::fprintf(stderr, "smc-link: %s\n", qPrintable(why));
-      done(1);
-    });
-    QObject::connect(&l, &TargetLink::run_started, [](std::uint64_t tick) {
-      std::fprintf(stderr, "smc-link: run started at target tick %llu\n",
-                   static_cast<unsigned long long>(tick));
-    });
-    QObject::connect(&l, &TargetLink::run_finished, [&l, done, out_dir, scenario_json](const RunSummary& r) {
-      const auto& c = l.counters();
-      const bool target_ok =
-          r.end.startsWith(QLatin1String("completed")) || r.end.startsWith(QLatin1String("stopped"));
-      const int code = !r.recording_error.isEmpty() || !target_ok ? 1 : r.complete() ? 0 : kExitIncomplete;
-      const auto u = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
-      if (r.complete())
-        std::printf("end %s\n", qPrintable(r.end));
-      else if (r.end_confirmed)
-        std::printf("end incomplete: %s with %llu of %llu samples missing\n", qPrintable(r.end),
-                    u(r.samples_missing), u(r.samples_expected));
-      else
-        std::printf("end incomplete: %s, missing samples unknown\n", qPrintable(r.end));
-      if (r.end_confirmed)
-        std::printf("samples %llu of %llu (%llu missing)\nlost frames %llu of %llu (gaps %llu)\n",
-                    u(r.samples), u(r.samples_expected), u(r.samples_missing), u(r.lost_frames),
-                    u(r.frames_expected), u(c.sequence_gaps));
-      else
-        std::printf("samples %llu (expected: unknown)\nlost frames %llu or more (gaps %llu)\n", u(r.samples),
-                    u(r.lost_frames), u(c.sequence_gaps));
-      std::printf(
-          "CRC errors %llu, header errors %llu, resyncs %llu, frame timeouts %llu\n"
-          "round trip %.1f ms (max %.1f), longest silence %.0f ms\nrecording %s\n",
-          u(c.crc_errors), u(c.length_errors), u(c.resyncs), u(c.frame_timeouts), c.rtt_ms, c.rtt_max_ms,
-          c.rx_gap_max_ms, qPrintable(r.recording_path));
-      if (!r.recording_error.isEmpty()) std::fprintf(stderr, "smc-link: %s\n", qPrintable(r.recording_error));
-      if (const QString err = write_report(out_dir + QStringLiteral("/run.json"), r, c, code, scenario_json);
-          !err.isEmpty()) {
-        std::fprintf(stderr, "smc-link: %s\n", qPrintable(err));
-        return done(1);
-      }
-      done(code);
-    });
-    l.apply_params(values);
-  });
-}
-
-// `identify`: the tests one after the other (hardware::IdentSession); exit 0 when every test is
-// recorded complete, 3 when one ended with samples missing, 1 for a fault, a refusal or a lost link.
-int cmd_identify(const Args& a) {
-  const auto s = app::resolve_scenario(a.scenario);
-  if (!s) return 2;
-  auto made = app::make_ident_plan(*s, a.tests, a.out);
-  if (const auto* e = std::get_if<std::string>(&made)) {
-    std::fprintf(stderr, "smc-link: %s\n", e->c_str());
-    return 2;
-  }
-  const IdentPlan plan = std::get<IdentPlan>(std::move(made));
-  return with_link(a, [plan](TargetLink& l, auto done) {
-    auto* session = new IdentSession(l, &l);  // deleted with the link
-    QObject::connect(session, &IdentSession::test_started, [](int i, int n, const QString& name) {
-      std::fprintf(stderr, "smc-link: test %s (%d of %d)\n", qPrintable(name), i + 1, n);
-    });
-    QObject::connect(session, &IdentSession::test_finished, [](int, const IdentTestResult& r) {
-      std::printf("test %s: %s, %llu samples -> %s\n", qPrintable(r.name), qPrintable(r.summary.end),
-                  static_cast<unsigned long long>(r.summary.samples), qPrintable(r.dir));
-    });
-    QObject::connect(session, &IdentSession::finished, [plan, done](const QVector<IdentTestResult>& r) {
-      std::printf("recorded %lld tests in %s; fit them with: smc-sim identify %s --out FIT\n",
-                  static_cast<long long>(r.size()), qPrintable(plan.out_dir), qPrintable(plan.out_dir));
-      done(0);
-    });
-    QObject::connect(
-        session, &IdentSession::failed, [done](const QString& why, const QVector<IdentTestResult>& r) {
-          std::fprintf(stderr, "smc-link: identify stopped: %s\n", qPrintable(why));
-          for (const auto& t : r)
-            std::fprintf(stderr, "smc-link: kept %s (%s, %llu samples)\n", qPrintable(t.dir),
-                         qPrintable(t.summary.end), static_cast<unsigned long long>(t.summary.samples));
-          const bool only_missing = !r.isEmpty() && !r.back().summary.complete() &&
-                                    (r.back().summary.end.startsWith(QLatin1String("completed")) ||
-                                     r.back().summary.end.startsWith(QLatin1String("stopped"))) &&
-                                    r.back().summary.recording_error.isEmpty();
-          done(only_missing ? kExitIncomplete : 1);
-        });
-    session->start(plan);
-  });
-}
-
-// `upload-estimates`: the scenario's drive estimates (as its drive resolves them: from the plant when
-// sim.estimates_follow_plant, which smc-sim identify's scenario.json has) written with read-back;
-// TargetLink::apply_params restores every value written when one is refused or reads back otherwise.
-int cmd_upload_estimates(const Args& a) {
-  const auto s = app::resolve_scenario(a.scenario);
-  if (!s) return 2;
-  protocol::ParamSet set;
-  set.drive = model::effective_drive(*s);
-  QVector<ParamAssignment> values;
-  for (const auto& v : table_assignments(set, protocol::ParamTable::drive))
-    if (QString::fromLatin1(protocol::param_spec(v.id)->key).startsWith(QLatin1String("est_")))
-      values.push_back(v);
-  const control::CurrentLoopGains g = control::derive_current_loop(set.drive);
-  return with_link(a, [values, g](TargetLink& l, auto done) {
-    QObject::connect(&l, &TargetLink::upload_finished, [values, g, done](const UploadResult& r) {
-      report_upload(r);
-      if (!r.ok) return done(1);
-      for (const auto& v : values) std::printf("%s = %.9g\n", protocol::param_spec(v.id)->key, v.value);
-      std::printf(
-          "current loop (derived on the target): Kp %.6g V/A, Ki %.6g V/(A s), slip gain Rr^/Lr^ %.6g 1/s\n",
-          static_cast<double>(g.Kp_V_per_A), static_cast<double>(g.Ki_V_per_A_s),
-          static_cast<double>(g.slip_gain_per_s));
-      done(0);
     });
     l.apply_params(values);
   });
@@ -584,8 +307,8 @@ int main(int argc, char** argv) {
   if (*get) return cmd_get(a);
   if (*set) return cmd_set(a);
   if (*pil) return app::run_pil(pil_args);
-  if (*identify) return cmd_identify(a);
-  if (*upload) return cmd_upload_estimates(a);
+  if (*identify) return app::link_identify(a);
+  if (*upload) return app::link_upload_estimates(a);
   if (*capture) {
     a.capture = true;
     a.trigger.channel = QString::fromStdString(trigger_channel);
@@ -598,5 +321,5 @@ int main(int argc, char** argv) {
     if (a.trigger.mode == protocol::CaptureMode::automatic && a.trigger.auto_ticks == 0)
       a.trigger.auto_ticks = 5000;  // a second at 5 kHz
   }
-  return cmd_run(a);
+  return app::link_run(a);
 }
