@@ -95,11 +95,11 @@ protocol::CommandResult SimBackend::begin_run(const protocol::ParamSet& params, 
   s.excite = params.excite;
   s.controller = kind;
   s.ident = params.ident;
-  if (const auto test = control::ident_test(s.ident); test != control::IdentTest::none) {
+  if (control::ident_active(s.ident)) {
     // An identification test: as long as the test (it ends by itself), started as the rule says
     // (identify::ident_test_scenario makes the host's copy of this run the same way).
     s.sim.duration_s = static_cast<double>(control::ident_duration_s(s.ident));
-    s.sim.initially_fluxed = control::ident_starts_fluxed(test) ? 1.0 : 0.0;
+    s.sim.initially_fluxed = control::ident_run_starts_fluxed(s.ident) ? 1.0 : 0.0;
   }
   last_errors_ = model::validate_scenario(s);
   if (!last_errors_.empty()) {

@@ -51,7 +51,15 @@ void Drive::configure(const DriveConfig& config) noexcept {
   i_clamped_ = v_clamped_ = false;
   ext_current_ = false;
   i_dse_cmd_A_ = cfg_.drive.i_dse_ref_A;
-  ident_ = ident_test(cfg_.ident) != IdentTest::none;
+  ident_ = ident_active(cfg_.ident);
+  vc_omega_rad_per_s_ = real_t(0);
+  pwm_off_ = false;
+  // clarke(i_offset_a, i_offset_b, 0): the readings' offsets in the stationary frame.
+  off_d_A_ = real_t(2) / real_t(3) * (cfg_.drive.i_offset_a_A - real_t(0.5) * cfg_.drive.i_offset_b_A);
+  off_q_A_ = cfg_.drive.i_offset_b_A / std::sqrt(real_t(3));
+  phase_sign_ =
+      param_enum(cfg_.drive.phase_order, PhaseOrder::abc) == PhaseOrder::acb ? real_t(-1) : real_t(1);
+  enc_sign_ = cfg_.drive.encoder_direction < real_t(0) ? real_t(-1) : real_t(1);
   ident_done_ = false;
   ident_state_ = IdentState{};
   excite_ = excite_signal(cfg_.excite) != ExciteSignal::off;
@@ -70,6 +78,10 @@ void Drive::ident_position_tick() noexcept {
   const real_t rest_sq = i_max * i_max - i_dse_cmd_A_ * i_dse_cmd_A_;
   i_qse_max_A_ = rest_sq > real_t(0) ? std::sqrt(rest_sq) : real_t(0);
   pc_out_ = PositionControllerOut{c.i_qse_A, real_t(0), false};
+  pwm_off_ = c.pwm_off;
+  // An open-loop frame: the current loops turn at the test's speed (as if p^ w were it; i*_qse = 0,
+  // so no slip is added).
+  if (c.open_loop) vc_omega_rad_per_s_ = c.frame_omega_e_rad_per_s / cl_.pole_pairs;
 }
 
 void fill_reference_samples(const DriveConfig& config, ReferenceSample* out, std::uint32_t count) noexcept {

@@ -27,6 +27,12 @@
 // Identification (DriveConfig::ident.test != none): on position ticks the test's schedule
 //   (ident_sequence.h) gives i*_dse and i*_qse in place of the reference and the position
 //   controller; the supervision, the hard limits and the current loops are the same.
+// Commissioning (DriveConfig::ident.commission != none): the test's frame turns open loop (its speed
+//   replaces p^ w_meas in the current loops) or the PWM is off (zero voltage, integrators at zero).
+// The installation as the drive believes it (DriveParams): the current readings less the offset
+//   compensation clarke(i_offset_a, i_offset_b, 0), then with phase_order acb the b/c swap (in the
+//   stationary frame: the q component negated, for readings and the voltage command alike); the
+//   measured angle and speed times encoder_direction (+1/-1).
 // Frequency response (DriveConfig::excite.signal != off): on position ticks the excitation d
 //   (excitation.h) is added to the position controller's i*_qse, before the watchdog's ramp and the
 //   hard current limit; excitation_A() is the last d.
@@ -295,7 +301,12 @@ class Drive {
   bool ident_done_ = false;
   IdentState ident_state_{};
   IdentSpeedLoop ident_loop_{};
-  bool excite_ = false;  ///< an excitation is configured
+  real_t vc_omega_rad_per_s_ = 0;     ///< the current loops' speed: measured, or a commissioning frame's
+  bool pwm_off_ = false;              ///< commissioning offsets: zero voltage
+  real_t off_d_A_ = 0, off_q_A_ = 0;  ///< offset compensation in the stationary frame
+  real_t phase_sign_ = 1;             ///< -1: phase order acb (b and c swapped)
+  real_t enc_sign_ = 1;               ///< encoder_direction
+  bool excite_ = false;               ///< an excitation is configured
   ExciteState excite_state_{};
   real_t excite_A_ = 0;
 };
@@ -304,7 +315,7 @@ class Drive {
 inline void Drive::position_tick(const DriveSensors& in) noexcept {
   const real_t scale = supervisor_.on_position_tick(gains_);
   // Measurement delay: a short FIFO of position samples (a delay of 0 uses the sample at once).
-  const Measured now{in.theta_rad, in.omega_rad_per_s};
+  const Measured now{in.theta_rad * enc_sign_, in.omega_rad_per_s * enc_sign_};
   if (cfg_.measurement_delay_ticks == 0) {
     meas_ = now;
   } else {
@@ -315,6 +326,7 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
   const real_t t = position_tick_time_s(cfg_.t_start_s, pos_ticks_, n_pos_, Tc_s_);
   ref_ = pos_ticks_ < cfg_.reference_sample_count ? cfg_.reference_samples[pos_ticks_]
                                                   : reference_at(cfg_.reference, cfg_.table, t);
+  vc_omega_rad_per_s_ = meas_.omega_rad_per_s;
   const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
                                  meas_.omega_rad_per_s};
   if (ident_) {
@@ -385,9 +397,15 @@ inline void Drive::tick(const DriveSensors& in) noexcept {
     position_tick(in);
     ++pos_ticks_;
   }
-  const VectorControlIn vin{in.i_ds_A,    in.i_qs_A,           meas_.omega_rad_per_s,
-                            i_dse_cmd_A_, pc_out_.i_qse_ref_A, in.v_dc_V};
+  const VectorControlIn vin{in.i_ds_A - off_d_A_, (in.i_qs_A - off_q_A_) * phase_sign_,
+                            vc_omega_rad_per_s_,  i_dse_cmd_A_,
+                            pc_out_.i_qse_ref_A,  in.v_dc_V};
   vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
+  vout_.v_qs_ref_V *= phase_sign_;
+  if (pwm_off_) [[unlikely]] {
+    vout_.v_ds_ref_V = vout_.v_qs_ref_V = vout_.v_dse_V = vout_.v_qse_V = real_t(0);
+    vc_state_.int_d_V = vc_state_.int_q_V = real_t(0);
+  }
   if (limits_on_) clamp_voltage();
   if (++pos_phase_ == n_pos_) pos_phase_ = 0;
 }

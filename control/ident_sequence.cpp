@@ -33,13 +33,48 @@ real_t no_load_speed(const IdentParams& p, real_t t) noexcept {
   }
   return p.nl_speed2_rad_per_s;
 }
+
+// rotate: the frame's electrical frequency at t [Hz].
+real_t rotate_frequency_Hz(const IdentParams& p, real_t t) noexcept {
+  if (t < p.cm_flux_s) return real_t(0);
+  t -= p.cm_flux_s;
+  if (t < p.cm_ramp_s) return p.cm_f_Hz * t / p.cm_ramp_s;
+  return p.cm_f_Hz;
+}
+
+IdentCommand commission_step(const IdentParams& p, real_t tm) noexcept {
+  IdentCommand c{real_t(0), real_t(0), false};
+  c.open_loop = true;
+  if (commission_test(p) == CommissionTest::offsets) {
+    c.pwm_off = true;
+  } else {
+    c.i_dse_A = p.cm_i_A;
+    c.frame_omega_e_rad_per_s = kTwoPi * rotate_frequency_Hz(p, tm);
+  }
+  return c;
+}
 }  // namespace
 
 std::span<const FieldSpec<IdentParams, real_t>> ident_param_table() {
   return kIdentTable;
 }
 
+real_t commission_field_angle_rad(const IdentParams& p, real_t t) noexcept {
+  if (t < p.cm_flux_s) return real_t(0);
+  t -= p.cm_flux_s;
+  if (t < p.cm_ramp_s) return kTwoPi * real_t(0.5) * p.cm_f_Hz * t * t / p.cm_ramp_s;
+  return kTwoPi * p.cm_f_Hz * (real_t(0.5) * p.cm_ramp_s + (t - p.cm_ramp_s));
+}
+
 real_t ident_duration_s(const IdentParams& p) noexcept {
+  switch (commission_test(p)) {
+    case CommissionTest::offsets:
+      return p.cm_off_s;
+    case CommissionTest::rotate:
+      return p.cm_flux_s + p.cm_ramp_s + p.cm_revs / p.cm_f_Hz;
+    case CommissionTest::none:
+      break;
+  }
   switch (ident_test(p)) {
     case IdentTest::dc:
       return real_t(2) * p.dc_step_s;
@@ -63,6 +98,7 @@ IdentCommand ident_step(const IdentParams& p, IdentState& s, real_t t, real_t om
   const real_t tm = t + real_t(0.5) * dt_s;
   IdentCommand c{real_t(0), real_t(0), tm >= ident_duration_s(p)};
   if (c.done) return c;
+  if (commission_test(p) != CommissionTest::none) return commission_step(p, tm);
   switch (ident_test(p)) {
     case IdentTest::dc:
       c.i_dse_A = tm < p.dc_step_s ? p.dc_i1_A : p.dc_i2_A;

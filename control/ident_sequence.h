@@ -18,6 +18,17 @@
 //            friction at two speeds (Coulomb and viscous) from the current that holds each;
 //   coast    field oriented, i*_qse = I_t for T_acc (a torque step: J from the acceleration), then
 //            0 for T_cd (the coast-down: friction) -> J, friction.
+// Commissioning (ident.commission, a sibling of ident.test in the same table: the same run-takes-the-
+//   test rule on a target, the same limits; not an identification test, so the Identify dock and the
+//   fit do not list it), run before identification:
+//   offsets  PWM off (zero voltage, the current loops' integrators held at zero) for T_off at rest
+//            without flux: the measured currents are the sensors' offsets (after the drive's own
+//            compensation drive.i_offset_*);
+//   rotate   open loop: a current vector of I_rot along a frame the test turns (not the rotor's
+//            flux angle): at rest for T_flux (the flux builds up), its electrical frequency ramped
+//            0 -> f_rot over T_ramp, then f_rot for `revs` electrical revolutions. The rotor follows
+//            with a small slip; the encoder's travel per electrical revolution gives the encoder's
+//            direction against the field and the ratio (encoder lines) / (pole pairs).
 // No heap, no exceptions: the state is IdentState, the parameters a table like every parameter set.
 #include <cstdint>
 #include <span>
@@ -31,27 +42,41 @@ enum class IdentTest : unsigned char { none = 0, dc = 1, ac = 2, no_load = 3, co
 inline constexpr const char* kIdentTestNameList[] = {"none", "dc", "ac", "no_load", "coast"};
 inline constexpr ParamNames kIdentTestNames{kIdentTestNameList, 5};
 
+enum class CommissionTest : unsigned char { none = 0, offsets = 1, rotate = 2 };
+inline constexpr const char* kCommissionTestNameList[] = {"none", "offsets", "rotate"};
+inline constexpr ParamNames kCommissionTestNames{kCommissionTestNameList, 3};
+
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
-#define SMC_IDENT_PARAMS(X)                                                                              \
-  X(test, "test", "-", 0.0, 0.0, 4.0, true, true, kIdentTestNames,                                       \
-    "Identification test: 0 none (a normal run), 1 dc, 2 ac, 3 no_load, 4 coast")                        \
-  X(dc_i1_A, "I1", "A", 3.0, 0.0, 50.0, false, true, false, "dc: first current level (d axis, at rest)") \
-  X(dc_i2_A, "I2", "A", 8.0, 0.0, 50.0, false, true, false, "dc: second current level")                  \
-  X(dc_step_s, "T_dc", "s", 0.2, 0.0, 60.0, false, true, false,                                          \
-    "dc: time at each level (a few rotor time constants Lr/Rr)")                                         \
-  X(ac_i_A, "I_ac", "A", 4.0, 0.0, 50.0, false, true, false, "ac: current amplitude (d axis, at rest)")  \
-  X(ac_f1_Hz, "f1", "Hz", 3.0, 0.0, 1000.0, false, true, false, "ac: first frequency")                   \
-  X(ac_f2_Hz, "f2", "Hz", 15.0, 0.0, 1000.0, false, true, false, "ac: second frequency")                 \
-  X(ac_f3_Hz, "f3", "Hz", 60.0, 0.0, 1000.0, false, true, false, "ac: third frequency")                  \
-  X(ac_cycles, "cycles", "-", 4.0, 1.0, 1000.0, true, true, true, "ac: periods at each frequency")       \
-  X(nl_speed1_rad_per_s, "w1", "rad/s", 20.0, 0.0, 1000.0, false, true, false, "no_load: first speed")   \
-  X(nl_speed2_rad_per_s, "w2", "rad/s", 60.0, 0.0, 1000.0, false, true, false, "no_load: second speed")  \
-  X(nl_accel_rad_per_s2, "a_nl", "rad/s^2", 200.0, 0.0, 1e5, false, true, false,                         \
-    "no_load: rate of the speed reference's ramps")                                                      \
-  X(nl_hold_s, "T_nl", "s", 0.4, 0.0, 60.0, false, true, false, "no_load: time at each speed")           \
-  X(cd_i_A, "I_t", "A", 2.0, 0.0, 50.0, false, true, false, "coast: i*_qse of the torque step")          \
-  X(cd_accel_s, "T_acc", "s", 0.3, 0.0, 60.0, false, true, false, "coast: length of the torque step")    \
-  X(cd_coast_s, "T_cd", "s", 0.5, 0.0, 60.0, true, true, false, "coast: time at zero torque after the step")
+#define SMC_IDENT_PARAMS(X)                                                                                  \
+  X(test, "test", "-", 0.0, 0.0, 4.0, true, true, kIdentTestNames,                                           \
+    "Identification test: 0 none (a normal run), 1 dc, 2 ac, 3 no_load, 4 coast")                            \
+  X(dc_i1_A, "I1", "A", 3.0, 0.0, 50.0, false, true, false, "dc: first current level (d axis, at rest)")     \
+  X(dc_i2_A, "I2", "A", 8.0, 0.0, 50.0, false, true, false, "dc: second current level")                      \
+  X(dc_step_s, "T_dc", "s", 0.2, 0.0, 60.0, false, true, false,                                              \
+    "dc: time at each level (a few rotor time constants Lr/Rr)")                                             \
+  X(ac_i_A, "I_ac", "A", 4.0, 0.0, 50.0, false, true, false, "ac: current amplitude (d axis, at rest)")      \
+  X(ac_f1_Hz, "f1", "Hz", 3.0, 0.0, 1000.0, false, true, false, "ac: first frequency")                       \
+  X(ac_f2_Hz, "f2", "Hz", 15.0, 0.0, 1000.0, false, true, false, "ac: second frequency")                     \
+  X(ac_f3_Hz, "f3", "Hz", 60.0, 0.0, 1000.0, false, true, false, "ac: third frequency")                      \
+  X(ac_cycles, "cycles", "-", 4.0, 1.0, 1000.0, true, true, true, "ac: periods at each frequency")           \
+  X(nl_speed1_rad_per_s, "w1", "rad/s", 20.0, 0.0, 1000.0, false, true, false, "no_load: first speed")       \
+  X(nl_speed2_rad_per_s, "w2", "rad/s", 60.0, 0.0, 1000.0, false, true, false, "no_load: second speed")      \
+  X(nl_accel_rad_per_s2, "a_nl", "rad/s^2", 200.0, 0.0, 1e5, false, true, false,                             \
+    "no_load: rate of the speed reference's ramps")                                                          \
+  X(nl_hold_s, "T_nl", "s", 0.4, 0.0, 60.0, false, true, false, "no_load: time at each speed")               \
+  X(cd_i_A, "I_t", "A", 2.0, 0.0, 50.0, false, true, false, "coast: i*_qse of the torque step")              \
+  X(cd_accel_s, "T_acc", "s", 0.3, 0.0, 60.0, false, true, false, "coast: length of the torque step")        \
+  X(cd_coast_s, "T_cd", "s", 0.5, 0.0, 60.0, true, true, false, "coast: time at zero torque after the step") \
+  X(commission, "commission", "-", 0.0, 0.0, 2.0, true, true, kCommissionTestNames,                          \
+    "Commissioning test: 0 none, 1 offsets (PWM off), 2 rotate (open-loop rotating current)")                \
+  X(cm_off_s, "T_off", "s", 0.1, 0.0, 60.0, false, true, false, "offsets: time with the PWM off")            \
+  X(cm_i_A, "I_rot", "A", 6.0, 0.0, 50.0, false, true, false, "rotate: current vector amplitude")            \
+  X(cm_f_Hz, "f_rot", "Hz", 1.0, 0.0, 100.0, false, true, false,                                             \
+    "rotate: electrical frequency of the current vector (low: little slip)")                                 \
+  X(cm_flux_s, "T_flux", "s", 0.2, 0.0, 60.0, true, true, false, "rotate: time at rest to build the flux")   \
+  X(cm_ramp_s, "T_ramp", "s", 0.5, 0.0, 60.0, true, true, false, "rotate: ramp of the frequency 0 -> f_rot") \
+  X(cm_revs, "revs", "-", 3.0, 1.0, 1000.0, true, true, false,                                               \
+    "rotate: electrical revolutions at f_rot (the second half is measured)")
 
 #define SMC_IDENT_FIELD(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) real_t name = real_t(def);
 struct IdentParams {
@@ -64,8 +89,15 @@ std::span<const FieldSpec<IdentParams, real_t>> ident_param_table();
 inline IdentTest ident_test(const IdentParams& p) noexcept {
   return param_enum(p.test, IdentTest::none);
 }
+inline CommissionTest commission_test(const IdentParams& p) noexcept {
+  return param_enum(p.commission, CommissionTest::none);
+}
+/// A test (identification or commissioning) runs in place of the position controller.
+inline bool ident_active(const IdentParams& p) noexcept {
+  return ident_test(p) != IdentTest::none || commission_test(p) != CommissionTest::none;
+}
 
-/// The test's length [s] (0 for none).
+/// The test's length [s] (0 for none; a commissioning test when ident.commission is set).
 real_t ident_duration_s(const IdentParams& p) noexcept;
 
 /// Whether a run of the test starts with the rotor flux built up (the drive's prefluxed start): the
@@ -75,6 +107,17 @@ real_t ident_duration_s(const IdentParams& p) noexcept;
 inline bool ident_starts_fluxed(IdentTest test) noexcept {
   return test != IdentTest::dc && test != IdentTest::ac;
 }
+/// The same rule for a run's ident group: the commissioning tests start at rest without flux.
+inline bool ident_run_starts_fluxed(const IdentParams& p) noexcept {
+  return commission_test(p) == CommissionTest::none && ident_starts_fluxed(ident_test(p));
+}
+
+/// rotate: the angle [rad, electrical] the test's frame has turned t_s after the start.
+real_t commission_field_angle_rad(const IdentParams& p, real_t t_s) noexcept;
+/// rotate: when the steady rotation starts (T_flux + T_ramp) [s].
+inline real_t commission_hold_start_s(const IdentParams& p) noexcept {
+  return p.cm_flux_s + p.cm_ramp_s;
+}
 
 struct IdentState {
   real_t speed_integral_A = 0;  ///< no_load: the PI speed loop's integral
@@ -82,7 +125,10 @@ struct IdentState {
 
 struct IdentCommand {
   real_t i_dse_A, i_qse_A;
-  bool done;  ///< the test is over
+  bool done;                           ///< the test is over
+  bool open_loop = false;              ///< the frame turns at frame_omega_e (not the rotor's flux angle)
+  bool pwm_off = false;                ///< zero voltage (offsets)
+  real_t frame_omega_e_rad_per_s = 0;  ///< open_loop: the frame's electrical speed
 };
 
 /// The speed loop's gains of the no_load test (the PPI controller's speed loop, controller_params.h).

@@ -88,7 +88,13 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   n_out_ = n_pos_ * std::lround(sc_.sim.output_divider);
   fric_ = friction_coefficients<double>(sc_.plant);
   T_pos_s_ = Tc_s_ * static_cast<double>(n_pos_);
-  ideal_current_sensors_ = sc_.sensors.adc_bits == 0.0 && sc_.sensors.current_offset_A == 0.0;
+  ideal_current_sensors_ = sc_.sensors.adc_bits == 0.0 && sc_.sensors.current_offset_A == 0.0 &&
+                           sc_.sensors.current_offset_a_A == 0.0 && sc_.sensors.current_offset_b_A == 0.0;
+  enc_scale_ = encoder_reading_scale(sc_.sensors, static_cast<double>(drive.encoder_lines));
+  wiring_sign_ = control::param_enum(sc_.inverter.motor_phase_order, control::PhaseOrder::abc) ==
+                         control::PhaseOrder::acb
+                     ? -1.0
+                     : 1.0;
   // The ideal encoder without a filter reads the shaft as it is (Encoder::sample returns exactly
   // that); the paper scenario's case, taken without the call.
   ideal_encoder_ = sc_.sensors.encoder_lines == 0.0 && sc_.sensors.speed_filter_Hz == 0.0;
@@ -123,7 +129,7 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
     const auto avg = average_inverter_within(v_cmd, v_limit_V_);
     inverter_saturated_ = avg.saturated;
     u.v_ds_V = avg.v_V.d;
-    u.v_qs_V = avg.v_V.q;
+    u.v_qs_V = wiring_sign_ * avg.v_V.q;
     if (exp_) {
       exp_->step(x_, pc_, u, T_fric_N_m);
       return;
@@ -135,7 +141,7 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
     return;
   }
   // PWM: constant-voltage segments of one carrier period, each integrated with RK4.
-  const auto i_abc = control::inverse_clarke(control::DQ<double>{x_.i.i_ds_A, x_.i.i_qs_A});
+  const auto i_abc = control::inverse_clarke(control::DQ<double>{x_.i.i_ds_A, wiring_sign_ * x_.i.i_qs_A});
   const PwmPeriod period = pwm_period(sc_.inverter, v_cmd, i_abc);
   inverter_saturated_ = period.saturated;
   double t0 = 0.0;
@@ -144,7 +150,7 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
     t0 = seg.t_end_s;
     if (dt <= 0.0) continue;
     u.v_ds_V = seg.v_ds_V;
-    u.v_qs_V = seg.v_qs_V;
+    u.v_qs_V = wiring_sign_ * seg.v_qs_V;
     const auto f = [&](double, const PlantState<double>& y) { return plant_derivative(pc_, y, u); };
     const long n = std::max(1L, std::lround(std::ceil(dt / sc_.sim.rk4_step_s - 1e-9)));
     const double h = dt / static_cast<double>(n);
@@ -196,12 +202,17 @@ template <bool kRemote, class Sink>
   if (drive_.position_tick_due())
     enc_ = ideal_encoder_ ? EncoderSample{x0.theta_r_rad, x0.omega_r_rad_per_s}
                           : encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
-  control::DQ<double> i_meas{x0.i.i_ds_A, x0.i.i_qs_A};
+  if (enc_scale_ != 1.0 && drive_.position_tick_due()) [[unlikely]] {
+    enc_.theta_meas_rad *= enc_scale_;
+    enc_.omega_meas_rad_per_s *= enc_scale_;
+  }
+  control::DQ<double> i_meas{x0.i.i_ds_A, wiring_sign_ * x0.i.i_qs_A};
   if (!ideal_current_sensors_) {
     const auto abc = control::inverse_clarke(i_meas);
-    i_meas = control::clarke(control::ABC<double>{measure_current_A(sc_.sensors, abc.a),
-                                                  measure_current_A(sc_.sensors, abc.b),
-                                                  measure_current_A(sc_.sensors, abc.c)});
+    i_meas = control::clarke(
+        control::ABC<double>{measure_current_A(sc_.sensors, abc.a, sc_.sensors.current_offset_a_A),
+                             measure_current_A(sc_.sensors, abc.b, sc_.sensors.current_offset_b_A),
+                             measure_current_A(sc_.sensors, abc.c)});
   }
   // 2. The drive (its i*_qse from the source, when one is set).
   if (current_source_ && drive_.position_tick_due())

@@ -4,6 +4,9 @@
 // inverter. ClosedLoop::tick(), once per current-loop period Tc:
 //
 //   1. sensors: encoder on the drive's position ticks, current sensors every tick -> DriveSensors
+//      (the installation's faults: per-phase offsets, the encoder's direction and the drive's count
+//      conversion, the motor's phase order on the inverter - inverter.motor_phase_order acb turns
+//      the voltage and current vectors between inverter and motor into their mirror images, q -> -q)
 //   2. control::Drive::tick: position controller every N_pos ticks, current loops -> v* (stationary)
 //   3. inverter: the command of the previous tick (one-sample computation delay) -> applied voltage
 //   4. plant integration over Tc (exact discretisation, or RK4 / PWM segments)
@@ -172,6 +175,8 @@ class ClosedLoop {
   bool inverter_saturated_ = false;
   bool ideal_current_sensors_ = true;
   bool ideal_encoder_ = true;
+  double enc_scale_ = 1.0;    ///< the drive's reading of the encoder (sensors::encoder_reading_scale)
+  double wiring_sign_ = 1.0;  ///< -1: the motor's phases b and c swapped on the inverter (acb)
   long delay_ticks_ = 1;
   bool load_active_ = false;  ///< load_has_torque(): else T_load is 0 without the call
   double v_limit_V_ = 0.0;    ///< the average inverter's linear limit (V_dc fixed for the run)

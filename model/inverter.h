@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "control/drive_params.h"  // kPhaseOrderNames
 #include "control/transforms.h"
 #include "model/param_table.h"
 #include "model/plant_params.h"  // SMC_DECLARE_FIELD, shared by every parameter table
@@ -41,7 +42,9 @@ inline constexpr control::ParamNames kModulationNames{kModulationNameList, 2};
   X(f_pwm_Hz, "fpwm", "Hz", 10000.0, 100.0, 1e6, true, true, false,                                   \
     "Carrier frequency; one regular-sampled period per current-loop tick at the 10 kHz default")      \
   X(dead_time_s, "td", "s", 2e-6, 0.0, 50e-6, true, true, false,                                      \
-    "PWM only. Blanking time of each leg; must be below half the carrier period")
+    "PWM only. Blanking time of each leg; must be below half the carrier period")                     \
+  X(motor_phase_order, "wiring", "-", 0.0, 0.0, 1.0, true, true, control::kPhaseOrderNames,           \
+    "Motor terminals on the outputs a, b, c: 0 abc; 1 acb (two phases swapped: the field turns back)")
 
 struct InverterParams {
   SMC_INVERTER_PARAMS(SMC_DECLARE_FIELD)

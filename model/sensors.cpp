@@ -58,8 +58,14 @@ double current_step_A(const SensorParams& p) noexcept {
   return p.adc_bits > 0.0 ? 2.0 * p.current_full_scale_A / std::exp2(p.adc_bits) : 0.0;
 }
 
-double measure_current_A(const SensorParams& p, double i_A) noexcept {
-  const double x = i_A + p.current_offset_A;
+double encoder_reading_scale(const SensorParams& p, double drive_encoder_lines) noexcept {
+  const double dir = p.encoder_direction < 0.0 ? -1.0 : 1.0;
+  if (p.encoder_lines <= 0.0 || drive_encoder_lines <= 0.0) return dir;
+  return dir * p.encoder_lines / drive_encoder_lines;
+}
+
+double measure_current_A(const SensorParams& p, double i_A, double phase_offset_A) noexcept {
+  const double x = i_A + p.current_offset_A + phase_offset_A;
   const double step = current_step_A(p);
   if (step <= 0.0) return x;
   // I_fs is a whole number of steps, so clamping after rounding stays on the ADC grid.

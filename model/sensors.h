@@ -7,8 +7,11 @@
 //   Quadrature, 4*lines counts per revolution, q = 2 pi / (4 lines):  theta_m = floor(theta/q) q;
 //   omega_raw = (theta_m[k] - theta_m[k-1]) / T_s  (encoder_lines = 0: theta_m = theta, omega_raw = omega);
 //   optional first-order low pass  y += a (omega_raw - y),  a = 1 - exp(-2 pi f_c T_s)  (f_c = 0: none).
-// Current sensor. Input: true phase current i [A]. Output: i + offset, rounded to the ADC step
-//   2 I_fs / 2^bits and clamped to +-I_fs (adc_bits = 0: offset only, no quantisation or clamp).
+//   The encoder counts with encoder_direction (+1 with the shaft, -1 reversed).
+// Current sensor. Input: true phase current i [A]. Output: i + offset (+ the phase's own offset on
+//   phases a and b), rounded to the ADC step 2 I_fs / 2^bits and clamped to +-I_fs (adc_bits = 0:
+//   offset only, no quantisation or clamp). A common offset on all three phases is invisible to the
+//   drive (the Clarke transform removes it); the per-phase ones are what commissioning measures.
 #include <span>
 #include <string>
 #include <vector>
@@ -26,6 +29,12 @@ namespace smc::model {
     "First-order low-pass cut-off on the speed estimate (the true speed when lines = 0); 0: none")   \
   X(current_offset_A, "i_offset", "A", 0.0, -10.0, 10.0, true, true, false,                          \
     "Offset added to every measured phase current (also with an ideal ADC)")                         \
+  X(current_offset_a_A, "i_offset,a", "A", 0.0, -10.0, 10.0, true, true, false,                      \
+    "Offset of phase a's current sensor, on top of i_offset")                                        \
+  X(current_offset_b_A, "i_offset,b", "A", 0.0, -10.0, 10.0, true, true, false,                      \
+    "Offset of phase b's current sensor, on top of i_offset")                                        \
+  X(encoder_direction, "enc dir", "-", 1.0, -1.0, 1.0, true, true, true,                             \
+    "+1: the encoder counts with the shaft's positive direction; -1: mounted reversed (0 as +1)")    \
   X(adc_bits, "adc bits", "-", 0.0, 0.0, 24.0, true, true, true,                                     \
     "Current ADC resolution over +-I_fs, rounded to the nearest step; 0: ideal (no step, no clamp)") \
   X(current_full_scale_A, "I_fs", "A", 50.0, 0.0, 1e4, false, true, false,                           \
@@ -72,7 +81,12 @@ class Encoder {
 /// One ADC step [A]; 0 for the ideal sensor.
 double current_step_A(const SensorParams& p) noexcept;
 
-/// Measured phase current [A] (offset, quantisation to the nearest step, clamp).
-double measure_current_A(const SensorParams& p, double i_A) noexcept;
+/// Measured phase current [A] (offset plus the phase's own `phase_offset_A`, quantisation to the
+/// nearest step, clamp).
+double measure_current_A(const SensorParams& p, double i_A, double phase_offset_A = 0.0) noexcept;
+
+/// The angle and speed the drive reads for the encoder's: its counts converted with the drive's
+/// belief (encoder_lines, 0: the encoder's own) and the encoder's direction; 1 for a matched encoder.
+double encoder_reading_scale(const SensorParams& p, double drive_encoder_lines) noexcept;
 
 }  // namespace smc::model

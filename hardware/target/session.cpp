@@ -363,6 +363,7 @@ CommandResult TargetSession::on_start(const protocol::StartRun& m) noexcept {
   // An identification test (table ident) is one run's: the run took it, the next run is a normal one
   // unless the host sets a test again (a host whose sequence broke off leaves no test behind).
   params_.ident.test = control::real_t(0);
+  params_.ident.commission = control::real_t(0);
   state_ = TargetState::running;
   fault_ = FaultCode::none;
   mode_ = m.mode;

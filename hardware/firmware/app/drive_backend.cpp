@@ -64,8 +64,7 @@ protocol::CommandResult DriveBackend::begin_run(const protocol::ParamSet& params
   dc.t_start_s = setup.mode == protocol::RunMode::pil ? 0.0f : t_start_s_;
   dc.measurement_delay_ticks = 0;
   dc.ident = params.ident;
-  const control::IdentTest test = control::ident_test(params.ident);
-  dc.prefluxed = control::ident_starts_fluxed(test);
+  dc.prefluxed = control::ident_run_starts_fluxed(params.ident);
   dc.watchdog_ticks = setup.watchdog_ticks;
   dc.ramp_ticks = setup.ramp_ticks;
   dc.limits.i_max_A = kLimitCurrentA;
