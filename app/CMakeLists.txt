@@ -8,6 +8,7 @@ add_executable(smc-sim
   cli_compare.cpp
   cli_check_gains.cpp
   cli_identify.cpp
+  cli_commission.cpp
   cli_tune.cpp
   cli_sweep.cpp
   cli_spectrum.cpp

@@ -26,6 +26,12 @@ void add_compare_command(CLI::App& app, Runner& runner);
 void add_check_gains_command(CLI::App& app, Runner& runner);
 void add_identify_command(CLI::App& app, Runner& runner);
 void add_tune_command(CLI::App& app, Runner& runner);
+void add_commission_command(CLI::App& app, Runner& runner);
+
+/// Runs test scenario `s` (as the user knows it) on `machine` (identify::on_machine) into
+/// dir/samples.csv + dir/run.json (with `s`); false after printing why (not completed, not written).
+bool run_test_folder(const std::string& name, const model::Scenario& s, const model::Scenario& machine,
+                     const std::filesystem::path& dir);
 
 /// Prints the eq. 8 check of the scenario's super-twisting gains with the bounds estimated from the
 /// model (gamma with a relative band), without and with the Coulomb/static term (smc-sim check-gains).

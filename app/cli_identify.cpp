@@ -26,6 +26,31 @@
 
 namespace smc::app {
 using io::write_file_atomic;
+
+bool run_test_folder(const std::string& name, const model::Scenario& s, const model::Scenario& machine,
+                     const std::filesystem::path& dir) {
+  const model::Scenario m = identify::on_machine(s, machine);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  model::CsvSink csv((dir / "samples.csv").string());
+  const auto report = model::run_scenario(m, &csv);
+  if (!csv.error().empty()) {
+    std::cerr << "error: " << csv.error() << "\n";
+    return false;
+  }
+  if (report.outcome.end != model::RunOutcome::End::completed) {
+    std::cerr << "error: test " << name << " did not complete: "
+              << (report.outcome.fault ? report.outcome.fault->message : std::string("stopped")) << "\n";
+    return false;
+  }
+  if (auto e = write_file_atomic(dir / "run.json", model::run_report_json(s, report, kProjectVersion));
+      !e.empty()) {
+    std::cerr << "error: " << e << "\n";
+    return false;
+  }
+  return true;
+}
+
 namespace {
 
 struct IdentifyCliOptions {
@@ -86,26 +111,8 @@ std::vector<std::string> run_tests(const IdentifyCliOptions& o, const model::Sce
       std::cerr << "error: test " << name << ": " << errors.front() << "\n";
       return {};
     }
-    const model::Scenario m = identify::on_machine(s, machine);
     const std::filesystem::path dir = std::filesystem::path(o.out_dir) / name;
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    model::CsvSink csv((dir / "samples.csv").string());
-    const auto report = model::run_scenario(m, &csv);
-    if (!csv.error().empty()) {
-      std::cerr << "error: " << csv.error() << "\n";
-      return {};
-    }
-    if (report.outcome.end != model::RunOutcome::End::completed) {
-      std::cerr << "error: test " << name << " did not complete: "
-                << (report.outcome.fault ? report.outcome.fault->message : std::string("stopped")) << "\n";
-      return {};
-    }
-    if (auto e = write_file_atomic(dir / "run.json", model::run_report_json(s, report, kProjectVersion));
-        !e.empty()) {
-      std::cerr << "error: " << e << "\n";
-      return {};
-    }
+    if (!run_test_folder(name, s, machine, dir)) return {};
     std::printf("test %s: %.3g s -> %s\n", name.c_str(), s.sim.duration_s, dir.string().c_str());
     dirs.push_back(dir.string());
   }

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   smc::app::add_compare_command(app, runner);
   smc::app::add_check_gains_command(app, runner);
   smc::app::add_identify_command(app, runner);
+  smc::app::add_commission_command(app, runner);
   smc::app::add_tune_command(app, runner);
   smc::app::add_spectrum_command(app, runner);
   smc::app::add_freqresp_command(app, runner);

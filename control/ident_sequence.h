@@ -70,12 +70,12 @@ inline constexpr ParamNames kCommissionTestNames{kCommissionTestNameList, 3};
   X(commission, "commission", "-", 0.0, 0.0, 2.0, true, true, kCommissionTestNames,                          \
     "Commissioning test: 0 none, 1 offsets (PWM off), 2 rotate (open-loop rotating current)")                \
   X(cm_off_s, "T_off", "s", 0.1, 0.0, 60.0, false, true, false, "offsets: time with the PWM off")            \
-  X(cm_i_A, "I_rot", "A", 6.0, 0.0, 50.0, false, true, false, "rotate: current vector amplitude")            \
-  X(cm_f_Hz, "f_rot", "Hz", 1.0, 0.0, 100.0, false, true, false,                                             \
+  X(cm_i_A, "I_rot", "A", 8.0, 0.0, 50.0, false, true, false, "rotate: current vector amplitude")            \
+  X(cm_f_Hz, "f_rot", "Hz", 2.0, 0.0, 100.0, false, true, false,                                             \
     "rotate: electrical frequency of the current vector (low: little slip)")                                 \
   X(cm_flux_s, "T_flux", "s", 0.2, 0.0, 60.0, true, true, false, "rotate: time at rest to build the flux")   \
   X(cm_ramp_s, "T_ramp", "s", 0.5, 0.0, 60.0, true, true, false, "rotate: ramp of the frequency 0 -> f_rot") \
-  X(cm_revs, "revs", "-", 3.0, 1.0, 1000.0, true, true, false,                                               \
+  X(cm_revs, "revs", "-", 4.0, 1.0, 1000.0, true, true, false,                                               \
     "rotate: electrical revolutions at f_rot (the second half is measured)")
 
 #define SMC_IDENT_FIELD(name, sym, unit, def, lo, hi, loinc, hiinc, integ, help) real_t name = real_t(def);

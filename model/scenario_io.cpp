@@ -325,8 +325,8 @@ json scenario_to_json_value(const Scenario& s) {
   doc["gains"] = group_to_json(control::controller_gain_table(), s.gains);
   doc["reference"] = group_to_json(control::reference_param_table(), s.reference);
   doc["sim"] = group_to_json(sim_param_table(), s.sim);
-  // Only an identification test's scenario has the group (every other document stays as it was).
-  if (control::ident_test(s.ident) != control::IdentTest::none)
+  // Only a test's scenario (identification or commissioning) has the group (every other document stays as it was).
+  if (control::ident_active(s.ident))
     doc["ident"] = group_to_json(control::ident_param_table(), s.ident);
   if (control::excite_signal(s.excite) != control::ExciteSignal::off)
     doc["excite"] = group_to_json(control::excite_param_table(), s.excite);

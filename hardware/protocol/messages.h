@@ -33,7 +33,10 @@ namespace smc::protocol {
 /// 5 (issue 11): the parameter table ident (3): an identification test (control/ident_sequence.h)
 /// that a run with ident.test set runs in place of the reference and the position controller, ending
 /// by itself.
-inline constexpr std::uint16_t kProtocolVersion = 5;
+/// 6 (issue 11, commissioning): the ident table's rows commission, cm_* (ident.commission: the offsets
+/// and rotate tests); the drive table's rows i_offset_a_A, i_offset_b_A, encoder_direction,
+/// encoder_lines, phase_order (what the drive believes of its installation).
+inline constexpr std::uint16_t kProtocolVersion = 6;
 inline constexpr std::size_t kFirmwareIdMax = 31;
 inline constexpr std::size_t kMaxChannels = 32;
 inline constexpr std::size_t kChannelNameMax = 15;
