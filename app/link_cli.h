@@ -46,6 +46,8 @@ void report_upload(const hardware::UploadResult& r);
 int link_run(const LinkArgs& a);
 /// `identify`: the identification tests one after the other (hardware::IdentSession).
 int link_identify(const LinkArgs& a);
+/// `commission`: the commissioning tests recorded, then their verdicts (DIR/commission.json).
+int link_commission(const LinkArgs& a);
 /// `upload-estimates`: the scenario's drive.est_* with read-back.
 int link_upload_estimates(const LinkArgs& a);
 

@@ -24,4 +24,9 @@ std::variant<hardware::IdentPlan, std::string> make_ident_plan(const model::Scen
                                                                const std::vector<std::string>& tests,
                                                                const std::string& out_dir);
 
+/// `smc-link commission`'s plan: the commissioning tests (identify::kCommissionTests) of the scenario,
+/// each as identify::commission_test_scenario() makes it for the simulator, recorded the same way.
+std::variant<hardware::IdentPlan, std::string> make_commission_plan(const model::Scenario& told,
+                                                                    const std::string& out_dir);
+
 }  // namespace smc::app

@@ -15,6 +15,10 @@
 //   smc-link identify ENDPOINT [SCENARIO] [--tests dc,ac,no_load,coast] [--set ident.K=V] --out DIR
 //                                                the identification tests on the target, one recording
 //                                                (DIR/<test>/recording.csv + run.json) each
+//   smc-link commission ENDPOINT [SCENARIO] --out DIR
+//                                                the commissioning tests on the target, recorded as
+//                                                identify's, then the verdicts: DIR/commission.json and a
+//                                                table
 //   smc-link upload-estimates ENDPOINT FIT/scenario.json
 //                                                the drive's machine estimates (drive.est_*, from which the
 //                                                target derives the current-loop gains and the slip gain),
@@ -191,6 +195,12 @@ int main(int argc, char** argv) {
       "identify",
       "Run the identification tests on the target one after the other, each recorded at the loop rate to "
       "DIR/<test>/recording.csv with DIR/<test>/run.json (the scenario): smc-sim identify DIR fits them");
+  auto* commission = cli.add_subcommand(
+      "commission",
+      "Run the commissioning tests on the target (offsets: PWM off; rotate: an open-loop rotating current), "
+      "each recorded to DIR/<test>/recording.csv + run.json, then check current-sensor offsets, encoder "
+      "direction and lines, pole pairs and phase order: DIR/commission.json and a table; exit 0 all pass, 1 "
+      "a check fails or is inconclusive");
   auto* upload = cli.add_subcommand(
       "upload-estimates",
       "Write a scenario's drive estimates drive.est_* (e.g. smc-sim identify's FIT/scenario.json) with "
@@ -199,7 +209,7 @@ int main(int argc, char** argv) {
       "capture",
       "Run a scenario as `run` does, with the target's triggered capture armed: every control tick "
       "around the trigger (not decimated) to DIR/capture.csv, t = 0 at the trigger");
-  for (auto* c : {info, get, set, run, identify, upload, capture}) {
+  for (auto* c : {info, get, set, run, identify, commission, upload, capture}) {
     c->add_option("endpoint", a.endpoint, "/dev/ttyACM0[@baud][+rtscts] or host:port")->required();
     c->add_option("--connect-timeout", a.connect_timeout_s,
                   "Seconds to wait for the connection and handshake")
@@ -248,6 +258,9 @@ int main(int argc, char** argv) {
   identify->add_option("--tests", a.tests, "Which tests, comma-separated, in this order")
       ->delimiter(',')
       ->capture_default_str();
+  app::add_scenario_options(commission, a.scenario);
+  commission->add_option("--out", a.out, "Folder for one sub-folder per test and commission.json")
+      ->required();
   upload->add_option("scenario", a.scenario.scenario, "Scenario JSON file (or 'paper')")->required();
   upload->add_option("--set", a.scenario.sets, "Override a parameter of the scenario (repeatable)");
   app::add_scenario_options(capture, a.scenario);
@@ -308,6 +321,7 @@ int main(int argc, char** argv) {
   if (*set) return cmd_set(a);
   if (*pil) return app::run_pil(pil_args);
   if (*identify) return app::link_identify(a);
+  if (*commission) return app::link_commission(a);
   if (*upload) return app::link_upload_estimates(a);
   if (*capture) {
     a.capture = true;
