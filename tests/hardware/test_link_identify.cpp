@@ -4,7 +4,9 @@
 // folder from the paper's values: Rs and Rr within 3 %, Lm within 5 % (J is printed); `smc-link
 // upload-estimates` writes the fit's drive estimates with read-back (section 3). And a test that
 // faults (overspeed in no_load) stops the sequence with its reason, keeping what was recorded.
+// Commissioning over the link: `smc-link commission` on a target with two installation faults.
 #include <QFile>
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
@@ -58,6 +60,43 @@ class TestLinkIdentify : public QObject {
   Q_OBJECT
 
  private slots:
+  void commissionOverTcpFindsTwoFaults() {
+    // The target's installation: phase b's sensor 0.3 A off and a reversed encoder; the host's
+    // scenario has neither (smc-link commission, then the verdicts in DIR/commission.json).
+    test::LinkFixture fx{true};
+    QCOMPARE(fx.start({QStringLiteral("--speed"), QStringLiteral("8"), QStringLiteral("--set"),
+                       QStringLiteral("sensors.current_offset_b_A=0.3"), QStringLiteral("--set"),
+                       QStringLiteral("sensors.encoder_direction=-1")}),
+             QString());
+    const QString dir = fx.dir() + QStringLiteral("/commission");
+    const Result link =
+        run_exe(QStringLiteral(SMC_LINK_EXE),
+                {QStringLiteral("commission"), fx.endpoint().to_string(), QStringLiteral("--out"), dir});
+    QVERIFY2(link.code == 1,
+             qPrintable(QStringLiteral("exit %1\n%2%3").arg(link.code).arg(link.err, link.out)));
+    const QJsonObject doc = read_json(dir + QStringLiteral("/commission.json"));
+    QCOMPARE(doc.value(QStringLiteral("format")).toString(), QStringLiteral("smc-workbench-commissioning"));
+    QVERIFY(!doc.value(QStringLiteral("all_pass")).toBool());
+    QHash<QString, QJsonObject> by_name;
+    for (const auto& c : doc.value(QStringLiteral("checks")).toArray())
+      by_name.insert(c.toObject().value(QStringLiteral("name")).toString(), c.toObject());
+    QCOMPARE(by_name.size(), 6);
+    const auto verdict = [&](const char* n) {
+      return by_name.value(QLatin1String(n)).value(QStringLiteral("verdict")).toString();
+    };
+    QCOMPARE(verdict("offset_b"), QStringLiteral("fail"));
+    QVERIFY(std::abs(by_name.value(QStringLiteral("offset_b")).value(QStringLiteral("measured")).toDouble() -
+                     0.3) < 1e-4);
+    QCOMPARE(verdict("encoder_direction"), QStringLiteral("fail"));
+    QCOMPARE(by_name.value(QStringLiteral("encoder_direction")).value(QStringLiteral("measured")).toDouble(),
+             -1.0);
+    QCOMPARE(verdict("phase_order"), QStringLiteral("inconclusive"));
+    for (const char* n : {"offset_a", "encoder_lines", "pole_pairs"})
+      QCOMPARE(verdict(n), QStringLiteral("pass"));
+    QVERIFY(link.out.contains(QStringLiteral("set drive.i_offset_b_A = 0.300")));
+    QVERIFY(QFile::exists(dir + QStringLiteral("/rotate/recording.csv")));
+  }
+
   void identifyOverTcpRecoversAHiddenMachine() {
     test::LinkFixture fx{true};
     const QStringList hidden = {QStringLiteral("--set"), QStringLiteral("plant.R_s_Ohm=%1").arg(kRs),
