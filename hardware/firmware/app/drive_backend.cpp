@@ -90,7 +90,7 @@ protocol::CommandResult DriveBackend::begin_run(const protocol::ParamSet& params
   }
   // An identification test runs for its own length (it ends by itself), a normal run for the
   // configured duration.
-  const double ticks = test != control::IdentTest::none
+  const double ticks = control::ident_active(params.ident)
                            ? static_cast<double>(control::ident_duration_s(params.ident)) * f_current_Hz_
                            : (duration_s_ - static_cast<double>(dc.t_start_s)) * f_current_Hz_;
   ticks_total_ = ticks > 0.0 ? static_cast<std::uint32_t>(std::lround(ticks)) : 0u;
