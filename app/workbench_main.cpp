@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
     }
     QObject::connect(
         &dock->runner(), &smc::ui::IdentRunner::finished, &app,
-        [&, dock] {
+        [&, dock, source] {  // source by value: the lambda runs after this block's scope
           const QString said = dock->messageLabel()->text();
           if (const auto& r = dock->runner().result()) {
             std::printf("identify %s: %s\n", qPrintable(source), qPrintable(said));

@@ -118,7 +118,7 @@ class TestWorkbenchCli : public QObject {
     QTemporaryDir dir;
     const QString nowhere = dir.filePath(QStringLiteral("nowhere"));
     const Result r = run({QStringLiteral("--identify"), nowhere, QStringLiteral("--quit")}, offscreen());
-    QCOMPARE(r.code, 2);
+    QVERIFY2(r.code == 2, qPrintable(QStringLiteral("exit %1: %2").arg(r.code).arg(r.err)));
     QVERIFY2(r.err.contains(nowhere + QStringLiteral("' is not a folder")), qPrintable(r.err));
   }
 
