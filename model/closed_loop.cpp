@@ -94,7 +94,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   ideal_encoder_ = sc_.sensors.encoder_lines == 0.0 && sc_.sensors.speed_filter_Hz == 0.0;
   ticks_total_ = std::lround((sc_.sim.duration_s - t_start_s_) / Tc_s_);
   if (plant_integration(sc_.sim) == PlantIntegration::exact &&
-      inverter_mode(sc_.inverter) == InverterMode::average)
+      inverter_mode(sc_.inverter) != InverterMode::pwm)
     exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
@@ -119,11 +119,20 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
 
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
-  if (inverter_mode(sc_.inverter) == InverterMode::average) {
-    const auto avg = average_inverter_within(v_cmd, v_limit_V_);
-    inverter_saturated_ = avg.saturated;
-    u.v_ds_V = avg.v_V.d;
-    u.v_qs_V = avg.v_V.q;
+  const InverterMode mode = inverter_mode(sc_.inverter);
+  if (mode != InverterMode::pwm) {
+    if (mode == InverterMode::average) [[likely]] {
+      const auto avg = average_inverter_within(v_cmd, v_limit_V_);
+      inverter_saturated_ = avg.saturated;
+      u.v_ds_V = avg.v_V.d;
+      u.v_qs_V = avg.v_V.q;
+    } else {
+      const auto i_abc = control::inverse_clarke(control::DQ<double>{x_.i.i_ds_A, x_.i.i_qs_A});
+      const auto avg = pwm_average_inverter(sc_.inverter, v_cmd, i_abc);
+      inverter_saturated_ = avg.saturated;
+      u.v_ds_V = avg.v_V.d;
+      u.v_qs_V = avg.v_V.q;
+    }
     if (exp_) {
       exp_->step(x_, pc_, u, T_fric_N_m);
       return;

@@ -59,13 +59,10 @@ AverageOut average_inverter(const control::DQ<double>& v_ref_V, double V_dc_V) n
   return average_inverter_within(v_ref_V, linear_limit_V(Modulation::space_vector, V_dc_V));
 }
 
-PwmPeriod pwm_period(const InverterParams& p, const control::DQ<double>& v_ref_V,
-                     const control::ABC<double>& i_abc_A) noexcept {
-  PwmPeriod out;
-  const double T = 1.0 / p.f_pwm_Hz;
-  const double V_dc = p.V_dc_V;
-  out.period_s = T;
+namespace {
 
+// The phase references the carrier compares against [V].
+std::array<double, 3> phase_references(const InverterParams& p, const control::DQ<double>& v_ref_V) noexcept {
   const auto ref = control::inverse_clarke(v_ref_V);
   std::array<double, 3> v_x{ref.a, ref.b, ref.c};
   if (modulation(p) == Modulation::space_vector) {
@@ -75,13 +72,53 @@ PwmPeriod pwm_period(const InverterParams& p, const control::DQ<double>& v_ref_V
     const double v0 = -0.5 * (lo + hi);
     for (double& v : v_x) v += v0;
   }
+  return v_x;
+}
+
+// A tolerance keeps the exact linear-range boundary from being called saturated by rounding.
+bool duty_clipped(double d) noexcept {
+  return d < -1e-12 || d > 1.0 + 1e-12;
+}
+
+}  // namespace
+
+AverageOut pwm_average_inverter(const InverterParams& p, const control::DQ<double>& v_ref_V,
+                                const control::ABC<double>& i_abc_A) noexcept {
+  const std::array<double, 3> v_x = phase_references(p, v_ref_V);
+  const std::array<double, 3> i_x{i_abc_A.a, i_abc_A.b, i_abc_A.c};
+  const double loss = p.dead_time_s * p.f_pwm_Hz;  // duty lost to the dead time at full current
+  const double band = p.dead_time_band_A;
+  std::array<double, 3> d{};
+  bool saturated = false;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double commanded = 0.5 + v_x[k] / p.V_dc_V;
+    saturated = saturated || duty_clipped(commanded);
+    const double sign = band > 0.0 ? std::clamp(i_x[k] / band, -1.0, 1.0)
+                                   : (i_x[k] > 0.0 ? 1.0 : (i_x[k] < 0.0 ? -1.0 : 0.0));
+    // A leg clamped at 0 or 1 does not switch, so the dead time leaves it (as in pwm_period()).
+    const double clamped = std::clamp(commanded, 0.0, 1.0);
+    d[k] = clamped == 0.0 || clamped == 1.0 ? clamped : std::clamp(clamped - loss * sign, 0.0, 1.0);
+  }
+  const double mean = (d[0] + d[1] + d[2]) / 3.0;
+  const auto v = control::clarke(
+      control::ABC<double>{p.V_dc_V * (d[0] - mean), p.V_dc_V * (d[1] - mean), p.V_dc_V * (d[2] - mean)});
+  return {v, saturated};
+}
+
+PwmPeriod pwm_period(const InverterParams& p, const control::DQ<double>& v_ref_V,
+                     const control::ABC<double>& i_abc_A) noexcept {
+  PwmPeriod out;
+  const double T = 1.0 / p.f_pwm_Hz;
+  const double V_dc = p.V_dc_V;
+  out.period_s = T;
+
+  const std::array<double, 3> v_x = phase_references(p, v_ref_V);
   const std::array<double, 3> i_x{i_abc_A.a, i_abc_A.b, i_abc_A.c};
   std::array<LegEdges, 3> legs{};
   for (std::size_t k = 0; k < 3; ++k) {
     const double d = 0.5 + v_x[k] / V_dc;
     out.duty[k] = std::clamp(d, 0.0, 1.0);
-    // A tolerance keeps the exact linear-range boundary from being called saturated by rounding.
-    if (d < -1e-12 || d > 1.0 + 1e-12) out.saturated = true;
+    if (duty_clipped(d)) out.saturated = true;
     legs[k] = leg_edges(out.duty[k], T, p.dead_time_s, i_x[k]);
   }
 

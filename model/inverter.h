@@ -4,6 +4,14 @@
 // Input: a stationary-frame voltage reference v* = (v_ds, v_qs) [V, amplitude-invariant, phase peak],
 //   the DC link V_dc [V] and, for the PWM model, the phase currents at the start of the period [A].
 // Average model: the applied vector is v* limited to the circle |v| <= V_dc/sqrt(3) (direction kept).
+// Period-average model (mode pwm-average): the PWM model's mean over a period, held over it so the
+//   exact stepper integrates it: the modulation and duty clamping as below, and each leg's duty
+//   less t_d f_pwm sat(i_x / i_td) (the dead time's mean drop, V_dc t_d f_pwm against the phase
+//   current, proportional below i_td where the ripple makes its sign change gradually; i_td = 0: a
+//   sign; a leg clamped at 0 or 1 does not switch and keeps its duty), v_xN = V_dc (d_x - mean d), v =
+//   clarke(v_N). It keeps the dead time's effect - which a model without it takes for stator resistance - at
+//   the average model's cost, without RK4 through every segment, and continuous in the currents (an
+//   output-error fit needs that).
 // PWM model, one period T = 1/f_pwm of a centre-aligned triangle carrier with regular sampling:
 //   v_x* = inverse_clarke(v*);  SVPWM adds v_0 = -(max v_x* + min v_x*)/2 to every phase;
 //   d_x = clamp(0.5 + v_x*/V_dc, 0, 1);  leg x high during [T(1 - d_x)/2, T(1 + d_x)/2];
@@ -23,25 +31,29 @@
 
 namespace smc::model {
 
-enum class InverterMode { average = 0, pwm = 1 };
+enum class InverterMode { average = 0, pwm = 1, pwm_average = 2 };
 enum class Modulation { sinusoidal = 0, space_vector = 1 };
-inline constexpr const char* kInverterModeNameList[] = {"average", "pwm"};
-inline constexpr control::ParamNames kInverterModeNames{kInverterModeNameList, 2};
+inline constexpr const char* kInverterModeNameList[] = {"average", "pwm", "pwm-average"};
+inline constexpr control::ParamNames kInverterModeNames{kInverterModeNameList, 3};
 inline constexpr const char* kModulationNameList[] = {"sinusoidal", "space-vector"};
 inline constexpr control::ParamNames kModulationNames{kModulationNameList, 2};
 
 // X(field, symbol, unit, default, min, max, min_inclusive, max_inclusive, integer, help)
-#define SMC_INVERTER_PARAMS(X)                                                                        \
-  X(V_dc_V, "Vdc", "V", 300.0, 0.0, 1e4, false, true, false,                                          \
-    "DC-link voltage (spec 6, judgement 10); the linear range ends at Vdc/sqrt(3)")                   \
-  X(mode, "inverter mode", "-", 0.0, 0.0, 1.0, true, true, kInverterModeNames,                        \
-    "0: average model (the paper scenario), 1: switching PWM with dead time")                         \
-  X(modulation, "modulation", "-", 1.0, 0.0, 1.0, true, true, kModulationNames,                       \
-    "PWM only. 0: sinusoidal (linear to Vdc/2), 1: space vector by min-max injection (to Vdc/sqrt3)") \
-  X(f_pwm_Hz, "fpwm", "Hz", 10000.0, 100.0, 1e6, true, true, false,                                   \
-    "Carrier frequency; one regular-sampled period per current-loop tick at the 10 kHz default")      \
-  X(dead_time_s, "td", "s", 2e-6, 0.0, 50e-6, true, true, false,                                      \
-    "PWM only. Blanking time of each leg; must be below half the carrier period")
+#define SMC_INVERTER_PARAMS(X)                                                                         \
+  X(V_dc_V, "Vdc", "V", 300.0, 0.0, 1e4, false, true, false,                                           \
+    "DC-link voltage (spec 6, judgement 10); the linear range ends at Vdc/sqrt(3)")                    \
+  X(mode, "inverter mode", "-", 0.0, 0.0, 2.0, true, true, kInverterModeNames,                         \
+    "0: average model (the paper scenario), 1: switching PWM with dead time, 2: the PWM period's "     \
+    "average (dead-time drop included) held over the period")                                          \
+  X(modulation, "modulation", "-", 1.0, 0.0, 1.0, true, true, kModulationNames,                        \
+    "PWM modes. 0: sinusoidal (linear to Vdc/2), 1: space vector by min-max injection (to Vdc/sqrt3)") \
+  X(f_pwm_Hz, "fpwm", "Hz", 10000.0, 100.0, 1e6, true, true, false,                                    \
+    "Carrier frequency; one regular-sampled period per current-loop tick at the 10 kHz default")       \
+  X(dead_time_s, "td", "s", 2e-6, 0.0, 50e-6, true, true, false,                                       \
+    "PWM modes. Blanking time of each leg; must be below half the carrier period")                     \
+  X(dead_time_band_A, "i_td", "A", 0.2, 0.0, 1e3, true, true, false,                                   \
+    "pwm-average only. Below this current the dead-time drop is proportional to it (the ripple makes " \
+    "its sign change gradually); 0: a sign")
 
 struct InverterParams {
   SMC_INVERTER_PARAMS(SMC_DECLARE_FIELD)
@@ -105,6 +117,10 @@ struct PwmPeriod {
 /// a zero current leaves that leg's edges where the carrier puts them).
 PwmPeriod pwm_period(const InverterParams& p, const control::DQ<double>& v_ref_V,
                      const control::ABC<double>& i_abc_A) noexcept;
+
+/// The period-average model (header comment); saturated as pwm_period() says it.
+AverageOut pwm_average_inverter(const InverterParams& p, const control::DQ<double>& v_ref_V,
+                                const control::ABC<double>& i_abc_A) noexcept;
 
 /// Time average of the segments over the period [V].
 control::DQ<double> period_average(const PwmPeriod& period) noexcept;

@@ -53,7 +53,7 @@ std::vector<std::string> validate_scenario(const Scenario& s) {
     e.push_back("reference.ref_kind = table needs a reference table");
   // The exact stepper integrates one current-loop period; RK4 must divide it.
   const double Tc = 1.0 / static_cast<double>(s.drive.f_current_Hz);
-  if (inverter_mode(s.inverter) == InverterMode::pwm &&
+  if (inverter_mode(s.inverter) != InverterMode::average &&
       std::abs(s.inverter.f_pwm_Hz - static_cast<double>(s.drive.f_current_Hz)) > 1e-9)
     e.push_back("inverter.f_pwm_Hz must equal drive.f_current_Hz (one regular-sampled PWM period per tick)");
   if (plant_integration(s.sim) == PlantIntegration::rk4 && s.sim.rk4_step_s > Tc)

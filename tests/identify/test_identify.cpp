@@ -171,6 +171,51 @@ class TestIdentify : public QObject {
     QVERIFY(std::holds_alternative<std::string>(identify::identify_plant(rest, model::PlantParams{}, o)));
   }
 
+  // The standstill tests on a machine behind a switching SVPWM inverter with 2 us dead time: a model
+  // with the average inverter takes the dead time's drop (V_dc td f_pwm = 6 V against each phase
+  // current) for resistance; the period-average model (inverter.mode pwm-average) has the drop, so
+  // the fit recovers the electrical parameters.
+  void deadTimeIsModelledByThePeriodAverage() {
+    model::Scenario base = model::paper_scenario();
+    base.ident.ac_f1_Hz = 5;
+    base.ident.ac_f2_Hz = 20;
+    base.ident.ac_cycles = 2;
+    const model::PlantParams truth = perturbed();
+    const std::vector<std::string> keys{"R_s_Ohm", "L_ls_H", "L_m_H", "R_r_Ohm"};
+    double rs_err[3] = {0, 0, 0};
+    for (const auto told_mode : {model::InverterMode::average, model::InverterMode::pwm_average}) {
+      base.inverter.mode = static_cast<double>(told_mode);
+      std::vector<identify::RecordedRun> runs;
+      for (const auto test : {control::IdentTest::dc, control::IdentTest::ac}) {
+        const model::Scenario told = identify::ident_test_scenario(base, test);
+        model::Scenario machine = told;
+        machine.plant = truth;
+        machine.inverter.mode = static_cast<double>(model::InverterMode::pwm);
+        machine.sim.rk4_step_s = 1e-5;
+        runs.push_back(identify::recorded_run_from_samples(told.name, told,
+                                                           simulate(identify::on_machine(told, machine))));
+      }
+      identify::IdentifyOptions o;
+      o.fit = keys;
+      const auto r = identify::identify_plant(runs, model::PlantParams{}, o);
+      QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
+               std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
+      const auto& p = std::get<identify::IdentifyResult>(r).plant;
+      const int m = static_cast<int>(told_mode);
+      rs_err[m] = rel_err(p.R_s_Ohm, truth.R_s_Ohm);
+      qInfo("model %s: Rs %+.3g %%, Rr %+.3g %%, Lm %+.3g %%, Lls %+.3g %%",
+            model::kInverterModeNames.names[m], 100 * (p.R_s_Ohm / truth.R_s_Ohm - 1),
+            100 * (p.R_r_Ohm / truth.R_r_Ohm - 1), 100 * (p.L_m_H / truth.L_m_H - 1),
+            100 * (p.L_ls_H / truth.L_ls_H - 1));
+      if (told_mode == model::InverterMode::pwm_average) {
+        QVERIFY2(rs_err[m] < 0.01, qPrintable(QString::number(p.R_s_Ohm)));
+        QVERIFY2(rel_err(p.R_r_Ohm, truth.R_r_Ohm) < 0.02, qPrintable(QString::number(p.R_r_Ohm)));
+        QVERIFY2(rel_err(p.L_m_H, truth.L_m_H) < 0.01, qPrintable(QString::number(p.L_m_H)));
+      }
+    }
+    QVERIFY2(rs_err[0] > 0.2, qPrintable(QString::number(rs_err[0])));  // the average model cannot
+  }
+
   // With a quantised encoder the no_load test's speed loop acts on a speed that steps 3.8 rad/s a
   // count: the replay (ideal sensors) follows the recorded i*_qse, not its own speed loop, so with the
   // machine's plant it stays within a few counts of the recorded angle.

@@ -162,6 +162,42 @@ class TestInverter : public QObject {
     }
   }
 
+  // The period-average model (mode pwm-average) is the switching model's period average: with a
+  // sign (i_td = 0) for any currents, and with a band for currents beyond it; inside the band the
+  // drop is proportional to the current; the clamps at the pulse limits are the same.
+  void periodAverageModelIsTheSwitchingModelsMean() {
+    const ABC<double> currents[] = {
+        {5.0, 0.0, 0.0}, {-5.0, 0.0, 0.0}, {5.0, -2.0, -3.0}, {0.0, 4.0, -4.0}, {1.5, -1.2, -0.3}};
+    const DQ<double> refs[] = {{50.0, 30.0}, {-120.0, 80.0}, {165.0, 0.0}, {-147.0, 0.0}, {0.0, 0.0}};
+    for (const auto m : {Modulation::sinusoidal, Modulation::space_vector})
+      for (const double band : {0.0, 0.25})
+        for (const auto& ref : refs)
+          for (const auto& i : currents) {
+            InverterParams p = pwm_params(m, 2e-6);
+            p.mode = 2.0;
+            p.dead_time_band_A = band;
+            const auto pp = pwm_period(p, ref, i);
+            const auto want = period_average(pp);
+            const auto got = pwm_average_inverter(p, ref, i);
+            QVERIFY2(std::abs(got.v_V.d - want.d) < 1e-9 && std::abs(got.v_V.q - want.q) < 1e-9,
+                     qPrintable(QString("ref (%1, %2): (%3, %4) against (%5, %6)")
+                                    .arg(ref.d)
+                                    .arg(ref.q)
+                                    .arg(got.v_V.d)
+                                    .arg(got.v_V.q)
+                                    .arg(want.d)
+                                    .arg(want.q)));
+            QCOMPARE(got.saturated, pp.saturated);
+          }
+    // Inside the band: phase a alone at 0.1 A with i_td = 0.2 A loses half of the full drop.
+    InverterParams p = pwm_params(Modulation::space_vector, 2e-6);
+    p.dead_time_band_A = 0.2;
+    const double e = kVdc * 2e-6 / kT;
+    const auto half = pwm_average_inverter(p, {50.0, 30.0}, {0.1, 0.0, 0.0});
+    QVERIFY(std::abs(half.v_V.d - (50.0 - 0.5 * (2.0 / 3.0) * e)) < 1e-9 &&
+            std::abs(half.v_V.q - 30.0) < 1e-9);
+  }
+
   void deadTimeClampsAtPulseLimits() {
     // Sinusoidal, v = (-147, 0): d_a = 0.5 - 0.49 = 0.01 (a 1 us pulse, shorter than td = 2 us),
     // d_b = d_c = 0.5 + 73.5/300 = 0.745. Without dead time v_ds = (2/3)300(0.01 - 0.745) = -147 V;
