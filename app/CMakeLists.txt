@@ -46,8 +46,8 @@ target_link_libraries(smc-link-bench PRIVATE smc_hardware smc_model smc_control 
 add_dependencies(smc-link-bench smc-target)
 
 # smc-link: the hardware link on the command line (ports, info, get, set, run with recording).
-add_executable(smc-link link_main.cpp link_capture.cpp link_identify.cpp link_pil.cpp pil_client.cpp scenario_args.cpp)
-target_link_libraries(smc-link PRIVATE smc_hardware smc_identify smc_model smc_io smc_protocol smc_control Qt6::Core Qt6::Network Qt6::SerialPort
+add_executable(smc-link link_main.cpp link_capture.cpp link_pil.cpp pil_client.cpp scenario_args.cpp)
+target_link_libraries(smc-link PRIVATE smc_ident_plan smc_hardware smc_identify smc_model smc_io smc_protocol smc_control Qt6::Core Qt6::Network Qt6::SerialPort
                       nlohmann_json::nlohmann_json
                       CLI11::CLI11 smc_warnings)
 install(TARGETS smc-link RUNTIME DESTINATION bin)

@@ -36,10 +36,10 @@
 #include <optional>
 
 #include "app/link_capture.h"
-#include "app/link_identify.h"
 #include "app/link_pil.h"
 #include "app/scenario_args.h"
 #include "control/vector_control.h"
+#include "hardware/ident_plan/ident_plan.h"
 #include "hardware/ident_session.h"
 #include "hardware/protocol/params.h"
 #include "hardware/target_link.h"
@@ -384,7 +384,7 @@ int cmd_run(const Args& a) {
 int cmd_identify(const Args& a) {
   const auto s = app::resolve_scenario(a.scenario);
   if (!s) return 2;
-  auto made = app::make_ident_plan(*s, a.tests, a.out);
+  auto made = hardware::make_ident_plan(*s, a.tests, a.out);
   if (const auto* e = std::get_if<std::string>(&made)) {
     std::fprintf(stderr, "smc-link: %s\n", e->c_str());
     return 2;
@@ -426,13 +426,9 @@ int cmd_identify(const Args& a) {
 int cmd_upload_estimates(const Args& a) {
   const auto s = app::resolve_scenario(a.scenario);
   if (!s) return 2;
-  protocol::ParamSet set;
-  set.drive = model::effective_drive(*s);
-  QVector<ParamAssignment> values;
-  for (const auto& v : table_assignments(set, protocol::ParamTable::drive))
-    if (QString::fromLatin1(protocol::param_spec(v.id)->key).startsWith(QLatin1String("est_")))
-      values.push_back(v);
-  const control::CurrentLoopGains g = control::derive_current_loop(set.drive);
+  const hardware::EstimateUpload upload = hardware::estimate_assignments(*s);
+  const QVector<ParamAssignment> values = upload.values;
+  const control::CurrentLoopGains g = upload.derived;
   return with_link(a, [values, g](TargetLink& l, auto done) {
     QObject::connect(&l, &TargetLink::upload_finished, [values, g, done](const UploadResult& r) {
       report_upload(r);

@@ -19,7 +19,8 @@ set(SMC_LAYERS
   "smc_model        model                 smc_control smc_io"
   "smc_identify     identify              smc_model smc_control smc_io"
   "smc_hardware     hardware              smc_protocol smc_key_auth smc_control smc_io"
-  "smc_ui           ui                    smc_model smc_identify smc_hardware smc_control smc_io"
+  "smc_ident_plan   hardware/ident_plan   smc_hardware smc_identify smc_model smc_protocol smc_control"
+  "smc_ui           ui                    smc_model smc_identify smc_hardware smc_ident_plan smc_control smc_io"
   # The firmware (cross-compiled, hardware/firmware/CMakeLists.txt; no target of this build): the target
   # code, and model/embedded_plant.h for the plant it simulates on the MCU.
   "smc_firmware     hardware/firmware     smc_target_core smc_protocol smc_model smc_control"

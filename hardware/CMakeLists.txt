@@ -4,3 +4,4 @@
 add_subdirectory(protocol)
 add_subdirectory(target)
 include(host.cmake)
+add_subdirectory(ident_plan)

@@ -1,26 +1,25 @@
-#include "app/link_identify.h"
-
-#include <nlohmann/json.hpp>
+#include "hardware/ident_plan/ident_plan.h"
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 #include "identify/identify.h"
 #include "model/scenario_io.h"
 
-namespace smc::app {
+namespace smc::hardware {
 
-std::variant<hardware::IdentPlan, std::string> make_ident_plan(const model::Scenario& told,
-                                                               const std::vector<std::string>& tests,
-                                                               const std::string& out_dir) {
-  using Result = std::variant<hardware::IdentPlan, std::string>;
-  hardware::IdentPlan plan;
+std::variant<IdentPlan, std::string> make_ident_plan(const model::Scenario& told,
+                                                     const std::vector<std::string>& tests,
+                                                     const std::string& out_dir) {
+  using Result = std::variant<IdentPlan, std::string>;
+  IdentPlan plan;
   plan.out_dir = QString::fromStdString(out_dir);
   // The drive's estimates as the host's scenario resolves them: what the run.json scenarios say the
   // drive used (SimBackend and the firmware use what was written).
   protocol::ParamSet common;
   common.gains = told.gains;
   common.drive = model::effective_drive(told);
-  plan.common = hardware::param_assignments(common, true, true, false);
+  plan.common = param_assignments(common, true, true, false);
   for (std::size_t i = 0; i < tests.size(); ++i) {
     const std::string& name = tests[i];
     std::size_t k = 1;
@@ -33,11 +32,11 @@ std::variant<hardware::IdentPlan, std::string> make_ident_plan(const model::Scen
     const model::Scenario s = identify::ident_test_scenario(told, static_cast<control::IdentTest>(k));
     if (const auto errors = model::validate_scenario(s); !errors.empty())
       return Result{"test " + name + ": " + errors.front()};
-    hardware::IdentTestPlan t;
+    IdentTestPlan t;
     t.name = QString::fromStdString(name);
     protocol::ParamSet p;
     p.ident = s.ident;
-    t.params = hardware::table_assignments(p, protocol::ParamTable::ident);
+    t.params = table_assignments(p, protocol::ParamTable::ident);
     t.run.controller = s.controller;
     t.run.reference = s.reference;
     nlohmann::ordered_json doc;
@@ -52,4 +51,15 @@ std::variant<hardware::IdentPlan, std::string> make_ident_plan(const model::Scen
   return Result{std::move(plan)};
 }
 
-}  // namespace smc::app
+EstimateUpload estimate_assignments(const model::Scenario& s) {
+  protocol::ParamSet set;
+  set.drive = model::effective_drive(s);
+  EstimateUpload out;
+  for (const auto& v : table_assignments(set, protocol::ParamTable::drive))
+    if (QString::fromLatin1(protocol::param_spec(v.id)->key).startsWith(QLatin1String("est_")))
+      out.values.push_back(v);
+  out.derived = control::derive_current_loop(set.drive);
+  return out;
+}
+
+}  // namespace smc::hardware
