@@ -41,6 +41,8 @@ add_library(smc_ui STATIC
   telemetry_samples.cpp
   target_run_source.cpp
   target_panel.cpp
+  target_panel_runs.cpp
+  target_ident_source.cpp
   target_capture_box.cpp
   target_stats_view.cpp
 )

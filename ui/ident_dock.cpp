@@ -123,6 +123,10 @@ QWidget* IdentDock::build_source() {
                        tr("DIR/<test>/recording.csv or samples.csv with run.json: the folders of "
                           "smc-sim identify --run-tests and smc-link identify"),
                        Qt::ToolTipRole);
+  source_->setItemData(2,
+                       tr("Runs the tests on the target connected in the Target panel, recorded to a folder "
+                          "under the recordings folder (smc-link identify's layout)"),
+                       Qt::ToolTipRole);
   v->addWidget(source_);
   source_pages_ = new QStackedWidget(box);
   machine_ = new QPlainTextEdit(source_pages_);
@@ -144,7 +148,8 @@ QWidget* IdentDock::build_source() {
   h->addWidget(folder_, 1);
   h->addWidget(browse);
   source_pages_->addWidget(folder_page);
-  target_label_ = new QLabel(tr("No target source is plugged in (the tests over the link)."), source_pages_);
+  target_label_ = new QLabel(
+      tr("No target: connect one in the Target panel (and no hardware run under way)."), source_pages_);
   target_label_->setWordWrap(true);
   source_pages_->addWidget(target_label_);
   v->addWidget(source_pages_);
@@ -270,6 +275,7 @@ void IdentDock::set_target_source(TargetSourceFactory factory, const QString& la
   target_label_->setText(label);
   if (auto* m = qobject_cast<QStandardItemModel*>(source_->model()))
     m->item(2)->setEnabled(bool(target_factory_));
+  update_buttons();
 }
 
 void IdentDock::set_tests(const std::vector<control::IdentTest>& tests) {
@@ -349,14 +355,18 @@ bool IdentDock::run() {
   for (const QString& k : fit_keys()) options.fit.push_back(k.toStdString());
   options.max_iterations = iterations_->value();
   followed_test_ = 0;
-  runner_.start(std::get<std::shared_ptr<IdentSource>>(std::move(source)), std::move(request),
-                std::move(options));
+  auto chosen_source = std::get<std::shared_ptr<IdentSource>>(std::move(source));
+  recordings_dir_ = chosen_source->recordings_dir();
+  runner_.start(std::move(chosen_source), std::move(request), std::move(options));
   {
     const QSignalBlocker block(trace_test_);
     trace_test_->clear();
     for (const auto t : chosen) trace_test_->addItem(QString::fromUtf8(test_name(t)));
   }
-  set_message(tr("running the tests..."), false);
+  set_message(recordings_dir_.empty()
+                  ? tr("running the tests...")
+                  : tr("running the tests, recorded to %1").arg(QString::fromStdString(recordings_dir_)),
+              false);
   pages_->setCurrentIndex(1);
   refresh_estimates();
   refresh_diff();
@@ -407,15 +417,22 @@ void IdentDock::on_finished() {
     const auto& r = *runner_.result();
     progress_->setFormat(tr("done"));
     progress_->setValue(1000);
-    set_message(tr("identified %1 parameters from %2 tests: %3 iterations, %4 s")
-                    .arg(r.params.size())
-                    .arg(runner_.runs().size())
-                    .arg(r.iterations)
-                    .arg(r.wall_s, 0, 'f', 2),
-                false);
+    set_message(
+        tr("identified %1 parameters from %2 tests: %3 iterations, %4 s")
+                .arg(r.params.size())
+                .arg(runner_.runs().size())
+                .arg(r.iterations)
+                .arg(r.wall_s, 0, 'f', 2) +
+            (recordings_dir_.empty() ? QString()
+                                     : tr("; the recordings are in %1 (the Folder source re-fits them)")
+                                           .arg(QString::fromStdString(recordings_dir_))),
+        false);
   } else {
     progress_->setFormat(runner_.cancelled() ? tr("cancelled") : tr("failed"));
-    set_message(runner_.cancelled() ? tr("cancelled") : runner_.error(), !runner_.cancelled());
+    QString text = runner_.cancelled() ? tr("cancelled") : runner_.error();
+    if (runner_.cancelled() && !recordings_dir_.empty())
+      text += tr(" (what was recorded is in %1)").arg(QString::fromStdString(recordings_dir_));
+    set_message(text, !runner_.cancelled());
   }
   status_->clear();
   refresh_estimates();
@@ -437,6 +454,7 @@ void IdentDock::update_buttons() {
   const bool have = !busy && runner_.result().has_value();
   accept_->setEnabled(have);
   tune_->setEnabled(have);
+  upload_->setEnabled(have && uploader_ && target_factory_);
 }
 
 }  // namespace smc::ui

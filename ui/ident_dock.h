@@ -13,6 +13,10 @@
 // (identify::identified_scenario on the editor's scenario). Accept puts that scenario into the
 // editor through ScenarioPanel::setScenario (a committed edit: the window's Edit > Undo takes it
 // back); "Tune on this model" emits tuneOn() with it (the window opens the Tune dock on it).
+// With a target plugged in (the window plugs in the Target panel's ui/target_ident_source.h while it
+// is connected with no hardware run), "Upload estimates to the target" writes the identified
+// drive.est_* with read-back through set_estimate_uploader()'s function; the answer comes back
+// through estimates_uploaded(). A source that records (the target) names its folder in the messages.
 #include <QWidget>
 #include <functional>
 #include <map>
@@ -47,6 +51,8 @@ class IdentDock : public QWidget {
   /// Makes the target's source when Run is pressed (on the UI thread; its acquire() then runs on the
   /// worker); null with `why_not` set when no target can run the tests (not connected, ...).
   using TargetSourceFactory = std::function<std::shared_ptr<IdentSource>(QString& why_not)>;
+  /// Starts writing a scenario's drive estimates to the target; false with `why_not` when it cannot.
+  using EstimateUploader = std::function<bool(const model::Scenario& s, QString& why_not)>;
 
   explicit IdentDock(ScenarioPanel* editor, QWidget* parent = nullptr);
 
@@ -55,7 +61,17 @@ class IdentDock : public QWidget {
   void set_folder(const QString& dir);
   /// The hidden machine: group.key=value assignments (the simulator source).
   void set_hidden_machine(const QStringList& assignments);
+  /// A null factory: no target (the "Target" choice is disabled; a run under way ends by itself).
   void set_target_source(TargetSourceFactory factory, const QString& label);
+  bool has_target_source() const { return bool(target_factory_); }
+  void set_estimate_uploader(EstimateUploader upload) {
+    uploader_ = std::move(upload);
+    update_buttons();
+  }
+  /// Uploads identified()'s estimates to the target: empty when the upload started, else why not.
+  QString upload_estimates();
+  /// The uploader's answer (shown in the message line).
+  void estimates_uploaded(bool ok, const QString& message);
 
   void set_tests(const std::vector<control::IdentTest>& tests);
   std::vector<control::IdentTest> tests() const;
@@ -80,6 +96,7 @@ class IdentDock : public QWidget {
   QTableWidget* estimatesTable() const { return estimates_; }
   QTableWidget* diffTable() const { return diff_; }
   QLabel* messageLabel() const { return message_; }
+  QPushButton* uploadButton() const { return upload_; }
   QLabel* statusLabel() const { return status_; }
   QLabel* residualLabel() const { return residual_; }
   QProgressBar* progressBar() const { return progress_; }
@@ -118,7 +135,9 @@ class IdentDock : public QWidget {
   QListWidget* fit_list_ = nullptr;
   bool fit_touched_ = false;  ///< the user picked keys: the test choice no longer changes them
   QSpinBox* iterations_ = nullptr;
-  QPushButton *run_ = nullptr, *cancel_ = nullptr, *accept_ = nullptr, *tune_ = nullptr;
+  QPushButton *run_ = nullptr, *cancel_ = nullptr, *accept_ = nullptr, *tune_ = nullptr, *upload_ = nullptr;
+  EstimateUploader uploader_;
+  std::string recordings_dir_;  ///< of the source under way or last run (empty: it records nothing)
   QProgressBar* progress_ = nullptr;
   QLabel* status_ = nullptr;
   QLabel* message_ = nullptr;

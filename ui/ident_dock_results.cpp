@@ -152,8 +152,14 @@ QWidget* IdentDock::build_results() {
   tune_ = new QPushButton(tr("Tune on this model"), tables);
   tune_->setObjectName("identTune");
   tune_->setToolTip(tr("Open the Tune dock with the identified scenario as the tuning's base"));
+  upload_ = new QPushButton(tr("Upload estimates to the target"), tables);
+  upload_->setObjectName("identUpload");
+  upload_->setToolTip(
+      tr("Write the identified drive estimates (drive.est_*, from which the target derives its "
+         "current-loop gains and slip gain) to the connected target, each read back; all or nothing"));
   buttons->addWidget(accept_);
   buttons->addWidget(tune_);
+  buttons->addWidget(upload_);
   v->addLayout(buttons);
   tables_scroll->setWidget(tables);
   tables_scroll->setWidgetResizable(true);
@@ -180,6 +186,10 @@ QWidget* IdentDock::build_results() {
   });
   connect(tune_, &QPushButton::clicked, this, [this] {
     if (const QString e = tune_on_model(); !e.isEmpty()) set_message(e, true);
+  });
+  connect(upload_, &QPushButton::clicked, this, [this] {
+    const QString e = upload_estimates();
+    set_message(e.isEmpty() ? tr("uploading the estimates to the target...") : e, !e.isEmpty());
   });
   return split;
 }
@@ -302,6 +312,23 @@ QString IdentDock::accept() {
   if (!next) return tr("nothing identified yet");
   editor_->setScenario(*next);  // a committed edit: undoable in the window
   return editor_->valid() ? QString() : editor_->errors().join("; ");
+}
+
+QString IdentDock::upload_estimates() {
+  const auto next = identified();
+  if (!next) return tr("nothing identified yet");
+  if (!uploader_ || !target_factory_) return tr("no target is connected (Target panel)");
+  QString why;
+  if (!uploader_(*next, why)) return tr("cannot upload the estimates: %1").arg(why);
+  upload_->setEnabled(false);  // until the answer
+  return {};
+}
+
+void IdentDock::estimates_uploaded(bool ok, const QString& message) {
+  set_message(ok ? tr("estimates uploaded to the target: %1").arg(message)
+                 : tr("the estimates were not uploaded: %1").arg(message),
+              !ok);
+  update_buttons();
 }
 
 QString IdentDock::tune_on_model() {

@@ -12,9 +12,9 @@
 //   plant, inverter and sensors differ from the scenario without the fit knowing, as
 //   `smc-sim identify --run-tests --machine-set` does) and FolderIdentSource (DIR/<test>/ with
 //   recording.csv or samples.csv and run.json: the layout of `smc-sim identify --run-tests` and of
-//   `smc-link identify`). A target over the link is a third implementation: it runs acquire() by
-//   starting the tests over the link and waiting (on this worker thread, never the UI thread) for
-//   their done or error callbacks; IdentDock::set_target_source() plugs it in.
+//   `smc-link identify`). A target over the link is the third (ui/target_ident_source.h): it runs
+//   acquire() by starting the tests over the link and waiting (on this worker thread, never the UI
+//   thread) for their done or error callbacks; IdentDock::set_target_source() plugs it in.
 #include <atomic>
 #include <span>
 #include <string>
@@ -53,6 +53,8 @@ class IdentSource {
   virtual ~IdentSource() = default;
   /// Runs or reads every test of `request` in order; empty on success, else why not.
   virtual std::string acquire(const IdentRequest& request, IdentSink& sink) = 0;
+  /// The folder the source writes its recordings to (empty: none), for the dock's messages.
+  virtual std::string recordings_dir() const { return {}; }
 };
 
 /// The scenario of test `test` as the user knows it (identify::ident_test_scenario), or why it is

@@ -1,7 +1,8 @@
 // The Sweep, Tune and Identify docks in the window (issues 12 and 11, section 4 each): created here,
 // tabbed with the Target dock, listed in the View menu; a clicked point's scenario is simulated with
 // samples through the window's queue like any other run (SimQueue -> RunFeed); the Identify dock's
-// "Tune on this model" opens the Tune dock with the identified scenario as its base.
+// "Tune on this model" opens the Tune dock with the identified scenario as its base; the Target panel
+// plugs its target source and estimate upload into the Identify dock.
 #include <QDockWidget>
 #include <QScrollArea>
 
@@ -9,6 +10,7 @@
 #include "ui/main_window.h"
 #include "ui/scenario_panel.h"
 #include "ui/sweep_dock.h"
+#include "ui/target_panel.h"
 #include "ui/tune_dock.h"
 
 namespace smc::ui {
@@ -41,6 +43,19 @@ void MainWindow::build_sweep() {
   addDockWidget(Qt::RightDockWidgetArea, ident_dock);
   tabifyDockWidget(tune_dock, ident_dock);
   ident_dock->hide();  // opened from View > Identify
+  // The target source while the Target panel is connected with no hardware run of its own.
+  if (TargetPanel* p = target_) {
+    connect(
+        p, &TargetPanel::identAvailabilityChanged, ident, [ident, p](bool available, const QString& label) {
+          ident->set_target_source(available ? IdentDock::TargetSourceFactory(
+                                                   [p](QString& why) { return p->make_ident_source(why); })
+                                             : IdentDock::TargetSourceFactory(),
+                                   label);
+        });
+    ident->set_estimate_uploader(
+        [p](const model::Scenario& s, QString& why) { return p->upload_estimates(s, why); });
+    connect(p, &TargetPanel::estimatesUploaded, ident, &IdentDock::estimates_uploaded);
+  }
   connect(ident, &IdentDock::tuneOn, this, [tune, tune_dock](const model::Scenario& s) {
     tune->set_base_scenario(s, tr("the identified model (Identify dock)"));
     tune_dock->show();

@@ -2,8 +2,6 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QDateTime>
-#include <QDir>
 #include <QFontDatabase>
 #include <QFormLayout>
 #include <QGridLayout>
@@ -15,15 +13,16 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QSpinBox>
-#include <QStandardPaths>
 #include <QVBoxLayout>
 #include <cmath>
+#include <utility>
 
 #include "hardware/link_thread.h"
 #include "hardware/transport.h"
 #include "ui/run_feed.h"
 #include "ui/scenario_panel.h"
 #include "ui/target_capture_box.h"
+#include "ui/target_ident_source.h"
 #include "ui/target_run_source.h"
 #include "ui/target_stats_view.h"
 #include "ui/telemetry_samples.h"
@@ -59,23 +58,24 @@ constexpr int kInspectorIntervalMs = 500;
 // The driver's default (LinkOptions is the one place for it), measured to survive a loaded desktop.
 const int kLinkTimeoutMs = hardware::LinkOptions{}.silence_timeout_ms;
 
-QString coloured(const QString& text, bool ok) {
-  return QStringLiteral("<span style=\"color:%1\">%2</span>")
-      .arg(ok ? QStringLiteral("#1a7f1a") : QStringLiteral("#b00000"), text.toHtmlEscaped());
-}
-
 QString rtt_text(double ms) {
   return ms < 0 ? QStringLiteral("-") : QString::number(ms, 'f', 2);
 }
 
 }  // namespace
 
+QString TargetPanel::coloured(const QString& text, bool ok) {
+  return QStringLiteral("<span style=\"color:%1\">%2</span>")
+      .arg(ok ? QStringLiteral("#1a7f1a") : QStringLiteral("#b00000"), text.toHtmlEscaped());
+}
+
 TargetPanel::TargetPanel(ScenarioPanel* scenario, RunFeed& feed, bool use_settings, QWidget* parent)
     : QWidget(parent),
       scenario_(scenario),
       feed_(feed),
       use_settings_(use_settings),
-      link_(std::make_unique<hardware::LinkThread>()) {
+      link_(std::make_unique<hardware::LinkThread>()),
+      handle_(std::make_shared<TargetLinkHandle>(link_.get(), this)) {
   setObjectName("targetPanel");
   build_ui();
 
@@ -118,6 +118,8 @@ TargetPanel::TargetPanel(ScenarioPanel* scenario, RunFeed& feed, bool use_settin
 }
 
 TargetPanel::~TargetPanel() {
+  // An identification's worker may still hold the handle: from here on it posts nothing.
+  handle_->close();
   // Best effort: a STOP goes out before LinkThread's destructor closes the link. Should it not get
   // through, the target's heartbeat watchdog stops the drive.
   if (state_ == LinkState::running) link_->call([](hardware::TargetLink& t) { t.stop_run(); });
@@ -482,120 +484,20 @@ void TargetPanel::apply_params(const QVector<hardware::ParamAssignment>& values,
 }
 
 void TargetPanel::on_upload(const hardware::UploadResult& r) {
+  if (identifying_) return;  // the identification's own writes (IdentSession reports them)
   upload_busy_ = false;
   last_upload_ = r;
   QString text = r.message;
   if (!r.ok && r.rolled_back) text += tr(" - rolled back, the target holds its previous values");
+  const QString estimates = std::exchange(estimates_message_, {});
+  if (r.ok && !estimates.isEmpty()) text += QStringLiteral("; ") + estimates;
   upload_label_->setText(coloured(text, r.ok));
-  emit message(tr("Apply gains to target: %1").arg(text), r.ok ? 5000 : 15000);
+  emit message(
+      tr("%1: %2").arg(estimates.isEmpty() ? tr("Apply gains to target") : tr("Upload estimates"), text),
+      r.ok ? 5000 : 15000);
   update_buttons();
+  if (!estimates.isEmpty()) emit estimatesUploaded(r.ok, text);
   emit uploadFinished(r);
-}
-
-bool TargetPanel::start_hardware_run() {
-  QString why;
-  const model::Scenario s = scenario_->scenario();
-  if (state_ != LinkState::ready)
-    why = tr("the link is %1").arg(QString::fromUtf8(hardware::describe(state_)));
-  else if (hardware_run() >= 0 || start_pending_)
-    why = tr("a hardware run is in progress");
-  else if (!scenario_->valid())
-    why = tr("the scenario is invalid: %1").arg(scenario_->errors().join("; "));
-  else if (control::reference_kind(s.reference) == control::ReferenceKind::table)
-    why = tr("a reference table cannot be sent to a target (the protocol carries reference parameters only)");
-  else if (info_.tick_Hz == 0)
-    why = tr("the target announced no tick rate");
-  if (!why.isEmpty()) {
-    show_run_message(tr("Cannot start: %1").arg(why), false);
-    return false;
-  }
-  hardware::RunRequest req;
-  req.controller = s.controller;
-  req.reference = s.reference;
-  req.decimation = static_cast<std::uint16_t>(decimation_->value());
-  // The scenario's length (with its pre-roll) in target ticks: a real drive has no "end of scenario",
-  // and the simulated run to compare with has exactly this length.
-  req.duration_ticks = static_cast<std::uint32_t>(
-      std::lround((s.sim.duration_s - model::start_time_s(s)) * static_cast<double>(info_.tick_Hz)));
-  run_recording_.clear();
-  if (record_->isChecked()) {
-    const QString dir = recordings_dir();
-    if (!QDir().mkpath(dir)) {
-      show_run_message(tr("Cannot start: cannot create '%1'").arg(dir), false);
-      return false;
-    }
-    const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss-zzz"));
-    run_recording_ = QDir(dir).filePath(stamp + QStringLiteral(".csv"));
-    req.recording_path = run_recording_;
-  }
-  recording_label_->set_full_text(run_recording_.isEmpty() ? tr("(not recorded)") : run_recording_);
-  source_->expect(s, decimation_->value());
-  start_pending_ = true;
-  update_buttons();
-  show_run_message(tr("starting..."), true);
-  link_->call([req](hardware::TargetLink& t) { t.start_run(req); });
-  return true;
-}
-
-QString TargetPanel::recordings_dir() {
-  // Generic data + one folder: AppDataLocation adds the organisation and the application name,
-  // both "smc-workbench" (the doubled folder of legacy_recordings_dir()).
-  return QDir(QStandardPaths::writableLocation(QStandardPaths::GenericDataLocation))
-      .filePath(QStringLiteral("smc-workbench/recordings"));
-}
-
-QString TargetPanel::legacy_recordings_dir() {
-  return QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation)).filePath("recordings");
-}
-
-QString TargetPanel::open_recording_dir() {
-  const QDir fresh(recordings_dir()), legacy(legacy_recordings_dir());
-  const auto csv = QStringList{QStringLiteral("*.csv")};
-  if (fresh.entryList(csv, QDir::Files).isEmpty() && legacy.exists() &&
-      !legacy.entryList(csv, QDir::Files).isEmpty())
-    return legacy.path();  // recordings made before the move are where they were written
-  return fresh.path();
-}
-
-void TargetPanel::stop_hardware_run() {
-  link_->call([](hardware::TargetLink& t) { t.stop_run(); });
-}
-
-int TargetPanel::hardware_run() const {
-  return feed_.run_of(source_);
-}
-
-void TargetPanel::on_run_started() {
-  start_pending_ = false;
-  show_run_message(tr("running on the target"), true);
-  update_buttons();
-}
-
-void TargetPanel::on_run_finished(const hardware::RunSummary& summary) {
-  start_pending_ = false;  // the run itself ended in source_ (connected first)
-  QString text =
-      tr("%1: %2 samples, %3 lost frames").arg(summary.end).arg(summary.samples).arg(summary.lost_frames);
-  if (summary.samples_missing > 0)
-    text += tr(", %1 of %2 samples missing").arg(summary.samples_missing).arg(summary.samples_expected);
-  else if (!summary.end_confirmed)
-    text += tr(" (not confirmed by the target: missing samples unknown)");
-  if (!summary.recording_path.isEmpty())
-    text += summary.recording_error.isEmpty() ? tr("; recorded to %1").arg(summary.recording_path)
-                                              : tr("; recording failed: %1").arg(summary.recording_error);
-  show_run_message(text, summary.complete() && summary.recording_error.isEmpty());
-  update_buttons();
-}
-
-void TargetPanel::on_command_failed(const QString& why) {
-  if (start_pending_) source_->fail_start(why);  // kept in the run list with the reason
-  start_pending_ = false;
-  show_run_message(why, false);
-  update_buttons();
-}
-
-void TargetPanel::show_run_message(const QString& text, bool ok) {
-  run_label_->setText(coloured(text, ok));
-  emit message(tr("Hardware run: %1").arg(text), ok ? 5000 : 15000);
 }
 
 void TargetPanel::update_buttons() {
@@ -603,9 +505,22 @@ void TargetPanel::update_buttons() {
   connect_->setEnabled(down);
   disconnect_->setEnabled(!down);
   endpoint_->setEnabled(down);
-  apply_->setEnabled(!upload_busy_ && (state_ == LinkState::ready || state_ == LinkState::running));
-  start_->setEnabled(state_ == LinkState::ready && !start_pending_ && hardware_run() < 0 && !upload_busy_);
-  stop_->setEnabled(state_ == LinkState::running || state_ == LinkState::faulted);
+  apply_->setEnabled(!upload_busy_ && !identifying_ &&
+                     (state_ == LinkState::ready || state_ == LinkState::running));
+  start_->setEnabled(state_ == LinkState::ready && !start_pending_ && hardware_run() < 0 && !upload_busy_ &&
+                     !identifying_);
+  stop_->setEnabled(!identifying_ && (state_ == LinkState::running || state_ == LinkState::faulted));
+  // The Identify dock's target source: a connected link with no hardware run of this panel.
+  const bool ident = identifying_ || ((state_ == LinkState::ready || state_ == LinkState::running) &&
+                                      !start_pending_ && hardware_run() < 0);
+  if (ident != ident_available_) {
+    ident_available_ = ident;
+    emit identAvailabilityChanged(
+        ident, ident ? tr("The identification tests on the connected target (%1)")
+                           .arg(info_.firmware_id.isEmpty() ? connected_text_ : info_.firmware_id)
+                     : tr("No target: connect one in the Target panel (and "
+                          "no hardware run under way)."));
+  }
 }
 
 }  // namespace smc::ui

@@ -41,8 +41,10 @@ class LinkThread;
 
 namespace smc::ui {
 
+class IdentSource;
 class RunFeed;
 class ScenarioPanel;
+class TargetLinkHandle;
 class TargetRunSource;
 
 class TargetStatsView;
@@ -84,6 +86,18 @@ class TargetPanel : public QWidget {
   bool start_hardware_run();
   void stop_hardware_run();  ///< stops the run; in faulted state acknowledges the fault
   void refresh_inspector();  ///< asks the link for its hex dump (inspector_dump_ready)
+
+  /// The Identify dock's target source for one identification (IdentDock::TargetSourceFactory):
+  /// null with `why_not` set unless the link is ready with no hardware run, upload or identification
+  /// under way. Its recordings go to recordings_dir()/identify-STAMP.
+  std::shared_ptr<IdentSource> make_ident_source(QString& why_not);
+  /// The link can take an identification now or has one under way (the dock's "target" source).
+  bool ident_available() const { return ident_available_; }
+  bool identifying() const { return identifying_; }
+  /// Writes the drive estimates drive.est_* of `s` (as its drive resolves them) with read-back, all or
+  /// nothing; the result arrives as estimatesUploaded() (and uploadFinished()). false (reason in
+  /// `why_not`) when the link cannot take it now.
+  bool upload_estimates(const model::Scenario& s, QString& why_not);
 
   hardware::LinkState state() const { return state_; }
   QString state_reason() const { return reason_; }
@@ -132,8 +146,13 @@ class TargetPanel : public QWidget {
   /// Samples appended to run `id` (already in its record): for the plots.
   void hardwareSamples(int id, const std::vector<smc::model::Sample>& batch);
   void hardwareRunFinished(int id);
+  /// ident_available() changed (connected, a hardware run started or ended, disconnected).
+  void identAvailabilityChanged(bool available, const QString& label);
+  /// The result of upload_estimates(); `message` adds the current-loop gains the target derives.
+  void estimatesUploaded(bool ok, const QString& message);
 
  private:
+  static QString coloured(const QString& text, bool ok);  ///< green or red HTML for the labels
   void build_ui();
   void on_state(hardware::LinkState s, const QString& reason);
   void on_handshake(const hardware::TargetInfo& info, const QVector<hardware::ChannelInfo>& channels);
@@ -151,6 +170,7 @@ class TargetPanel : public QWidget {
   RunFeed& feed_;
   bool use_settings_;
   std::unique_ptr<hardware::LinkThread> link_;
+  std::shared_ptr<TargetLinkHandle> handle_;  ///< link_ for the identification's worker thread
   TargetRunSource* source_;
 
   hardware::LinkState state_ = hardware::LinkState::disconnected;
@@ -160,7 +180,10 @@ class TargetPanel : public QWidget {
   hardware::UploadResult last_upload_;
   bool upload_busy_ = false;
   bool start_pending_ = false;
-  QString connected_text_;  ///< the endpoint text of the current connection (for the recent list)
+  bool identifying_ = false;      ///< an identification owns the link
+  bool ident_available_ = false;  ///< as last emitted by identAvailabilityChanged
+  QString estimates_message_;     ///< an estimates upload is under way: its derived gains, else empty
+  QString connected_text_;        ///< the endpoint text of the current connection (for the recent list)
 
   QString run_recording_;  ///< of the hardware run in progress
   QTimer inspector_timer_;

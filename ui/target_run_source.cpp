@@ -1,5 +1,7 @@
 #include "ui/target_run_source.h"
 
+#include <utility>
+
 namespace smc::ui {
 namespace {
 constexpr int kFlushIntervalMs = 30;  // as SimWorker's drain: one plot update per frame at most
@@ -20,6 +22,7 @@ void TargetRunSource::expect(const model::Scenario& s, int decimation) {
   scenario_ = s;
   decimation_ = std::max(1, decimation);
   t0_s_ = model::start_time_s(s);
+  expecting_ = true;
 }
 
 void TargetRunSource::stop() {
@@ -38,6 +41,7 @@ void TargetRunSource::on_handshake(const hardware::TargetInfo& info,
 
 void TargetRunSource::fail_start(const QString& why) {
   if (active_) return;
+  expecting_ = false;
   RunStart start;
   start.run.scenario = scenario_;
   start.run.hardware = true;
@@ -53,6 +57,7 @@ void TargetRunSource::fail_start(const QString& why) {
 }
 
 void TargetRunSource::on_run_started(std::uint64_t tick) {
+  if (!std::exchange(expecting_, false)) return;  // not the panel's run
   const model::Scenario& s = scenario_;
   RunStart start;
   start.run.scenario = s;

@@ -27,7 +27,8 @@ class TargetRunSource : public SampleSource {
                   QObject* parent = nullptr);
 
   /// The run the link was just asked to start: its scenario (its pre-roll is t = 0 of the run) and
-  /// decimation. The run itself begins at the link's run_started.
+  /// decimation. The run itself begins at the link's run_started; a run nobody expected (the
+  /// Identify dock's tests, ui/target_ident_source.h) is not a hardware run of the list.
   void expect(const model::Scenario& s, int decimation);
   /// The run requested by expect() did not start (refused, link lost first): it enters the run
   /// list all the same, empty, ended "failed to start: <why>", so the attempt and its reason stay.
@@ -50,6 +51,7 @@ class TargetRunSource : public SampleSource {
   model::Scenario scenario_;  ///< as it was when the run was started
   int decimation_ = 1;
   bool active_ = false;
+  bool expecting_ = false;  ///< expect() was called and its run has not begun or failed yet
   std::uint64_t tick0_ = 0;
   double t0_s_ = 0.0;
   std::vector<model::Sample> pending_;
