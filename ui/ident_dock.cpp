@@ -323,10 +323,10 @@ std::variant<std::shared_ptr<IdentSource>, QString> IdentDock::make_source() {
     case SourceKind::folder:
       return std::make_shared<FolderIdentSource>(folder_->text().trimmed().toStdString());
     case SourceKind::target: {
-      QString why = tr("no target source is plugged in");
+      QString why;
       if (target_factory_)
         if (auto s = target_factory_(why)) return s;
-      return why;
+      return why.isEmpty() ? tr("no target: connect one in the Target panel") : why;
     }
   }
   return tr("unknown source");

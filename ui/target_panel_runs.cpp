@@ -128,6 +128,7 @@ void TargetPanel::show_run_message(const QString& text, bool ok) {
 }
 
 std::shared_ptr<IdentSource> TargetPanel::make_ident_source(QString& why_not) {
+  why_not.clear();
   if (state_ != LinkState::ready)
     why_not = tr("the target is %1: connect it in the Target panel")
                   .arg(QString::fromUtf8(hardware::describe(state_)));
@@ -152,6 +153,7 @@ std::shared_ptr<IdentSource> TargetPanel::make_ident_source(QString& why_not) {
 }
 
 bool TargetPanel::upload_estimates(const model::Scenario& s, QString& why_not) {
+  why_not.clear();
   if (state_ != LinkState::ready)
     why_not = tr("the target is %1").arg(QString::fromUtf8(hardware::describe(state_)));
   else if (upload_busy_ || identifying_ || hardware_run() >= 0 || start_pending_)

@@ -30,6 +30,12 @@ if(TARGET smc-target)
   add_dependencies(test_ui_target_panel smc-target)
   # A real-time run against a process: keep it off the other link tests' CPU.
   set_tests_properties(test_ui_target_panel PROPERTIES RUN_SERIAL TRUE LABELS threaded)
+  # The Identify dock on the connected smc-target (issue 11 section 4).
+  smc_add_test(test_ui_target_ident SOURCES test_target_ident.cpp LIBS ${SMC_UI_TEST_LIBS} smc_identify smc_hardware)
+  target_compile_definitions(test_ui_target_ident PRIVATE SMC_TARGET_EXE="$<TARGET_FILE:smc-target>"
+                             SMC_PAPER_SCENARIO="${PROJECT_SOURCE_DIR}/resources/scenarios/paper.json")
+  add_dependencies(test_ui_target_ident smc-target)
+  set_tests_properties(test_ui_target_ident PROPERTIES RUN_SERIAL TRUE LABELS threaded)
 endif()
 # The workbench against the firmware on the emulated MCU (scripts/qemu-target).
 smc_add_test(test_ui_target_panel_firmware SOURCES test_target_panel_firmware.cpp
