@@ -1,8 +1,8 @@
 #pragma once
 // The Identify dock's worker (issue 11 section 4): the identification tests from an IdentSource
 // (ui/ident_source.h), then the output-error fit (identify::identify_plant), on a thread of their
-// own; everything reaches the UI thread through a 100 ms poll (the UI thread never waits for a test
-// or a fit iteration; no nested event loop).
+// own (ui/worker_handoff.h); everything reaches the UI thread through its 100 ms poll (the UI thread
+// never waits for a test or a fit iteration; no nested event loop).
 //
 // Inputs: start(source, request, fit options), cancel() (the source stops its test, the fit stops
 //   after its current iteration). Outputs: traces() - per test its measured channels as they arrive
@@ -12,17 +12,15 @@
 //   recordings fitted), or error() / cancelled().
 #include <QObject>
 #include <QString>
-#include <QTimer>
 #include <array>
 #include <atomic>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "identify/identify.h"
 #include "ui/ident_source.h"
+#include "ui/worker_handoff.h"
 
 namespace smc::ui {
 
@@ -48,13 +46,13 @@ class IdentRunner : public QObject {
     int fit_iterations = 0;     ///< iterations so far, both passes
   };
 
-  explicit IdentRunner(QObject* parent = nullptr);
-  ~IdentRunner() override;  ///< cancels and waits
+  explicit IdentRunner(QObject* parent = nullptr) : QObject(parent) {}
+  ~IdentRunner() override = default;  ///< cancels and waits (the handoff's destructor)
 
   /// false while one is running.
   bool start(std::shared_ptr<IdentSource> source, IdentRequest request, identify::IdentifyOptions options);
-  void cancel() { stop_ = true; }
-  bool running() const { return thread_.joinable(); }
+  void cancel() { job_.request_stop(); }
+  bool running() const { return job_.running(); }
 
   const IdentRequest& request() const { return request_; }
   const std::vector<Trace>& traces() const { return traces_; }
@@ -74,34 +72,30 @@ class IdentRunner : public QObject {
  private:
   class Sink;
   struct Event {
-    enum Kind { started, samples, done } kind;
+    enum Kind { started, samples, done, progress } kind;
     std::size_t index;
-    Trace data;  ///< started: test and duration; samples: rows to append; done: the whole trace
+    Trace data;    ///< started: test and duration; samples: rows to append; done: the whole trace
+    Status after;  ///< the worker's status after this event
   };
   struct Outcome {
     std::optional<identify::IdentifyResult> result;
     std::vector<identify::RecordedRun> runs;
     std::vector<Trace> traces;
     std::string error;
+    bool cancelled = false;
   };
-  void work(std::shared_ptr<IdentSource> source, identify::IdentifyOptions options);
-  void poll();
+  Outcome work(std::shared_ptr<IdentSource> source, identify::IdentifyOptions options,
+               const WorkerHandoff<Event, Outcome>::Post& post, const std::atomic<bool>& stop);
+  void on_events(std::vector<Event>& batch);
+  void on_done(Outcome out);
 
-  IdentRequest request_;
+  IdentRequest request_;  ///< read-only while the worker runs
   std::vector<Trace> traces_;
   Status status_;
   std::optional<identify::IdentifyResult> result_;
   std::vector<identify::RecordedRun> runs_;
   QString error_;
-
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> done_{false};
-  std::mutex mutex_;
-  std::vector<Event> events_;  // guarded by mutex_
-  Status incoming_status_;     // guarded by mutex_
-  Outcome out_;                // written by the thread before done_
-  QTimer poll_;
+  WorkerHandoff<Event, Outcome> job_{100};  // last: its thread is joined before the members above go
 };
 
 }  // namespace smc::ui
