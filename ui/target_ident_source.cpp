@@ -110,9 +110,11 @@ std::string TargetIdentSource::run(const IdentRequest& request, IdentSink& sink)
   const hardware::IdentPlan plan = std::get<hardware::IdentPlan>(std::move(made));
 
   auto shared = std::make_shared<Shared>();
-  for (const auto& s : told) shared->t0_s.push_back(model::start_time_s(s));
-  const bool posted = link_->call([shared, plan](hardware::TargetLink& link) {
+  std::vector<double> t0_s;
+  for (const auto& s : told) t0_s.push_back(model::start_time_s(s));
+  const bool posted = link_->call([shared, plan, t0_s](hardware::TargetLink& link) {
     Shared& sh = *shared;
+    sh.t0_s = t0_s;
     // A child of the link: should the link's thread end first (the panel closed), it goes with it.
     auto* session = new hardware::IdentSession(link, &link);
     sh.session = session;
