@@ -312,9 +312,10 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
     meas_fifo_[meas_pos_] = now;
     if (++meas_pos_ == cfg_.measurement_delay_ticks) meas_pos_ = 0;
   }
-  const real_t t = position_tick_time_s(cfg_.t_start_s, pos_ticks_, n_pos_, Tc_s_);
+  // The tick's time only where it is used (with shared reference samples and no excitation: nowhere).
+  const auto t = [this] { return position_tick_time_s(cfg_.t_start_s, pos_ticks_, n_pos_, Tc_s_); };
   ref_ = pos_ticks_ < cfg_.reference_sample_count ? cfg_.reference_samples[pos_ticks_]
-                                                  : reference_at(cfg_.reference, cfg_.table, t);
+                                                  : reference_at(cfg_.reference, cfg_.table, t());
   const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
                                  meas_.omega_rad_per_s};
   if (ident_) {
@@ -326,7 +327,7 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
     pc_out_ = ext_current_ ? PositionControllerOut{ext_i_qse_A_, real_t(0), false}
                            : position_controller_step(cfg_.kind, gains_, pc_state_, pin, T_pos_s_);
     if (excite_ && !ext_current_) {  // a replayed command holds its excitation already
-      excite_A_ = excitation_at(cfg_.excite, excite_state_, t, T_pos_s_);
+      excite_A_ = excitation_at(cfg_.excite, excite_state_, t(), T_pos_s_);
       pc_out_.i_qse_ref_A += excite_A_;
     }
   }

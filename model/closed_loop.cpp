@@ -99,6 +99,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
   load_active_ = load_has_torque(sc_.load);
+  average_inverter_ = inverter_mode(sc_.inverter) == InverterMode::average;
   v_limit_V_ = linear_limit_V(Modulation::space_vector, sc_.inverter.V_dc_V);
 
   control::DriveConfig dc =
@@ -115,17 +116,21 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
     x_.i.i_ds_A = static_cast<double>(drive.i_dse_ref_A);
     settle_magnetising(x_);
   }
+  if (exp_) {
+    exp_factors_ = exp_->factors(pc_);
+    T_e_N_m_ = air_gap_torque_N_m(pc_.machine, x_.i);
+  }
 }
 
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
-  if (inverter_mode(sc_.inverter) == InverterMode::average) {
+  if (average_inverter_) {
     const auto avg = average_inverter_within(v_cmd, v_limit_V_);
     inverter_saturated_ = avg.saturated;
     u.v_ds_V = avg.v_V.d;
     u.v_qs_V = avg.v_V.q;
     if (exp_) {
-      exp_->step(x_, pc_, u, T_fric_N_m);
+      exp_->step(x_, pc_, exp_factors_, u, T_fric_N_m, T_e_N_m_);
       return;
     }
     const auto f = [&](double, const PlantState<double>& y) { return plant_derivative(pc_, y, u); };

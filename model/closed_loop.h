@@ -154,6 +154,8 @@ class ClosedLoop {
   control::Drive drive_;
   PlantConstants<double> pc_;
   std::unique_ptr<ExpStepper> exp_;
+  ExpStepper::Factors exp_factors_{};  ///< exp_->factors(pc_), formed once
+  double T_e_N_m_ = 0.0;               ///< with exp_: the air-gap torque of x_ (the last step's)
   Encoder encoder_;
   FrictionCoefficients<double> fric_{};
   double Tc_s_;
@@ -173,8 +175,9 @@ class ClosedLoop {
   bool ideal_current_sensors_ = true;
   bool ideal_encoder_ = true;
   long delay_ticks_ = 1;
-  bool load_active_ = false;  ///< load_has_torque(): else T_load is 0 without the call
-  double v_limit_V_ = 0.0;    ///< the average inverter's linear limit (V_dc fixed for the run)
+  bool load_active_ = false;      ///< load_has_torque(): else T_load is 0 without the call
+  bool average_inverter_ = true;  ///< inverter_mode() is average (decoded once: not per tick)
+  double v_limit_V_ = 0.0;        ///< the average inverter's linear limit (V_dc fixed for the run)
   RunOutcome outcome_;
   bool done_ = false;
   RemoteDrive* remote_ = nullptr;

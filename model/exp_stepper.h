@@ -39,6 +39,18 @@ class ExpStepper {
   void step(PlantState<double>& x, const PlantConstants<double>& c, const PlantInput<double>& u,
             double T_fric_N_m) const;
 
+  /// The factors of a step that depend only on h and the constants c (a division among them).
+  struct Factors {
+    double h_J, k_pos, k_acc, half_h_J, half_h;  ///< h/J, p/d_omega, (h/2J) p/d_omega, h/2J, h/2
+    bool lock_speed;
+  };
+  Factors factors(const PlantConstants<double>& c) const;
+  /// The same step for a caller that steps often: f = factors(c), formed once; Te_N_m is the air-gap
+  /// torque of x.i on entry (the last step's result, so it is not formed twice) and of the new
+  /// currents on return. The same numbers as the step above.
+  void step(PlantState<double>& x, const PlantConstants<double>& c, const Factors& f,
+            const PlantInput<double>& u, double T_fric_N_m, double& Te_N_m) const;
+
   /// The electrical part alone at a given electrical speed (for tests).
   void step_electrical(MachineCurrents<double>& i, double omega_re, double v_ds_V, double v_qs_V) const;
 
@@ -79,32 +91,46 @@ class ExpStepper {
 };
 
 // Inline: the closed loop calls it every tick.
-inline void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c,
-                             const PlantInput<double>& u, double T_fric_N_m) const {
-  const double h = h_s_;
-  const double Te0 = air_gap_torque_N_m(c.machine, x.i);
+inline ExpStepper::Factors ExpStepper::factors(const PlantConstants<double>& c) const {
+  Factors f;
+  f.h_J = h_s_ / c.J_total_kg_m2;
+  f.k_pos = c.machine.pole_pairs / d_omega_;
+  f.k_acc = 0.5 * f.h_J * f.k_pos;
+  f.half_h_J = 0.5 * f.h_J;
+  f.half_h = 0.5 * h_s_;
+  f.lock_speed = c.lock_speed;
+  return f;
+}
+
+inline void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c, const Factors& f,
+                             const PlantInput<double>& u, double T_fric_N_m, double& Te_N_m) const {
+  const double Te0 = Te_N_m;
   const double w0 = x.omega_r_rad_per_s;
   // Friction once per step, at the step's start: it changes little over 100 us (its stiffest part,
   // the smooth Coulomb sign near zero speed, has a time constant of J*delta/(Fc+Fs) ~ 0.7 ms).
   const double Tf = T_fric_N_m;
   // Each step depends on the last one through the state, so its latency counts: the constant factors
-  // are formed off that chain, no division is left on it, and the sums are ordered so that the
-  // friction (an exp of the new speed) and the new torque enter last.
+  // are formed off that chain (Factors), no division is left on it, and the sums are ordered so that
+  // the friction (an exp of the new speed) and the new torque enter last.
   //   grid position of omega_re(mid) = p w_mid / d_omega,   w_mid = w0 + (h/2J)(Te0 - Tf - T_load)
-  const double h_J = h / c.J_total_kg_m2;
-  const double k_pos = c.machine.pole_pairs / d_omega_;
-  const double k_acc = 0.5 * h_J * k_pos;
-  const double pos_free = k_pos * w0 + k_acc * (Te0 - u.T_load_N_m);  // without the friction
-  const double pos = c.lock_speed ? k_pos * w0 : pos_free - k_acc * Tf;
+  const double pos_free = f.k_pos * w0 + f.k_acc * (Te0 - u.T_load_N_m);  // without the friction
+  const double pos = f.lock_speed ? f.k_pos * w0 : pos_free - f.k_acc * Tf;
   // The friction moves the position by a fraction of a grid step: its cell is tried first.
-  advance_currents(x.i, pos, c.lock_speed ? pos : pos_free, u.v_ds_V, u.v_qs_V);
-  if (!c.lock_speed) {
-    const double Te1 = air_gap_torque_N_m(c.machine, x.i);
+  advance_currents(x.i, pos, f.lock_speed ? pos : pos_free, u.v_ds_V, u.v_qs_V);
+  const double Te1 = air_gap_torque_N_m(c.machine, x.i);
+  Te_N_m = Te1;
+  if (!f.lock_speed) {
     // w1 = w0 + (h/J)((Te0 + Te1)/2 - Tf - T_load)
-    const double w_known = w0 + h_J * (0.5 * Te0 - Tf - u.T_load_N_m);
-    x.omega_r_rad_per_s = w_known + (0.5 * h_J) * Te1;
+    const double w_known = w0 + f.h_J * (0.5 * Te0 - Tf - u.T_load_N_m);
+    x.omega_r_rad_per_s = w_known + f.half_h_J * Te1;
   }
-  x.theta_r_rad += 0.5 * h * (w0 + x.omega_r_rad_per_s);
+  x.theta_r_rad += f.half_h * (w0 + x.omega_r_rad_per_s);
+}
+
+inline void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c,
+                             const PlantInput<double>& u, double T_fric_N_m) const {
+  double Te = air_gap_torque_N_m(c.machine, x.i);
+  step(x, c, factors(c), u, T_fric_N_m, Te);
 }
 
 }  // namespace smc::model
