@@ -1,29 +1,9 @@
 #include "control/vector_control.h"
 
-#include <cmath>
-
-#include "control/transforms.h"
-
 namespace smc::control {
 
 namespace {
 constexpr real_t kTwoPi = real_t(6.283185307179586);
-constexpr real_t kPi = real_t(3.141592653589793);
-// cos and sin of a small angle by their Taylor series to a^6 and a^7 (Horner form) for |a| < 0.05
-// rad, else libm. The first omitted terms, a^8/8! and a^9/9!, are below 1e-15 and 6e-18 there, and
-// below rounding for |a| < 0.025 (the half step of |w_e| < 500 rad/s at 10 kHz).
-void cos_sin(real_t a, real_t& ca, real_t& sa) noexcept {
-  if (std::abs(a) < real_t(0.05)) {
-    constexpr real_t c2 = real_t(-1) / 2, c4 = real_t(1) / 24, c6 = real_t(-1) / 720;
-    constexpr real_t s3 = real_t(-1) / 6, s5 = real_t(1) / 120, s7 = real_t(-1) / 5040;
-    const real_t a2 = a * a;
-    ca = real_t(1) + a2 * (c2 + a2 * (c4 + a2 * c6));
-    sa = a + a * a2 * (s3 + a2 * (s5 + a2 * s7));
-  } else {
-    ca = std::cos(a);
-    sa = std::sin(a);
-  }
-}
 }  // namespace
 
 CurrentLoopGains derive_current_loop(const DriveParams& p) noexcept {
@@ -40,85 +20,6 @@ CurrentLoopGains derive_current_loop(const DriveParams& p) noexcept {
   g.slip_gain_per_s = p.est_R_r_Ohm / Lr;
   g.pole_pairs = p.est_pole_pairs;
   return g;
-}
-
-void vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
-                         const VectorControlIn& in, real_t dt_s, VectorControlOut& out) noexcept {
-  // Every field of out is set below; in is read before the first write (they never alias anyway).
-  const real_t i_d_ref = in.i_dse_ref_A;
-  const real_t omega_sl = i_d_ref > real_t(0) ? g.slip_gain_per_s * in.i_qse_ref_A / i_d_ref : real_t(0);
-  const real_t omega_e = g.pole_pairs * in.omega_r_rad_per_s + omega_sl;
-
-  // cos/sin of theta_e are carried in the state and turned by each tick's increment; they are
-  // recomputed from the angle every kResyncTicks ticks (and after a reset) so rounding cannot drift.
-  if (s.ticks_since_resync == 0) {
-    s.cos_theta_e = std::cos(s.theta_e_rad);
-    s.sin_theta_e = std::sin(s.theta_e_rad);
-  }
-  const real_t c = s.cos_theta_e;
-  const real_t sn = s.sin_theta_e;
-  const DQ<real_t> ie = park(DQ<real_t>{in.i_ds_A, in.i_qs_A}, c, sn);
-
-  const real_t e_d = i_d_ref - ie.d;
-  const real_t e_q = in.i_qse_ref_A - ie.q;
-  const real_t int_d = s.int_d_V + g.Ki_V_per_A_s * e_d * dt_s;
-  const real_t int_q = s.int_q_V + g.Ki_V_per_A_s * e_q * dt_s;
-  real_t v_d = g.Kp_V_per_A * e_d + int_d;
-  real_t v_q = g.Kp_V_per_A * e_q + int_q;
-  if (p.decoupling != real_t(0)) {
-    v_d -= omega_e * g.sigma_Ls_H * ie.q;
-    v_q += omega_e * (g.sigma_Ls_H * ie.d + g.Lm2_over_Lr_H * i_d_ref);
-  }
-  const real_t v_max2 = in.v_dc_V * in.v_dc_V / real_t(3);
-  const real_t v_mag2 = v_d * v_d + v_q * v_q;
-  out.voltage_limited = v_mag2 > v_max2;
-  if (out.voltage_limited) {
-    const real_t k = std::sqrt(v_max2 / v_mag2);
-    v_d *= k;
-    v_q *= k;
-  } else {
-    s.int_d_V = int_d;  // integrate only while the voltage is not limited (anti-windup)
-    s.int_q_V = int_q;
-  }
-
-  // The frame turns by d_th = w_e dt this tick; the output angle is theta_e + a, a = 1.5 d_th (delay
-  // compensation). Both rotations come from cos/sin of d_th/2 by one series (|d_th/2| < 0.05 rad:
-  // |w_e| < 1000 rad/s at 10 kHz): d_th = 2 (d_th/2), a = d_th + d_th/2.
-  const real_t d_th = omega_e * dt_s;
-  real_t cd, sd, ca, sa;
-  cos_sin(real_t(0.5) * d_th, ca, sa);  // ca, sa: of d_th/2 for now
-  if (std::abs(d_th) < real_t(0.1)) {
-    cd = real_t(1) - real_t(2) * sa * sa;
-    sd = real_t(2) * sa * ca;
-  } else {
-    cos_sin(d_th, cd, sd);
-  }
-  if (p.delay_compensation != real_t(0)) {
-    const real_t ch = ca, sh = sa;
-    ca = cd * ch - sd * sh;
-    sa = sd * ch + cd * sh;
-  } else {
-    ca = real_t(1);
-    sa = real_t(0);
-  }
-  const DQ<real_t> vs = inverse_park(DQ<real_t>{v_d, v_q}, c * ca - sn * sa, sn * ca + c * sa);
-
-  out.v_ds_ref_V = vs.d;
-  out.v_qs_ref_V = vs.q;
-  out.i_dse_A = ie.d;
-  out.i_qse_A = ie.q;
-  out.v_dse_V = v_d;
-  out.v_qse_V = v_q;
-  out.theta_e_rad = s.theta_e_rad;
-  out.omega_e_rad_per_s = omega_e;
-
-  real_t th = s.theta_e_rad + d_th;
-  if (th > kPi) th -= kTwoPi;
-  if (th < -kPi) th += kTwoPi;
-  s.theta_e_rad = th;
-  s.cos_theta_e = c * cd - sn * sd;
-  s.sin_theta_e = sn * cd + c * sd;
-  if (++s.ticks_since_resync >= kResyncTicks) s.ticks_since_resync = 0;
 }
 
 }  // namespace smc::control
