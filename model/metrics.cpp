@@ -46,42 +46,6 @@ std::optional<StepMove> step_move(const control::ReferenceParams& p) {
 MetricsSink::MetricsSink(double boundary_rad_per_s, double moving_mean_window_s, std::optional<StepMove> step)
     : boundary_(boundary_rad_per_s), window_s_(moving_mean_window_s), step_(step) {}
 
-void MetricsSink::add(double t_s, double theta_err_rad, double omega_err_rad_per_s, double i_qse_ref_A,
-                      double s_rad_per_s, std::uint32_t flags) {
-  if (t_s < 0.0) return;
-  const double dt = have_prev_ ? t_s - prev_t_ : 0.0;
-  if (!have_prev_) {
-    t_first_ = t_s;
-  } else if (ring_n_ == 0 && dt > 0) {
-    start_ring(dt);
-  }
-  m_.theta_err_max_rad = std::max(m_.theta_err_max_rad, std::abs(theta_err_rad));
-  m_.omega_err_max_rad_per_s = std::max(m_.omega_err_max_rad_per_s, std::abs(omega_err_rad_per_s));
-  m_.i_qse_ref_max_A = std::max(m_.i_qse_ref_max_A, std::abs(i_qse_ref_A));
-  m_.s_max_rad_per_s = std::max(m_.s_max_rad_per_s, std::abs(s_rad_per_s));
-  sum_th2_ += theta_err_rad * theta_err_rad;
-  sum_w2_ += omega_err_rad_per_s * omega_err_rad_per_s;
-  if (std::abs(s_rad_per_s) <= boundary_) m_.time_in_boundary_s += dt;
-  m_.control_effort_A2s += i_qse_ref_A * i_qse_ref_A * dt;
-  if (have_prev_) tv_ += std::abs(i_qse_ref_A - prev_i_);
-  if (flags & kFlagCurrentLimited) ++limited_;
-  // Trailing moving mean over the window; the deviation counts once the window is full.
-  if (ring_n_ > 0) {
-    ring_sum_ += i_qse_ref_A - ring_[ring_pos_];
-    ring_[ring_pos_] = i_qse_ref_A;
-    if (++ring_pos_ == ring_.size()) ring_pos_ = 0;  // no integer division per sample
-    if (n_ >= ring_n_) {
-      const double dev = i_qse_ref_A - ring_sum_ / static_cast<double>(ring_n_);
-      sum_dev2_ += dev * dev;
-    }
-  }
-  if (step_) add_step(t_s, theta_err_rad);
-  ++n_;
-  prev_t_ = t_s;
-  prev_i_ = i_qse_ref_A;
-  have_prev_ = true;
-}
-
 void MetricsSink::start_ring(double dt) {
   ring_.assign(static_cast<std::size_t>(std::max(1.0, std::round(window_s_ / dt))), 0.0);
   ring_n_ = static_cast<long>(ring_.size());

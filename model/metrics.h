@@ -24,6 +24,8 @@
 //   step_steady_error    mean theta_err over the last kSteadyWindow_s of the run (the samples at or
 //                        after t_end in it; NaN if none)                                       [rad]
 // Integrals use the sample interval; the figures therefore depend on the output rate (5 kHz default).
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -113,6 +115,43 @@ class MetricsSink final : public SampleSink {
   std::vector<double> steady_;  // ring of the last kSteadyWindow_s of theta_err at or after t_end
   std::size_t steady_pos_ = 0, steady_n_ = 0;
 };
+
+// Inline: ClosedLoop::run(MetricsSink&) inlines it into its tick (5000 samples per simulated second).
+inline void MetricsSink::add(double t_s, double theta_err_rad, double omega_err_rad_per_s, double i_qse_ref_A,
+                             double s_rad_per_s, std::uint32_t flags) {
+  if (t_s < 0.0) return;
+  const double dt = have_prev_ ? t_s - prev_t_ : 0.0;
+  if (!have_prev_) {
+    t_first_ = t_s;
+  } else if (ring_n_ == 0 && dt > 0) {
+    start_ring(dt);
+  }
+  m_.theta_err_max_rad = std::max(m_.theta_err_max_rad, std::abs(theta_err_rad));
+  m_.omega_err_max_rad_per_s = std::max(m_.omega_err_max_rad_per_s, std::abs(omega_err_rad_per_s));
+  m_.i_qse_ref_max_A = std::max(m_.i_qse_ref_max_A, std::abs(i_qse_ref_A));
+  m_.s_max_rad_per_s = std::max(m_.s_max_rad_per_s, std::abs(s_rad_per_s));
+  sum_th2_ += theta_err_rad * theta_err_rad;
+  sum_w2_ += omega_err_rad_per_s * omega_err_rad_per_s;
+  if (std::abs(s_rad_per_s) <= boundary_) m_.time_in_boundary_s += dt;
+  m_.control_effort_A2s += i_qse_ref_A * i_qse_ref_A * dt;
+  if (have_prev_) tv_ += std::abs(i_qse_ref_A - prev_i_);
+  if (flags & kFlagCurrentLimited) ++limited_;
+  // Trailing moving mean over the window; the deviation counts once the window is full.
+  if (ring_n_ > 0) {
+    ring_sum_ += i_qse_ref_A - ring_[ring_pos_];
+    ring_[ring_pos_] = i_qse_ref_A;
+    if (++ring_pos_ == ring_.size()) ring_pos_ = 0;  // no integer division per sample
+    if (n_ >= ring_n_) {
+      const double dev = i_qse_ref_A - ring_sum_ / static_cast<double>(ring_n_);
+      sum_dev2_ += dev * dev;
+    }
+  }
+  if (step_) add_step(t_s, theta_err_rad);
+  ++n_;
+  prev_t_ = t_s;
+  prev_i_ = i_qse_ref_A;
+  have_prev_ = true;
+}
 
 /// A plain-language verdict when the controller did not hold the reference (e.g. the full DC load
 /// is beyond the 9 A switching gains), or an empty string: max |theta_err| > 0.5 rad, or for a step
