@@ -84,59 +84,10 @@ const ExpStepper::Cell& ExpStepper::cell(long k) const {
   return cells.emplace(k, c).first->second;
 }
 
-namespace {
-// floor(x) by truncation, for |x| < 1e15: std::floor is a libm call or a long sequence without SSE4.1.
-long floor_long(double x) {
-  const long k = static_cast<long>(x);
-  return static_cast<double>(k) > x ? k - 1 : k;
-}
-}  // namespace
-
 void ExpStepper::step_electrical(MachineCurrents<double>& i, double omega_re, double v_ds_V,
                                  double v_qs_V) const {
   const double pos = omega_re / d_omega_;
   advance_currents(i, pos, pos, v_ds_V, v_qs_V);
-}
-
-void ExpStepper::advance_currents(MachineCurrents<double>& i, double pos, double pos_guess, double v_ds_V,
-                                  double v_qs_V) const {
-  if (!(std::abs(pos) < 1e15 && std::abs(pos_guess) < 1e15)) {  // a diverged speed: the currents fail
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    i = {nan, nan, nan, nan, nan, nan};
-    return;
-  }
-  // The cell is floor(pos). It is taken from the guess, known earlier, and kept when pos lies in it:
-  // 0 <= pos - k < 1 in floating point implies k = floor(pos), and f is then the same number.
-  long k = floor_long(pos_guess);
-  double f = pos - static_cast<double>(k);
-  if (!(f >= 0.0 && f < 1.0)) {
-    k = floor_long(pos);
-    f = pos - static_cast<double>(k);
-  }
-  if (cached_ == nullptr || k != cached_k_) {
-    cached_ = &cell(k);
-    cached_k_ = k;
-  }
-  // y_r = sum_c (z + f dz)_rc x_c on complex numbers, with p = (a, b) = z + f dz:
-  //   (a + jb)(u + jv) = (a u - b v) + j (b u + a v) = [p u] + swap([p v]) * (-1, 1),
-  // so each row sums p u and p v over its columns (packets of two, pairwise to keep the dependency
-  // chain short) and combines them once.
-  using P2 = Eigen::Array2d;
-  using Map2 = Eigen::Map<const P2, Eigen::Aligned16>;
-  const double xs[8] = {i.i_ds_A, i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, v_ds_V, v_qs_V};
-  const P2 fp = P2::Constant(f);
-  double y[6];
-  for (int r = 0; r < 3; ++r) {
-    const double* z = cached_->z + 8 * r;
-    const double* dz = cached_->dz + 8 * r;
-    P2 p[4];
-    for (int c = 0; c < 4; ++c) p[c] = Map2(z + 2 * c) + fp * Map2(dz + 2 * c);
-    const P2 su = (p[0] * xs[0] + p[1] * xs[2]) + (p[2] * xs[4] + p[3] * xs[6]);
-    const P2 sv = (p[0] * xs[1] + p[1] * xs[3]) + (p[2] * xs[5] + p[3] * xs[7]);
-    y[2 * r] = su[0] - sv[1];
-    y[2 * r + 1] = su[1] + sv[0];
-  }
-  i = {y[0], y[1], y[2], y[3], y[4], y[5]};
 }
 
 void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c,

@@ -19,6 +19,8 @@
 // Mechanics: the speed at the step's mid-point (predicted) freezes omega_re; the speed is then
 // advanced with the trapezoidal mean of the torque at both ends and the friction at the start, the
 // position with the mean speed. The result is checked against RK4 at 1 us (tests, smc-sim bench).
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <unordered_map>
 
@@ -89,6 +91,59 @@ class ExpStepper {
   mutable long cached_k_ = 0;  // the cell used last, without a map look-up
   mutable const Cell* cached_ = nullptr;
 };
+
+namespace exp_stepper_detail {
+// floor(x) by truncation, for |x| < 1e15: std::floor is a libm call or a long sequence without SSE4.1.
+inline long floor_long(double x) {
+  const long k = static_cast<long>(x);
+  return static_cast<double>(k) > x ? k - 1 : k;
+}
+// Two doubles in one SSE2 register (GCC/Clang vector extension; the operations are lane-wise IEEE).
+typedef double P2 __attribute__((vector_size(16)));
+}  // namespace exp_stepper_detail
+
+inline void ExpStepper::advance_currents(MachineCurrents<double>& i, double pos, double pos_guess,
+                                         double v_ds_V, double v_qs_V) const {
+  using exp_stepper_detail::floor_long;
+  using exp_stepper_detail::P2;
+  if (!(std::abs(pos) < 1e15 && std::abs(pos_guess) < 1e15))
+      [[unlikely]] {  // a diverged speed: the currents fail
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    i = {nan, nan, nan, nan, nan, nan};
+    return;
+  }
+  // The cell is floor(pos). It is taken from the guess, known earlier, and kept when pos lies in it:
+  // 0 <= pos - k < 1 in floating point implies k = floor(pos), and f is then the same number.
+  long k = floor_long(pos_guess);
+  double f = pos - static_cast<double>(k);
+  if (!(f >= 0.0 && f < 1.0)) {
+    k = floor_long(pos);
+    f = pos - static_cast<double>(k);
+  }
+  if (cached_ == nullptr || k != cached_k_) [[unlikely]] {
+    cached_ = &cell(k);
+    cached_k_ = k;
+  }
+  // y_r = sum_c (z + f dz)_rc x_c on complex numbers, with p = (a, b) = z + f dz:
+  //   (a + jb)(u + jv) = (a u - b v) + j (b u + a v) = [p u] + swap([p v]) * (-1, 1),
+  // so each row sums p u and p v over its columns (packets of two, pairwise to keep the dependency
+  // chain short) and combines them once.
+  const double xs[8] = {i.i_ds_A, i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, v_ds_V, v_qs_V};
+  const P2 fp = {f, f};
+  double y[6];
+  for (int r = 0; r < 3; ++r) {
+    const P2* z = reinterpret_cast<const P2*>(cached_->z + 8 * r);
+    const P2* dz = reinterpret_cast<const P2*>(cached_->dz + 8 * r);
+    P2 p[4];
+    for (int c = 0; c < 4; ++c) p[c] = z[c] + fp * dz[c];
+    const auto x = [&xs](int j) { return P2{xs[j], xs[j]}; };
+    const P2 su = (p[0] * x(0) + p[1] * x(2)) + (p[2] * x(4) + p[3] * x(6));
+    const P2 sv = (p[0] * x(1) + p[1] * x(3)) + (p[2] * x(5) + p[3] * x(7));
+    y[2 * r] = su[0] - sv[1];
+    y[2 * r + 1] = su[1] + sv[0];
+  }
+  i = {y[0], y[1], y[2], y[3], y[4], y[5]};
+}
 
 // Inline: the closed loop calls it every tick.
 inline ExpStepper::Factors ExpStepper::factors(const PlantConstants<double>& c) const {
