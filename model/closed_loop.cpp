@@ -344,8 +344,9 @@ std::uint32_t ClosedLoop::sample_flags(const DriveView& dv, bool inverter_satura
          (inverter_saturated ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
 }
 
+// flatten: the tick is inlined into the loop too (no call, spill and reload of its live values per tick).
 template <bool kRemote, class Sink>
-bool ClosedLoop::run_ticks(long end, Sink& sink) {
+[[gnu::flatten]] bool ClosedLoop::run_ticks(long end, Sink& sink) {
   while (tick_ < end) {
     tick<kRemote>(sink);
     if constexpr (kRemote)
