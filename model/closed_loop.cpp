@@ -177,7 +177,6 @@ ClosedLoop::DriveView ClosedLoop::drive_view() const {
 template <bool kRemote, class Sink>
 [[gnu::flatten]] void ClosedLoop::tick(Sink& sink) {
   constexpr bool kMetrics = std::is_same_v<Sink, MetricsSink>;
-  const double t = time_s();
   // The state at t: every step below but 4 reads it. With the one-tick computation delay the
   // plant's input is known at the start of the tick, so the plant moves on first: its dependency
   // chain (state -> next state, tick after tick) then overlaps with the drive and the sample,
@@ -191,7 +190,7 @@ template <bool kRemote, class Sink>
                                        : FrictionTerms<double>{};
   const double T_load =
       load_active_
-          ? load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_)
+          ? load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, time_s() + 0.5 * Tc_s_)
           : 0.0;
   // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const bool delayed = delay_ticks_ != 0;
@@ -219,7 +218,7 @@ template <bool kRemote, class Sink>
     std::string why;
     if (!remote_->step(readings, remote_out_, why)) {
       outcome_.end = RunOutcome::End::stopped;
-      outcome_.fault = SimFault{t, "remote drive", 0.0, why};
+      outcome_.fault = SimFault{time_s(), "remote drive", 0.0, why};
       done_ = true;
     }
   }
@@ -227,6 +226,7 @@ template <bool kRemote, class Sink>
 
   // 5. The sample describes the instant t (before the plant moved on).
   if (sample_now) {
+    const double t = time_s();  // only here (and for a load or a remote drive): not every tick
     const DriveView dv = drive_view<kRemote>();
     const auto& ref = drive_.reference();
     if constexpr (kMetrics) {
