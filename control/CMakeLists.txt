@@ -4,9 +4,5 @@ include(sources.cmake)
 add_library(smc_control STATIC ${SMC_CONTROL_SOURCES} ${SMC_CONTROL_HOST_SOURCES})
 smc_layer_library(smc_control)
 target_link_libraries(smc_control PRIVATE smc_target_code smc_warnings)
-# GCC's SLP vectoriser pairs the d and q halves of the current loop into vector lanes and then
-# recomputes some of them; off for this file the paper run executes fewer instructions (README
-# "Performance" has the callgrind figure) with the same results (only the operations' packing changes).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  set_source_files_properties(vector_control.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
-endif()
+# The current loop's step is inline (control/vector_control.h): the code that ticks a drive compiles
+# it, and model/CMakeLists.txt turns GCC's SLP vectorisation off for the closed loop, where it costs.

@@ -37,8 +37,8 @@ target_link_libraries(smc_model PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_js
 find_package(Threads REQUIRED)
 target_link_libraries(smc_model PUBLIC Threads::Threads)
 # The closed loop's tick inlines the current loop (control/vector_control.h): GCC's SLP vectoriser
-# pairs its d and q halves and then recomputes some of them, as in control/CMakeLists.txt (same
-# results, fewer instructions without it: README "Sweeps", Performance).
+# pairs its d and q halves into vector lanes and then recomputes some of them: without it the same
+# results in fewer instructions (README "Sweeps", Performance).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(closed_loop.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
 endif()
