@@ -103,12 +103,20 @@ class TestFastPaths : public QObject {
     a.i = {4.0, 1.0, -3.5, -0.8, 0.5, 0.2};
     a.omega_r_rad_per_s = 0.3;
     PlantState<double> b = a;
+    // The closed loop's form: the factors formed once, the torque carried from one step to the next
+    // instead of formed again from the currents.
+    PlantState<double> d = a;
+    const ExpStepper::Factors f = st.factors(c);
+    double Te = air_gap_torque_N_m(c.machine, d.i);
     for (int k = 0; k < 2000; ++k) {
       const PlantInput<double> u{30.0 * std::cos(1e-3 * k), 30.0 * std::sin(1e-3 * k), 0.2};
       st.step(a, c, u);
       st.step(b, c, u, friction_terms(p, b.omega_r_rad_per_s).total_N_m());
+      st.step(d, c, f, u, friction_terms(p, d.omega_r_rad_per_s).total_N_m(), Te);
+      QCOMPARE(Te, air_gap_torque_N_m(c.machine, d.i));
     }
     QVERIFY(std::memcmp(&a, &b, sizeof a) == 0);
+    QVERIFY(std::memcmp(&a, &d, sizeof a) == 0);
     QVERIFY(std::abs(a.omega_r_rad_per_s - 0.3) > 0.1);  // it moved
   }
 
