@@ -99,6 +99,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
   load_active_ = load_has_torque(sc_.load);
+  average_inverter_ = inverter_mode(sc_.inverter) == InverterMode::average;
+  pwm_average_inverter_ = inverter_mode(sc_.inverter) == InverterMode::pwm_average;
   v_limit_V_ = linear_limit_V(Modulation::space_vector, sc_.inverter.V_dc_V);
 
   control::DriveConfig dc =
@@ -115,13 +117,16 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
     x_.i.i_ds_A = static_cast<double>(drive.i_dse_ref_A);
     settle_magnetising(x_);
   }
+  if (exp_) {
+    exp_factors_ = exp_->factors(pc_);
+    T_e_N_m_ = air_gap_torque_N_m(pc_.machine, x_.i);
+  }
 }
 
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
-  const InverterMode mode = inverter_mode(sc_.inverter);
-  if (mode != InverterMode::pwm) {
-    if (mode == InverterMode::average) [[likely]] {
+  if (average_inverter_ || pwm_average_inverter_) {
+    if (average_inverter_) [[likely]] {
       const auto avg = average_inverter_within(v_cmd, v_limit_V_);
       inverter_saturated_ = avg.saturated;
       u.v_ds_V = avg.v_V.d;
@@ -134,7 +139,7 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
       u.v_qs_V = avg.v_V.q;
     }
     if (exp_) {
-      exp_->step(x_, pc_, u, T_fric_N_m);
+      exp_->step(x_, pc_, exp_factors_, u, T_fric_N_m, T_e_N_m_);
       return;
     }
     const auto f = [&](double, const PlantState<double>& y) { return plant_derivative(pc_, y, u); };
@@ -181,7 +186,6 @@ ClosedLoop::DriveView ClosedLoop::drive_view() const {
 template <bool kRemote, class Sink>
 [[gnu::flatten]] void ClosedLoop::tick(Sink& sink) {
   constexpr bool kMetrics = std::is_same_v<Sink, MetricsSink>;
-  const double t = time_s();
   // The state at t: every step below but 4 reads it. With the one-tick computation delay the
   // plant's input is known at the start of the tick, so the plant moves on first: its dependency
   // chain (state -> next state, tick after tick) then overlaps with the drive and the sample,
@@ -195,7 +199,7 @@ template <bool kRemote, class Sink>
                                        : FrictionTerms<double>{};
   const double T_load =
       load_active_
-          ? load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_)
+          ? load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, time_s() + 0.5 * Tc_s_)
           : 0.0;
   // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const bool delayed = delay_ticks_ != 0;
@@ -223,7 +227,7 @@ template <bool kRemote, class Sink>
     std::string why;
     if (!remote_->step(readings, remote_out_, why)) {
       outcome_.end = RunOutcome::End::stopped;
-      outcome_.fault = SimFault{t, "remote drive", 0.0, why};
+      outcome_.fault = SimFault{time_s(), "remote drive", 0.0, why};
       done_ = true;
     }
   }
@@ -231,6 +235,7 @@ template <bool kRemote, class Sink>
 
   // 5. The sample describes the instant t (before the plant moved on).
   if (sample_now) {
+    const double t = time_s();  // only here (and for a load or a remote drive): not every tick
     const DriveView dv = drive_view<kRemote>();
     const auto& ref = drive_.reference();
     if constexpr (kMetrics) {
@@ -348,8 +353,9 @@ std::uint32_t ClosedLoop::sample_flags(const DriveView& dv, bool inverter_satura
          (inverter_saturated ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
 }
 
+// flatten: the tick is inlined into the loop too (no call, spill and reload of its live values per tick).
 template <bool kRemote, class Sink>
-bool ClosedLoop::run_ticks(long end, Sink& sink) {
+[[gnu::flatten]] bool ClosedLoop::run_ticks(long end, Sink& sink) {
   while (tick_ < end) {
     tick<kRemote>(sink);
     if constexpr (kRemote)

@@ -19,6 +19,8 @@
 // Mechanics: the speed at the step's mid-point (predicted) freezes omega_re; the speed is then
 // advanced with the trapezoidal mean of the torque at both ends and the friction at the start, the
 // position with the mean speed. The result is checked against RK4 at 1 us (tests, smc-sim bench).
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <unordered_map>
 
@@ -38,6 +40,18 @@ class ExpStepper {
   /// lock_speed).
   void step(PlantState<double>& x, const PlantConstants<double>& c, const PlantInput<double>& u,
             double T_fric_N_m) const;
+
+  /// The factors of a step that depend only on h and the constants c (a division among them).
+  struct Factors {
+    double h_J, k_pos, k_acc, half_h_J, half_h;  ///< h/J, p/d_omega, (h/2J) p/d_omega, h/2J, h/2
+    bool lock_speed;
+  };
+  Factors factors(const PlantConstants<double>& c) const;
+  /// The same step for a caller that steps often: f = factors(c), formed once; Te_N_m is the air-gap
+  /// torque of x.i on entry (the last step's result, so it is not formed twice) and of the new
+  /// currents on return. The same numbers as the step above.
+  void step(PlantState<double>& x, const PlantConstants<double>& c, const Factors& f,
+            const PlantInput<double>& u, double T_fric_N_m, double& Te_N_m) const;
 
   /// The electrical part alone at a given electrical speed (for tests).
   void step_electrical(MachineCurrents<double>& i, double omega_re, double v_ds_V, double v_qs_V) const;
@@ -78,33 +92,100 @@ class ExpStepper {
   mutable const Cell* cached_ = nullptr;
 };
 
+namespace exp_stepper_detail {
+// floor(x) by truncation, for |x| < 1e15: std::floor is a libm call or a long sequence without SSE4.1.
+inline long floor_long(double x) {
+  const long k = static_cast<long>(x);
+  return static_cast<double>(k) > x ? k - 1 : k;
+}
+// Two doubles in one SSE2 register (GCC/Clang vector extension; the operations are lane-wise IEEE).
+typedef double P2 __attribute__((vector_size(16)));
+}  // namespace exp_stepper_detail
+
+inline void ExpStepper::advance_currents(MachineCurrents<double>& i, double pos, double pos_guess,
+                                         double v_ds_V, double v_qs_V) const {
+  using exp_stepper_detail::floor_long;
+  using exp_stepper_detail::P2;
+  if (!(std::abs(pos) < 1e15 && std::abs(pos_guess) < 1e15))
+      [[unlikely]] {  // a diverged speed: the currents fail
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    i = {nan, nan, nan, nan, nan, nan};
+    return;
+  }
+  // The cell is floor(pos). It is taken from the guess, known earlier, and kept when pos lies in it:
+  // 0 <= pos - k < 1 in floating point implies k = floor(pos), and f is then the same number.
+  long k = floor_long(pos_guess);
+  double f = pos - static_cast<double>(k);
+  if (!(f >= 0.0 && f < 1.0)) {
+    k = floor_long(pos);
+    f = pos - static_cast<double>(k);
+  }
+  if (cached_ == nullptr || k != cached_k_) [[unlikely]] {
+    cached_ = &cell(k);
+    cached_k_ = k;
+  }
+  // y_r = sum_c (z + f dz)_rc x_c on complex numbers, with p = (a, b) = z + f dz:
+  //   (a + jb)(u + jv) = (a u - b v) + j (b u + a v) = [p u] + swap([p v]) * (-1, 1),
+  // so each row sums p u and p v over its columns (packets of two, pairwise to keep the dependency
+  // chain short) and combines them once.
+  const double xs[8] = {i.i_ds_A, i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, v_ds_V, v_qs_V};
+  const P2 fp = {f, f};
+  double y[6];
+  for (int r = 0; r < 3; ++r) {
+    const P2* z = reinterpret_cast<const P2*>(cached_->z + 8 * r);
+    const P2* dz = reinterpret_cast<const P2*>(cached_->dz + 8 * r);
+    P2 p[4];
+    for (int c = 0; c < 4; ++c) p[c] = z[c] + fp * dz[c];
+    const auto x = [&xs](int j) { return P2{xs[j], xs[j]}; };
+    const P2 su = (p[0] * x(0) + p[1] * x(2)) + (p[2] * x(4) + p[3] * x(6));
+    const P2 sv = (p[0] * x(1) + p[1] * x(3)) + (p[2] * x(5) + p[3] * x(7));
+    y[2 * r] = su[0] - sv[1];
+    y[2 * r + 1] = su[1] + sv[0];
+  }
+  i = {y[0], y[1], y[2], y[3], y[4], y[5]};
+}
+
 // Inline: the closed loop calls it every tick.
-inline void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c,
-                             const PlantInput<double>& u, double T_fric_N_m) const {
-  const double h = h_s_;
-  const double Te0 = air_gap_torque_N_m(c.machine, x.i);
+inline ExpStepper::Factors ExpStepper::factors(const PlantConstants<double>& c) const {
+  Factors f;
+  f.h_J = h_s_ / c.J_total_kg_m2;
+  f.k_pos = c.machine.pole_pairs / d_omega_;
+  f.k_acc = 0.5 * f.h_J * f.k_pos;
+  f.half_h_J = 0.5 * f.h_J;
+  f.half_h = 0.5 * h_s_;
+  f.lock_speed = c.lock_speed;
+  return f;
+}
+
+inline void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c, const Factors& f,
+                             const PlantInput<double>& u, double T_fric_N_m, double& Te_N_m) const {
+  const double Te0 = Te_N_m;
   const double w0 = x.omega_r_rad_per_s;
   // Friction once per step, at the step's start: it changes little over 100 us (its stiffest part,
   // the smooth Coulomb sign near zero speed, has a time constant of J*delta/(Fc+Fs) ~ 0.7 ms).
   const double Tf = T_fric_N_m;
   // Each step depends on the last one through the state, so its latency counts: the constant factors
-  // are formed off that chain, no division is left on it, and the sums are ordered so that the
-  // friction (an exp of the new speed) and the new torque enter last.
+  // are formed off that chain (Factors), no division is left on it, and the sums are ordered so that
+  // the friction (an exp of the new speed) and the new torque enter last.
   //   grid position of omega_re(mid) = p w_mid / d_omega,   w_mid = w0 + (h/2J)(Te0 - Tf - T_load)
-  const double h_J = h / c.J_total_kg_m2;
-  const double k_pos = c.machine.pole_pairs / d_omega_;
-  const double k_acc = 0.5 * h_J * k_pos;
-  const double pos_free = k_pos * w0 + k_acc * (Te0 - u.T_load_N_m);  // without the friction
-  const double pos = c.lock_speed ? k_pos * w0 : pos_free - k_acc * Tf;
+  const double pos_free = f.k_pos * w0 + f.k_acc * (Te0 - u.T_load_N_m);  // without the friction
+  const double pos = f.lock_speed ? f.k_pos * w0 : pos_free - f.k_acc * Tf;
   // The friction moves the position by a fraction of a grid step: its cell is tried first.
-  advance_currents(x.i, pos, c.lock_speed ? pos : pos_free, u.v_ds_V, u.v_qs_V);
-  if (!c.lock_speed) {
-    const double Te1 = air_gap_torque_N_m(c.machine, x.i);
+  advance_currents(x.i, pos, f.lock_speed ? pos : pos_free, u.v_ds_V, u.v_qs_V);
+  const double Te1 = air_gap_torque_N_m(c.machine, x.i);
+  Te_N_m = Te1;
+  if (!f.lock_speed) {
     // w1 = w0 + (h/J)((Te0 + Te1)/2 - Tf - T_load)
-    const double w_known = w0 + h_J * (0.5 * Te0 - Tf - u.T_load_N_m);
-    x.omega_r_rad_per_s = w_known + (0.5 * h_J) * Te1;
+    const double w_known = w0 + f.h_J * (0.5 * Te0 - Tf - u.T_load_N_m);
+    x.omega_r_rad_per_s = w_known + f.half_h_J * Te1;
   }
-  x.theta_r_rad += 0.5 * h * (w0 + x.omega_r_rad_per_s);
+  x.theta_r_rad += f.half_h * (w0 + x.omega_r_rad_per_s);
+}
+
+inline void ExpStepper::step(PlantState<double>& x, const PlantConstants<double>& c,
+                             const PlantInput<double>& u, double T_fric_N_m) const {
+  double Te = air_gap_torque_N_m(c.machine, x.i);
+  step(x, c, factors(c), u, T_fric_N_m, Te);
 }
 
 }  // namespace smc::model
