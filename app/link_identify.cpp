@@ -1,92 +1,14 @@
-#include "app/link_identify.h"
-
-#include <algorithm>
+// smc-link's identification commands (issue 11): identify, commission and upload-estimates, on the
+// plans of hardware/ident_plan (shared with the workbench's Identify dock).
 #include <cstdio>
 #include <functional>
-#include <nlohmann/json.hpp>
 
 #include "app/link_cli.h"
-#include "control/vector_control.h"
+#include "hardware/ident_plan/ident_plan.h"
 #include "hardware/protocol/params.h"
 #include "identify/commission.h"
-#include "identify/identify.h"
-#include "model/scenario_io.h"
 
 namespace smc::app {
-
-namespace {
-
-// One test of a plan: its ident.* rows and run, and DIR/<test>/run.json's text.
-hardware::IdentTestPlan test_plan(const std::string& name, const model::Scenario& s) {
-  hardware::IdentTestPlan t;
-  t.name = QString::fromStdString(name);
-  protocol::ParamSet p;
-  p.ident = s.ident;
-  t.params = hardware::table_assignments(p, protocol::ParamTable::ident);
-  t.run.controller = s.controller;
-  t.run.reference = s.reference;
-  nlohmann::ordered_json doc;
-  doc["format"] = "smc-link identification run";
-  doc["version"] = 1;
-  doc["test"] = name;
-  doc["scenario"] = nlohmann::ordered_json::parse(model::scenario_to_json(s));
-  t.run_json = QByteArray::fromStdString(doc.dump(4));
-  return t;
-}
-
-// The gains and the drive (estimates resolved as the host's scenario does), written once.
-QVector<hardware::ParamAssignment> common_params(const model::Scenario& told) {
-  protocol::ParamSet common;
-  common.gains = told.gains;
-  common.drive = model::effective_drive(told);
-  return hardware::param_assignments(common, true, true, false);
-}
-
-}  // namespace
-
-std::variant<hardware::IdentPlan, std::string> make_commission_plan(const model::Scenario& told,
-                                                                    const std::string& out_dir) {
-  using Result = std::variant<hardware::IdentPlan, std::string>;
-  hardware::IdentPlan plan;
-  plan.out_dir = QString::fromStdString(out_dir);
-  for (const auto test : identify::kCommissionTests) {
-    const model::Scenario s = identify::commission_test_scenario(told, test);
-    const char* name = control::kCommissionTestNames.names[static_cast<int>(test)];
-    if (const auto errors = model::validate_scenario(s); !errors.empty())
-      return Result{std::string("test ") + name + ": " + errors.front()};
-    plan.tests.push_back(test_plan(name, s));
-  }
-  // The drive as the tests' scenario has it (encoder lines resolved as the user knows them).
-  plan.common = common_params(identify::commission_test_scenario(told, identify::kCommissionTests[0]));
-  return Result{std::move(plan)};
-}
-
-std::variant<hardware::IdentPlan, std::string> make_ident_plan(const model::Scenario& told,
-                                                               const std::vector<std::string>& tests,
-                                                               const std::string& out_dir) {
-  using Result = std::variant<hardware::IdentPlan, std::string>;
-  hardware::IdentPlan plan;
-  plan.out_dir = QString::fromStdString(out_dir);
-  // The drive's estimates as the host's scenario resolves them: what the run.json scenarios say the
-  // drive used (SimBackend and the firmware use what was written).
-  plan.common = common_params(told);
-  for (std::size_t i = 0; i < tests.size(); ++i) {
-    const std::string& name = tests[i];
-    std::size_t k = 1;
-    while (k < control::kIdentTestNames.count && name != control::kIdentTestNames.names[k]) ++k;
-    if (k >= control::kIdentTestNames.count)
-      return Result{"--tests: '" + name + "' is not a test (dc, ac, no_load, coast)"};
-    if (std::find(tests.begin(), tests.begin() + static_cast<long>(i), name) !=
-        tests.begin() + static_cast<long>(i))
-      return Result{"--tests: '" + name + "' is given twice (its folder would be written over)"};
-    const model::Scenario s = identify::ident_test_scenario(told, static_cast<control::IdentTest>(k));
-    if (const auto errors = model::validate_scenario(s); !errors.empty())
-      return Result{"test " + name + ": " + errors.front()};
-    plan.tests.push_back(test_plan(name, s));
-  }
-  if (plan.tests.empty()) return Result{"--tests: no test given"};
-  return Result{std::move(plan)};
-}
 
 using namespace smc::hardware;
 
@@ -174,13 +96,9 @@ int link_commission(const LinkArgs& a) {
 int link_upload_estimates(const LinkArgs& a) {
   const auto s = resolve_scenario(a.scenario);
   if (!s) return 2;
-  protocol::ParamSet set;
-  set.drive = model::effective_drive(*s);
-  QVector<ParamAssignment> values;
-  for (const auto& v : table_assignments(set, protocol::ParamTable::drive))
-    if (QString::fromLatin1(protocol::param_spec(v.id)->key).startsWith(QLatin1String("est_")))
-      values.push_back(v);
-  const control::CurrentLoopGains g = control::derive_current_loop(set.drive);
+  const EstimateUpload up = estimate_assignments(*s);
+  const QVector<ParamAssignment> values = up.values;
+  const control::CurrentLoopGains g = up.derived;
   return with_link(a, [values, g](TargetLink& l, auto done) {
     QObject::connect(&l, &TargetLink::upload_finished, [values, g, done](const UploadResult& r) {
       report_upload(r);

@@ -100,11 +100,13 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   ideal_encoder_ = sc_.sensors.encoder_lines == 0.0 && sc_.sensors.speed_filter_Hz == 0.0;
   ticks_total_ = std::lround((sc_.sim.duration_s - t_start_s_) / Tc_s_);
   if (plant_integration(sc_.sim) == PlantIntegration::exact &&
-      inverter_mode(sc_.inverter) == InverterMode::average)
+      inverter_mode(sc_.inverter) != InverterMode::pwm)
     exp_ = std::make_unique<ExpStepper>(sc_.plant, Tc_s_);
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
   load_active_ = load_has_torque(sc_.load);
+  average_inverter_ = inverter_mode(sc_.inverter) == InverterMode::average;
+  pwm_average_inverter_ = inverter_mode(sc_.inverter) == InverterMode::pwm_average;
   v_limit_V_ = linear_limit_V(Modulation::space_vector, sc_.inverter.V_dc_V);
 
   control::DriveConfig dc =
@@ -121,17 +123,31 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
     x_.i.i_ds_A = static_cast<double>(drive.i_dse_ref_A);
     settle_magnetising(x_);
   }
+  if (exp_) {
+    exp_factors_ = exp_->factors(pc_);
+    T_e_N_m_ = air_gap_torque_N_m(pc_.machine, x_.i);
+  }
 }
 
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
-  if (inverter_mode(sc_.inverter) == InverterMode::average) {
-    const auto avg = average_inverter_within(v_cmd, v_limit_V_);
-    inverter_saturated_ = avg.saturated;
-    u.v_ds_V = avg.v_V.d;
-    u.v_qs_V = wiring_sign_ * avg.v_V.q;
+  if (average_inverter_ || pwm_average_inverter_) {
+    if (average_inverter_) [[likely]] {
+      const auto avg = average_inverter_within(v_cmd, v_limit_V_);
+      inverter_saturated_ = avg.saturated;
+      u.v_ds_V = avg.v_V.d;
+      u.v_qs_V = wiring_sign_ * avg.v_V.q;
+    } else {
+      // The inverter's output currents: the motor's with its b and c swapped when wired acb.
+      const auto i_abc =
+          control::inverse_clarke(control::DQ<double>{x_.i.i_ds_A, wiring_sign_ * x_.i.i_qs_A});
+      const auto avg = pwm_average_inverter(sc_.inverter, v_cmd, i_abc);
+      inverter_saturated_ = avg.saturated;
+      u.v_ds_V = avg.v_V.d;
+      u.v_qs_V = wiring_sign_ * avg.v_V.q;
+    }
     if (exp_) {
-      exp_->step(x_, pc_, u, T_fric_N_m);
+      exp_->step(x_, pc_, exp_factors_, u, T_fric_N_m, T_e_N_m_);
       return;
     }
     const auto f = [&](double, const PlantState<double>& y) { return plant_derivative(pc_, y, u); };
@@ -178,7 +194,6 @@ ClosedLoop::DriveView ClosedLoop::drive_view() const {
 template <bool kRemote, class Sink>
 [[gnu::flatten]] void ClosedLoop::tick(Sink& sink) {
   constexpr bool kMetrics = std::is_same_v<Sink, MetricsSink>;
-  const double t = time_s();
   // The state at t: every step below but 4 reads it. With the one-tick computation delay the
   // plant's input is known at the start of the tick, so the plant moves on first: its dependency
   // chain (state -> next state, tick after tick) then overlaps with the drive and the sample,
@@ -192,7 +207,7 @@ template <bool kRemote, class Sink>
                                        : FrictionTerms<double>{};
   const double T_load =
       load_active_
-          ? load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, t + 0.5 * Tc_s_)
+          ? load_torque_N_m(sc_.load, sc_.load_profile ? &*sc_.load_profile : nullptr, time_s() + 0.5 * Tc_s_)
           : 0.0;
   // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const bool delayed = delay_ticks_ != 0;
@@ -225,7 +240,7 @@ template <bool kRemote, class Sink>
     std::string why;
     if (!remote_->step(readings, remote_out_, why)) {
       outcome_.end = RunOutcome::End::stopped;
-      outcome_.fault = SimFault{t, "remote drive", 0.0, why};
+      outcome_.fault = SimFault{time_s(), "remote drive", 0.0, why};
       done_ = true;
     }
   }
@@ -233,6 +248,7 @@ template <bool kRemote, class Sink>
 
   // 5. The sample describes the instant t (before the plant moved on).
   if (sample_now) {
+    const double t = time_s();  // only here (and for a load or a remote drive): not every tick
     const DriveView dv = drive_view<kRemote>();
     const auto& ref = drive_.reference();
     if constexpr (kMetrics) {
@@ -350,8 +366,9 @@ std::uint32_t ClosedLoop::sample_flags(const DriveView& dv, bool inverter_satura
          (inverter_saturated ? kFlagInverterSaturated : 0u) | (t < 0.0 ? kFlagPreRoll : 0u);
 }
 
+// flatten: the tick is inlined into the loop too (no call, spill and reload of its live values per tick).
 template <bool kRemote, class Sink>
-bool ClosedLoop::run_ticks(long end, Sink& sink) {
+[[gnu::flatten]] bool ClosedLoop::run_ticks(long end, Sink& sink) {
   while (tick_ < end) {
     tick<kRemote>(sink);
     if constexpr (kRemote)
