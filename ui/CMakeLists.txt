@@ -17,6 +17,7 @@ add_library(smc_ui STATIC
   cursors.cpp
   metrics_table.cpp
   display_units.cpp
+  result_table.cpp
   spectrum_view.cpp
   freq_response_view.cpp
   plot_panels.cpp

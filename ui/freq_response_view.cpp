@@ -4,13 +4,13 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
-#include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <algorithm>
 
+#include "ui/result_table.h"
 #include "ui/run_list_model.h"
 
 namespace smc::ui {
@@ -99,19 +99,11 @@ FreqResponseView::FreqResponseView(const RunListModel& runs, QWidget* parent) : 
   plots->addWidget(gain_, 1);
   plots->addWidget(phase_, 1);
   body->addLayout(plots, 3);
-  auto* side = new QVBoxLayout;
-  table_ = new QTableWidget(0, 4, this);
-  table_->setObjectName("freqTable");
+  const ResultSide side = make_result_side(this, "freqTable", "freqNote", 4);
+  table_ = side.table;
+  note_ = side.note;
   table_->setHorizontalHeaderLabels({tr("Run"), tr("bandwidth"), tr("gain margin"), tr("phase margin")});
-  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->verticalHeader()->hide();
-  table_->horizontalHeader()->setStretchLastSection(true);
-  side->addWidget(table_, 1);
-  note_ = new QLabel(this);
-  note_->setObjectName("freqNote");
-  note_->setWordWrap(true);
-  side->addWidget(note_);
-  body->addLayout(side, 2);
+  body->addLayout(side.layout, 2);
   lay->addLayout(body, 1);
 
   debounce_.setSingleShot(true);
@@ -217,12 +209,8 @@ void FreqResponseView::show_results(const std::vector<Output>& out) {
     }
     g->setData(f, gd, true);
     p->setData(f, pd, true);
-    const int row = table_->rowCount();
-    table_->insertRow(row);
-    auto* name = new QTableWidgetItem(o.name);
-    name->setForeground(o.colour);
-    name->setToolTip(QString::fromStdString(model::freq_response_summary(r)));
-    table_->setItem(row, 0, name);
+    const int row =
+        add_run_row(table_, o.name, o.colour, QString::fromStdString(model::freq_response_summary(r)));
     table_->setItem(
         row, 1,
         new QTableWidgetItem(r.bandwidth.found ? QStringLiteral("%1 Hz").arg(r.bandwidth.f_Hz, 0, 'g', 4)

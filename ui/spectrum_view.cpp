@@ -6,13 +6,13 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
-#include <QHeaderView>
 #include <QLabel>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
 
+#include "ui/result_table.h"
 #include "ui/run_list_model.h"
 
 namespace smc::ui {
@@ -77,18 +77,10 @@ SpectrumView::SpectrumView(const RunListModel& runs, QWidget* parent) : QWidget(
   plot_->setMinimumHeight(100);
   plot_->xAxis->setLabel(tr("f [Hz]"));
   body->addWidget(plot_, 3);
-  auto* side = new QVBoxLayout;
-  table_ = new QTableWidget(0, 3, this);
-  table_->setObjectName("spectrumPeaks");
-  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->verticalHeader()->hide();
-  table_->horizontalHeader()->setStretchLastSection(true);
-  side->addWidget(table_, 1);
-  note_ = new QLabel(this);
-  note_->setObjectName("spectrumNote");
-  note_->setWordWrap(true);
-  side->addWidget(note_);
-  body->addLayout(side, 2);
+  const ResultSide side = make_result_side(this, "spectrumPeaks", "spectrumNote", 3);
+  table_ = side.table;
+  note_ = side.note;
+  body->addLayout(side.layout, 2);
   lay->addLayout(body, 1);
 
   debounce_.setSingleShot(true);
@@ -230,15 +222,11 @@ void SpectrumView::show_results(const std::vector<Output>& out) {
     const auto& p = o.result.peak;
     peaks_.push_back({o.id, o.name, p, s.resolution_Hz, s.n_samples});
     if (o.truncated) notes << tr("%1: the first %2 samples of the range").arg(o.name).arg(kMaxSamples);
-    const int row = table_->rowCount();
-    table_->insertRow(row);
-    auto* name = new QTableWidgetItem(o.name);
-    name->setForeground(o.colour);
-    name->setToolTip(tr("%1 samples at %2 Hz, resolution %3 Hz")
-                         .arg(s.n_samples)
-                         .arg(s.fs_Hz, 0, 'g', 6)
-                         .arg(s.resolution_Hz, 0, 'g', 4));
-    table_->setItem(row, 0, name);
+    const int row = add_run_row(table_, o.name, o.colour,
+                                tr("%1 samples at %2 Hz, resolution %3 Hz")
+                                    .arg(s.n_samples)
+                                    .arg(s.fs_Hz, 0, 'g', 6)
+                                    .arg(s.resolution_Hz, 0, 'g', 4));
     table_->setItem(row, 1, new QTableWidgetItem(p.found ? QString::number(p.f_Hz, 'g', 5) : tr("none")));
     table_->setItem(row, 2, new QTableWidgetItem(p.found ? QString::number(p.amplitude, 'g', 4) : QString()));
     if (p.found) {

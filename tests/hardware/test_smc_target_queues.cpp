@@ -20,12 +20,14 @@ long vm_rss_kib(qint64 pid) {
   return -1;
 }
 
-// One maximum frame at 1 Mbaud (1034 bytes at 100 000 bytes/s) plus the target's 1 ms loop and the
-// test's own polling, with slack for a loaded 2-core machine.
-constexpr long kReplyBoundMs = 25;
+// Replies queued behind the telemetry would wait for the 64 KiB queue to drain at 100 000 bytes/s:
+// about 650 ms. Ahead of it they wait one maximum frame (1034 bytes, ~10 ms) plus the target's 1 ms
+// loop and the test's polling. The bound sits between the two, far from both, so a loaded 2-core
+// machine (or a sanitizer build) does not fail it while a reply behind the telemetry still does.
+constexpr long kReplyBoundMs = 150;
 // The end-of-run STATUS (and STOP's answer after it) follows the run's last telemetry, of which a
-// paced link keeps one maximum frame: two frames' time.
-constexpr long kEndBoundMs = 35;
+// paced link keeps one maximum frame: two frames' time when ahead, the queue's drain time if not.
+constexpr long kEndBoundMs = 150;
 
 }  // namespace
 
