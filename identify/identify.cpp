@@ -238,6 +238,63 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
 
   std::vector<double> x(n);
   for (std::size_t k = 0; k < n; ++k) x[k] = fits[k].initial / fits[k].scale;
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-10;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  ProgressCallback progress(options.progress);
+  if (options.progress) so.callbacks.push_back(&progress);
+  ceres::Solver::Summary summary;
+  // Pass 0, when mechanical keys are fitted: those keys alone, on the angle and speed of the runs
+  // that turn. The replay integrates the recorded torque command open loop, so a wrong J or
+  // friction makes its angle drift (18 rad after 1 s from half the inertia); behind a dead-time
+  // inverter the currents and voltages then carry the drop's sixth-harmonic pattern locked to the
+  // wrong angle: residuals whose derivative is large but uncorrelated with them, which swamp the
+  // normal equations and stall the fit (J 0.055 for 0.12). Angle and speed depend smoothly on J
+  // and friction; once they agree, the full fit starts within the electrical channels' basin.
+  std::vector<std::size_t> mech;
+  for (std::size_t k = 0; k < n; ++k)
+    if (mechanical(fits[k].row->spec.key)) mech.push_back(k);
+  if (!mech.empty()) {
+    std::vector<Fit> mfits;
+    for (const std::size_t k : mech) mfits.push_back(fits[k]);
+    const model::PlantParams held = apply(start, fits, x.data());
+    std::vector<double> xm;
+    for (const std::size_t k : mech) xm.push_back(x[k]);
+    std::vector<std::array<double, kFitChannelCount>> mscale(runs.size());
+    ceres::Problem::Options mpo;
+    mpo.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    mpo.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem mproblem(mpo);
+    ceres::NumericDiffOptions mnd;
+    mnd.relative_step_size = 1e-6;
+    for (std::size_t j = 0; j < runs.size(); ++j) {
+      if (runs[j].max_abs_omega() < 0.05) continue;  // at rest: nothing of J or friction
+      mscale[j] = inv_scale[j];
+      for (std::size_t c = 2; c < kFitChannelCount; ++c) mscale[j][c] = 0.0;  // theta and omega only
+      const RunCost rc{&runs[j], &mfits, &held, &mscale[j]};
+      auto* cost = new ceres::DynamicNumericDiffCostFunction<RunCost, ceres::FORWARD>(
+          new RunCost(rc), ceres::TAKE_OWNERSHIP, mnd);
+      cost->AddParameterBlock(static_cast<int>(xm.size()));
+      cost->SetNumResiduals(static_cast<int>(rc.residual_count()));
+      mproblem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), xm.data());
+    }
+    for (std::size_t k = 0; k < xm.size(); ++k) {
+      mproblem.SetParameterLowerBound(xm.data(), static_cast<int>(k), mfits[k].lower);
+      mproblem.SetParameterUpperBound(xm.data(), static_cast<int>(k), mfits[k].upper);
+    }
+    progress.pass = 0;
+    ceres::Solve(so, &mproblem, &summary);
+    if (progress.cancelled) return Result{kFitCancelled};
+    out.iterations += static_cast<int>(summary.iterations.size());
+    if (summary.IsSolutionUsable())
+      for (std::size_t k = 0; k < mech.size(); ++k) x[mech[k]] = xm[k];
+  }
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -255,21 +312,10 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
     problem.SetParameterLowerBound(x.data(), static_cast<int>(k), fits[k].lower);
     problem.SetParameterUpperBound(x.data(), static_cast<int>(k), fits[k].upper);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-10;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
-  ProgressCallback progress(options.progress);
-  if (options.progress) so.callbacks.push_back(&progress);
-  ceres::Solver::Summary summary;
+  progress.pass = 1;
   ceres::Solve(so, &problem, &summary);
   if (progress.cancelled) return Result{kFitCancelled};
-  out.iterations = static_cast<int>(summary.iterations.size());
+  out.iterations += static_cast<int>(summary.iterations.size());
   if (options.reweight) {
     // Pass 2: each channel weighted by its own residual at pass 1's solution.
     for (std::size_t j = 0; j < runs.size(); ++j) {

@@ -13,7 +13,10 @@
 //   parameters scaled by their start values, bounded to [start/20, start*20] within the plant
 //   table's range (friction terms from 0). Two passes: s_c = the channel's RMS first (a relative
 //   output error), then s_c = its RMS residual after pass 1 (each channel weighted by its own noise:
-//   the maximum-likelihood weighting for independent Gaussian errors).
+//   the maximum-likelihood weighting for independent Gaussian errors). Before them, when J or
+//   friction is fitted, a pass 0 fits those keys alone on theta and omega of the runs that turn
+//   (the electrical channels of a rotating run through a dead-time inverter are smooth in J only
+//   once the replay's angle agrees; see identify.cpp).
 //   Uncertainty: Cov = sigma^2 (J^T J)^-1 at the solution, J without the loss, sigma^2 = |r|^2/(m-n);
 //   standard error sqrt(Cov_kk), correlation Cov_ij / sqrt(Cov_ii Cov_jj). Consecutive samples'
 //   errors are correlated in practice, so these are lower bounds of the true uncertainty.
@@ -40,7 +43,7 @@ namespace smc::identify {
 
 /// One solver iteration, for a caller's progress display.
 struct FitProgress {
-  int pass = 1;       ///< 1, or 2 (the reweighted pass)
+  int pass = 1;       ///< 0 (mechanical keys on angle and speed), 1, or 2 (the reweighted pass)
   int iteration = 0;  ///< within the pass
   double cost = 0;    ///< the solver's cost (half the weighted, robustified sum of squares)
 };

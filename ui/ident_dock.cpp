@@ -399,8 +399,8 @@ void IdentDock::on_progress() {
     }
   } else if (st.phase == IdentRunner::Phase::fitting) {
     progress_->setFormat(tr("fit %p%"));
-    // Iterations against their budget (two passes): an upper bound, so the bar may end early.
-    const double budget = 2.0 * iterations_->value();
+    // Iterations against their budget (up to three passes): an upper bound, so the bar may end early.
+    const double budget = 3.0 * iterations_->value();
     progress_->setValue(static_cast<int>(1000.0 * std::min(0.99, st.fit_iterations / budget)));
     status_->setText(tr("fit: pass %1, iteration %2 (%3 in all), cost %4")
                          .arg(st.fit.pass)

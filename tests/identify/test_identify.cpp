@@ -216,6 +216,43 @@ class TestIdentify : public QObject {
     QVERIFY2(rs_err[0] > 0.2, qPrintable(QString::number(rs_err[0])));  // the average model cannot
   }
 
+  // The mechanical tests on a machine with the pwm-average inverter, fitted with that model from half
+  // the inertia: the replay's angle drifts open loop, and the dead-time drop's pattern in the currents
+  // and voltages, locked to that wrong angle, stalled the fit (J 0.055 for 0.12, friction at its
+  // bounds) until a first pass fitted J and friction on angle and speed alone.
+  void mechanicalTestsConvergeThroughThePeriodAverage() {
+    model::Scenario base = model::paper_scenario();
+    base.inverter.mode = static_cast<double>(model::InverterMode::pwm_average);
+    base.ident.nl_speed2_rad_per_s = 40;
+    base.ident.nl_hold_s = 0.2;
+    base.ident.cd_accel_s = 0.2;
+    base.ident.cd_coast_s = 0.3;
+    model::PlantParams truth;
+    truth.J_kg_m2 = 0.12;
+    truth.F_c_N_m *= 1.5;
+    truth.F_v_N_m_s_per_rad *= 1.5;
+    std::vector<identify::RecordedRun> runs;
+    for (const auto test : {control::IdentTest::no_load, control::IdentTest::coast}) {
+      const model::Scenario told = identify::ident_test_scenario(base, test);
+      model::Scenario machine = told;
+      machine.plant = truth;
+      runs.push_back(identify::recorded_run_from_samples(told.name, told,
+                                                         simulate(identify::on_machine(told, machine))));
+    }
+    identify::IdentifyOptions o;
+    o.fit = {"J_kg_m2", "F_c_N_m", "F_v_N_m_s_per_rad"};
+    const auto r = identify::identify_plant(runs, model::PlantParams{}, o);
+    QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
+             std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
+    const auto& p = std::get<identify::IdentifyResult>(r).plant;
+    qInfo("pwm-average, from J = 0.06: J %.6g (0.12), Fc %.4g (%.4g), Fv %.4g (%.4g)", p.J_kg_m2, p.F_c_N_m,
+          truth.F_c_N_m, p.F_v_N_m_s_per_rad, truth.F_v_N_m_s_per_rad);
+    QVERIFY2(rel_err(p.J_kg_m2, truth.J_kg_m2) < 1e-3, qPrintable(QString::number(p.J_kg_m2)));
+    QVERIFY2(rel_err(p.F_c_N_m, truth.F_c_N_m) < 1e-2, qPrintable(QString::number(p.F_c_N_m)));
+    QVERIFY2(rel_err(p.F_v_N_m_s_per_rad, truth.F_v_N_m_s_per_rad) < 1e-2,
+             qPrintable(QString::number(p.F_v_N_m_s_per_rad)));
+  }
+
   // With a quantised encoder the no_load test's speed loop acts on a speed that steps 3.8 rad/s a
   // count: the replay (ideal sensors) follows the recorded i*_qse, not its own speed loop, so with the
   // machine's plant it stays within a few counts of the recorded angle.
