@@ -134,6 +134,51 @@ struct RunCost {
   }
 };
 
+// The start's refinement: the keys `subset` of `fits` (the others held at x) fitted on the runs
+// `use` accepts and the channels `channels` (pass-1 weights), x updated when the solve is usable.
+// Returns the iterations taken.
+template <class Use>
+int fit_subset(const std::vector<RecordedRun>& runs, const std::vector<Fit>& fits,
+               const model::PlantParams& start,
+               const std::vector<std::array<double, kFitChannelCount>>& inv_scale,
+               const std::vector<std::size_t>& subset, Use use, std::array<bool, kFitChannelCount> channels,
+               const ceres::Solver::Options& so, std::vector<double>& x) {
+  std::vector<Fit> sub;
+  std::vector<double> xs;
+  for (const std::size_t k : subset) {
+    sub.push_back(fits[k]);
+    xs.push_back(x[k]);
+  }
+  const model::PlantParams held = apply(start, fits, x.data());
+  std::vector<std::array<double, kFitChannelCount>> scale(runs.size());
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 1e-6;
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    if (!use(runs[j])) continue;
+    for (std::size_t c = 0; c < kFitChannelCount; ++c) scale[j][c] = channels[c] ? inv_scale[j][c] : 0.0;
+    const RunCost rc{&runs[j], &sub, &held, &scale[j]};
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<RunCost, ceres::FORWARD>(
+        new RunCost(rc), ceres::TAKE_OWNERSHIP, nd);
+    cost->AddParameterBlock(static_cast<int>(xs.size()));
+    cost->SetNumResiduals(static_cast<int>(rc.residual_count()));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), xs.data());
+  }
+  if (problem.NumResidualBlocks() == 0) return 0;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    problem.SetParameterLowerBound(xs.data(), static_cast<int>(k), sub[k].lower);
+    problem.SetParameterUpperBound(xs.data(), static_cast<int>(k), sub[k].upper);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (summary.IsSolutionUsable())
+    for (std::size_t k = 0; k < subset.size(); ++k) x[subset[k]] = xs[k];
+  return static_cast<int>(summary.iterations.size());
+}
+
 // Rs from a dc test (control/ident_sequence.h): the difference of the mean d voltage over the last
 // quarter of each level divided by that of the mean d current (a constant drop, e.g. the inverter's
 // dead time, cancels; at rest the flux is settled there). 0 when `r` is no dc test or lacks them.
@@ -250,50 +295,33 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
   ProgressCallback progress(options.progress);
   if (options.progress) so.callbacks.push_back(&progress);
   ceres::Solver::Summary summary;
-  // Pass 0, when mechanical keys are fitted: those keys alone, on the angle and speed of the runs
-  // that turn. The replay integrates the recorded torque command open loop, so a wrong J or
-  // friction makes its angle drift (18 rad after 1 s from half the inertia); behind a dead-time
-  // inverter the currents and voltages then carry the drop's sixth-harmonic pattern locked to the
-  // wrong angle: residuals whose derivative is large but uncorrelated with them, which swamp the
-  // normal equations and stall the fit (J 0.055 for 0.12). Angle and speed depend smoothly on J
-  // and friction; once they agree, the full fit starts within the electrical channels' basin.
-  std::vector<std::size_t> mech;
-  for (std::size_t k = 0; k < n; ++k)
-    if (mechanical(fits[k].row->spec.key)) mech.push_back(k);
-  if (!mech.empty()) {
-    std::vector<Fit> mfits;
-    for (const std::size_t k : mech) mfits.push_back(fits[k]);
-    const model::PlantParams held = apply(start, fits, x.data());
-    std::vector<double> xm;
-    for (const std::size_t k : mech) xm.push_back(x[k]);
-    std::vector<std::array<double, kFitChannelCount>> mscale(runs.size());
-    ceres::Problem::Options mpo;
-    mpo.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    mpo.loss_function_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem mproblem(mpo);
-    ceres::NumericDiffOptions mnd;
-    mnd.relative_step_size = 1e-6;
-    for (std::size_t j = 0; j < runs.size(); ++j) {
-      if (runs[j].max_abs_omega() < 0.05) continue;  // at rest: nothing of J or friction
-      mscale[j] = inv_scale[j];
-      for (std::size_t c = 2; c < kFitChannelCount; ++c) mscale[j][c] = 0.0;  // theta and omega only
-      const RunCost rc{&runs[j], &mfits, &held, &mscale[j]};
-      auto* cost = new ceres::DynamicNumericDiffCostFunction<RunCost, ceres::FORWARD>(
-          new RunCost(rc), ceres::TAKE_OWNERSHIP, mnd);
-      cost->AddParameterBlock(static_cast<int>(xm.size()));
-      cost->SetNumResiduals(static_cast<int>(rc.residual_count()));
-      mproblem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), xm.data());
-    }
-    for (std::size_t k = 0; k < xm.size(); ++k) {
-      mproblem.SetParameterLowerBound(xm.data(), static_cast<int>(k), mfits[k].lower);
-      mproblem.SetParameterUpperBound(xm.data(), static_cast<int>(k), mfits[k].upper);
-    }
-    progress.pass = 0;
-    ceres::Solve(so, &mproblem, &summary);
+  // Pass 0, staged starts: the keys that runs of one kind determine, fitted on those runs alone
+  // with the other keys held, before the full fit (see fit_subset()).
+  std::vector<std::size_t> mech, elec;
+  for (std::size_t k = 0; k < n; ++k) (mechanical(fits[k].row->spec.key) ? mech : elec).push_back(k);
+  const auto at_rest = [](const RecordedRun& r) { return r.max_abs_omega() < 0.05; };
+  const bool some_turn = std::any_of(runs.begin(), runs.end(), [&](const auto& r) { return !at_rest(r); });
+  const bool some_rest = std::any_of(runs.begin(), runs.end(), at_rest);
+  progress.pass = 0;
+  // 0a: with tests at rest (dc, ac) among rotating ones, the electrical keys from those first: at
+  // rest they see no mechanics, and the rotating tests' torque (so J) needs them right.
+  if (!elec.empty() && some_rest && some_turn) {
+    out.iterations +=
+        fit_subset(runs, fits, start, inv_scale, elec, at_rest, {true, true, true, true, true, true}, so, x);
     if (progress.cancelled) return Result{kFitCancelled};
-    out.iterations += static_cast<int>(summary.iterations.size());
-    if (summary.IsSolutionUsable())
-      for (std::size_t k = 0; k < mech.size(); ++k) x[mech[k]] = xm[k];
+  }
+  // 0b: the mechanical keys alone, on the angle and speed of the runs that turn. The replay
+  // integrates the recorded torque command open loop, so a wrong J or friction makes its angle
+  // drift (18 rad after 1 s from half the inertia); behind a dead-time inverter the currents and
+  // voltages then carry the drop's sixth-harmonic pattern locked to the wrong angle: residuals whose
+  // derivative is large but uncorrelated with them, which swamp the normal equations and stall the
+  // fit (J 0.055 for 0.12). Angle and speed depend smoothly on J and friction; once they agree, the
+  // full fit starts within the electrical channels' basin.
+  if (!mech.empty()) {
+    out.iterations += fit_subset(
+        runs, fits, start, inv_scale, mech, [&](const auto& r) { return !at_rest(r); },
+        {true, true, false, false, false, false}, so, x);
+    if (progress.cancelled) return Result{kFitCancelled};
   }
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;

@@ -50,6 +50,13 @@ model::PlantParams perturbed() {
   return p;
 }
 
+// The value of plant table key `key` ("plant.J_kg_m2") in `p`.
+double plant_value(const model::PlantParams& p, const std::string& key) {
+  for (const auto& row : model::plant_param_table())
+    if (key == std::string("plant.") + row.spec.key) return p.*row.field;
+  return std::nan("");
+}
+
 double rel_err(double a, double b) {
   return std::abs(a - b) / std::abs(b);
 }
@@ -251,6 +258,47 @@ class TestIdentify : public QObject {
     QVERIFY2(rel_err(p.F_c_N_m, truth.F_c_N_m) < 1e-2, qPrintable(QString::number(p.F_c_N_m)));
     QVERIFY2(rel_err(p.F_v_N_m_s_per_rad, truth.F_v_N_m_s_per_rad) < 1e-2,
              qPrintable(QString::number(p.F_v_N_m_s_per_rad)));
+  }
+
+  // The four tests on the perturbed machine behind the switching SVPWM inverter (2 us dead time) with
+  // quantised sensors (2048 lines, 12-bit ADC), fitted with the pwm-average model: the standstill
+  // tests give the electrical keys first, the rotating ones then J (before the staged start the fit
+  // ended in another minimum: J +7.8 %, Fc at 0, Lm +5 %).
+  void switchingQuantisedMachineThroughThePeriodAverage() {
+    model::Scenario base = model::paper_scenario();
+    base.inverter.mode = static_cast<double>(model::InverterMode::pwm_average);
+    base.sensors.encoder_lines = 2048;
+    base.sensors.adc_bits = 12;
+    base.ident.ac_f1_Hz = 5;
+    base.ident.ac_f2_Hz = 20;
+    base.ident.ac_cycles = 2;
+    base.ident.nl_hold_s = 0.25;
+    const model::PlantParams truth = perturbed();
+    std::vector<identify::RecordedRun> runs;
+    for (const auto test : {control::IdentTest::dc, control::IdentTest::ac, control::IdentTest::no_load,
+                            control::IdentTest::coast}) {
+      const model::Scenario told = identify::ident_test_scenario(base, test);
+      model::Scenario machine = told;
+      machine.plant = truth;
+      machine.inverter.mode = static_cast<double>(model::InverterMode::pwm);
+      runs.push_back(identify::recorded_run_from_samples(told.name, told,
+                                                         simulate(identify::on_machine(told, machine))));
+    }
+    identify::IdentifyOptions o;
+    o.fit = {"R_s_Ohm", "L_ls_H", "L_m_H", "R_r_Ohm", "J_kg_m2", "F_c_N_m", "F_v_N_m_s_per_rad"};
+    const auto r = identify::identify_plant(runs, model::PlantParams{}, o);
+    QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
+             std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
+    const auto& res = std::get<identify::IdentifyResult>(r);
+    const auto& p = res.plant;
+    for (const auto& f : res.params)
+      qInfo("%-26s %+8.3f %%  bound %.3g %% (correlated %.3g %%)", f.key.c_str(),
+            100 * (f.value / plant_value(truth, f.key) - 1), 100 * f.crlb_relative,
+            100 * f.crlb_correlated_relative);
+    QVERIFY2(rel_err(p.R_s_Ohm, truth.R_s_Ohm) < 0.03, qPrintable(QString::number(p.R_s_Ohm)));
+    QVERIFY2(rel_err(p.R_r_Ohm, truth.R_r_Ohm) < 0.03, qPrintable(QString::number(p.R_r_Ohm)));
+    QVERIFY2(rel_err(p.L_m_H, truth.L_m_H) < 0.05, qPrintable(QString::number(p.L_m_H)));
+    QVERIFY2(rel_err(p.J_kg_m2, truth.J_kg_m2) < 0.03, qPrintable(QString::number(p.J_kg_m2)));
   }
 
   // With a quantised encoder the no_load test's speed loop acts on a speed that steps 3.8 rad/s a
