@@ -299,7 +299,12 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
   // with the other keys held, before the full fit (see fit_subset()).
   std::vector<std::size_t> mech, elec;
   for (std::size_t k = 0; k < n; ++k) (mechanical(fits[k].row->spec.key) ? mech : elec).push_back(k);
-  const auto at_rest = [](const RecordedRun& r) { return r.max_abs_omega() < 0.05; };
+  // At rest: a standstill test (whose shaft a noisy current sensor may still jog by a count, so
+  // that the encoder's speed reads steps), or a run whose speed never left zero.
+  const auto at_rest = [](const RecordedRun& r) {
+    const auto t = control::ident_test(r.scenario.ident);
+    return t == control::IdentTest::dc || t == control::IdentTest::ac || r.max_abs_omega() < 0.05;
+  };
   const bool some_turn = std::any_of(runs.begin(), runs.end(), [&](const auto& r) { return !at_rest(r); });
   const bool some_rest = std::any_of(runs.begin(), runs.end(), at_rest);
   progress.pass = 0;

@@ -27,12 +27,18 @@ NoiseModel sensor_noise(const model::Scenario& s, const std::array<double, kFitC
     with(1, 0.0, "");
   }
   const double D = model::current_step_A(s.sensors);
-  const double var_i = 2.0 / 3.0 * D * D / 12.0;
-  with(2, var_i, D > 0 ? "ADC step (2/3) D^2/12" : "");
-  with(3, var_i, D > 0 ? "ADC step (2/3) D^2/12" : "");
+  const double sn = s.sensors.current_noise_A;  // the sensors' white noise, before the ADC
+  const double var_i = 2.0 / 3.0 * (D * D / 12.0 + sn * sn);
+  const char* what_i = D > 0 && sn > 0 ? "ADC step and sensor noise (2/3) (D^2/12 + sd^2)"
+                       : D > 0         ? "ADC step (2/3) D^2/12"
+                       : sn > 0        ? "sensor noise (2/3) sd^2"
+                                       : "";
+  with(2, var_i, what_i);
+  with(3, var_i, what_i);
   const double Kp = static_cast<double>(control::derive_current_loop(s.drive).Kp_V_per_A);
-  with(4, Kp * Kp * var_i, D > 0 ? "current loop Kp x current noise" : "");
-  with(5, Kp * Kp * var_i, D > 0 ? "current loop Kp x current noise" : "");
+  const bool noisy_i = D > 0 || sn > 0;
+  with(4, Kp * Kp * var_i, noisy_i ? "current loop Kp x current noise" : "");
+  with(5, Kp * Kp * var_i, noisy_i ? "current loop Kp x current noise" : "");
   return m;
 }
 

@@ -14,8 +14,9 @@
 //              not): a function of theta's data, so it adds nothing to theta's information and is not
 //              counted (counting it would count the same errors twice); with an ideal encoder only its
 //              configured noise;
-//   i_dse/qse  the ADC's step D = 2 I_fs / 2^bits on each phase (variance D^2/12), through the
-//              three-phase Clarke transform and the rotation: sd^2 = (2/3) D^2/12, plus configured;
+//   i_dse/qse  the ADC's step D = 2 I_fs / 2^bits on each phase (variance D^2/12) and the sensors'
+//              white noise sensors.current_noise_A (sd_n), through the three-phase Clarke transform
+//              and the rotation: sd^2 = (2/3) (D^2/12 + sd_n^2), plus configured;
 //   v_dse/qse  the drive's commands, no sensor of their own: they carry the current sensors' error
 //              through the current loop's proportional gain, sd = Kp sd_i (plus configured); treated as
 //              independent of the currents' (the loop's integral and delay decorrelate them in part).

@@ -55,6 +55,7 @@ bool replay_run(const RecordedRun& run, const model::PlantParams& plant, Channel
   // measurement noise, and a quantised output has no derivative with respect to the parameters.
   s.sensors.encoder_lines = 0.0;
   s.sensors.adc_bits = 0.0;
+  s.sensors.current_noise_A = 0.0;
   const long ticks = run.tick.back() + 1;
   const double T_pos =
       static_cast<double>(s.drive.position_divider) / static_cast<double>(s.drive.f_current_Hz);

@@ -8,11 +8,11 @@
 //   recording (ClosedLoop::set_current_source -> control::Drive::command_current, held between
 //   recorded rows) in place of the position controller; everything else - field orientation from
 //   the drive's estimates, the current loops, the delays, the inverter, the sensors (without their
-//   quantisation: encoder lines and ADC bits are noise to the fit) - is the code that ran. An identification
-//   test's recording (scenario.ident.test != none) is replayed with the drive's test schedule
-//   (control/ident_sequence.h) for i*_dse and the recorded i*_qse (the no_load test's speed loop
-//   acted on the measured, quantised speed, which the replay does not see). With the recording's own plant a
-//   simulated recording is reproduced exactly.
+//   quantisation and noise: encoder lines, ADC bits and current noise are noise to the fit) - is the code
+//   that ran. An identification test's recording (scenario.ident.test != none) is replayed with the drive's
+//   test schedule (control/ident_sequence.h) for i*_dse and the recorded i*_qse (the no_load test's speed
+//   loop acted on the measured, quantised speed, which the replay does not see). With the recording's own
+//   plant a simulated recording is reproduced exactly.
 #include <array>
 #include <string>
 #include <vector>

@@ -40,7 +40,11 @@ ValidationSink simulate(const RecordedRun& run, const model::PlantParams& plant,
   if (other_realisation) {
     // The quantisation realised differently: the ADC's grid shifted by half a step (without an ADC,
     // the inertia changed by 1e-6, which no data see but a quantised loop turns into another run).
-    if (const double D = model::current_step_A(s.sensors); D > 0)
+    // With noisy current sensors, another seed: the noise realised differently.
+    if (s.sensors.current_noise_A > 0)
+      s.sensors.noise_seed =
+          s.sensors.noise_seed < 1.0 ? s.sensors.noise_seed + 1.0 : s.sensors.noise_seed - 1.0;
+    else if (const double D = model::current_step_A(s.sensors); D > 0)
       s.sensors.current_offset_A += 0.5 * D;
     else
       s.plant.J_kg_m2 *= 1.0 + 1e-6;

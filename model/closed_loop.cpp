@@ -80,6 +80,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
     : sc_(scenario),
       pc_(plant_constants<double>(sc_.plant, sc_.load.J_added_kg_m2)),
       encoder_(sc_.sensors),
+      current_noise_(sc_.sensors),
       t_start_s_(start_time_s(sc_)) {
   pc_.params = &sc_.plant;  // the copy owned here
   const control::DriveParams drive = effective_drive(sc_);
@@ -89,7 +90,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   fric_ = friction_coefficients<double>(sc_.plant);
   T_pos_s_ = Tc_s_ * static_cast<double>(n_pos_);
   ideal_current_sensors_ = sc_.sensors.adc_bits == 0.0 && sc_.sensors.current_offset_A == 0.0 &&
-                           sc_.sensors.current_offset_a_A == 0.0 && sc_.sensors.current_offset_b_A == 0.0;
+                           sc_.sensors.current_offset_a_A == 0.0 && sc_.sensors.current_offset_b_A == 0.0 &&
+                           !current_noise_.active();
   enc_scale_ = encoder_reading_scale(sc_.sensors, static_cast<double>(drive.encoder_lines));
   wiring_sign_ = control::param_enum(sc_.inverter.motor_phase_order, control::PhaseOrder::abc) ==
                          control::PhaseOrder::acb
@@ -223,7 +225,12 @@ template <bool kRemote, class Sink>
   }
   control::DQ<double> i_meas{x0.i.i_ds_A, wiring_sign_ * x0.i.i_qs_A};
   if (!ideal_current_sensors_) {
-    const auto abc = control::inverse_clarke(i_meas);
+    auto abc = control::inverse_clarke(i_meas);
+    if (current_noise_.active()) {
+      abc.a += current_noise_.next_A();
+      abc.b += current_noise_.next_A();
+      abc.c += current_noise_.next_A();
+    }
     i_meas = control::clarke(
         control::ABC<double>{measure_current_A(sc_.sensors, abc.a, sc_.sensors.current_offset_a_A),
                              measure_current_A(sc_.sensors, abc.b, sc_.sensors.current_offset_b_A),

@@ -160,6 +160,7 @@ class ClosedLoop {
   ExpStepper::Factors exp_factors_{};  ///< exp_->factors(pc_), formed once
   double T_e_N_m_ = 0.0;               ///< with exp_: the air-gap torque of x_ (the last step's)
   Encoder encoder_;
+  CurrentNoise current_noise_;
   FrictionCoefficients<double> fric_{};
   double Tc_s_;
   double T_pos_s_ = 0.0;  ///< position-controller period, Tc * N_pos

@@ -95,9 +95,14 @@ AverageOut pwm_average_inverter(const InverterParams& p, const control::DQ<doubl
     saturated = saturated || duty_clipped(commanded);
     const double sign = band > 0.0 ? std::clamp(i_x[k] / band, -1.0, 1.0)
                                    : (i_x[k] > 0.0 ? 1.0 : (i_x[k] < 0.0 ? -1.0 : 0.0));
-    // A leg clamped at 0 or 1 does not switch, so the dead time leaves it (as in pwm_period()).
+    // A leg clamped at 0 or 1 does not switch, so the dead time leaves it (as in pwm_period()). The
+    // switching model drops the whole loss at once there; this model fades it out over the last
+    // `loss` of duty before the clamp, so that the applied voltage stays continuous in the reference
+    // (a jump of V_dc t_d f_pwm = 6 V at the voltage limit gives a fit's finite differences
+    // derivatives of the jump over the step, which swamp every other sensitivity).
     const double clamped = std::clamp(commanded, 0.0, 1.0);
-    d[k] = clamped == 0.0 || clamped == 1.0 ? clamped : std::clamp(clamped - loss * sign, 0.0, 1.0);
+    const double fade = loss > 0.0 ? std::min({1.0, clamped / loss, (1.0 - clamped) / loss}) : 0.0;
+    d[k] = std::clamp(clamped - loss * sign * fade, 0.0, 1.0);
   }
   const double mean = (d[0] + d[1] + d[2]) / 3.0;
   const auto v = control::clarke(

@@ -8,10 +8,11 @@
 //   exact stepper integrates it: the modulation and duty clamping as below, and each leg's duty
 //   less t_d f_pwm sat(i_x / i_td) (the dead time's mean drop, V_dc t_d f_pwm against the phase
 //   current, proportional below i_td where the ripple makes its sign change gradually; i_td = 0: a
-//   sign; a leg clamped at 0 or 1 does not switch and keeps its duty), v_xN = V_dc (d_x - mean d), v =
-//   clarke(v_N). It keeps the dead time's effect - which a model without it takes for stator resistance - at
-//   the average model's cost, without RK4 through every segment, and continuous in the currents (an
-//   output-error fit needs that).
+//   sign; a leg clamped at 0 or 1 does not switch and keeps its duty, and the drop fades out linearly
+//   over the last t_d f_pwm of duty before the clamp, where the switching model drops it at once),
+//   v_xN = V_dc (d_x - mean d), v = clarke(v_N). It keeps the dead time's effect - which a model
+//   without it takes for stator resistance - at the average model's cost, without RK4 through every
+//   segment, and continuous in the currents and the reference (an output-error fit needs that).
 // PWM model, one period T = 1/f_pwm of a centre-aligned triangle carrier with regular sampling:
 //   v_x* = inverse_clarke(v*);  SVPWM adds v_0 = -(max v_x* + min v_x*)/2 to every phase;
 //   d_x = clamp(0.5 + v_x*/V_dc, 0, 1);  leg x high during [T(1 - d_x)/2, T(1 + d_x)/2];

@@ -58,6 +58,30 @@ double current_step_A(const SensorParams& p) noexcept {
   return p.adc_bits > 0.0 ? 2.0 * p.current_full_scale_A / std::exp2(p.adc_bits) : 0.0;
 }
 
+CurrentNoise::CurrentNoise(const SensorParams& p) noexcept
+    : sd_A_(p.current_noise_A), state_(static_cast<unsigned long long>(p.noise_seed)) {}
+
+double CurrentNoise::uniform() noexcept {
+  // splitmix64: a full-period 64-bit sequence; the top 53 bits, offset by half a unit, lie in (0, 1).
+  unsigned long long z = (state_ += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
+}
+
+double CurrentNoise::next_A() noexcept {
+  if (has_spare_) {
+    has_spare_ = false;
+    return sd_A_ * spare_;
+  }
+  const double r = std::sqrt(-2.0 * std::log(uniform()));
+  const double phi = 2.0 * std::numbers::pi * uniform();
+  spare_ = r * std::sin(phi);
+  has_spare_ = true;
+  return sd_A_ * r * std::cos(phi);
+}
+
 double encoder_reading_scale(const SensorParams& p, double drive_encoder_lines) noexcept {
   const double dir = p.encoder_direction < 0.0 ? -1.0 : 1.0;
   if (p.encoder_lines <= 0.0 || drive_encoder_lines <= 0.0) return dir;

@@ -9,8 +9,10 @@
 //   optional first-order low pass  y += a (omega_raw - y),  a = 1 - exp(-2 pi f_c T_s)  (f_c = 0: none).
 //   The encoder counts with encoder_direction (+1 with the shaft, -1 reversed).
 // Current sensor. Input: true phase current i [A]. Output: i + offset (+ the phase's own offset on
-//   phases a and b), rounded to the ADC step 2 I_fs / 2^bits and clamped to +-I_fs (adc_bits = 0:
-//   offset only, no quantisation or clamp). A common offset on all three phases is invisible to the
+//   phases a and b) + white Gaussian noise of SD current_noise_A (CurrentNoise: independent per phase
+//   and sample, a fixed generator seeded by noise_seed, so a run is repeatable), rounded to the ADC
+//   step 2 I_fs / 2^bits and clamped to +-I_fs (adc_bits = 0: offset and noise only, no quantisation
+//   or clamp). A common offset on all three phases is invisible to the
 //   drive (the Clarke transform removes it); the per-phase ones are what commissioning measures.
 #include <span>
 #include <string>
@@ -38,7 +40,12 @@ namespace smc::model {
   X(adc_bits, "adc bits", "-", 0.0, 0.0, 24.0, true, true, true,                                     \
     "Current ADC resolution over +-I_fs, rounded to the nearest step; 0: ideal (no step, no clamp)") \
   X(current_full_scale_A, "I_fs", "A", 50.0, 0.0, 1e4, false, true, false,                           \
-    "Current sensor full scale; readings clamp to +-I_fs when adc_bits > 0")
+    "Current sensor full scale; readings clamp to +-I_fs when adc_bits > 0")                         \
+  X(current_noise_A, "sigma_i", "A", 0.0, 0.0, 100.0, true, true, false,                             \
+    "Standard deviation of white Gaussian noise on each measured phase current, before the ADC's "   \
+    "rounding; 0: none")                                                                             \
+  X(noise_seed, "seed", "-", 1.0, 0.0, 4294967295.0, true, true, true,                               \
+    "Seed of the current sensors' noise: the same seed gives the same noise, so runs are repeatable")
 
 struct SensorParams {
   SMC_SENSOR_PARAMS(SMC_DECLARE_FIELD)
@@ -84,6 +91,22 @@ double current_step_A(const SensorParams& p) noexcept;
 /// Measured phase current [A] (offset plus the phase's own `phase_offset_A`, quantisation to the
 /// nearest step, clamp).
 double measure_current_A(const SensorParams& p, double i_A, double phase_offset_A = 0.0) noexcept;
+
+/// The current sensors' white noise: sd * N(0, 1) per call, from splitmix64 (seeded by noise_seed)
+/// through Box-Muller; the same seed gives the same sequence (repeatable runs). No heap.
+class CurrentNoise {
+ public:
+  explicit CurrentNoise(const SensorParams& p) noexcept;
+  bool active() const { return sd_A_ > 0.0; }
+  double next_A() noexcept;
+
+ private:
+  double uniform() noexcept;  ///< in (0, 1)
+  double sd_A_;
+  unsigned long long state_;
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
 
 /// The angle and speed the drive reads for the encoder's: its counts converted with the drive's
 /// belief (encoder_lines, 0: the encoder's own) and the encoder's direction; 1 for a matched encoder.

@@ -269,6 +269,11 @@ class TestIdentify : public QObject {
     base.inverter.mode = static_cast<double>(model::InverterMode::pwm_average);
     base.sensors.encoder_lines = 2048;
     base.sensors.adc_bits = 12;
+    // The speed the no_load test's loop acts on, filtered as a drive does: unfiltered, a count
+    // (3.8 rad/s at 5 kHz) swings i*_qse by 23 A from tick to tick, the voltage sits at its limit,
+    // and the current loops' conditional anti-windup makes the replay jump for any change of a
+    // parameter (no derivative; the fit then lands anywhere).
+    base.sensors.speed_filter_Hz = 100;
     base.ident.ac_f1_Hz = 5;
     base.ident.ac_f2_Hz = 20;
     base.ident.ac_cycles = 2;

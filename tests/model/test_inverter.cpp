@@ -1,6 +1,7 @@
 // Inverter models: average-model voltage limit, PWM period averages against the reference, the
 // sinusoidal/space-vector linear ranges, a hand-built SVPWM sequence and the dead-time voltage error.
 #include <QTest>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -164,7 +165,9 @@ class TestInverter : public QObject {
 
   // The period-average model (mode pwm-average) is the switching model's period average: with a
   // sign (i_td = 0) for any currents, and with a band for currents beyond it; inside the band the
-  // drop is proportional to the current; the clamps at the pulse limits are the same.
+  // drop is proportional to the current; the clamps at the pulse limits are the same. Within t_d f_pwm
+  // of duty from a clamp the period average fades the drop out (next test), so it is compared there
+  // only for continuity.
   void periodAverageModelIsTheSwitchingModelsMean() {
     const ABC<double> currents[] = {
         {5.0, 0.0, 0.0}, {-5.0, 0.0, 0.0}, {5.0, -2.0, -3.0}, {0.0, 4.0, -4.0}, {1.5, -1.2, -0.3}};
@@ -177,6 +180,10 @@ class TestInverter : public QObject {
             p.mode = 2.0;
             p.dead_time_band_A = band;
             const auto pp = pwm_period(p, ref, i);
+            const double loss = p.dead_time_s * p.f_pwm_Hz;
+            if (std::any_of(pp.duty.begin(), pp.duty.end(),
+                            [&](double d) { return (d > 0 && d < loss) || (d < 1 && d > 1 - loss); }))
+              continue;
             const auto want = period_average(pp);
             const auto got = pwm_average_inverter(p, ref, i);
             QVERIFY2(std::abs(got.v_V.d - want.d) < 1e-9 && std::abs(got.v_V.q - want.q) < 1e-9,
@@ -196,6 +203,27 @@ class TestInverter : public QObject {
     const auto half = pwm_average_inverter(p, {50.0, 30.0}, {0.1, 0.0, 0.0});
     QVERIFY(std::abs(half.v_V.d - (50.0 - 0.5 * (2.0 / 3.0) * e)) < 1e-9 &&
             std::abs(half.v_V.q - 30.0) < 1e-9);
+  }
+
+  // The period average is continuous in the reference through the clamp at the pulse limits (the
+  // switching model loses the whole dead-time drop at d = 1: V_dc t_d f_pwm = 6 V at once, which an
+  // output-error fit's finite differences turned into derivatives that swamped every other).
+  void periodAverageIsContinuousThroughTheClamp() {
+    for (const auto m : {Modulation::sinusoidal, Modulation::space_vector})
+      for (const double i_a : {-1.0, 1.0}) {
+        InverterParams p = pwm_params(m, 2e-6);
+        p.dead_time_band_A = 0.2;
+        const double step = 1e-3;
+        double worst = 0;
+        auto prev = pwm_average_inverter(p, {140.0, 0.0}, {i_a, -0.5 * i_a, -0.5 * i_a}).v_V;
+        for (double v = 140.0 + step; v < 180.0; v += step) {
+          const auto now = pwm_average_inverter(p, {v, 0.0}, {i_a, -0.5 * i_a, -0.5 * i_a}).v_V;
+          worst = std::max(worst, std::abs(now.d - prev.d) + std::abs(now.q - prev.q));
+          prev = now;
+        }
+        // The slope is at most 2 V/V (where the drop fades out) around the clamp: no jump.
+        QVERIFY2(worst < 2.5 * step, qPrintable(QString::number(worst)));
+      }
   }
 
   void deadTimeClampsAtPulseLimits() {

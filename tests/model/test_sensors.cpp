@@ -115,6 +115,37 @@ class TestSensors : public QObject {
     for (double i = -49.9; i < 49.9; i += 0.377)
       QVERIFY(std::abs(measure_current_A(p, i) - i) <= 0.5 * 0.0244140625 + 1e-12);
   }
+
+  // The current sensors' white noise: off by default, the configured SD, zero mean, uncorrelated
+  // from sample to sample, and the same sequence again for the same seed (another for another).
+  void currentNoiseIsWhiteGaussianAndRepeatable() {
+    SensorParams p;
+    QVERIFY(!CurrentNoise(p).active());
+    p.current_noise_A = 0.05;
+    CurrentNoise a(p), b(p);
+    QVERIFY(a.active());
+    const int n = 40000;
+    double sum = 0, sum2 = 0, lag1 = 0, prev = 0;
+    for (int k = 0; k < n; ++k) {
+      const double x = a.next_A();
+      QCOMPARE(b.next_A(), x);  // same seed, same noise
+      sum += x;
+      sum2 += x * x;
+      lag1 += x * prev;
+      prev = x;
+    }
+    const double sd = std::sqrt(sum2 / n);
+    // 40000 samples: the SD's estimate is within 1 % (3.5 standard errors), the mean within 4 sd/sqrt(n).
+    QVERIFY2(std::abs(sd / 0.05 - 1) < 0.0125, qPrintable(QString::number(sd)));
+    QVERIFY2(std::abs(sum / n) < 4 * 0.05 / std::sqrt(n), qPrintable(QString::number(sum / n)));
+    QVERIFY2(std::abs(lag1 / sum2) < 4 / std::sqrt(n), qPrintable(QString::number(lag1 / sum2)));
+    p.noise_seed = 2;
+    CurrentNoise c(p);
+    SensorParams q = p;
+    q.noise_seed = 1;
+    CurrentNoise d(q);
+    QVERIFY(c.next_A() != d.next_A());
+  }
 };
 
 QTEST_APPLESS_MAIN(TestSensors)
