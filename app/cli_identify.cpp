@@ -65,6 +65,8 @@ struct IdentifyCliOptions {
   std::vector<std::string> machine_sets;
   std::vector<std::string> noise;     ///< CHANNEL=SD
   std::vector<std::string> validate;  ///< recordings to compare before/after on
+  ScenarioArgs validate_scenario;     ///< for --validate recordings without a scenario of their own
+  bool validate_scenario_given = false;
 };
 
 // --noise theta=1e-4: the configured white noise of each named channel; false after an error.
@@ -229,9 +231,14 @@ int run_identify(const IdentifyCliOptions& o) {
   // it (its run.json's scenario: reference, controller, drive; else --scenario's), with the plant the
   // fit started from (what was known before) and with the identified one.
   std::vector<identify::Validation> validations;
+  std::optional<model::Scenario> vgiven = given;
+  if (o.validate_scenario_given) {
+    vgiven = resolve_scenario(o.validate_scenario);
+    if (!vgiven) return 2;
+  }
   for (const auto& path : o.validate) {
     auto rec = identify::load_recorded_run(path, nullptr);
-    if (std::holds_alternative<std::string>(rec) && given) rec = identify::load_recorded_run(path, &*given);
+    if (std::holds_alternative<std::string>(rec) && vgiven) rec = identify::load_recorded_run(path, &*vgiven);
     if (auto* e = std::get_if<std::string>(&rec)) {
       std::cerr << "error: --validate: " << *e << "\n";
       return 2;
@@ -328,12 +335,19 @@ void add_identify_command(CLI::App& app, Runner& runner) {
       "Then simulate this recording's run (its run.json's scenario, else --scenario: reference, controller, "
       "drive) with the plant the fit started from and with the identified one, and report the RMS difference "
       "of theta_err and i_qse from the recording, before and after (DIR2/validation.json; repeatable)");
+  auto* vsc =
+      cmd->add_option("--validate-scenario", o->validate_scenario.scenario,
+                      "The scenario of --validate recordings that have none beside them (smc-link "
+                      "run's recording.csv; default --scenario's), e.g. the one the run was uploaded with");
+  cmd->add_option("--validate-set", o->validate_scenario.sets,
+                  "Override a parameter of --validate-scenario (repeatable)");
   cmd->add_option("--max-iterations", o->max_iterations, "Solver iterations per pass")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--out", o->out_dir, "Output directory")->required();
-  cmd->callback([o, sc, &runner] {
+  cmd->callback([o, sc, vsc, &runner] {
     o->scenario_given = sc->count() > 0 || !o->scenario.sets.empty();
+    o->validate_scenario_given = vsc->count() > 0 || !o->validate_scenario.sets.empty();
     runner = [o] { return run_identify(*o); };
   });
 }

@@ -181,6 +181,100 @@ class TestLinkIdentify : public QObject {
             0.05);  // the identified one, not the paper's
   }
 
+  // Issue 11 section 5: the hidden machine behind the target's switching SVPWM inverter (2 us dead
+  // time) with quantised, noisy sensors (2048-line encoder, its speed filtered at 100 Hz as a drive
+  // does; 12-bit ADC; white noise of 0.05 A on each phase current, seeded). The host knows its
+  // sensors and its dead time, and models the inverter by its period average (inverter.mode
+  // pwm-average). Shortened tests over TCP, the fit from the paper's values: Rs, Rr, J within 3 %, Lm
+  // within 5 %. Then a run of that machine (the paper's reference, recorded over the link) simulated
+  // before (paper plant) and after (identified): the RMS of theta_err and i_qse falls to within a few
+  // times the closed-loop noise floor.
+  void identifyThroughSwitchingInverterAndNoisySensors() {
+    test::LinkFixture fx{true};
+    const QStringList sensors = {QStringLiteral("--set"), QStringLiteral("sensors.encoder_lines=2048"),
+                                 QStringLiteral("--set"), QStringLiteral("sensors.adc_bits=12"),
+                                 QStringLiteral("--set"), QStringLiteral("sensors.speed_filter_Hz=100"),
+                                 QStringLiteral("--set"), QStringLiteral("sensors.current_noise_A=0.05")};
+    const QStringList hidden = {QStringLiteral("--set"), QStringLiteral("plant.R_s_Ohm=%1").arg(kRs),
+                                QStringLiteral("--set"), QStringLiteral("plant.R_r_Ohm=%1").arg(kRr),
+                                QStringLiteral("--set"), QStringLiteral("plant.L_m_H=%1").arg(kLm),
+                                QStringLiteral("--set"), QStringLiteral("plant.J_kg_m2=%1").arg(kJ),
+                                QStringLiteral("--set"), QStringLiteral("plant.F_c_N_m=0.01275"),
+                                QStringLiteral("--set"), QStringLiteral("plant.F_s_N_m=0.01275"),
+                                QStringLiteral("--set"), QStringLiteral("plant.F_v_N_m_s_per_rad=0.000984"),
+                                QStringLiteral("--set"), QStringLiteral("inverter.mode=pwm"),
+                                QStringLiteral("--set"), QStringLiteral("sensors.noise_seed=7")};
+    QCOMPARE(fx.start(QStringList{QStringLiteral("--speed"), QStringLiteral("8")} + hidden + sensors),
+             QString());
+    // What the host knows: its inverter's dead time (the default) modelled by the period average, its
+    // sensors.
+    const QStringList host =
+        QStringList{QStringLiteral("--set"), QStringLiteral("inverter.mode=2")} + sensors;
+    const QString dir = fx.dir() + QStringLiteral("/tests");
+    const Result link = run_exe(
+        QStringLiteral(SMC_LINK_EXE),
+        QStringList{QStringLiteral("identify"), fx.endpoint().to_string(), QStringLiteral("--out"), dir} +
+            host +
+            QStringList{QStringLiteral("--set"), QStringLiteral("ident.ac_f1_Hz=5"), QStringLiteral("--set"),
+                        QStringLiteral("ident.ac_f2_Hz=20"), QStringLiteral("--set"),
+                        QStringLiteral("ident.ac_cycles=2"), QStringLiteral("--set"),
+                        QStringLiteral("ident.nl_hold_s=0.25")});
+    QVERIFY2(link.code == 0,
+             qPrintable(QStringLiteral("exit %1\n%2%3").arg(link.code).arg(link.err, link.out)));
+    // A run of the same machine to validate on: the paper's reference, recorded at the loop rate.
+    const QString vrun = fx.dir() + QStringLiteral("/run");
+    const Result run =
+        run_exe(QStringLiteral(SMC_LINK_EXE),
+                QStringList{QStringLiteral("run"), fx.endpoint().to_string(), QStringLiteral("paper"),
+                            QStringLiteral("--decimation"), QStringLiteral("1"), QStringLiteral("--drive"),
+                            QStringLiteral("--out"), vrun} +
+                    host);
+    QVERIFY2(run.code == 0, qPrintable(QStringLiteral("exit %1\n%2%3").arg(run.code).arg(run.err, run.out)));
+    QStringList validate_sets;
+    for (qsizetype k = 1; k < host.size(); k += 2)
+      validate_sets << QStringLiteral("--validate-set") << host[k];
+    const QString fit = fx.dir() + QStringLiteral("/fit");
+    const Result sim =
+        run_exe(QStringLiteral(SMC_SIM_EXE),
+                QStringList{QStringLiteral("identify"), dir, QStringLiteral("--out"), fit,
+                            QStringLiteral("--validate"), vrun + QStringLiteral("/recording.csv"),
+                            QStringLiteral("--validate-scenario"), QStringLiteral("paper")} +
+                    validate_sets);
+    QVERIFY2(sim.code == 0, qPrintable(sim.err + sim.out));
+    qInfo("%s", qPrintable(sim.out));
+    const QJsonObject p =
+        read_json(fit + QStringLiteral("/identified.json")).value(QStringLiteral("parameters")).toObject();
+    const auto value = [&p](const char* key) {
+      return p.value(QLatin1String(key)).toObject().value(QStringLiteral("value")).toDouble(std::nan(""));
+    };
+    const auto rel = [](double got, double truth) { return std::abs(got / truth - 1.0); };
+    const double Rs = value("plant.R_s_Ohm"), Rr = value("plant.R_r_Ohm"), Lm = value("plant.L_m_H"),
+                 J = value("plant.J_kg_m2");
+    qInfo("recovered: Rs %+.2f %%, Rr %+.2f %%, Lm %+.2f %%, J %+.2f %%", 100 * (Rs / kRs - 1),
+          100 * (Rr / kRr - 1), 100 * (Lm / kLm - 1), 100 * (J / kJ - 1));
+    QVERIFY2(rel(Rs, kRs) < 0.03, qPrintable(QStringLiteral("Rs %1").arg(Rs)));
+    QVERIFY2(rel(Rr, kRr) < 0.03, qPrintable(QStringLiteral("Rr %1").arg(Rr)));
+    QVERIFY2(rel(Lm, kLm) < 0.05, qPrintable(QStringLiteral("Lm %1").arg(Lm)));
+    QVERIFY2(rel(J, kJ) < 0.03, qPrintable(QStringLiteral("J %1").arg(J)));
+    // Before and after: the identified plant predicts the run far better, down to near the noise floor
+    // (the RMS between two realisations of the sensors' noise in closed loop).
+    const QJsonArray runs =
+        read_json(fit + QStringLiteral("/validation.json")).value(QStringLiteral("runs")).toArray();
+    QCOMPARE(runs.size(), 1);
+    const QJsonObject channels = runs[0].toObject().value(QStringLiteral("channels")).toObject();
+    for (const char* c : {"theta_err", "i_qse"}) {
+      const QJsonObject ch = channels.value(QLatin1String(c)).toObject();
+      const double before = ch.value(QStringLiteral("rms_before")).toDouble(),
+                   after = ch.value(QStringLiteral("rms_after")).toDouble(),
+                   floor = ch.value(QStringLiteral("noise_floor")).toDouble();
+      QVERIFY2(after < 0.2 * before && after < 3 * floor, qPrintable(QStringLiteral("%1: %2 -> %3 (floor %4)")
+                                                                         .arg(QLatin1String(c))
+                                                                         .arg(before)
+                                                                         .arg(after)
+                                                                         .arg(floor)));
+    }
+  }
+
   // The no_load test asks for 60 rad/s; a target limited to 30 rad/s trips (overspeed): the sequence
   // stops there with the fault named, the coast test is not run, and the recordings are kept.
   void aFaultStopsTheSequenceKeepingTheRecordings() {
