@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "io/csv.h"
+#include "model/inverter.h"
 #include "model/param_table.h"
 
 namespace smc::identify {
@@ -488,6 +489,24 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
     else if (!bound(F, [](FittedParam& p, double v) { p.crlb_relative = v; }) ||
              !bound(Fc, [](FittedParam& p, double v) { p.crlb_correlated_relative = v; }))
       out.crlb_note = "no information bound: the measured channels do not determine every parameter";
+  }
+
+  // Recordings whose drive sat at its voltage limit: the current loops' conditional anti-windup
+  // switches there, so the replay jumps for any change of a parameter and the fit has no derivative
+  // (e.g. a no_load test whose speed loop acts on an unfiltered, quantised speed).
+  for (const auto& r : runs) {
+    if (!r.has[4] || !r.has[5]) continue;
+    const double limit = model::linear_limit_V(model::Modulation::space_vector, r.scenario.inverter.V_dc_V);
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < r.rows(); ++i)
+      if (std::hypot(r.measured[4][i], r.measured[5][i]) >= 0.995 * limit) ++at;
+    if (r.rows() > 0 && at * 50 > r.rows())
+      out.notes.push_back(
+          r.name + ": the drive's voltage is at its limit on " +
+          io::format_number(100.0 * static_cast<double>(at) / static_cast<double>(r.rows()), 2) +
+          " % of the rows, where the current loops' anti-windup switches and the replay has no "
+          "derivative: the fit may be off (filter the measured speed, sensors.speed_filter_Hz, or "
+          "lower the speed loop's gains)");
   }
 
   // What was tied or held.

@@ -304,6 +304,23 @@ class TestIdentify : public QObject {
     QVERIFY2(rel_err(p.R_r_Ohm, truth.R_r_Ohm) < 0.03, qPrintable(QString::number(p.R_r_Ohm)));
     QVERIFY2(rel_err(p.L_m_H, truth.L_m_H) < 0.05, qPrintable(QString::number(p.L_m_H)));
     QVERIFY2(rel_err(p.J_kg_m2, truth.J_kg_m2) < 0.03, qPrintable(QString::number(p.J_kg_m2)));
+    const auto limit_note = [](const identify::IdentifyResult& x) {
+      return std::any_of(x.notes.begin(), x.notes.end(),
+                         [](const std::string& n) { return n.find("at its limit") != std::string::npos; });
+    };
+    QVERIFY(!limit_note(res));
+    // Unfiltered, the no_load test's voltage sits at the limit: the fit says so.
+    base.sensors.speed_filter_Hz = 0;
+    const model::Scenario told = identify::ident_test_scenario(base, control::IdentTest::no_load);
+    model::Scenario machine = told;
+    machine.plant = truth;
+    const std::vector<identify::RecordedRun> chatter{
+        identify::recorded_run_from_samples(told.name, told, simulate(identify::on_machine(told, machine)))};
+    o.fit = {"J_kg_m2"};
+    o.max_iterations = 2;
+    const auto rc = identify::identify_plant(chatter, model::PlantParams{}, o);
+    QVERIFY(std::holds_alternative<identify::IdentifyResult>(rc));
+    QVERIFY(limit_note(std::get<identify::IdentifyResult>(rc)));
   }
 
   // With a quantised encoder the no_load test's speed loop acts on a speed that steps 3.8 rad/s a
