@@ -3,7 +3,9 @@
 // identify` runs the four tests on it over TCP and records each, and `smc-sim identify DIR` fits the
 // folder from the paper's values: Rs and Rr within 3 %, Lm within 5 % (J is printed); `smc-link
 // upload-estimates` writes the fit's drive estimates with read-back (section 3). And a test that
-// faults (overspeed in no_load) stops the sequence with its reason, keeping what was recorded.
+// faults (overspeed in no_load) stops the sequence with its reason, keeping what was recorded. The
+// same through the target's switching inverter with quantised, noisy sensors (section 5), with the
+// before/after validation on a run of that machine.
 // Commissioning over the link: `smc-link commission` on a target with two installation faults.
 #include <QFile>
 #include <QJsonArray>
