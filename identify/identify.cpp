@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "io/csv.h"
+#include "model/inverter.h"
 #include "model/param_table.h"
 
 namespace smc::identify {
@@ -134,6 +135,51 @@ struct RunCost {
   }
 };
 
+// The start's refinement: the keys `subset` of `fits` (the others held at x) fitted on the runs
+// `use` accepts and the channels `channels` (pass-1 weights), x updated when the solve is usable.
+// Returns the iterations taken.
+template <class Use>
+int fit_subset(const std::vector<RecordedRun>& runs, const std::vector<Fit>& fits,
+               const model::PlantParams& start,
+               const std::vector<std::array<double, kFitChannelCount>>& inv_scale,
+               const std::vector<std::size_t>& subset, Use use, std::array<bool, kFitChannelCount> channels,
+               const ceres::Solver::Options& so, std::vector<double>& x) {
+  std::vector<Fit> sub;
+  std::vector<double> xs;
+  for (const std::size_t k : subset) {
+    sub.push_back(fits[k]);
+    xs.push_back(x[k]);
+  }
+  const model::PlantParams held = apply(start, fits, x.data());
+  std::vector<std::array<double, kFitChannelCount>> scale(runs.size());
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 1e-6;
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    if (!use(runs[j])) continue;
+    for (std::size_t c = 0; c < kFitChannelCount; ++c) scale[j][c] = channels[c] ? inv_scale[j][c] : 0.0;
+    const RunCost rc{&runs[j], &sub, &held, &scale[j]};
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<RunCost, ceres::FORWARD>(
+        new RunCost(rc), ceres::TAKE_OWNERSHIP, nd);
+    cost->AddParameterBlock(static_cast<int>(xs.size()));
+    cost->SetNumResiduals(static_cast<int>(rc.residual_count()));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), xs.data());
+  }
+  if (problem.NumResidualBlocks() == 0) return 0;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    problem.SetParameterLowerBound(xs.data(), static_cast<int>(k), sub[k].lower);
+    problem.SetParameterUpperBound(xs.data(), static_cast<int>(k), sub[k].upper);
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (summary.IsSolutionUsable())
+    for (std::size_t k = 0; k < subset.size(); ++k) x[subset[k]] = xs[k];
+  return static_cast<int>(summary.iterations.size());
+}
+
 // Rs from a dc test (control/ident_sequence.h): the difference of the mean d voltage over the last
 // quarter of each level divided by that of the mean d current (a constant drop, e.g. the inverter's
 // dead time, cancels; at rest the flux is settled there). 0 when `r` is no dc test or lacks them.
@@ -238,6 +284,51 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
 
   std::vector<double> x(n);
   for (std::size_t k = 0; k < n; ++k) x[k] = fits[k].initial / fits[k].scale;
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-10;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  ProgressCallback progress(options.progress);
+  if (options.progress) so.callbacks.push_back(&progress);
+  ceres::Solver::Summary summary;
+  // Pass 0, staged starts: the keys that runs of one kind determine, fitted on those runs alone
+  // with the other keys held, before the full fit (see fit_subset()).
+  std::vector<std::size_t> mech, elec;
+  for (std::size_t k = 0; k < n; ++k) (mechanical(fits[k].row->spec.key) ? mech : elec).push_back(k);
+  // At rest: a standstill test (whose shaft a noisy current sensor may still jog by a count, so
+  // that the encoder's speed reads steps), or a run whose speed never left zero.
+  const auto at_rest = [](const RecordedRun& r) {
+    const auto t = control::ident_test(r.scenario.ident);
+    return t == control::IdentTest::dc || t == control::IdentTest::ac || r.max_abs_omega() < 0.05;
+  };
+  const bool some_turn = std::any_of(runs.begin(), runs.end(), [&](const auto& r) { return !at_rest(r); });
+  const bool some_rest = std::any_of(runs.begin(), runs.end(), at_rest);
+  progress.pass = 0;
+  // 0a: with tests at rest (dc, ac) among rotating ones, the electrical keys from those first: at
+  // rest they see no mechanics, and the rotating tests' torque (so J) needs them right.
+  if (!elec.empty() && some_rest && some_turn) {
+    out.iterations +=
+        fit_subset(runs, fits, start, inv_scale, elec, at_rest, {true, true, true, true, true, true}, so, x);
+    if (progress.cancelled) return Result{kFitCancelled};
+  }
+  // 0b: the mechanical keys alone, on the angle and speed of the runs that turn. The replay
+  // integrates the recorded torque command open loop, so a wrong J or friction makes its angle
+  // drift (18 rad after 1 s from half the inertia); behind a dead-time inverter the currents and
+  // voltages then carry the drop's sixth-harmonic pattern locked to the wrong angle: residuals whose
+  // derivative is large but uncorrelated with them, which swamp the normal equations and stall the
+  // fit (J 0.055 for 0.12). Angle and speed depend smoothly on J and friction; once they agree, the
+  // full fit starts within the electrical channels' basin.
+  if (!mech.empty()) {
+    out.iterations += fit_subset(
+        runs, fits, start, inv_scale, mech, [&](const auto& r) { return !at_rest(r); },
+        {true, true, false, false, false, false}, so, x);
+    if (progress.cancelled) return Result{kFitCancelled};
+  }
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
@@ -255,21 +346,10 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
     problem.SetParameterLowerBound(x.data(), static_cast<int>(k), fits[k].lower);
     problem.SetParameterUpperBound(x.data(), static_cast<int>(k), fits[k].upper);
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.parameter_tolerance = 1e-10;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
-  ProgressCallback progress(options.progress);
-  if (options.progress) so.callbacks.push_back(&progress);
-  ceres::Solver::Summary summary;
+  progress.pass = 1;
   ceres::Solve(so, &problem, &summary);
   if (progress.cancelled) return Result{kFitCancelled};
-  out.iterations = static_cast<int>(summary.iterations.size());
+  out.iterations += static_cast<int>(summary.iterations.size());
   if (options.reweight) {
     // Pass 2: each channel weighted by its own residual at pass 1's solution.
     for (std::size_t j = 0; j < runs.size(); ++j) {
@@ -409,6 +489,24 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
     else if (!bound(F, [](FittedParam& p, double v) { p.crlb_relative = v; }) ||
              !bound(Fc, [](FittedParam& p, double v) { p.crlb_correlated_relative = v; }))
       out.crlb_note = "no information bound: the measured channels do not determine every parameter";
+  }
+
+  // Recordings whose drive sat at its voltage limit: the current loops' conditional anti-windup
+  // switches there, so the replay jumps for any change of a parameter and the fit has no derivative
+  // (e.g. a no_load test whose speed loop acts on an unfiltered, quantised speed).
+  for (const auto& r : runs) {
+    if (!r.has[4] || !r.has[5]) continue;
+    const double limit = model::linear_limit_V(model::Modulation::space_vector, r.scenario.inverter.V_dc_V);
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < r.rows(); ++i)
+      if (std::hypot(r.measured[4][i], r.measured[5][i]) >= 0.995 * limit) ++at;
+    if (r.rows() > 0 && at * 50 > r.rows())
+      out.notes.push_back(
+          r.name + ": the drive's voltage is at its limit on " +
+          io::format_number(100.0 * static_cast<double>(at) / static_cast<double>(r.rows()), 2) +
+          " % of the rows, where the current loops' anti-windup switches and the replay has no "
+          "derivative: the fit may be off (filter the measured speed, sensors.speed_filter_Hz, or "
+          "lower the speed loop's gains)");
   }
 
   // What was tied or held.

@@ -50,6 +50,13 @@ model::PlantParams perturbed() {
   return p;
 }
 
+// The value of plant table key `key` ("plant.J_kg_m2") in `p`.
+double plant_value(const model::PlantParams& p, const std::string& key) {
+  for (const auto& row : model::plant_param_table())
+    if (key == std::string("plant.") + row.spec.key) return p.*row.field;
+  return std::nan("");
+}
+
 double rel_err(double a, double b) {
   return std::abs(a - b) / std::abs(b);
 }
@@ -214,6 +221,106 @@ class TestIdentify : public QObject {
       }
     }
     QVERIFY2(rs_err[0] > 0.2, qPrintable(QString::number(rs_err[0])));  // the average model cannot
+  }
+
+  // The mechanical tests on a machine with the pwm-average inverter, fitted with that model from half
+  // the inertia: the replay's angle drifts open loop, and the dead-time drop's pattern in the currents
+  // and voltages, locked to that wrong angle, stalled the fit (J 0.055 for 0.12, friction at its
+  // bounds) until a first pass fitted J and friction on angle and speed alone.
+  void mechanicalTestsConvergeThroughThePeriodAverage() {
+    model::Scenario base = model::paper_scenario();
+    base.inverter.mode = static_cast<double>(model::InverterMode::pwm_average);
+    base.ident.nl_speed2_rad_per_s = 40;
+    base.ident.nl_hold_s = 0.2;
+    base.ident.cd_accel_s = 0.2;
+    base.ident.cd_coast_s = 0.3;
+    model::PlantParams truth;
+    truth.J_kg_m2 = 0.12;
+    truth.F_c_N_m *= 1.5;
+    truth.F_v_N_m_s_per_rad *= 1.5;
+    std::vector<identify::RecordedRun> runs;
+    for (const auto test : {control::IdentTest::no_load, control::IdentTest::coast}) {
+      const model::Scenario told = identify::ident_test_scenario(base, test);
+      model::Scenario machine = told;
+      machine.plant = truth;
+      runs.push_back(identify::recorded_run_from_samples(told.name, told,
+                                                         simulate(identify::on_machine(told, machine))));
+    }
+    identify::IdentifyOptions o;
+    o.fit = {"J_kg_m2", "F_c_N_m", "F_v_N_m_s_per_rad"};
+    const auto r = identify::identify_plant(runs, model::PlantParams{}, o);
+    QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
+             std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
+    const auto& p = std::get<identify::IdentifyResult>(r).plant;
+    qInfo("pwm-average, from J = 0.06: J %.6g (0.12), Fc %.4g (%.4g), Fv %.4g (%.4g)", p.J_kg_m2, p.F_c_N_m,
+          truth.F_c_N_m, p.F_v_N_m_s_per_rad, truth.F_v_N_m_s_per_rad);
+    QVERIFY2(rel_err(p.J_kg_m2, truth.J_kg_m2) < 1e-3, qPrintable(QString::number(p.J_kg_m2)));
+    QVERIFY2(rel_err(p.F_c_N_m, truth.F_c_N_m) < 1e-2, qPrintable(QString::number(p.F_c_N_m)));
+    QVERIFY2(rel_err(p.F_v_N_m_s_per_rad, truth.F_v_N_m_s_per_rad) < 1e-2,
+             qPrintable(QString::number(p.F_v_N_m_s_per_rad)));
+  }
+
+  // The four tests on the perturbed machine behind the switching SVPWM inverter (2 us dead time) with
+  // quantised sensors (2048 lines, 12-bit ADC), fitted with the pwm-average model: the standstill
+  // tests give the electrical keys first, the rotating ones then J (before the staged start the fit
+  // ended in another minimum: J +7.8 %, Fc at 0, Lm +5 %).
+  void switchingQuantisedMachineThroughThePeriodAverage() {
+    model::Scenario base = model::paper_scenario();
+    base.inverter.mode = static_cast<double>(model::InverterMode::pwm_average);
+    base.sensors.encoder_lines = 2048;
+    base.sensors.adc_bits = 12;
+    // The speed the no_load test's loop acts on, filtered as a drive does: unfiltered, a count
+    // (3.8 rad/s at 5 kHz) swings i*_qse by 23 A from tick to tick, the voltage sits at its limit,
+    // and the current loops' conditional anti-windup makes the replay jump for any change of a
+    // parameter (no derivative; the fit then lands anywhere).
+    base.sensors.speed_filter_Hz = 100;
+    base.ident.ac_f1_Hz = 5;
+    base.ident.ac_f2_Hz = 20;
+    base.ident.ac_cycles = 2;
+    base.ident.nl_hold_s = 0.25;
+    const model::PlantParams truth = perturbed();
+    std::vector<identify::RecordedRun> runs;
+    for (const auto test : {control::IdentTest::dc, control::IdentTest::ac, control::IdentTest::no_load,
+                            control::IdentTest::coast}) {
+      const model::Scenario told = identify::ident_test_scenario(base, test);
+      model::Scenario machine = told;
+      machine.plant = truth;
+      machine.inverter.mode = static_cast<double>(model::InverterMode::pwm);
+      runs.push_back(identify::recorded_run_from_samples(told.name, told,
+                                                         simulate(identify::on_machine(told, machine))));
+    }
+    identify::IdentifyOptions o;
+    o.fit = {"R_s_Ohm", "L_ls_H", "L_m_H", "R_r_Ohm", "J_kg_m2", "F_c_N_m", "F_v_N_m_s_per_rad"};
+    const auto r = identify::identify_plant(runs, model::PlantParams{}, o);
+    QVERIFY2(std::holds_alternative<identify::IdentifyResult>(r),
+             std::holds_alternative<std::string>(r) ? std::get<std::string>(r).c_str() : "");
+    const auto& res = std::get<identify::IdentifyResult>(r);
+    const auto& p = res.plant;
+    for (const auto& f : res.params)
+      qInfo("%-26s %+8.3f %%  bound %.3g %% (correlated %.3g %%)", f.key.c_str(),
+            100 * (f.value / plant_value(truth, f.key) - 1), 100 * f.crlb_relative,
+            100 * f.crlb_correlated_relative);
+    QVERIFY2(rel_err(p.R_s_Ohm, truth.R_s_Ohm) < 0.03, qPrintable(QString::number(p.R_s_Ohm)));
+    QVERIFY2(rel_err(p.R_r_Ohm, truth.R_r_Ohm) < 0.03, qPrintable(QString::number(p.R_r_Ohm)));
+    QVERIFY2(rel_err(p.L_m_H, truth.L_m_H) < 0.05, qPrintable(QString::number(p.L_m_H)));
+    QVERIFY2(rel_err(p.J_kg_m2, truth.J_kg_m2) < 0.03, qPrintable(QString::number(p.J_kg_m2)));
+    const auto limit_note = [](const identify::IdentifyResult& x) {
+      return std::any_of(x.notes.begin(), x.notes.end(),
+                         [](const std::string& n) { return n.find("at its limit") != std::string::npos; });
+    };
+    QVERIFY(!limit_note(res));
+    // Unfiltered, the no_load test's voltage sits at the limit: the fit says so.
+    base.sensors.speed_filter_Hz = 0;
+    const model::Scenario told = identify::ident_test_scenario(base, control::IdentTest::no_load);
+    model::Scenario machine = told;
+    machine.plant = truth;
+    const std::vector<identify::RecordedRun> chatter{
+        identify::recorded_run_from_samples(told.name, told, simulate(identify::on_machine(told, machine)))};
+    o.fit = {"J_kg_m2"};
+    o.max_iterations = 2;
+    const auto rc = identify::identify_plant(chatter, model::PlantParams{}, o);
+    QVERIFY(std::holds_alternative<identify::IdentifyResult>(rc));
+    QVERIFY(limit_note(std::get<identify::IdentifyResult>(rc)));
   }
 
   // With a quantised encoder the no_load test's speed loop acts on a speed that steps 3.8 rad/s a
