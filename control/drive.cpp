@@ -60,6 +60,9 @@ void Drive::configure(const DriveConfig& config) noexcept {
   phase_sign_ =
       param_enum(cfg_.drive.phase_order, PhaseOrder::abc) == PhaseOrder::acb ? real_t(-1) : real_t(1);
   enc_sign_ = cfg_.drive.encoder_direction < real_t(0) ? real_t(-1) : real_t(1);
+  // x - (+0) and x * 1 are x exactly (x - (-0) is not for x = -0: a -0 offset is not plain).
+  plain_ = !ident_ && off_d_A_ == real_t(0) && !std::signbit(off_d_A_) && off_q_A_ == real_t(0) &&
+           !std::signbit(off_q_A_) && phase_sign_ == real_t(1) && enc_sign_ == real_t(1);
   ident_done_ = false;
   ident_state_ = IdentState{};
   excite_ = excite_signal(cfg_.excite) != ExciteSignal::off;

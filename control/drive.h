@@ -198,8 +198,14 @@ class Drive {
   /// The next tick() is a position tick (it reads theta_rad and omega_rad_per_s).
   bool position_tick_due() const noexcept { return pos_phase_ == 0; }
 
-  /// One current-loop tick (see the schedule above).
+  /// One current-loop tick (see the schedule above). kPlain: the caller has checked plain(), so the
+  /// installation's corrections (identities then) are left out; the same numbers, fewer instructions.
+  template <bool kPlain = false>
   void tick(const DriveSensors& in) noexcept;
+  /// The installation is the ideal one (no offset compensation, phase order abc, encoder direction
+  /// +1) and no commissioning or identification test runs: tick<true>() may be used (decided once
+  /// in configure(), so the simulation's tick does not pay for the corrections it would not apply).
+  bool plain() const noexcept { return plain_; }
 
   // --- The last tick's results (the telemetry).
   /// v*_dqs of the last tick (before the first: the prefluxing voltage; after a trip: zero). With a
@@ -261,6 +267,7 @@ class Drive {
     real_t theta_rad;
     real_t omega_rad_per_s;
   };
+  template <bool kPlain>
   void position_tick(const DriveSensors& in) noexcept;
   void check_position_limits(const DriveSensors& in) noexcept;
   void clamp_voltage() noexcept;
@@ -306,16 +313,19 @@ class Drive {
   real_t off_d_A_ = 0, off_q_A_ = 0;  ///< offset compensation in the stationary frame
   real_t phase_sign_ = 1;             ///< -1: phase order acb (b and c swapped)
   real_t enc_sign_ = 1;               ///< encoder_direction
+  bool plain_ = true;                 ///< see plain()
   bool excite_ = false;               ///< an excitation is configured
   ExciteState excite_state_{};
   real_t excite_A_ = 0;
 };
 
 // Inline: the simulation calls these 10 000 times per simulated second and inlines them into its tick.
+template <bool kPlain>
 inline void Drive::position_tick(const DriveSensors& in) noexcept {
   const real_t scale = supervisor_.on_position_tick(gains_);
   // Measurement delay: a short FIFO of position samples (a delay of 0 uses the sample at once).
-  const Measured now{in.theta_rad * enc_sign_, in.omega_rad_per_s * enc_sign_};
+  const Measured now = kPlain ? Measured{in.theta_rad, in.omega_rad_per_s}
+                              : Measured{in.theta_rad * enc_sign_, in.omega_rad_per_s * enc_sign_};
   if (cfg_.measurement_delay_ticks == 0) {
     meas_ = now;
   } else {
@@ -327,10 +337,10 @@ inline void Drive::position_tick(const DriveSensors& in) noexcept {
   const auto t = [this] { return position_tick_time_s(cfg_.t_start_s, pos_ticks_, n_pos_, Tc_s_); };
   ref_ = pos_ticks_ < cfg_.reference_sample_count ? cfg_.reference_samples[pos_ticks_]
                                                   : reference_at(cfg_.reference, cfg_.table, t());
-  vc_omega_rad_per_s_ = meas_.omega_rad_per_s;
+  if constexpr (!kPlain) vc_omega_rad_per_s_ = meas_.omega_rad_per_s;  // plain: tick() reads meas_
   const PositionControllerIn pin{ref_.theta_rad, ref_.omega_rad_per_s, meas_.theta_rad,
                                  meas_.omega_rad_per_s};
-  if (ident_) {
+  if (!kPlain && ident_) {
     ident_position_tick();
     // A replay of a test's recording: the schedule gives i*_dse (and the end), the recording the
     // i*_qse that the drive applied (the no_load speed loop acted on the measured, quantised speed).
@@ -374,6 +384,7 @@ inline void Drive::clamp_voltage() noexcept {
   }
 }
 
+template <bool kPlain>
 inline void Drive::tick(const DriveSensors& in) noexcept {
   if (limits_on_) {
     if (trip_ == DriveTrip::none &&
@@ -395,8 +406,16 @@ inline void Drive::tick(const DriveSensors& in) noexcept {
       if (++pos_phase_ == n_pos_) pos_phase_ = 0;
       return;
     }
-    position_tick(in);
+    position_tick<kPlain>(in);
     ++pos_ticks_;
+  }
+  if constexpr (kPlain) {  // the corrections below with their identities: x - 0, x * 1, no PWM off
+    const VectorControlIn vin{in.i_ds_A,    in.i_qs_A,           meas_.omega_rad_per_s,
+                              i_dse_cmd_A_, pc_out_.i_qse_ref_A, in.v_dc_V};
+    vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
+    if (limits_on_) clamp_voltage();
+    if (++pos_phase_ == n_pos_) pos_phase_ = 0;
+    return;
   }
   const VectorControlIn vin{in.i_ds_A - off_d_A_, (in.i_qs_A - off_q_A_) * phase_sign_,
                             vc_omega_rad_per_s_,  i_dse_cmd_A_,

@@ -117,6 +117,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
     dc.reference_sample_count = static_cast<std::uint32_t>(reference_->samples.size());
   }
   drive_.configure(dc);
+  plain_ = drive_.plain() && enc_scale_ == 1.0 && wiring_sign_ == 1.0;
   if (dc.prefluxed) {
     // At rest with the rotor flux built up along theta_e = 0: i_s = i*_dse, i_r = 0, i_m = i_s is an
     // exact steady state of eq. 1 at zero speed (the drive holds the matching resistive drop).
@@ -129,6 +130,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   }
 }
 
+template <bool kPlain>
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
   if (average_inverter_ || pwm_average_inverter_) {
@@ -136,7 +138,7 @@ void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N
       const auto avg = average_inverter_within(v_cmd, v_limit_V_);
       inverter_saturated_ = avg.saturated;
       u.v_ds_V = avg.v_V.d;
-      u.v_qs_V = wiring_sign_ * avg.v_V.q;
+      u.v_qs_V = kPlain ? avg.v_V.q : wiring_sign_ * avg.v_V.q;
     } else {
       // The inverter's output currents: the motor's with its b and c swapped when wired acb.
       const auto i_abc =
@@ -191,7 +193,7 @@ ClosedLoop::DriveView ClosedLoop::drive_view() const {
 // inlined here, so no call in the middle of the tick spills its live values (fewer instructions).
 // kRemote (processor-in-the-loop) is a template argument so the usual path pays nothing for it.
 // Sink: SampleSink (whole samples) or MetricsSink (final: only the fields it reads, no Sample built).
-template <bool kRemote, class Sink>
+template <bool kRemote, bool kPlain, class Sink>
 [[gnu::flatten]] void ClosedLoop::tick(Sink& sink) {
   constexpr bool kMetrics = std::is_same_v<Sink, MetricsSink>;
   // The state at t: every step below but 4 reads it. With the one-tick computation delay the
@@ -211,17 +213,17 @@ template <bool kRemote, class Sink>
           : 0.0;
   // 3. Computation delay: with one tick, apply last tick's command and keep this one for the next.
   const bool delayed = delay_ticks_ != 0;
-  if (delayed) advance_plant(command_V<kRemote>(), T_load, fr.total_N_m());  // 4.
+  if (delayed) advance_plant<kPlain>(command_V<kRemote>(), T_load, fr.total_N_m());  // 4.
 
   // 1. Sensors: the encoder on the drive's position ticks, the current sensors every tick.
   if (drive_.position_tick_due())
     enc_ = ideal_encoder_ ? EncoderSample{x0.theta_r_rad, x0.omega_r_rad_per_s}
                           : encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
-  if (enc_scale_ != 1.0 && drive_.position_tick_due()) [[unlikely]] {
+  if (!kPlain && enc_scale_ != 1.0 && drive_.position_tick_due()) [[unlikely]] {
     enc_.theta_meas_rad *= enc_scale_;
     enc_.omega_meas_rad_per_s *= enc_scale_;
   }
-  control::DQ<double> i_meas{x0.i.i_ds_A, wiring_sign_ * x0.i.i_qs_A};
+  control::DQ<double> i_meas{x0.i.i_ds_A, kPlain ? x0.i.i_qs_A : wiring_sign_ * x0.i.i_qs_A};
   if (!ideal_current_sensors_) {
     const auto abc = control::inverse_clarke(i_meas);
     i_meas = control::clarke(
@@ -235,7 +237,7 @@ template <bool kRemote, class Sink>
   const control::DriveSensors readings{
       static_cast<real_t>(i_meas.d), static_cast<real_t>(i_meas.q), static_cast<real_t>(enc_.theta_meas_rad),
       static_cast<real_t>(enc_.omega_meas_rad_per_s), static_cast<real_t>(sc_.inverter.V_dc_V)};
-  drive_.tick(readings);
+  drive_.tick<kPlain>(readings);
   if constexpr (kRemote) {
     std::string why;
     if (!remote_->step(readings, remote_out_, why)) {
@@ -244,7 +246,7 @@ template <bool kRemote, class Sink>
       done_ = true;
     }
   }
-  if (!delayed) advance_plant(command_V<kRemote>(), T_load, fr.total_N_m());  // 4. without the delay
+  if (!delayed) advance_plant<kPlain>(command_V<kRemote>(), T_load, fr.total_N_m());  // 4. without the delay
 
   // 5. The sample describes the instant t (before the plant moved on).
   if (sample_now) {
@@ -367,10 +369,10 @@ std::uint32_t ClosedLoop::sample_flags(const DriveView& dv, bool inverter_satura
 }
 
 // flatten: the tick is inlined into the loop too (no call, spill and reload of its live values per tick).
-template <bool kRemote, class Sink>
+template <bool kRemote, bool kPlain, class Sink>
 [[gnu::flatten]] bool ClosedLoop::run_ticks(long end, Sink& sink) {
   while (tick_ < end) {
-    tick<kRemote>(sink);
+    tick<kRemote, kPlain>(sink);
     if constexpr (kRemote)
       if (done_) return false;
     // Checked before every position tick (samples are built only there): nothing non-finite reaches
@@ -401,7 +403,9 @@ template <class Sink>
 bool ClosedLoop::advance_with(long n, Sink& sink) {
   if (done_) return false;
   const long end = tick_ + std::min(n * n_pos_, ticks_total_ - tick_);
-  const bool going = remote_ ? run_ticks<true>(end, sink) : run_ticks<false>(end, sink);
+  const bool going = remote_  ? run_ticks<true, false>(end, sink)
+                     : plain_ ? run_ticks<false, true>(end, sink)
+                              : run_ticks<false, false>(end, sink);
   if (!going) done_ = true;
   outcome_.t_end_s = time_s();
   outcome_.position_ticks = tick_ / n_pos_;

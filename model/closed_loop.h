@@ -125,10 +125,11 @@ class ClosedLoop {
   bool advance_with(long n, Sink& sink);
   template <class Sink>
   RunOutcome run_with(Sink& sink, const std::atomic<bool>* stop);
-  template <bool kRemote, class Sink>
+  /// kPlain (plain_): the installation's corrections are identities and are left out.
+  template <bool kRemote, bool kPlain, class Sink>
   void tick(Sink& sink);
   /// Ticks up to `end`; false when a divergence, a trip or a remote failure ended the run.
-  template <bool kRemote, class Sink>
+  template <bool kRemote, bool kPlain, class Sink>
   bool run_ticks(long end, Sink& sink);
   /// What the samples report of the drive this tick (the local drive's, or the remote's).
   struct DriveView {
@@ -144,6 +145,7 @@ class ClosedLoop {
     return {static_cast<double>(drive_.command().d), static_cast<double>(drive_.command().q)};
   }
   /// T_fric_N_m: friction at the current speed (used by the exact stepper).
+  template <bool kPlain>
   void advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m);
   void emit_sample(SampleSink& sink, double t, const PlantState<double>& x, const FrictionTerms<double>& fr,
                    const DriveView& dv, bool inverter_saturated);
@@ -179,6 +181,9 @@ class ClosedLoop {
   bool ideal_encoder_ = true;
   double enc_scale_ = 1.0;    ///< the drive's reading of the encoder (sensors::encoder_reading_scale)
   double wiring_sign_ = 1.0;  ///< -1: the motor's phases b and c swapped on the inverter (acb)
+  /// The ideal installation (encoder read as it counts, phases abc) and a plain drive
+  /// (control::Drive::plain()): the tick without the corrections, decided once per run.
+  bool plain_ = false;
   long delay_ticks_ = 1;
   bool load_active_ = false;           ///< load_has_torque(): else T_load is 0 without the call
   bool average_inverter_ = true;       ///< inverter_mode() is average (decoded once: not per tick)
