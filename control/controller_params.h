@@ -189,7 +189,9 @@ bool controller_uses_gain(ControllerKind kind, const char* key) noexcept;
 
 /// hosm_form as the enum (eq7 for any value but 1).
 constexpr HosmForm hosm_form(const ControllerGains& g) noexcept {
-  return param_enum(g.hosm_form, HosmForm::eq7);
+  // param_enum(g.hosm_form, HosmForm::eq7) of a two-value enum, in one comparison (the law reads it
+  // on every position tick).
+  return g.hosm_form == real_t(1) ? HosmForm::eq12 : HosmForm::eq7;
 }
 
 }  // namespace smc::control

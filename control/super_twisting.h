@@ -11,6 +11,9 @@
 // the caller scales i*_qse = u_max*u. u is continuous in time (u1 is an integral, u2 is continuous
 // in s), which is why the law does not chatter.
 #include <cmath>
+#include <type_traits>
+
+#include "control/fast_exp.h"
 
 #include "control/scalar.h"
 #include "control/sliding_surface.h"
@@ -31,8 +34,15 @@ inline real_t super_twisting_step(const SuperTwistingGains& g, real_t& u1, real_
   const real_t abs_s = std::abs(s_rad_per_s);
   // Beyond s0 the proportional term stops growing (eq. 7); s0 = inf keeps |s|^rho everywhere.
   const real_t mag = abs_s > g.s0_rad_per_s ? g.s0_rad_per_s : abs_s;
-  // rho = 0.5 is the paper's value and the bound of eq. 8: sqrt is exact there and far cheaper.
-  const real_t root = g.rho == real_t(0.5) ? std::sqrt(mag) : std::pow(mag, g.rho);
+  // rho = 0.5 is the paper's value and the bound of eq. 8: sqrt is exact there and far cheaper. In
+  // double, other rho as exp(rho log|s|) without pow's call (control/fast_exp.h; rho = 1: |s|).
+  real_t root;
+  if (g.rho == real_t(0.5))
+    root = std::sqrt(mag);
+  else if constexpr (std::is_same_v<real_t, double>)
+    root = g.rho == real_t(1) ? mag : pow_positive(mag, g.rho);
+  else
+    root = std::pow(mag, g.rho);
   const real_t u2 = -g.lambda * root * sgn(s_rad_per_s);
   const real_t u = u1 + u2;
   // The |u| > 1 clause lets u1 decay towards the admissible range instead of winding up.

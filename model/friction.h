@@ -6,6 +6,9 @@
 //
 // Options (judgement calls 2, 3): literal windage Fw w^2; Stribeck exp(-(w/Fst)^2).
 #include <cmath>
+#include <type_traits>
+
+#include "control/fast_exp.h"
 
 #include "model/plant_params.h"
 
@@ -51,7 +54,13 @@ FrictionTerms<T> friction_terms(const FrictionCoefficients<T>& k, T w) {
   f.viscous_N_m = k.F_v * w;
   f.windage_N_m = k.F_w * w * (k.windage_literal ? w : std::abs(w));
   f.coulomb_N_m = k.F_c * sg;
-  const T decay = k.stribeck_alt ? std::exp(-(w / k.F_st) * (w / k.F_st)) : std::exp(-k.F_st * w * w);
+  const T x = k.stribeck_alt ? -(w / k.F_st) * (w / k.F_st) : -k.F_st * w * w;
+  // In double without the libm call (control/fast_exp.h, within 1 ulp of it): evaluated every tick.
+  T decay;
+  if constexpr (std::is_same_v<T, double>)
+    decay = control::exp_inline(x);
+  else
+    decay = std::exp(x);
   f.stribeck_N_m = k.F_s * decay * sg;
   return f;
 }

@@ -5,3 +5,4 @@ smc_add_test(test_super_twisting SOURCES test_super_twisting.cpp LIBS smc_contro
 smc_add_test(test_control_no_alloc SOURCES test_control_no_alloc.cpp LIBS smc_control)
 smc_add_test(test_drive SOURCES test_drive.cpp LIBS smc_control)
 smc_add_test(test_drive_limits SOURCES test_drive_limits.cpp LIBS smc_control)
+smc_add_test(test_fast_exp SOURCES test_fast_exp.cpp LIBS smc_control)
