@@ -61,6 +61,22 @@ class TestFastExp : public QObject {
     QCOMPARE(exp_inline(710.0), std::exp(710.0));    // overflow
   }
 
+  void logWithinTwoToTheMinus52AbsoluteOfLibm() {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> lg(-300.0, 300.0), near1(0.5, 2.0);
+    double worst = 0.0;
+    for (int i = 0; i < 300000; ++i) {
+      const double x = i % 2 ? std::pow(10.0, lg(rng)) : near1(rng);
+      const double l = std::log(x);
+      // Absolute near log x = 0, else relative (a few ulp of log x).
+      worst = std::max(worst, std::abs(log_inline(x) - l) / std::max(1.0, std::abs(l)));
+    }
+    QVERIFY2(worst < 4 * 0x1p-52, qPrintable(QString("worst %1").arg(worst)));
+    QCOMPARE(log_inline(0.0), -std::numeric_limits<double>::infinity());
+    QVERIFY(std::isnan(log_inline(-1.0)));
+    QCOMPARE(log_inline(1e-310), std::log(1e-310));  // subnormal: libm's
+  }
+
   void powPositiveAgreesWithPow() {
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> lg(-12.0, 4.0), y(0.05, 1.0);
