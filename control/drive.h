@@ -412,7 +412,7 @@ inline void Drive::tick(const DriveSensors& in) noexcept {
   if constexpr (kPlain) {  // the corrections below with their identities: x - 0, x * 1, no PWM off
     const VectorControlIn vin{in.i_ds_A,    in.i_qs_A,           meas_.omega_rad_per_s,
                               i_dse_cmd_A_, pc_out_.i_qse_ref_A, in.v_dc_V};
-    vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
+    vector_control_step(cl_, vc_state_, vin, Tc_s_, vout_);
     if (limits_on_) clamp_voltage();
     if (++pos_phase_ == n_pos_) pos_phase_ = 0;
     return;
@@ -420,7 +420,7 @@ inline void Drive::tick(const DriveSensors& in) noexcept {
   const VectorControlIn vin{in.i_ds_A - off_d_A_, (in.i_qs_A - off_q_A_) * phase_sign_,
                             vc_omega_rad_per_s_,  i_dse_cmd_A_,
                             pc_out_.i_qse_ref_A,  in.v_dc_V};
-  vector_control_step(cl_, cfg_.drive, vc_state_, vin, Tc_s_, vout_);
+  vector_control_step(cl_, vc_state_, vin, Tc_s_, vout_);
   vout_.v_qs_ref_V *= phase_sign_;
   if (pwm_off_) [[unlikely]] {
     vout_.v_ds_ref_V = vout_.v_qs_ref_V = vout_.v_dse_V = vout_.v_qse_V = real_t(0);

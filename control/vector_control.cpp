@@ -19,6 +19,8 @@ CurrentLoopGains derive_current_loop(const DriveParams& p) noexcept {
   g.Lm2_over_Lr_H = p.est_L_m_H * k;
   g.slip_gain_per_s = p.est_R_r_Ohm / Lr;
   g.pole_pairs = p.est_pole_pairs;
+  g.decoupling = p.decoupling != real_t(0);
+  g.delay_compensation = p.delay_compensation != real_t(0);
   return g;
 }
 

@@ -26,6 +26,8 @@ struct CurrentLoopGains {
   real_t Lm2_over_Lr_H;
   real_t slip_gain_per_s;  ///< Rr^/Lr^
   real_t pole_pairs;
+  bool decoupling;          ///< DriveParams::decoupling != 0 (decoded once, not per tick)
+  bool delay_compensation;  ///< DriveParams::delay_compensation != 0
 };
 
 /// Gains tuned for the bandwidth from the controller's machine estimates.
@@ -80,8 +82,8 @@ inline void cos_sin(real_t a, real_t& ca, real_t& sa) noexcept {
 
 /// One tick, written into `out` (a caller that keeps the result in its own state avoids a copy).
 /// Inline: the simulation calls it 10 000 times per simulated second and inlines it into its tick.
-inline void vector_control_step(const CurrentLoopGains& g, const DriveParams& p, VectorControlState& s,
-                                const VectorControlIn& in, real_t dt_s, VectorControlOut& out) noexcept {
+inline void vector_control_step(const CurrentLoopGains& g, VectorControlState& s, const VectorControlIn& in,
+                                real_t dt_s, VectorControlOut& out) noexcept {
   using namespace vector_control_detail;
   // Every field of out is set below; in is read before the first write (they never alias anyway).
   const real_t i_d_ref = in.i_dse_ref_A;
@@ -104,7 +106,7 @@ inline void vector_control_step(const CurrentLoopGains& g, const DriveParams& p,
   const real_t int_q = s.int_q_V + g.Ki_V_per_A_s * e_q * dt_s;
   real_t v_d = g.Kp_V_per_A * e_d + int_d;
   real_t v_q = g.Kp_V_per_A * e_q + int_q;
-  if (p.decoupling != real_t(0)) {
+  if (g.decoupling) {
     v_d -= omega_e * g.sigma_Ls_H * ie.q;
     v_q += omega_e * (g.sigma_Ls_H * ie.d + g.Lm2_over_Lr_H * i_d_ref);
   }
@@ -132,7 +134,7 @@ inline void vector_control_step(const CurrentLoopGains& g, const DriveParams& p,
   } else {
     cos_sin(d_th, cd, sd);
   }
-  if (p.delay_compensation != real_t(0)) {
+  if (g.delay_compensation) {
     const real_t ch = ca, sh = sa;
     ca = cd * ch - sd * sh;
     sa = sd * ch + cd * sh;
@@ -160,11 +162,10 @@ inline void vector_control_step(const CurrentLoopGains& g, const DriveParams& p,
   if (++s.ticks_since_resync >= kResyncTicks) s.ticks_since_resync = 0;
 }
 
-inline VectorControlOut vector_control_step(const CurrentLoopGains& g, const DriveParams& p,
-                                            VectorControlState& s, const VectorControlIn& in,
-                                            real_t dt_s) noexcept {
+inline VectorControlOut vector_control_step(const CurrentLoopGains& g, VectorControlState& s,
+                                            const VectorControlIn& in, real_t dt_s) noexcept {
   VectorControlOut out;
-  vector_control_step(g, p, s, in, dt_s, out);
+  vector_control_step(g, s, in, dt_s, out);
   return out;
 }
 

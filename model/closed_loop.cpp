@@ -117,7 +117,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
     dc.reference_sample_count = static_cast<std::uint32_t>(reference_->samples.size());
   }
   drive_.configure(dc);
-  plain_ = drive_.plain() && enc_scale_ == 1.0 && wiring_sign_ == 1.0;
+  plain_ =
+      drive_.plain() && enc_scale_ == 1.0 && wiring_sign_ == 1.0 && ideal_encoder_ && ideal_current_sensors_;
   if (dc.prefluxed) {
     // At rest with the rotor flux built up along theta_e = 0: i_s = i*_dse, i_r = 0, i_m = i_s is an
     // exact steady state of eq. 1 at zero speed (the drive holds the matching resistive drop).
@@ -217,14 +218,14 @@ template <bool kRemote, bool kPlain, class Sink>
 
   // 1. Sensors: the encoder on the drive's position ticks, the current sensors every tick.
   if (drive_.position_tick_due())
-    enc_ = ideal_encoder_ ? EncoderSample{x0.theta_r_rad, x0.omega_r_rad_per_s}
-                          : encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
+    enc_ = kPlain || ideal_encoder_ ? EncoderSample{x0.theta_r_rad, x0.omega_r_rad_per_s}
+                                    : encoder_.sample(x0.theta_r_rad, x0.omega_r_rad_per_s, T_pos_s_);
   if (!kPlain && enc_scale_ != 1.0 && drive_.position_tick_due()) [[unlikely]] {
     enc_.theta_meas_rad *= enc_scale_;
     enc_.omega_meas_rad_per_s *= enc_scale_;
   }
   control::DQ<double> i_meas{x0.i.i_ds_A, kPlain ? x0.i.i_qs_A : wiring_sign_ * x0.i.i_qs_A};
-  if (!ideal_current_sensors_) {
+  if (!kPlain && !ideal_current_sensors_) {
     const auto abc = control::inverse_clarke(i_meas);
     i_meas = control::clarke(
         control::ABC<double>{measure_current_A(sc_.sensors, abc.a, sc_.sensors.current_offset_a_A),
@@ -232,7 +233,7 @@ template <bool kRemote, bool kPlain, class Sink>
                              measure_current_A(sc_.sensors, abc.c)});
   }
   // 2. The drive (its i*_qse from the source, when one is set).
-  if (current_source_ && drive_.position_tick_due())
+  if (!kPlain && current_source_ && drive_.position_tick_due())
     drive_.command_current(static_cast<real_t>(current_source_->i_qse_ref_A(tick_ / n_pos_)));
   const control::DriveSensors readings{
       static_cast<real_t>(i_meas.d), static_cast<real_t>(i_meas.q), static_cast<real_t>(enc_.theta_meas_rad),
@@ -403,9 +404,9 @@ template <class Sink>
 bool ClosedLoop::advance_with(long n, Sink& sink) {
   if (done_) return false;
   const long end = tick_ + std::min(n * n_pos_, ticks_total_ - tick_);
-  const bool going = remote_  ? run_ticks<true, false>(end, sink)
-                     : plain_ ? run_ticks<false, true>(end, sink)
-                              : run_ticks<false, false>(end, sink);
+  const bool going = remote_                      ? run_ticks<true, false>(end, sink)
+                     : plain_ && !current_source_ ? run_ticks<false, true>(end, sink)
+                                                  : run_ticks<false, false>(end, sink);
   if (!going) done_ = true;
   outcome_.t_end_s = time_s();
   outcome_.position_ticks = tick_ / n_pos_;

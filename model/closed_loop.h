@@ -181,8 +181,9 @@ class ClosedLoop {
   bool ideal_encoder_ = true;
   double enc_scale_ = 1.0;    ///< the drive's reading of the encoder (sensors::encoder_reading_scale)
   double wiring_sign_ = 1.0;  ///< -1: the motor's phases b and c swapped on the inverter (acb)
-  /// The ideal installation (encoder read as it counts, phases abc) and a plain drive
-  /// (control::Drive::plain()): the tick without the corrections, decided once per run.
+  /// Ideal sensors and installation (encoder read as it counts, phases abc) and a plain drive
+  /// (control::Drive::plain()): with no current source, the tick without the sensor models and the
+  /// corrections, decided once per run (per advance for the current source, which may be set later).
   bool plain_ = false;
   long delay_ticks_ = 1;
   bool load_active_ = false;           ///< load_has_torque(): else T_load is 0 without the call

@@ -49,7 +49,7 @@ class TestClosedLoop : public QObject {
     int n = 0;
     for (int k = 0; k < 10000; ++k) {  // 1 s: many rotor time constants
       const auto out =
-          smc::control::vector_control_step(g, d, vs, {x.i.i_ds_A, x.i.i_qs_A, speed, 8.8, iq, 300.0}, Tc);
+          smc::control::vector_control_step(g, vs, {x.i.i_ds_A, x.i.i_qs_A, speed, 8.8, iq, 300.0}, Tc);
       const PlantInput<double> u{pending.d, pending.q, 0.0};
       pending = {out.v_ds_ref_V, out.v_qs_ref_V};
       stepper.step(x, pc, u);
