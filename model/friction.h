@@ -6,9 +6,6 @@
 //
 // Options (judgement calls 2, 3): literal windage Fw w^2; Stribeck exp(-(w/Fst)^2).
 #include <cmath>
-#include <type_traits>
-
-#include "control/fast_exp.h"
 
 #include "model/plant_params.h"
 
@@ -54,13 +51,7 @@ FrictionTerms<T> friction_terms(const FrictionCoefficients<T>& k, T w) {
   f.viscous_N_m = k.F_v * w;
   f.windage_N_m = k.F_w * w * (k.windage_literal ? w : std::abs(w));
   f.coulomb_N_m = k.F_c * sg;
-  const T x = k.stribeck_alt ? -(w / k.F_st) * (w / k.F_st) : -k.F_st * w * w;
-  // In double without the libm call (control/fast_exp.h, within 1 ulp of it): evaluated every tick.
-  T decay;
-  if constexpr (std::is_same_v<T, double>)
-    decay = control::exp_inline(x);
-  else
-    decay = std::exp(x);
+  const T decay = k.stribeck_alt ? std::exp(-(w / k.F_st) * (w / k.F_st)) : std::exp(-k.F_st * w * w);
   f.stribeck_N_m = k.F_s * decay * sg;
   return f;
 }
