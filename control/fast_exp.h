@@ -1,7 +1,9 @@
 #pragma once
-// exp(x), log(x) and x^y (x > 0) in double without a libm call, for the simulation's per-tick paths
-// (the Stribeck friction's exp, the super-twisting law's |s|^rho): glibc's exp costs about 51
-// instructions a call with its wrapper, log 51 and pow about 125; exp_inline and log_inline ~35.
+// exp(x), log(x) and x^y (x > 0) in double without a libm call, for the super-twisting law's |s|^rho
+// on every position tick: glibc's pow costs about 125 instructions a call with its wrapper,
+// pow_positive about 76. Fewer instructions, not a shorter latency: without FMA, exp_inline's chain
+// is longer than glibc's FMA form, so where an exp is on the simulation's tick-to-tick dependency
+// chain (the Stribeck friction) libm's stays the faster (README "Sweeps", Performance).
 //
 // Algorithm: x = (n/64) ln 2 + r with n = round(64 x / ln 2), |r| <= ln2/128 (Cody-Waite: ln2/64
 // split in a 36-bit high part, so n * hi is exact, and a low part); exp(x) = 2^(n div 64) *
