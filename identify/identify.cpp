@@ -135,6 +135,38 @@ struct RunCost {
   }
 };
 
+// One residual block per run `use` accepts (RunCost: forward differences, Huber loss at 3 sigma)
+// over the parameter block x, bounded by the fits' ranges. RunCost keeps pointers: runs, fits, start
+// and scale must outlive the problem (pass 2 changes scale in place and solves again).
+template <class Use>
+void add_runs(ceres::Problem& problem, const std::vector<RecordedRun>& runs, const std::vector<Fit>& fits,
+              const model::PlantParams& start, const std::vector<std::array<double, kFitChannelCount>>& scale,
+              Use use, double* x) {
+  ceres::NumericDiffOptions nd;
+  nd.relative_step_size = 1e-6;
+  for (std::size_t j = 0; j < runs.size(); ++j) {
+    if (!use(runs[j])) continue;
+    const RunCost rc{&runs[j], &fits, &start, &scale[j]};
+    auto* cost = new ceres::DynamicNumericDiffCostFunction<RunCost, ceres::FORWARD>(
+        new RunCost(rc), ceres::TAKE_OWNERSHIP, nd);
+    cost->AddParameterBlock(static_cast<int>(fits.size()));
+    cost->SetNumResiduals(static_cast<int>(rc.residual_count()));
+    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), x);
+  }
+  if (problem.NumResidualBlocks() == 0) return;
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    problem.SetParameterLowerBound(x, static_cast<int>(k), fits[k].lower);
+    problem.SetParameterUpperBound(x, static_cast<int>(k), fits[k].upper);
+  }
+}
+
+ceres::Problem::Options owning_problem() {
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+  return po;
+}
+
 // The start's refinement: the keys `subset` of `fits` (the others held at x) fitted on the runs
 // `use` accepts and the channels `channels` (pass-1 weights), x updated when the solve is usable.
 // Returns the iterations taken.
@@ -152,27 +184,11 @@ int fit_subset(const std::vector<RecordedRun>& runs, const std::vector<Fit>& fit
   }
   const model::PlantParams held = apply(start, fits, x.data());
   std::vector<std::array<double, kFitChannelCount>> scale(runs.size());
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  ceres::NumericDiffOptions nd;
-  nd.relative_step_size = 1e-6;
-  for (std::size_t j = 0; j < runs.size(); ++j) {
-    if (!use(runs[j])) continue;
+  for (std::size_t j = 0; j < runs.size(); ++j)
     for (std::size_t c = 0; c < kFitChannelCount; ++c) scale[j][c] = channels[c] ? inv_scale[j][c] : 0.0;
-    const RunCost rc{&runs[j], &sub, &held, &scale[j]};
-    auto* cost = new ceres::DynamicNumericDiffCostFunction<RunCost, ceres::FORWARD>(
-        new RunCost(rc), ceres::TAKE_OWNERSHIP, nd);
-    cost->AddParameterBlock(static_cast<int>(xs.size()));
-    cost->SetNumResiduals(static_cast<int>(rc.residual_count()));
-    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), xs.data());
-  }
+  ceres::Problem problem(owning_problem());
+  add_runs(problem, runs, sub, held, scale, use, xs.data());
   if (problem.NumResidualBlocks() == 0) return 0;
-  for (std::size_t k = 0; k < xs.size(); ++k) {
-    problem.SetParameterLowerBound(xs.data(), static_cast<int>(k), sub[k].lower);
-    problem.SetParameterUpperBound(xs.data(), static_cast<int>(k), sub[k].upper);
-  }
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   if (summary.IsSolutionUsable())
@@ -329,23 +345,9 @@ std::variant<IdentifyResult, std::string> identify_plant(const std::vector<Recor
         {true, true, false, false, false, false}, so, x);
     if (progress.cancelled) return Result{kFitCancelled};
   }
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  ceres::NumericDiffOptions nd;
-  nd.relative_step_size = 1e-6;
-  for (std::size_t j = 0; j < runs.size(); ++j) {
-    auto* cost = new ceres::DynamicNumericDiffCostFunction<RunCost, ceres::FORWARD>(
-        new RunCost{&runs[j], &fits, &start, &inv_scale[j]}, ceres::TAKE_OWNERSHIP, nd);
-    cost->AddParameterBlock(static_cast<int>(n));
-    cost->SetNumResiduals(static_cast<int>(RunCost{&runs[j], &fits, &start, &inv_scale[j]}.residual_count()));
-    problem.AddResidualBlock(cost, new ceres::HuberLoss(3.0), x.data());
-  }
-  for (std::size_t k = 0; k < n; ++k) {
-    problem.SetParameterLowerBound(x.data(), static_cast<int>(k), fits[k].lower);
-    problem.SetParameterUpperBound(x.data(), static_cast<int>(k), fits[k].upper);
-  }
+  ceres::Problem problem(owning_problem());
+  add_runs(
+      problem, runs, fits, start, inv_scale, [](const RecordedRun&) { return true; }, x.data());
   progress.pass = 1;
   ceres::Solve(so, &problem, &summary);
   if (progress.cancelled) return Result{kFitCancelled};
