@@ -55,7 +55,10 @@ inline double exp_inline(double x) noexcept {
       static_cast<std::int64_t>(std::bit_cast<std::uint64_t>(shifted) - std::bit_cast<std::uint64_t>(kShift));
   const double kd = shifted - kShift;  // n as a double
   const double r = (x - kd * kLn2HiN) - kd * kLn2LoN;
-  const double q = r + r * r * (0.5 + r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120 + r * (1.0 / 720)))));
+  // Estrin's scheme: the same polynomial in three levels of products instead of five (its latency is
+  // on the simulation's critical path through the super-twisting law).
+  const double r2 = r * r;
+  const double q = r + r2 * ((0.5 + r * (1.0 / 6)) + r2 * ((1.0 / 24 + r * (1.0 / 120)) + r2 * (1.0 / 720)));
   // 2^(n div 64) added to the exponent field of the table's entry (|n div 64| < 1011: normal).
   const double scale = std::bit_cast<double>(std::bit_cast<std::uint64_t>(kExp2Table[n & 63]) +
                                              (static_cast<std::uint64_t>(n >> 6) << 52));
@@ -151,7 +154,8 @@ inline double log_inline(double x) noexcept {
   const LogCell& cell = kLogTable[(bits >> 45) & 127];
   const double m = std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
   const double r = m * cell.invc - 1.0;  // the subtraction is exact (Sterbenz)
-  const double p = r * r * (-0.5 + r * (1.0 / 3 + r * (-0.25 + r * (0.2 + r * (-1.0 / 6)))));
+  const double r2 = r * r;  // Estrin's scheme, as in exp_inline
+  const double p = r2 * ((-0.5 + r * (1.0 / 3)) + r2 * ((-0.25 + r * 0.2) + r2 * (-1.0 / 6)));
   return (k * kLn2Hi + cell.logc) + (r + (p + k * kLn2Lo));
 }
 

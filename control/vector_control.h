@@ -42,6 +42,11 @@ struct VectorControlState {
   real_t cos_theta_e = 1;  ///< carried with theta_e (see kResyncTicks)
   real_t sin_theta_e = 0;
   int ticks_since_resync = 0;  ///< 0: recompute cos/sin from theta_e on the next tick
+  // slip_gain / i*_dse for the pair below, formed when either changes: the division then stays off the
+  // tick's path from i*_qse to the voltage (on the simulation's critical dependency chain).
+  real_t slip_i_dse_A = 0;
+  real_t slip_gain_per_s = 0;
+  real_t slip_per_A_s = 0;
 };
 
 struct VectorControlIn {
@@ -87,7 +92,12 @@ inline void vector_control_step(const CurrentLoopGains& g, VectorControlState& s
   using namespace vector_control_detail;
   // Every field of out is set below; in is read before the first write (they never alias anyway).
   const real_t i_d_ref = in.i_dse_ref_A;
-  const real_t omega_sl = i_d_ref > real_t(0) ? g.slip_gain_per_s * in.i_qse_ref_A / i_d_ref : real_t(0);
+  if (i_d_ref != s.slip_i_dse_A || g.slip_gain_per_s != s.slip_gain_per_s) [[unlikely]] {
+    s.slip_i_dse_A = i_d_ref;
+    s.slip_gain_per_s = g.slip_gain_per_s;
+    s.slip_per_A_s = i_d_ref > real_t(0) ? g.slip_gain_per_s / i_d_ref : real_t(0);
+  }
+  const real_t omega_sl = i_d_ref > real_t(0) ? s.slip_per_A_s * in.i_qse_ref_A : real_t(0);
   const real_t omega_e = g.pole_pairs * in.omega_r_rad_per_s + omega_sl;
 
   // cos/sin of theta_e are carried in the state and turned by each tick's increment; they are
