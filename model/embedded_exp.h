@@ -12,8 +12,9 @@
 // columns s, r, m and then the voltage column, is (re, im) at index 2 * (4 r + c).
 // Node k sits at omega_re = k d_omega; between nodes the entries are interpolated linearly,
 //   z(pos) = z_k + f (z_{k+1} - z_k),  k = floor(pos), f = pos - k,  pos = omega_re / d_omega,
-// with the same operations in the same order as ExpStepper::advance_currents (T = double then
-// gives the desktop's results to the rounding of the nodes themselves).
+// the same numbers as ExpStepper::advance_currents up to rounding (T = double agrees with the desktop
+// to ~1e-15 relative): the desktop forms z x + f (dz x), whose chain is shorter on an out-of-order
+// core; (z + f dz) x here takes 54 fewer flops, which is what counts on an in-order target.
 //
 // The matrix exponential is our own: scaling and squaring with a diagonal Pade approximant
 // (Higham 2005), degree 13 when computed in double, degree 7 in single precision (each with its

@@ -161,7 +161,7 @@ class EmbeddedPlant {
     const T TL = embedded_load_torque_N_m(load_, t_mid_s);
     T_fric_N_m_ = Tf;
     T_load_N_m_ = TL;
-    // ExpStepper::step, operation for operation.
+    // ExpStepper::step: its mechanics operation for operation (the electrical step to rounding).
     const T Te0 = air_gap_torque_N_m(mc_, x_.i);
     const T w0 = x_.omega_r_rad_per_s;
     const T pos_free = k_pos_ * w0 + k_acc_ * (Te0 - TL);

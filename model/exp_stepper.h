@@ -12,8 +12,8 @@
 // The stationary-frame equations are rotation invariant (the speed enters as j*omega_re on complex
 // d + jq vectors), so [Phi | Gamma] is a complex 3x4 matrix: each 2x2 block is [[a, -b], [b, a]].
 // Each grid cell keeps those 12 complex entries at its lower node and their increment to the upper
-// node; a step interpolates the 24 distinct numbers and does one complex product, instead of two
-// real 6x8 products (48 numbers each) and an interpolation of their results.
+// node; a step forms (z + f dz) x as z x + f (dz x), two complex 3x4 products (24 distinct numbers
+// each, against 48 in a real 6x8 product) of which only the final multiply-add waits for f.
 // Tables are kept per thread for the last few machines, so repeated runs of one machine (sweeps,
 // live tuning) reuse them; a run on a new machine computes the nodes it visits (~3 us each).
 // Mechanics: the speed at the step's mid-point (predicted) freezes omega_re; the speed is then
@@ -112,35 +112,46 @@ inline void ExpStepper::advance_currents(MachineCurrents<double>& i, double pos,
     i = {nan, nan, nan, nan, nan, nan};
     return;
   }
-  // The cell is floor(pos). It is taken from the guess, known earlier, and kept when pos lies in it:
-  // 0 <= pos - k < 1 in floating point implies k = floor(pos), and f is then the same number.
-  long k = floor_long(pos_guess);
-  double f = pos - static_cast<double>(k);
-  if (!(f >= 0.0 && f < 1.0)) {
-    k = floor_long(pos);
-    f = pos - static_cast<double>(k);
-  }
-  if (cached_ == nullptr || k != cached_k_) [[unlikely]] {
-    cached_ = &cell(k);
-    cached_k_ = k;
-  }
-  // y_r = sum_c (z + f dz)_rc x_c on complex numbers, with p = (a, b) = z + f dz:
-  //   (a + jb)(u + jv) = (a u - b v) + j (b u + a v) = [p u] + swap([p v]) * (-1, 1),
-  // so each row sums p u and p v over its columns (packets of two, pairwise to keep the dependency
-  // chain short) and combines them once.
+  // y = (z + f dz) x = z x + f (dz x): both products are formed from the state and the cell alone,
+  // so only the last multiply-add waits for f, i.e. for the friction (an exp of the speed) and the
+  // torque: the tick-to-tick chain is shorter than with the interpolated matrix formed first.
+  // On complex numbers, a row's sum of (a + jb)(u + jv) is [sum a u - sum b v] + j [sum b u + sum a v]:
+  // each row sums p u and p v over its columns (packets of two, pairwise: a short chain) and combines them.
   const double xs[8] = {i.i_ds_A, i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, v_ds_V, v_qs_V};
-  const P2 fp = {f, f};
-  double y[6];
-  for (int r = 0; r < 3; ++r) {
-    const P2* z = reinterpret_cast<const P2*>(cached_->z + 8 * r);
-    const P2* dz = reinterpret_cast<const P2*>(cached_->dz + 8 * r);
-    P2 p[4];
-    for (int c = 0; c < 4; ++c) p[c] = z[c] + fp * dz[c];
+  const auto row = [&xs](const double* m) {
+    const P2* p = reinterpret_cast<const P2*>(m);
     const auto x = [&xs](int j) { return P2{xs[j], xs[j]}; };
     const P2 su = (p[0] * x(0) + p[1] * x(2)) + (p[2] * x(4) + p[3] * x(6));
     const P2 sv = (p[0] * x(1) + p[1] * x(3)) + (p[2] * x(5) + p[3] * x(7));
-    y[2 * r] = su[0] - sv[1];
-    y[2 * r + 1] = su[1] + sv[0];
+    return P2{su[0] - sv[1], su[1] + sv[0]};
+  };
+  P2 zx[3], dx[3];
+  const auto products = [&](long k) {
+    if (cached_ == nullptr || k != cached_k_) [[unlikely]] {
+      cached_ = &cell(k);
+      cached_k_ = k;
+    }
+    for (int r = 0; r < 3; ++r) {
+      zx[r] = row(cached_->z + 8 * r);
+      dx[r] = row(cached_->dz + 8 * r);
+    }
+  };
+  // The cell is floor(pos). It is taken from the guess, known earlier, and kept when pos lies in it:
+  // 0 <= pos - k < 1 in floating point implies k = floor(pos), and f is then the same number.
+  long k = floor_long(pos_guess);
+  products(k);
+  double f = pos - static_cast<double>(k);
+  if (!(f >= 0.0 && f < 1.0)) [[unlikely]] {
+    k = floor_long(pos);
+    f = pos - static_cast<double>(k);
+    products(k);
+  }
+  const P2 fp = {f, f};
+  double y[6];
+  for (int r = 0; r < 3; ++r) {
+    const P2 yr = zx[r] + fp * dx[r];
+    y[2 * r] = yr[0];
+    y[2 * r + 1] = yr[1];
   }
   i = {y[0], y[1], y[2], y[3], y[4], y[5]};
 }
