@@ -81,6 +81,12 @@ const ExpStepper::Cell& ExpStepper::cell(long k) const {
     c.z[j] = a.z[j];
     c.dz[j] = b.z[j] - a.z[j];
   }
+  for (int j = 0; j < 24; j += 2) {  // j (a + jb) = -b + ja
+    c.jz[j] = -c.z[j + 1];
+    c.jz[j + 1] = c.z[j];
+    c.jdz[j] = -c.dz[j + 1];
+    c.jdz[j + 1] = c.dz[j];
+  }
   return cells.emplace(k, c).first->second;
 }
 

@@ -65,10 +65,13 @@ class ExpStepper {
   struct Node {
     alignas(16) double z[24];
   };
-  /// One grid cell [k, k + 1]: the entries at node k and their increment to node k + 1.
+  /// One grid cell [k, k + 1]: the entries at node k and their increment to node k + 1, and both
+  /// times j (each (a, b) as (-b, a)), so a complex product needs no shuffle (advance_currents).
   struct Cell {
     alignas(16) double z[24];
     alignas(16) double dz[24];
+    alignas(16) double jz[24];
+    alignas(16) double jdz[24];
   };
   struct Table {
     MachineConstants<double> mc;
@@ -115,15 +118,17 @@ inline void ExpStepper::advance_currents(MachineCurrents<double>& i, double pos,
   // y = (z + f dz) x = z x + f (dz x): both products are formed from the state and the cell alone,
   // so only the last multiply-add waits for f, i.e. for the friction (an exp of the speed) and the
   // torque: the tick-to-tick chain is shorter than with the interpolated matrix formed first.
-  // On complex numbers, a row's sum of (a + jb)(u + jv) is [sum a u - sum b v] + j [sum b u + sum a v]:
-  // each row sums p u and p v over its columns (packets of two, pairwise: a short chain) and combines them.
+  // On complex numbers, a row's sum of p (u + jv) is sum p u + sum (j p) v: as packets (re, im) of two,
+  // with j p = (-b, a) stored in the cell, each row is two sums of real multiples (pairwise: a short
+  // chain) and no shuffle.
   const double xs[8] = {i.i_ds_A, i.i_qs_A, i.i_dr_A, i.i_qr_A, i.i_dm_A, i.i_qm_A, v_ds_V, v_qs_V};
-  const auto row = [&xs](const double* m) {
+  const auto row = [&xs](const double* m, const double* jm) {
     const P2* p = reinterpret_cast<const P2*>(m);
+    const P2* jp = reinterpret_cast<const P2*>(jm);
     const auto x = [&xs](int j) { return P2{xs[j], xs[j]}; };
     const P2 su = (p[0] * x(0) + p[1] * x(2)) + (p[2] * x(4) + p[3] * x(6));
-    const P2 sv = (p[0] * x(1) + p[1] * x(3)) + (p[2] * x(5) + p[3] * x(7));
-    return P2{su[0] - sv[1], su[1] + sv[0]};
+    const P2 sv = (jp[0] * x(1) + jp[1] * x(3)) + (jp[2] * x(5) + jp[3] * x(7));
+    return su + sv;
   };
   P2 zx[3], dx[3];
   const auto products = [&](long k) {
@@ -132,8 +137,8 @@ inline void ExpStepper::advance_currents(MachineCurrents<double>& i, double pos,
       cached_k_ = k;
     }
     for (int r = 0; r < 3; ++r) {
-      zx[r] = row(cached_->z + 8 * r);
-      dx[r] = row(cached_->dz + 8 * r);
+      zx[r] = row(cached_->z + 8 * r, cached_->jz + 8 * r);
+      dx[r] = row(cached_->dz + 8 * r, cached_->jdz + 8 * r);
     }
   };
   // The cell is floor(pos). It is taken from the guess, known earlier, and kept when pos lies in it:
