@@ -154,7 +154,7 @@ inline double log_inline(double x) noexcept {
   const LogCell& cell = kLogTable[(bits >> 45) & 127];
   const double m = std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);
   const double r = m * cell.invc - 1.0;  // the subtraction is exact (Sterbenz)
-  const double r2 = r * r;  // Estrin's scheme, as in exp_inline
+  const double r2 = r * r;               // Estrin's scheme, as in exp_inline
   const double p = r2 * ((-0.5 + r * (1.0 / 3)) + r2 * ((-0.25 + r * 0.2) + r2 * (-1.0 / 6)));
   return (k * kLn2Hi + cell.logc) + (r + (p + k * kLn2Lo));
 }

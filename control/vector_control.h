@@ -47,6 +47,13 @@ struct VectorControlState {
   real_t slip_i_dse_A = 0;
   real_t slip_gain_per_s = 0;
   real_t slip_per_A_s = 0;
+  // The rotations of the last tick, by d_th (cd, sd) and by the delay compensation (ca, sa), for the
+  // w_e, dt and delay_compensation below: between position ticks w_e is unchanged, so they are reused.
+  real_t rot_omega_e_rad_per_s = 0;
+  real_t rot_dt_s = 0;
+  bool rot_delay_compensation = false;
+  bool rot_valid = false;
+  real_t rot_cd = 1, rot_sd = 0, rot_ca = 1, rot_sa = 0;
 };
 
 struct VectorControlIn {
@@ -136,22 +143,34 @@ inline void vector_control_step(const CurrentLoopGains& g, VectorControlState& s
   // compensation). Both rotations come from cos/sin of d_th/2 by one series (|d_th/2| < 0.05 rad:
   // |w_e| < 1000 rad/s at 10 kHz): d_th = 2 (d_th/2), a = d_th + d_th/2.
   const real_t d_th = omega_e * dt_s;
-  real_t cd, sd, ca, sa;
-  cos_sin(real_t(0.5) * d_th, ca, sa);  // ca, sa: of d_th/2 for now
-  if (std::abs(d_th) < real_t(0.1)) {
-    cd = real_t(1) - real_t(2) * sa * sa;
-    sd = real_t(2) * sa * ca;
-  } else {
-    cos_sin(d_th, cd, sd);
+  if (!s.rot_valid || omega_e != s.rot_omega_e_rad_per_s || dt_s != s.rot_dt_s ||
+      g.delay_compensation != s.rot_delay_compensation) {
+    real_t cd, sd, ca, sa;
+    cos_sin(real_t(0.5) * d_th, ca, sa);  // ca, sa: of d_th/2 for now
+    if (std::abs(d_th) < real_t(0.1)) {
+      cd = real_t(1) - real_t(2) * sa * sa;
+      sd = real_t(2) * sa * ca;
+    } else {
+      cos_sin(d_th, cd, sd);
+    }
+    if (g.delay_compensation) {
+      const real_t ch = ca, sh = sa;
+      ca = cd * ch - sd * sh;
+      sa = sd * ch + cd * sh;
+    } else {
+      ca = real_t(1);
+      sa = real_t(0);
+    }
+    s.rot_omega_e_rad_per_s = omega_e;
+    s.rot_dt_s = dt_s;
+    s.rot_delay_compensation = g.delay_compensation;
+    s.rot_valid = true;
+    s.rot_cd = cd;
+    s.rot_sd = sd;
+    s.rot_ca = ca;
+    s.rot_sa = sa;
   }
-  if (g.delay_compensation) {
-    const real_t ch = ca, sh = sa;
-    ca = cd * ch - sd * sh;
-    sa = sd * ch + cd * sh;
-  } else {
-    ca = real_t(1);
-    sa = real_t(0);
-  }
+  const real_t cd = s.rot_cd, sd = s.rot_sd, ca = s.rot_ca, sa = s.rot_sa;
   const DQ<real_t> vs = inverse_park(DQ<real_t>{v_d, v_q}, c * ca - sn * sa, sn * ca + c * sa);
 
   out.v_ds_ref_V = vs.d;
