@@ -42,6 +42,18 @@ struct VectorControlState {
   real_t cos_theta_e = 1;  ///< carried with theta_e (see kResyncTicks)
   real_t sin_theta_e = 0;
   int ticks_since_resync = 0;  ///< 0: recompute cos/sin from theta_e on the next tick
+  // slip_gain / i*_dse for the pair below, formed when either changes: the division then stays off the
+  // tick's path from i*_qse to the voltage (on the simulation's critical dependency chain).
+  real_t slip_i_dse_A = 0;
+  real_t slip_gain_per_s = 0;
+  real_t slip_per_A_s = 0;
+  // The rotations of the last tick, by d_th (cd, sd) and by the delay compensation (ca, sa), for the
+  // w_e, dt and delay_compensation below: between position ticks w_e is unchanged, so they are reused.
+  real_t rot_omega_e_rad_per_s = 0;
+  real_t rot_dt_s = 0;
+  bool rot_delay_compensation = false;
+  bool rot_valid = false;
+  real_t rot_cd = 1, rot_sd = 0, rot_ca = 1, rot_sa = 0;
 };
 
 struct VectorControlIn {
@@ -87,7 +99,12 @@ inline void vector_control_step(const CurrentLoopGains& g, VectorControlState& s
   using namespace vector_control_detail;
   // Every field of out is set below; in is read before the first write (they never alias anyway).
   const real_t i_d_ref = in.i_dse_ref_A;
-  const real_t omega_sl = i_d_ref > real_t(0) ? g.slip_gain_per_s * in.i_qse_ref_A / i_d_ref : real_t(0);
+  if (i_d_ref != s.slip_i_dse_A || g.slip_gain_per_s != s.slip_gain_per_s) [[unlikely]] {
+    s.slip_i_dse_A = i_d_ref;
+    s.slip_gain_per_s = g.slip_gain_per_s;
+    s.slip_per_A_s = i_d_ref > real_t(0) ? g.slip_gain_per_s / i_d_ref : real_t(0);
+  }
+  const real_t omega_sl = i_d_ref > real_t(0) ? s.slip_per_A_s * in.i_qse_ref_A : real_t(0);
   const real_t omega_e = g.pole_pairs * in.omega_r_rad_per_s + omega_sl;
 
   // cos/sin of theta_e are carried in the state and turned by each tick's increment; they are
@@ -126,22 +143,34 @@ inline void vector_control_step(const CurrentLoopGains& g, VectorControlState& s
   // compensation). Both rotations come from cos/sin of d_th/2 by one series (|d_th/2| < 0.05 rad:
   // |w_e| < 1000 rad/s at 10 kHz): d_th = 2 (d_th/2), a = d_th + d_th/2.
   const real_t d_th = omega_e * dt_s;
-  real_t cd, sd, ca, sa;
-  cos_sin(real_t(0.5) * d_th, ca, sa);  // ca, sa: of d_th/2 for now
-  if (std::abs(d_th) < real_t(0.1)) {
-    cd = real_t(1) - real_t(2) * sa * sa;
-    sd = real_t(2) * sa * ca;
-  } else {
-    cos_sin(d_th, cd, sd);
+  if (!s.rot_valid || omega_e != s.rot_omega_e_rad_per_s || dt_s != s.rot_dt_s ||
+      g.delay_compensation != s.rot_delay_compensation) {
+    real_t cd, sd, ca, sa;
+    cos_sin(real_t(0.5) * d_th, ca, sa);  // ca, sa: of d_th/2 for now
+    if (std::abs(d_th) < real_t(0.1)) {
+      cd = real_t(1) - real_t(2) * sa * sa;
+      sd = real_t(2) * sa * ca;
+    } else {
+      cos_sin(d_th, cd, sd);
+    }
+    if (g.delay_compensation) {
+      const real_t ch = ca, sh = sa;
+      ca = cd * ch - sd * sh;
+      sa = sd * ch + cd * sh;
+    } else {
+      ca = real_t(1);
+      sa = real_t(0);
+    }
+    s.rot_omega_e_rad_per_s = omega_e;
+    s.rot_dt_s = dt_s;
+    s.rot_delay_compensation = g.delay_compensation;
+    s.rot_valid = true;
+    s.rot_cd = cd;
+    s.rot_sd = sd;
+    s.rot_ca = ca;
+    s.rot_sa = sa;
   }
-  if (g.delay_compensation) {
-    const real_t ch = ca, sh = sa;
-    ca = cd * ch - sd * sh;
-    sa = sd * ch + cd * sh;
-  } else {
-    ca = real_t(1);
-    sa = real_t(0);
-  }
+  const real_t cd = s.rot_cd, sd = s.rot_sd, ca = s.rot_ca, sa = s.rot_sa;
   const DQ<real_t> vs = inverse_park(DQ<real_t>{v_d, v_q}, c * ca - sn * sa, sn * ca + c * sa);
 
   out.v_ds_ref_V = vs.d;
