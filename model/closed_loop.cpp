@@ -107,8 +107,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
   if (sc_.reference_table) table_view_ = sc_.reference_table->view();
   delay_ticks_ = std::lround(sc_.sim.computation_delay_ticks);
   load_active_ = load_has_torque(sc_.load);
-  average_inverter_ = inverter_mode(sc_.inverter) == InverterMode::average;
-  pwm_average_inverter_ = inverter_mode(sc_.inverter) == InverterMode::pwm_average;
+  inverter_mode_ = inverter_mode(sc_.inverter);
   v_limit_V_ = linear_limit_V(Modulation::space_vector, sc_.inverter.V_dc_V);
 
   control::DriveConfig dc =
@@ -136,8 +135,8 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t watchdog_ticks, s
 template <bool kPlain>
 void ClosedLoop::advance_plant(const control::DQ<double>& v_cmd, double T_load_N_m, double T_fric_N_m) {
   PlantInput<double> u{0.0, 0.0, T_load_N_m};
-  if (average_inverter_ || pwm_average_inverter_) {
-    if (average_inverter_) [[likely]] {
+  if (inverter_mode_ != InverterMode::pwm) {
+    if (inverter_mode_ == InverterMode::average) [[likely]] {
       const auto avg = average_inverter_within(v_cmd, v_limit_V_);
       inverter_saturated_ = avg.saturated;
       u.v_ds_V = avg.v_V.d;

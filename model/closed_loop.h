@@ -188,8 +188,7 @@ class ClosedLoop {
   bool plain_ = false;
   long delay_ticks_ = 1;
   bool load_active_ = false;           ///< load_has_torque(): else T_load is 0 without the call
-  bool average_inverter_ = true;       ///< inverter_mode() is average (decoded once: not per tick)
-  bool pwm_average_inverter_ = false;  ///< inverter_mode() is pwm_average
+  InverterMode inverter_mode_ = InverterMode::average;  ///< decoded once (not per tick)
   double v_limit_V_ = 0.0;             ///< the average inverter's linear limit (V_dc fixed for the run)
   RunOutcome outcome_;
   bool done_ = false;
