@@ -56,6 +56,23 @@ QJsonObject read_json(const QString& path) {
 // Fv 0.000656) perturbed. The host's scenario stays the paper's.
 constexpr double kRs = 0.605, kRr = 0.975, kLm = 0.05355, kJ = 0.12;
 
+// The fitted values of identified.json in a fit's directory (NaN for a key it lacks).
+struct Recovered {
+  double Rs, Rr, Lm, J;
+};
+Recovered read_identified(const QString& fit_dir) {
+  const QJsonObject p =
+      read_json(fit_dir + QStringLiteral("/identified.json")).value(QStringLiteral("parameters")).toObject();
+  const auto value = [&p](const char* key) {
+    return p.value(QLatin1String(key)).toObject().value(QStringLiteral("value")).toDouble(std::nan(""));
+  };
+  return {value("plant.R_s_Ohm"), value("plant.R_r_Ohm"), value("plant.L_m_H"), value("plant.J_kg_m2")};
+}
+
+double rel(double got, double truth) {
+  return std::abs(got / truth - 1.0);
+}
+
 }  // namespace
 
 class TestLinkIdentify : public QObject {
@@ -143,14 +160,8 @@ class TestLinkIdentify : public QObject {
         run_exe(QStringLiteral(SMC_SIM_EXE), {QStringLiteral("identify"), dir, QStringLiteral("--out"), fit});
     QVERIFY2(sim.code == 0, qPrintable(sim.err + sim.out));
     qInfo("%s", qPrintable(sim.out));
-    const QJsonObject p =
-        read_json(fit + QStringLiteral("/identified.json")).value(QStringLiteral("parameters")).toObject();
-    const auto value = [&p](const char* key) {
-      return p.value(QLatin1String(key)).toObject().value(QStringLiteral("value")).toDouble(std::nan(""));
-    };
-    const auto rel = [](double got, double truth) { return std::abs(got / truth - 1.0); };
-    const double Rs = value("plant.R_s_Ohm"), Rr = value("plant.R_r_Ohm"), Lm = value("plant.L_m_H"),
-                 J = value("plant.J_kg_m2");
+    const Recovered r = read_identified(fit);
+    const double Rs = r.Rs, Rr = r.Rr, Lm = r.Lm, J = r.J;
     qInfo("recovered: Rs %.6g (%+.2f %%), Rr %.6g (%+.2f %%), Lm %.6g (%+.2f %%), J %.6g (%+.2f %%)", Rs,
           100 * (Rs / kRs - 1), Rr, 100 * (Rr / kRr - 1), Lm, 100 * (Lm / kLm - 1), J, 100 * (J / kJ - 1));
     QVERIFY2(rel(Rs, kRs) < 0.03, qPrintable(QStringLiteral("Rs %1").arg(Rs)));
@@ -244,14 +255,8 @@ class TestLinkIdentify : public QObject {
                     validate_sets);
     QVERIFY2(sim.code == 0, qPrintable(sim.err + sim.out));
     qInfo("%s", qPrintable(sim.out));
-    const QJsonObject p =
-        read_json(fit + QStringLiteral("/identified.json")).value(QStringLiteral("parameters")).toObject();
-    const auto value = [&p](const char* key) {
-      return p.value(QLatin1String(key)).toObject().value(QStringLiteral("value")).toDouble(std::nan(""));
-    };
-    const auto rel = [](double got, double truth) { return std::abs(got / truth - 1.0); };
-    const double Rs = value("plant.R_s_Ohm"), Rr = value("plant.R_r_Ohm"), Lm = value("plant.L_m_H"),
-                 J = value("plant.J_kg_m2");
+    const Recovered r = read_identified(fit);
+    const double Rs = r.Rs, Rr = r.Rr, Lm = r.Lm, J = r.J;
     qInfo("recovered: Rs %+.2f %%, Rr %+.2f %%, Lm %+.2f %%, J %+.2f %%", 100 * (Rs / kRs - 1),
           100 * (Rr / kRr - 1), 100 * (Lm / kLm - 1), 100 * (J / kJ - 1));
     QVERIFY2(rel(Rs, kRs) < 0.03, qPrintable(QStringLiteral("Rs %1").arg(Rs)));
