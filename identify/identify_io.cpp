@@ -10,7 +10,6 @@
 #include "identify/identify.h"
 #include "identify/replay.h"
 #include "io/csv.h"
-#include "model/param_table.h"
 #include "model/sample.h"
 #include "model/scenario.h"
 
